@@ -1,0 +1,6 @@
+# soilcal_core: the DEM engine. Depends on Eigen only (never on JSON, SQLite or HTTP).
+add_library(soilcal_core
+  time_step.cpp
+)
+target_include_directories(soilcal_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(soilcal_core PUBLIC Eigen3::Eigen)

@@ -1,0 +1,14 @@
+# soilcal_doe: designs, regression, ANOVA, optimisation and residual diagnosis.
+add_library(soilcal_doe
+  factor.cpp
+  design.cpp
+  designs/plackett_burman.cpp
+  designs/box_behnken.cpp
+  designs/central_composite.cpp
+  designs/factorial.cpp
+  term.cpp
+  least_squares.cpp
+  anova.cpp
+)
+target_include_directories(soilcal_doe PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(soilcal_doe PUBLIC Eigen3::Eigen PRIVATE GSL::gsl NLopt::nlopt_cxx)

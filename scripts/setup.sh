@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Install soilcal's build and test dependencies on Debian 12 (run as root). Idempotent: packages
+# already present are left alone, and nothing is fetched when all of them are installed.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libnlopt-cxx-dev libgsl-dev libsqlite3-dev
+  libcpp-httplib-dev nlohmann-json3-dev libgtest-dev
+)
+# Extra groups a caller can ask for: SOILCAL_EXTRA="peers browser slurm"
+for group in ${SOILCAL_EXTRA:-}; do
+  case "$group" in
+    peers)   packages+=(lammps liggghts) ;;
+    browser) packages+=(chromium nodejs npm) ;;
+    slurm)   packages+=(slurm-wlm munge) ;;
+    *) echo "setup.sh: unknown extra group '$group' (allowed: peers browser slurm)" >&2; exit 2 ;;
+  esac
+done
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup.sh: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup.sh: need root to install: ${missing[*]}" >&2
+  exit 1
+fi
+echo "setup.sh: installing ${missing[*]}"
+apt-get update -qq
+DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Set up, build and run every test (the README's test command; .ci/run calls it).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+scripts/build.sh -DSOILCAL_WERROR=ON
+# The seed data sits beside the project (../shared/seed); tests find it through this variable.
+export SOILCAL_SEED_DIR="${SOILCAL_SEED_DIR:-$(cd .. && pwd)/shared/seed}"
+ctest --test-dir build --output-on-failure -j"$(nproc)"

@@ -1,0 +1,14 @@
+include(GoogleTest)
+
+# One test executable per library; each test case is registered with CTest.
+function(soilcal_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SOILCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(doe)
+add_subdirectory(store)
+add_subdirectory(service)

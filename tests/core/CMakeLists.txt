@@ -1,0 +1,4 @@
+soilcal_test(core_tests
+  time_step_test.cpp
+)
+target_link_libraries(core_tests PRIVATE soilcal_core)

@@ -1,0 +1,5 @@
+soilcal_test(doe_tests
+  paper_tables.cpp
+  paper_anova_test.cpp
+)
+target_link_libraries(doe_tests PRIVATE soilcal_doe nlohmann_json::nlohmann_json)
