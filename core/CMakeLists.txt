@@ -1,6 +1,9 @@
 # soilcal_core: the DEM engine. Depends on Eigen only (never on JSON, SQLite or HTTP).
 add_library(soilcal_core
+  material.cpp
   time_step.cpp
+  neighbors/cell_grid.cpp
+  world.cpp
 )
 target_include_directories(soilcal_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soilcal_core PUBLIC Eigen3::Eigen)

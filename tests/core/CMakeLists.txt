@@ -1,4 +1,5 @@
 soilcal_test(core_tests
   time_step_test.cpp
+  contact_laws_test.cpp
 )
 target_link_libraries(core_tests PRIVATE soilcal_core)

@@ -1,0 +1,51 @@
+#pragma once
+/// Structure-of-arrays storage of the spheres. Slots are re-sorted by cell at neighbour
+/// rebuilds for cache locality; `id` is the stable particle id that survives re-sorting.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace soilcal::core {
+
+struct Particles {
+  std::vector<Vec3> position_m;
+  std::vector<Vec3> velocity_m_s;
+  std::vector<Vec3> omega_rad_s;
+  std::vector<Vec3> force_N;         ///< total force of the last evaluation (contacts + gravity)
+  std::vector<Vec3> torque_Nm;
+  std::vector<Vec3> position_at_build_m;  ///< for the Verlet skin check
+  std::vector<double> radius_m;
+  std::vector<double> mass_kg;
+  std::vector<double> inv_mass;      ///< 0 for fixed (prescribed-velocity) particles
+  std::vector<double> inertia_kg_m2;
+  std::vector<double> inv_inertia;   ///< 0 for fixed particles
+  std::vector<double> gravity_mass_kg;  ///< mass_kg, or 0 for fixed particles
+  std::vector<double> rolling_magnitude_Nm;  ///< constant-torque rolling sum of this step
+  std::vector<std::uint32_t> material;
+  std::vector<std::uint32_t> id;
+
+  [[nodiscard]] std::size_t size() const { return id.size(); }
+
+  /// Reorders every array so that new slot k holds old slot order[k] (at rebuilds only).
+  void permute(const std::vector<std::uint32_t>& order) {
+    permute_one(position_m, order); permute_one(velocity_m_s, order);
+    permute_one(omega_rad_s, order); permute_one(force_N, order);
+    permute_one(torque_Nm, order); permute_one(position_at_build_m, order);
+    permute_one(radius_m, order); permute_one(mass_kg, order); permute_one(inv_mass, order);
+    permute_one(inertia_kg_m2, order); permute_one(inv_inertia, order);
+    permute_one(gravity_mass_kg, order); permute_one(rolling_magnitude_Nm, order);
+    permute_one(material, order); permute_one(id, order);
+  }
+
+ private:
+  template <class T>
+  static void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+    std::vector<T> out(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+    v.swap(out);
+  }
+};
+
+}  // namespace soilcal::core

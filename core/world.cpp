@@ -1,0 +1,545 @@
+#include "core/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/time_step.hpp"
+
+namespace soilcal::core {
+namespace {
+
+[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+// Calls f.template operator()<N, R>() for the scene's model combination: the one switch that
+// picks the inlined contact pipeline, once per loop.
+template <class F>
+void dispatch(const ContactModels& m, F&& f) {
+  auto with_rolling = [&]<NormalModel N>() {
+    switch (m.rolling) {
+      case RollingModel::none: f.template operator()<N, RollingModel::none>(); break;
+      case RollingModel::constant_torque: f.template operator()<N, RollingModel::constant_torque>(); break;
+      case RollingModel::epsd: f.template operator()<N, RollingModel::epsd>(); break;
+    }
+  };
+  if (m.normal == NormalModel::hertz) with_rolling.template operator()<NormalModel::hertz>();
+  else with_rolling.template operator()<NormalModel::jkr>();
+}
+
+}  // namespace
+
+World::World(WorldSettings settings) : settings_(std::move(settings)) {}
+
+MaterialId World::add_material(const Material& material) {
+  if (initialized_) fail("add_material: the world is already initialized");
+  const std::size_t n = materials_.size();
+  std::vector<std::optional<PairProperties>> grown((n + 1) * (n + 1));
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) grown[a * (n + 1) + b] = pair_props_[a * n + b];
+  pair_props_.swap(grown);
+  materials_.push_back(material);
+  return static_cast<MaterialId>(n);
+}
+
+void World::set_pair_properties(MaterialId a, MaterialId b, const PairProperties& properties) {
+  const std::size_t n = materials_.size();
+  if (a >= n || b >= n) fail("set_pair_properties: material id out of range [0, " + std::to_string(n) + ")");
+  pair_props_[a * n + b] = properties;
+  pair_props_[b * n + a] = properties;
+}
+
+ParticleId World::add_sphere(const SphereSpec& s) {
+  if (initialized_) fail("add_sphere: the world is already initialized");
+  const auto id = static_cast<ParticleId>(p_.size());
+  if (s.material >= materials_.size())
+    fail("sphere " + std::to_string(id) + ".material = " + std::to_string(s.material) +
+         " is outside the allowed range [0, " + std::to_string(materials_.size()) + ")");
+  if (!(s.radius_m > 0.0) || !std::isfinite(s.radius_m))
+    fail("sphere " + std::to_string(id) + ".radius_m = " + num(s.radius_m) +
+         " is outside the allowed range (0, inf)");
+  const double rho = materials_[s.material].density_kg_m3;
+  const double m = rho * 4.0 / 3.0 * std::numbers::pi * s.radius_m * s.radius_m * s.radius_m;
+  const double inertia = 0.4 * m * s.radius_m * s.radius_m;  // solid sphere
+  p_.position_m.push_back(s.position_m);
+  p_.velocity_m_s.push_back(s.velocity_m_s);
+  p_.omega_rad_s.push_back(s.angular_velocity_rad_s);
+  p_.force_N.push_back({});
+  p_.torque_Nm.push_back({});
+  p_.position_at_build_m.push_back(s.position_m);
+  p_.radius_m.push_back(s.radius_m);
+  p_.mass_kg.push_back(m);
+  p_.inv_mass.push_back(s.fixed ? 0.0 : 1.0 / m);
+  p_.inertia_kg_m2.push_back(inertia);
+  p_.inv_inertia.push_back(s.fixed ? 0.0 : 1.0 / inertia);
+  p_.gravity_mass_kg.push_back(s.fixed ? 0.0 : m);
+  p_.rolling_magnitude_Nm.push_back(0.0);
+  p_.material.push_back(s.material);
+  p_.id.push_back(id);
+  slot_.push_back(id);
+  return id;
+}
+
+WallId World::add_wall(std::string name, WallShape shape, MaterialId material, Vec3 velocity_m_s) {
+  if (initialized_) fail("add_wall: the world is already initialized");
+  if (material >= materials_.size())
+    fail("wall '" + name + "'.material = " + std::to_string(material) +
+         " is outside the allowed range [0, " + std::to_string(materials_.size()) + ")");
+  Wall w;
+  w.name = std::move(name);
+  w.shape = shape;
+  w.material = material;
+  w.velocity_m_s = velocity_m_s;
+  walls_.push_back(std::move(w));
+  return static_cast<WallId>(walls_.size() - 1);
+}
+
+WallId World::add_open_box(const std::string& name, Vec3 lo, Vec3 hi, MaterialId material) {
+  const Vec3 c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
+  const WallId floor = add_wall(name + ".floor", RectangleWall{{c.x, c.y, lo.z}, {0, 0, 1}, {1, 0, 0}, h.x, h.y}, material);
+  add_wall(name + ".-x", RectangleWall{{lo.x, c.y, c.z}, {1, 0, 0}, {0, 1, 0}, h.y, h.z}, material);
+  add_wall(name + ".+x", RectangleWall{{hi.x, c.y, c.z}, {-1, 0, 0}, {0, 1, 0}, h.y, h.z}, material);
+  add_wall(name + ".-y", RectangleWall{{c.x, lo.y, c.z}, {0, 1, 0}, {0, 0, 1}, h.z, h.x}, material);
+  add_wall(name + ".+y", RectangleWall{{c.x, hi.y, c.z}, {0, -1, 0}, {0, 0, 1}, h.z, h.x}, material);
+  return floor;
+}
+
+void World::set_wall_velocity(WallId wall, Vec3 velocity_m_s) { walls_.at(wall).velocity_m_s = velocity_m_s; }
+
+void World::initialize() {
+  if (initialized_) fail("initialize: already initialized");
+  const std::size_t nm = materials_.size();
+  if (nm == 0) fail("initialize: no materials");
+  for (const Material& m : materials_) validate(m);
+  if (settings_.threads != 1)
+    fail("settings.threads = " + std::to_string(settings_.threads) + " is outside the allowed range [1, 1]");
+  if (!(settings_.time_step_fraction > 0.0 && settings_.time_step_fraction <= 1.0))
+    fail("settings.time_step_fraction = " + num(settings_.time_step_fraction) +
+         " is outside the allowed range (0, 1]");
+  if (!(settings_.max_overlap_fraction > 0.0 && settings_.max_overlap_fraction <= 1.0))
+    fail("settings.max_overlap_fraction = " + num(settings_.max_overlap_fraction) +
+         " is outside the allowed range (0, 1]");
+
+  // which material pairs are in use: particle-particle and particle-wall
+  std::vector<char> used_mat(nm, 0);
+  double r_min = 1e300, r_max = 0.0;
+  std::vector<double> r_min_of(nm, 1e300);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    used_mat[p_.material[i]] = 1;
+    r_min = std::min(r_min, p_.radius_m[i]);
+    r_max = std::max(r_max, p_.radius_m[i]);
+    r_min_of[p_.material[i]] = std::min(r_min_of[p_.material[i]], p_.radius_m[i]);
+  }
+  std::vector<char> used_pair(nm * nm, 0);
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b)
+      if (used_mat[a] && used_mat[b]) used_pair[a * nm + b] = 1;
+  for (const Wall& w : walls_)
+    for (std::size_t a = 0; a < nm; ++a)
+      if (used_mat[a]) used_pair[a * nm + w.material] = used_pair[w.material * nm + a] = 1;
+
+  skin_ = settings_.skin_m.value_or(p_.size() ? 0.2 * r_min : 1e-3);
+  if (!(skin_ > 0.0)) fail("settings.skin_m = " + num(skin_) + " is outside the allowed range (0, inf)");
+  laws_.assign(nm * nm, PairLaw{});
+  reach_.assign(nm * nm, skin_);
+  for (std::size_t a = 0; a < nm; ++a) {
+    for (std::size_t b = 0; b < nm; ++b) {
+      if (!used_pair[a * nm + b]) continue;
+      const std::string pair_name = materials_[a].name + "-" + materials_[b].name;
+      if (!pair_props_[a * nm + b])
+        fail("pair '" + pair_name + "' is in use but has no pair properties (set_pair_properties)");
+      validate(*pair_props_[a * nm + b], pair_name);
+      // R* bound: a wall contact has R* = r_i, a pair at most r_max / 2; r_max bounds both
+      laws_[a * nm + b] = make_pair_law(materials_[a], materials_[b], *pair_props_[a * nm + b],
+                                        settings_.models, r_max);
+      reach_[a * nm + b] = laws_[a * nm + b].max_gap_m + skin_;
+    }
+  }
+
+  // paper Eq. 14 per material with its smallest particle; the step is a fraction of it
+  rayleigh_dt_ = 1e300;
+  for (std::size_t a = 0; a < nm; ++a) {
+    if (!used_mat[a]) continue;
+    const Material& m = materials_[a];
+    rayleigh_dt_ = std::min(rayleigh_dt_, core::rayleigh_time_step_s(r_min_of[a], m.density_kg_m3,
+                                                                     shear_modulus_Pa(m), m.poisson_ratio));
+  }
+  if (settings_.time_step_s) {
+    dt_ = *settings_.time_step_s;
+    if (!(dt_ > 0.0)) fail("settings.time_step_s = " + num(dt_) + " is outside the allowed range (0, inf)");
+    if (dt_ > rayleigh_dt_)
+      fail("settings.time_step_s = " + num(dt_) + " s exceeds the stable limit, the Rayleigh time step " +
+           num(rayleigh_dt_) + " s (paper Eq. 14)");
+  } else {
+    dt_ = settings_.time_step_fraction * (p_.size() ? rayleigh_dt_ : 1e-5);
+  }
+  if (p_.size() == 0) rayleigh_dt_ = 0.0;
+
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!std::isfinite(norm_squared(p_.position_m[i])) || !std::isfinite(norm_squared(p_.velocity_m_s[i])))
+      fail("sphere " + std::to_string(p_.id[i]) + ": position_m and velocity_m_s must be finite");
+    p_.force_N[i] = settings_.gravity_m_s2 * p_.gravity_mass_kg[i];
+    p_.torque_Nm[i] = {};
+    p_.rolling_magnitude_Nm[i] = 0.0;
+  }
+  initialized_ = true;
+  rebuild_neighbors();
+  compute_forces();
+}
+
+void World::rebuild_neighbors() {
+  const std::size_t n = p_.size();
+  const std::size_t nm = materials_.size();
+  // 1. save active histories under stable keys
+  SavedHistory saved;
+  for (std::size_t i = 0; i + 1 < pairs_.first.size(); ++i)
+    for (std::uint32_t e = pairs_.first[i]; e < pairs_.first[i + 1]; ++e)
+      if (pairs_.history[e].active || pairs_.history[e].touched)
+        saved.save(p_.id[i], p_.id[pairs_.other[e]], pairs_.history[e]);
+  saved.finish();
+  std::vector<SavedHistory> saved_wall(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    for (std::size_t k = 0; k < walls_[w].candidates.size(); ++k)
+      if (walls_[w].history[k].active || walls_[w].history[k].touched)
+        saved_wall[w].save_key(p_.id[walls_[w].candidates[k]], walls_[w].history[k]);
+    saved_wall[w].finish();
+  }
+
+  // 2. sort particles by cell
+  double r_max = 0.0, reach_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) r_max = std::max(r_max, p_.radius_m[i]);
+  for (double r : reach_) reach_max = std::max(reach_max, r);
+  const std::vector<std::uint32_t> order = sort_into_cells(p_.position_m, 2.0 * r_max + reach_max, grid_);
+  p_.permute(order);
+  for (std::size_t k = 0; k < n; ++k) slot_[p_.id[k]] = static_cast<std::uint32_t>(k);
+
+  // 3. half list over the 27-cell stencil (j > i), with the pair's own reach
+  pairs_.first.assign(n + 1, 0);
+  pairs_.other.clear();
+  pairs_.history.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    pairs_.first[i] = static_cast<std::uint32_t>(pairs_.other.size());
+    const std::uint32_t c = grid_.cell_of[i];
+    const int ix = static_cast<int>(c % grid_.nx);
+    const int iy = static_cast<int>((c / grid_.nx) % grid_.ny);
+    const int iz = static_cast<int>(c / (static_cast<std::uint32_t>(grid_.nx) * grid_.ny));
+    const Vec3 xi = p_.position_m[i];
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int z = iz + dz;
+      if (z < 0 || z >= grid_.nz) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int y = iy + dy;
+        if (y < 0 || y >= grid_.ny) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = ix + dx;
+          if (x < 0 || x >= grid_.nx) continue;
+          const int cell = grid_.cell_index(x, y, z);
+          for (std::uint32_t j = std::max<std::uint32_t>(grid_.cell_start[cell], static_cast<std::uint32_t>(i + 1));
+               j < grid_.cell_start[cell + 1]; ++j) {
+            const double reach = p_.radius_m[i] + p_.radius_m[j] + reach_[p_.material[i] * nm + p_.material[j]];
+            if (norm_squared(p_.position_m[j] - xi) < reach * reach) {
+              pairs_.other.push_back(j);
+              pairs_.history.push_back(saved.load(p_.id[i], p_.id[j]));
+            }
+          }
+        }
+      }
+    }
+  }
+  pairs_.first[n] = static_cast<std::uint32_t>(pairs_.other.size());
+
+  // 4. wall candidates
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    Wall& wall = walls_[w];
+    wall.candidates.clear();
+    wall.history.clear();
+    std::visit([&](const auto& shape) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const WallPoint wp = closest_point(shape, p_.position_m[i]);
+        if (!wp.valid) continue;
+        if (wp.distance_m < p_.radius_m[i] + reach_[p_.material[i] * nm + wall.material]) {
+          wall.candidates.push_back(static_cast<std::uint32_t>(i));
+          wall.history.push_back(saved_wall[w].load_key(p_.id[i]));
+        }
+      }
+    }, wall.shape);
+  }
+  for (std::size_t i = 0; i < n; ++i) p_.position_at_build_m[i] = p_.position_m[i];
+  wall_travel_since_build_m_ = 0.0;
+  rebuild_requested_ = false;
+  ++rebuilds_;
+}
+
+void World::record(SimulationError::Kind kind, std::uint32_t slot, double value) {
+  if (failure_.set) return;
+  failure_ = {true, kind, slot, value};
+}
+
+template <NormalModel N, RollingModel R>
+void World::pair_forces() {
+  const std::size_t n = p_.size();
+  const std::size_t nm = materials_.size();
+  const double dt = dt_;
+  const double overlap_bound = settings_.max_overlap_fraction;
+  std::size_t contacts = 0;
+  Vec3* const force = p_.force_N.data();
+  Vec3* const torque = p_.torque_Nm.data();
+  const Vec3* const pos = p_.position_m.data();
+  const Vec3* const vel = p_.velocity_m_s.data();
+  const Vec3* const omega = p_.omega_rad_s.data();
+  const double* const rad = p_.radius_m.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = pos[i];
+    const double ri = rad[i];
+    const std::uint32_t mi = p_.material[i];
+    Vec3 fi{}, ti{};
+    for (std::uint32_t e = pairs_.first[i]; e < pairs_.first[i + 1]; ++e) {
+      const std::uint32_t j = pairs_.other[e];
+      const Vec3 d = pos[j] - xi;
+      const double rsq = norm_squared(d);
+      const PairLaw& law = laws_[mi * nm + p_.material[j]];
+      const double rj = rad[j];
+      const double touch = ri + rj + law.max_gap_m;
+      ContactHistory& h = pairs_.history[e];
+      if (rsq >= touch * touch) {  // reject non-touching neighbours before anything else
+        if (h.active) h = ContactHistory{};
+        continue;
+      }
+      const double r = std::sqrt(rsq);
+      ContactInput in;
+      in.normal = d * (1.0 / r);
+      in.overlap_m = ri + rj - r;
+      in.effective_radius_m = ri * rj / (ri + rj);
+      const double inv_m = p_.inv_mass[i] + p_.inv_mass[j];
+      in.effective_mass_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
+      const double li = ri - 0.5 * in.overlap_m, lj = rj - 0.5 * in.overlap_m;  // lever arms
+      in.velocity_m_s = vel[i] - vel[j] + cross(li * omega[i] + lj * omega[j], in.normal);
+      if constexpr (R == RollingModel::epsd) {
+        in.omega_rel_rad_s = omega[i] - omega[j];
+        const double ii = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
+        const double ij = p_.inertia_kg_m2[j] + p_.mass_kg[j] * rj * rj;
+        in.rolling_inertia_kg_m2 = ii * ij / (ii + ij);
+      }
+      in.radius_i_m = ri;
+      in.radius_j_m = rj;
+      in.dt_s = dt;
+      const ContactOutput out = resolve_contact<N, R>(law, in, h);
+      if (!out.in_contact) continue;
+      ++contacts;
+      if (in.overlap_m > overlap_bound * std::min(ri, rj)) [[unlikely]]
+        record(SimulationError::Kind::overlap, i, in.overlap_m);
+      fi += out.force_N;
+      force[j] -= out.force_N;
+      const Vec3 nxf = cross(in.normal, out.tangential_N);
+      ti += li * nxf;
+      torque[j] += lj * nxf;
+      if constexpr (R == RollingModel::constant_torque) {
+        p_.rolling_magnitude_Nm[i] += out.rolling_magnitude_i_Nm;
+        p_.rolling_magnitude_Nm[j] += out.rolling_magnitude_j_Nm;
+      } else if constexpr (R == RollingModel::epsd) {
+        ti += out.rolling_torque_Nm;
+        torque[j] -= out.rolling_torque_Nm;
+      }
+    }
+    force[i] += fi;
+    torque[i] += ti;
+  }
+  contacts_ += contacts;
+}
+
+template <NormalModel N, RollingModel R>
+void World::wall_forces() {
+  const std::size_t nm = materials_.size();
+  for (Wall& wall : walls_) {
+    wall.force_N = {};
+    wall.torque_Nm = {};
+    const Vec3 ref = reference_point(wall.shape);
+    std::size_t contacts = 0;
+    std::visit([&](const auto& shape) {
+      for (std::size_t k = 0; k < wall.candidates.size(); ++k) {
+        const std::uint32_t i = wall.candidates[k];
+        const double ri = p_.radius_m[i];
+        const PairLaw& law = laws_[p_.material[i] * nm + wall.material];
+        ContactHistory& h = wall.history[k];
+        const WallPoint wp = closest_point(shape, p_.position_m[i]);
+        if (!wp.valid || wp.distance_m >= ri + law.max_gap_m) {
+          if (h.active) h = ContactHistory{};
+          continue;
+        }
+        ContactInput in;
+        in.normal = wp.normal;
+        in.overlap_m = ri - wp.distance_m;
+        in.effective_radius_m = ri;                  // paper Eq. 7 with R_wall = infinity
+        in.effective_mass_kg = p_.inv_mass[i] > 0.0 ? p_.mass_kg[i] : 0.0;
+        const double li = wp.distance_m;             // centre to the wall surface
+        in.velocity_m_s = p_.velocity_m_s[i] - wall.velocity_m_s + cross(li * p_.omega_rad_s[i], in.normal);
+        if constexpr (R == RollingModel::epsd) {
+          in.omega_rel_rad_s = p_.omega_rad_s[i];
+          in.rolling_inertia_kg_m2 = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
+        }
+        in.radius_i_m = ri;
+        in.radius_j_m = 0.0;
+        in.dt_s = dt_;
+        const ContactOutput out = resolve_contact<N, R>(law, in, h);
+        if (!out.in_contact) continue;
+        ++contacts;
+        if (in.overlap_m > settings_.max_overlap_fraction * ri) [[unlikely]]
+          record(SimulationError::Kind::overlap, i, in.overlap_m);
+        p_.force_N[i] += out.force_N;
+        p_.torque_Nm[i] += li * cross(in.normal, out.tangential_N);
+        if constexpr (R == RollingModel::constant_torque) {
+          p_.rolling_magnitude_Nm[i] += out.rolling_magnitude_i_Nm;
+        } else if constexpr (R == RollingModel::epsd) {
+          p_.torque_Nm[i] += out.rolling_torque_Nm;
+        }
+        const Vec3 contact_point = p_.position_m[i] + li * in.normal;
+        wall.force_N -= out.force_N;
+        wall.torque_Nm -= cross(contact_point - ref, out.force_N);
+      }
+    }, wall.shape);
+    contacts_ += contacts;
+  }
+}
+
+void World::compute_forces() {
+  contacts_ = 0;
+  dispatch(settings_.models, [&]<NormalModel N, RollingModel R>() {
+    pair_forces<N, R>();
+    wall_forces<N, R>();
+  });
+  // constant-torque rolling: one limited torque per particle (rolling_constant_torque.hpp)
+  if (settings_.models.rolling == RollingModel::constant_torque) {
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (p_.rolling_magnitude_Nm[i] > 0.0)
+        p_.torque_Nm[i] += limited_rolling_torque(p_.rolling_magnitude_Nm[i], p_.omega_rad_s[i],
+                                                  p_.inertia_kg_m2[i], dt_);
+  }
+}
+
+// second half-kick of velocity Verlet and the divergence checks, one pass
+void World::kick_and_check() {
+  const double half = 0.5 * dt_;
+  const double vmax2 = settings_.max_speed_m_s * settings_.max_speed_m_s;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    p_.velocity_m_s[i] += (half * p_.inv_mass[i]) * p_.force_N[i];
+    p_.omega_rad_s[i] += (half * p_.inv_inertia[i]) * p_.torque_Nm[i];
+    const double v2 = norm_squared(p_.velocity_m_s[i]);
+    const double w2 = norm_squared(p_.omega_rad_s[i]);
+    if (!(v2 <= vmax2) || !std::isfinite(w2)) [[unlikely]]
+      record(std::isfinite(v2) && std::isfinite(w2) ? SimulationError::Kind::speed
+                                                    : SimulationError::Kind::not_finite,
+             static_cast<std::uint32_t>(i), std::sqrt(v2));
+  }
+}
+
+bool World::step() {
+  if (!initialized_ || error_) return false;
+  const double half = 0.5 * dt_;
+  const std::size_t n = p_.size();
+  // fused pass: first half-kick, drift, skin check, clear forces and add gravity
+  double max_disp2 = 0.0;
+  const Vec3 g = settings_.gravity_m_s2;
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 v = p_.velocity_m_s[i] + (half * p_.inv_mass[i]) * p_.force_N[i];
+    p_.velocity_m_s[i] = v;
+    p_.omega_rad_s[i] += (half * p_.inv_inertia[i]) * p_.torque_Nm[i];
+    const Vec3 x = p_.position_m[i] + dt_ * v;
+    p_.position_m[i] = x;
+    max_disp2 = std::max(max_disp2, norm_squared(x - p_.position_at_build_m[i]));
+    p_.force_N[i] = g * p_.gravity_mass_kg[i];
+    p_.torque_Nm[i] = {};
+    p_.rolling_magnitude_Nm[i] = 0.0;
+  }
+  double wall_speed = 0.0;
+  for (Wall& w : walls_) {
+    if (norm_squared(w.velocity_m_s) > 0.0) translate(w.shape, dt_ * w.velocity_m_s);
+    wall_speed = std::max(wall_speed, norm(w.velocity_m_s));
+  }
+  wall_travel_since_build_m_ += wall_speed * dt_;
+  time_s_ += dt_;
+  ++steps_;
+  // Verlet skin: two particles close by at most 2 max_disp, a particle and a wall by disp + travel
+  const double max_disp = std::sqrt(max_disp2);
+  if (rebuild_requested_ || 2.0 * max_disp > skin_ || max_disp + wall_travel_since_build_m_ > skin_)
+    rebuild_neighbors();
+  compute_forces();
+  kick_and_check();
+  return finish_step();
+}
+
+bool World::finish_step() {
+  if (!failure_.set) [[likely]] return true;
+  SimulationError e;
+  e.kind = failure_.kind;
+  e.particle = p_.id[failure_.slot];
+  e.time_s = time_s_;
+  const std::string who = "particle " + std::to_string(e.particle) + " at t = " + num(time_s_) + " s (step " +
+                          std::to_string(steps_) + ")";
+  switch (e.kind) {
+    case SimulationError::Kind::not_finite: e.message = who + ": velocity is not finite"; break;
+    case SimulationError::Kind::speed:
+      e.message = who + ": speed " + num(failure_.value) + " m/s exceeds max_speed_m_s = " +
+                  num(settings_.max_speed_m_s);
+      break;
+    case SimulationError::Kind::overlap:
+      e.message = who + ": overlap " + num(failure_.value) + " m exceeds max_overlap_fraction = " +
+                  num(settings_.max_overlap_fraction) + " of its radius";
+      break;
+  }
+  error_ = e;
+  return false;
+}
+
+bool World::advance(double duration_s) {
+  if (!initialized_ || error_) return false;
+  const auto n = static_cast<std::uint64_t>(std::llround(duration_s / dt_));
+  for (std::uint64_t k = 0; k < n; ++k)
+    if (!step()) return false;
+  return true;
+}
+
+EnergyReport World::energy() const {
+  EnergyReport r;
+  const std::size_t nm = materials_.size();
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.inv_mass[i] == 0.0) continue;
+    r.translational_J += 0.5 * p_.mass_kg[i] * norm_squared(p_.velocity_m_s[i]);
+    r.rotational_J += 0.5 * p_.inertia_kg_m2[i] * norm_squared(p_.omega_rad_s[i]);
+    r.gravitational_J -= p_.mass_kg[i] * dot(settings_.gravity_m_s2, p_.position_m[i]);
+  }
+  auto spring = [&](const PairLaw& law, double overlap, double rstar, const ContactHistory& h) {
+    if (overlap <= 0.0) return 0.0;
+    const ContactGeometry g{overlap, rstar};
+    const double kt = 8.0 * law.effective_shear_modulus_Pa * std::sqrt(rstar * overlap);
+    return hertz_elastic_energy_J(law.hertz, g) + 0.5 * kt * norm_squared(h.shear_m);
+  };
+  for (std::size_t i = 0; i + 1 < pairs_.first.size(); ++i)
+    for (std::uint32_t e = pairs_.first[i]; e < pairs_.first[i + 1]; ++e) {
+      const std::uint32_t j = pairs_.other[e];
+      const double ri = p_.radius_m[i], rj = p_.radius_m[j];
+      const double overlap = ri + rj - norm(p_.position_m[j] - p_.position_m[i]);
+      r.elastic_J += spring(laws_[p_.material[i] * nm + p_.material[j]], overlap, ri * rj / (ri + rj),
+                            pairs_.history[e]);
+    }
+  for (const Wall& w : walls_)
+    std::visit([&](const auto& shape) {
+      for (std::size_t k = 0; k < w.candidates.size(); ++k) {
+        const std::uint32_t i = w.candidates[k];
+        const WallPoint wp = closest_point(shape, p_.position_m[i]);
+        if (!wp.valid) continue;
+        r.elastic_J += spring(laws_[p_.material[i] * nm + w.material], p_.radius_m[i] - wp.distance_m,
+                              p_.radius_m[i], w.history[k]);
+      }
+    }, w.shape);
+  return r;
+}
+
+}  // namespace soilcal::core

@@ -1,0 +1,177 @@
+#pragma once
+/// The DEM world: materials, spheres, walls, contact laws, gravity, and the time loop.
+///
+/// Lifecycle (build, freeze, run): add materials and their pair properties, then particles and
+/// walls, then `initialize()` (validates everything, throws std::invalid_argument naming the
+/// field and its allowed range), then `step()` / `advance(t)`. The loop itself never throws: a
+/// diverging run (NaN, speed or overlap beyond a bound) stops and `error()` says which particle
+/// and when.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/contact/contact_law.hpp"
+#include "core/material.hpp"
+#include "core/neighbors/cell_grid.hpp"
+#include "core/neighbors/pair_list.hpp"
+#include "core/particles.hpp"
+#include "core/vec3.hpp"
+#include "core/walls/wall.hpp"
+
+namespace soilcal::core {
+
+using MaterialId = std::uint32_t;
+using ParticleId = std::uint32_t;
+using WallId = std::uint32_t;
+
+/// Scene-wide settings, fixed at `initialize()`.
+struct WorldSettings {
+  Vec3 gravity_m_s2{0.0, 0.0, -9.81};
+  ContactModels models;                     ///< normal / JKR variant / rolling model, all pairs
+  double time_step_fraction = 0.2;          ///< of the Rayleigh step (paper Eq. 14), in (0, 1]
+  std::optional<double> time_step_s;        ///< explicit step; refused above the Rayleigh step
+  std::optional<double> skin_m;             ///< Verlet skin; default 0.2 x smallest radius
+  double max_speed_m_s = 100.0;             ///< divergence bound on any particle speed
+  double max_overlap_fraction = 0.5;        ///< divergence bound on overlap / smaller radius
+  int threads = 1;                          ///< only 1 in this version
+};
+
+/// One sphere to add. A `fixed` sphere keeps its prescribed velocity (infinite mass).
+struct SphereSpec {
+  Vec3 position_m{};
+  double radius_m = 0.0;
+  MaterialId material = 0;
+  Vec3 velocity_m_s{};
+  Vec3 angular_velocity_rad_s{};
+  bool fixed = false;
+};
+
+/// Why a run stopped.
+struct SimulationError {
+  enum class Kind { not_finite, speed, overlap };
+  Kind kind = Kind::not_finite;
+  ParticleId particle = 0;  ///< stable id of the offending particle
+  double time_s = 0.0;
+  std::string message;
+};
+
+/// Energies of the current state (the elastic part is the Hertz normal and tangential springs;
+/// JKR adhesion energy is not included).
+struct EnergyReport {
+  double translational_J = 0.0;
+  double rotational_J = 0.0;
+  double gravitational_J = 0.0;  ///< -sum m g.x
+  double elastic_J = 0.0;
+  [[nodiscard]] double total_J() const {
+    return translational_J + rotational_J + gravitational_J + elastic_J;
+  }
+};
+
+class World {
+ public:
+  explicit World(WorldSettings settings = {});
+
+  // ---- build ----
+  /// Adds a material; validated at `initialize()`.
+  MaterialId add_material(const Material& material);
+  /// Sets the interaction of a material pair (symmetric). Every pair in use must be set.
+  void set_pair_properties(MaterialId a, MaterialId b, const PairProperties& properties);
+  /// Adds a sphere (mass and inertia from its material density); returns its stable id.
+  ParticleId add_sphere(const SphereSpec& sphere);
+  /// Adds a named wall of `material` moving with `velocity_m_s`.
+  WallId add_wall(std::string name, WallShape shape, MaterialId material, Vec3 velocity_m_s = {});
+  /// Adds the five rectangles of an open-top box [lo, hi] (floor and four sides); returns the
+  /// first wall id (floor), the sides follow as -x, +x, -y, +y.
+  WallId add_open_box(const std::string& name, Vec3 lo_m, Vec3 hi_m, MaterialId material);
+
+  /// Validates the scene, fixes the time step, builds neighbour lists and the first forces.
+  void initialize();
+
+  // ---- run ----
+  /// One velocity-Verlet step. Returns false (and records `error()`) if the run diverged.
+  bool step();
+  /// Steps until the time has advanced by `duration_s` (rounded to whole steps) or an error.
+  bool advance(double duration_s);
+  /// Changes a wall's prescribed velocity (allowed between steps).
+  void set_wall_velocity(WallId wall, Vec3 velocity_m_s);
+  /// Forces a neighbour rebuild and particle re-sort before the next force evaluation.
+  void request_rebuild() { rebuild_requested_ = true; }
+
+  // ---- read ----
+  [[nodiscard]] double time_s() const { return time_s_; }
+  [[nodiscard]] double time_step_s() const { return dt_; }
+  [[nodiscard]] double rayleigh_time_step_s() const { return rayleigh_dt_; }
+  [[nodiscard]] std::uint64_t steps() const { return steps_; }
+  [[nodiscard]] std::size_t particle_count() const { return p_.size(); }
+  [[nodiscard]] Vec3 position_m(ParticleId id) const { return p_.position_m[slot_[id]]; }
+  [[nodiscard]] Vec3 velocity_m_s(ParticleId id) const { return p_.velocity_m_s[slot_[id]]; }
+  [[nodiscard]] Vec3 angular_velocity_rad_s(ParticleId id) const { return p_.omega_rad_s[slot_[id]]; }
+  /// Total force of the last evaluation (contacts + gravity; fixed spheres: contacts only).
+  [[nodiscard]] Vec3 force_N(ParticleId id) const { return p_.force_N[slot_[id]]; }
+  [[nodiscard]] double radius_m(ParticleId id) const { return p_.radius_m[slot_[id]]; }
+  [[nodiscard]] double mass_kg(ParticleId id) const { return p_.mass_kg[slot_[id]]; }
+  /// Total force the particles exert on a wall at the last evaluation.
+  [[nodiscard]] Vec3 wall_force_N(WallId wall) const { return walls_[wall].force_N; }
+  /// Total torque on a wall about its reference point (plane point / shape centre).
+  [[nodiscard]] Vec3 wall_torque_Nm(WallId wall) const { return walls_[wall].torque_Nm; }
+  [[nodiscard]] const WallShape& wall_shape(WallId wall) const { return walls_[wall].shape; }
+  [[nodiscard]] const std::string& wall_name(WallId wall) const { return walls_[wall].name; }
+  /// Number of particle-particle plus particle-wall contacts at the last evaluation.
+  [[nodiscard]] std::size_t contact_count() const { return contacts_; }
+  [[nodiscard]] std::uint64_t neighbor_rebuilds() const { return rebuilds_; }
+  [[nodiscard]] const std::optional<SimulationError>& error() const { return error_; }
+  [[nodiscard]] EnergyReport energy() const;
+  /// The pair law of two materials (after initialize()).
+  [[nodiscard]] const PairLaw& pair_law(MaterialId a, MaterialId b) const {
+    return laws_[a * materials_.size() + b];
+  }
+
+ private:
+  struct Wall {
+    std::string name;
+    WallShape shape;
+    MaterialId material = 0;
+    Vec3 velocity_m_s{};
+    Vec3 force_N{};
+    Vec3 torque_Nm{};
+    std::vector<std::uint32_t> candidates;  ///< particle slots within reach (rebuilt with the list)
+    std::vector<ContactHistory> history;    ///< parallel to candidates, particle's view
+  };
+  struct Failure {  // recorded inside the loop, turned into a SimulationError after it
+    bool set = false;
+    SimulationError::Kind kind = SimulationError::Kind::not_finite;
+    std::uint32_t slot = 0;
+    double value = 0.0;
+  };
+
+  void rebuild_neighbors();
+  void compute_forces();
+  template <NormalModel N, RollingModel R> void pair_forces();
+  template <NormalModel N, RollingModel R> void wall_forces();
+  void kick_and_check();
+  bool finish_step();
+  void record(SimulationError::Kind kind, std::uint32_t slot, double value);
+
+  WorldSettings settings_;
+  std::vector<Material> materials_;
+  std::vector<std::optional<PairProperties>> pair_props_;  // n_mat x n_mat, symmetric
+  std::vector<PairLaw> laws_;                               // n_mat x n_mat
+  std::vector<double> reach_;                               // max_gap_m + skin, n_mat x n_mat
+  Particles p_;
+  std::vector<std::uint32_t> slot_;  // stable id -> slot
+  std::vector<Wall> walls_;
+  PairList pairs_;
+  CellGrid grid_;
+  bool initialized_ = false;
+  bool rebuild_requested_ = false;
+  double dt_ = 0.0, rayleigh_dt_ = 0.0, skin_ = 0.0, time_s_ = 0.0;
+  double wall_travel_since_build_m_ = 0.0;
+  std::uint64_t steps_ = 0, rebuilds_ = 0;
+  std::size_t contacts_ = 0;
+  Failure failure_;
+  std::optional<SimulationError> error_;
+};
+
+}  // namespace soilcal::core
