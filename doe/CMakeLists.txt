@@ -9,6 +9,12 @@ add_library(soilcal_doe
   term.cpp
   least_squares.cpp
   anova.cpp
+  backward_elimination.cpp
+  steepest_path.cpp
+  desirability.cpp
+  solve_target.cpp
+  term_diagnosis.cpp
+  csv_table.cpp
 )
 target_include_directories(soilcal_doe PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soilcal_doe PUBLIC Eigen3::Eigen PRIVATE GSL::gsl NLopt::nlopt_cxx)

@@ -78,9 +78,11 @@ Fit fit_least_squares(const Dataset& data, const std::vector<Term>& requested) {
     fit.terms.push_back(requested[c]);
   }
   const int p = static_cast<int>(X.cols());
-  if (fit.n < p)
-    throw std::invalid_argument("fit: " + std::to_string(fit.n) + " runs cannot estimate " +
-                                std::to_string(p) + " model terms (need at least " + std::to_string(p) + " runs)");
+  // A fit needs at least one residual degree of freedom for any inference.
+  if (fit.n <= p)
+    throw std::invalid_argument("fit: " + std::to_string(fit.n) + " runs are too few for a model of " +
+                                std::to_string(requested.size()) + " terms (" + std::to_string(p) +
+                                " estimable); need more than " + std::to_string(p) + " runs");
 
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(X);
   fit.beta = qr.solve(data.y);

@@ -49,8 +49,8 @@ struct Fit {
 
 /// Fits `terms` to `data` by Householder QR. Columns that are (numerically) linear combinations
 /// of earlier columns are not estimable from this design: they are dropped and named in
-/// `aliased_terms`, as Design-Expert reports "aliased" terms. Throws std::invalid_argument when
-/// the data has fewer runs than estimable terms, naming both counts.
+/// `aliased_terms`, as Design-Expert reports "aliased" terms. Throws std::invalid_argument, naming
+/// both counts, when the runs leave no residual degree of freedom for the estimable terms.
 Fit fit_least_squares(const Dataset& data, const std::vector<Term>& terms);
 
 }  // namespace soilcal::doe

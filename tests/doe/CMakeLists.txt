@@ -1,5 +1,8 @@
 soilcal_test(doe_tests
   paper_tables.cpp
   paper_anova_test.cpp
+  design_test.cpp
+  model_test.cpp
+  response_surface_test.cpp
 )
 target_link_libraries(doe_tests PRIVATE soilcal_doe nlohmann_json::nlohmann_json)
