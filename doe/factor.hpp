@@ -12,7 +12,7 @@ struct Factor {
   std::string name;   ///< short name used in term names ("D", "mu_s")
   double low = -1.0;  ///< natural value at coded -1
   double high = 1.0;  ///< natural value at coded +1
-  std::string unit;   ///< unit of the natural value, for display ("Pa", "J/m^2", "")
+  std::string unit{};  ///< unit of the natural value, for display ("Pa", "J/m^2", "")
   bool log_scale = false;
 
   /// Throws std::invalid_argument naming the factor if low >= high or a log factor is not > 0.

@@ -24,7 +24,7 @@ struct SolveTargetOptions {
   std::vector<DesirabilityGoal> factor_goals;
   /// Response goal for Preference::desirability (default: target-is-best on the fitted range).
   std::optional<DesirabilityGoal> response_goal;
-  double min_separation_coded = 0.05;  ///< solutions closer than this (max-norm) are one solution
+  double min_separation_coded = 0.2;  ///< solutions closer than this (max-norm) are one solution
   int max_solutions = 8;
   double confidence = 0.95;  ///< of the prediction interval
   double tolerance = 1e-6;   ///< |predicted - target| accepted as on target

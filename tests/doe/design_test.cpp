@@ -143,6 +143,8 @@ TEST(RunOrder, SeededPermutation) {
   std::vector<int> sorted = a.run_order;
   std::sort(sorted.begin(), sorted.end());
   for (int i = 0; i < 17; ++i) EXPECT_EQ(sorted[static_cast<std::size_t>(i)], i + 1);
+  // Pinned: a campaign's run order must not change between platforms or releases.
+  EXPECT_EQ(a.run_order, (std::vector<int>{8, 2, 5, 4, 3, 7, 9, 16, 14, 6, 12, 17, 11, 13, 1, 15, 10}));
 }
 
 TEST(DesignCsv, ExportsCodedAndNaturalAndReadsBack) {

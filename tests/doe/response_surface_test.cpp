@@ -87,9 +87,11 @@ TEST(SolveTarget, FindsSeveralPointsOnThe44_32LevelSurface) {
     EXPECT_LE(s.coded.cwiseAbs().maxCoeff(), 1.0 + 1e-12);
     EXPECT_LT(s.pi_low, 44.32);
     EXPECT_GT(s.pi_high, 44.32);
-    if (i > 0) EXPECT_GE(s.distance_to_center, r.solutions[i - 1].distance_to_center);
+    if (i > 0) {
+      EXPECT_GE(s.distance_to_center, r.solutions[i - 1].distance_to_center);
+    }
     for (std::size_t j = 0; j < i; ++j)
-      EXPECT_GE((s.coded - r.solutions[j].coded).cwiseAbs().maxCoeff(), 0.05);
+      EXPECT_GE((s.coded - r.solutions[j].coded).cwiseAbs().maxCoeff(), SolveTargetOptions{}.min_separation_coded);
   }
   // PI half width = t(0.975, 7) * sqrt(MSE (1 + x0'(X'X)^-1 x0)), t = 2.364624.
   const auto& best = r.solutions.front();

@@ -1,0 +1,184 @@
+#include "service/cli/doe_command.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <stdexcept>
+
+#include "doe/backward_elimination.hpp"
+#include "doe/csv_table.hpp"
+#include "doe/designs/box_behnken.hpp"
+#include "doe/designs/central_composite.hpp"
+#include "doe/designs/factorial.hpp"
+#include "doe/designs/plackett_burman.hpp"
+#include "service/cli/anova_report.hpp"
+#include "service/cli/arguments.hpp"
+#include "service/json/doe_json.hpp"
+
+namespace soilcal::service {
+namespace {
+
+const char* kUsage =
+    "usage:\n"
+    "  soilcal doe design pb|bb|ccd-face|ccd-rotatable|ff2|ff3 --factors N:LOW:HIGH[,...]\n"
+    "                     [--runs 8|12|16|20|24] [--center N] [--seed S] [--json]\n"
+    "  soilcal doe analyze FILE.csv [--model linear|2fi|quadratic|cubic|A+B+A*B] [--response NAME]\n"
+    "                     [--factors A,B,C] [--levels N:LOW:HIGH,...] [--reduce ALPHA]\n"
+    "                     [--diagnose] [--target Y] [--json]\n"
+    "  soilcal doe path FILE.csv --target Y [--moving A,B] [--step S] [--steps N]\n"
+    "                     [--rule proportional|sign] [--levels N:LOW:HIGH,...] [--json]\n";
+
+std::vector<std::string> split_names(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const auto comma = s.find(',', start);
+    const std::string item = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::vector<std::string> names_of(const std::vector<doe::Factor>& factors) {
+  std::vector<std::string> n;
+  for (const auto& f : factors) n.push_back(f.name);
+  return n;
+}
+
+int design(const std::vector<std::string>& argv, std::ostream& out) {
+  const Arguments args(argv, {"factors", "runs", "center", "seed"}, {"json"});
+  if (args.positionals().size() != 1) throw std::invalid_argument(std::string("doe design: which design?\n") + kUsage);
+  const std::string kind = args.positionals()[0];
+  if (!args.value("factors")) throw std::invalid_argument("doe design: --factors is required (e.g. D:0.45:0.75,E:0.15:0.25)");
+  const auto factors = doe::parse_factor_list(*args.value("factors"));
+  const auto names = names_of(factors);
+  const int center = static_cast<int>(args.integer("center", -1, 0, 100));
+  doe::Design d;
+  if (kind == "pb") d = doe::plackett_burman(names, static_cast<int>(args.integer("runs", 12, 8, 24)), std::max(center, 0));
+  else if (kind == "bb") d = center >= 0 ? doe::box_behnken(names, center) : doe::box_behnken(names);
+  else if (kind == "ccd-face") d = doe::central_composite(names, doe::CcdAlpha::face_centered, center >= 0 ? center : 6);
+  else if (kind == "ccd-rotatable") d = doe::central_composite(names, doe::CcdAlpha::rotatable, center >= 0 ? center : 6);
+  else if (kind == "ff2") d = doe::full_factorial_2level(names, std::max(center, 0));
+  else if (kind == "ff3") d = doe::full_factorial_3level(names);
+  else throw std::invalid_argument("doe design: unknown design '" + kind + "' (allowed: pb, bb, ccd-face, ccd-rotatable, ff2, ff3)");
+  if (args.value("seed")) doe::randomize_run_order(d, static_cast<std::uint64_t>(args.integer("seed", 0, 0, 1L << 62)));
+  if (args.has("json")) out << design_to_json(d, factors).dump(2) << '\n';
+  else out << doe::to_csv(d, factors);
+  return 0;
+}
+
+doe::Dataset read_dataset(const std::string& path, const Arguments& args) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot read '" + path + "'");
+  const doe::CsvTable table = doe::parse_csv(in);
+  return doe::dataset_from_csv(table, args.value_or("response", "y"),
+                               args.value("factors") ? split_names(*args.value("factors")) : std::vector<std::string>{});
+}
+
+// --levels gives natural ranges for some or all factors, to report solutions in natural units.
+std::vector<doe::Factor> levels_for(const doe::Dataset& d, const Arguments& args) {
+  if (!args.value("levels")) return {};
+  const auto given = doe::parse_factor_list(*args.value("levels"));
+  std::vector<doe::Factor> ordered;
+  for (const auto& name : d.factor_names) {
+    const auto it = std::find_if(given.begin(), given.end(), [&](const doe::Factor& f) { return f.name == name; });
+    if (it == given.end()) throw std::invalid_argument("--levels: no range for factor '" + name + "'");
+    ordered.push_back(*it);
+  }
+  return ordered;
+}
+
+int analyze(const std::vector<std::string>& argv, std::ostream& out) {
+  const Arguments args(argv, {"model", "response", "factors", "target", "levels", "reduce"}, {"diagnose", "json"});
+  if (args.positionals().size() != 1) throw std::invalid_argument(std::string("doe analyze: one CSV file expected\n") + kUsage);
+  const doe::Dataset data = read_dataset(args.positionals()[0], args);
+  const auto levels = levels_for(data, args);
+  const std::string model = args.value_or("model", "quadratic");
+  std::vector<doe::Term> terms = doe::model_terms(model, data.factor_names);
+  std::vector<std::string> removed;
+  if (args.value("reduce")) {
+    const auto reduced = doe::backward_eliminate(data, terms, args.number("reduce", 0.1, 1e-6, 0.5));
+    terms = reduced.terms;
+    removed = reduced.removed;
+  }
+  const doe::Fit fit = doe::fit_least_squares(data, terms);
+  const doe::Anova anova = doe::anova(data, fit);
+
+  nlohmann::json j = analysis_to_json(fit, anova);
+  j["response"] = data.response_name;
+  j["model_name"] = model;
+  if (args.value("reduce")) j["removed_terms"] = removed;
+  std::optional<doe::Diagnosis> diagnosis;
+  if (args.has("diagnose")) {
+    diagnosis = doe::diagnose_terms(data, terms);
+    j["diagnosis"] = diagnosis_to_json(*diagnosis);
+  }
+  std::optional<doe::TargetSolveResult> solved;
+  if (args.value("target")) {
+    const double target = args.number("target", 0, -1e300, 1e300);
+    // The design's region: each factor's observed range in the data.
+    const Eigen::VectorXd lo = data.x.colwise().minCoeff().transpose(), hi = data.x.colwise().maxCoeff().transpose();
+    solved = doe::solve_for_target(fit, lo, hi, target);
+    j["target"] = target;
+    j["target_reachable"] = solved->reachable;
+    j["predicted_range"] = {solved->predicted_min, solved->predicted_max};
+    j["solutions"] = solutions_to_json(*solved, data.factor_names, levels);
+  }
+  if (args.has("json")) {
+    out << j.dump(2) << '\n';
+  } else {
+    print_anova_report(out, data, fit, anova, removed);
+    if (diagnosis) print_diagnosis(out, *diagnosis);
+    if (solved) print_solutions(out, *solved, data.factor_names, levels, j["target"].get<double>());
+  }
+  return 0;
+}
+
+int path(const std::vector<std::string>& argv, std::ostream& out) {
+  const Arguments args(argv, {"response", "factors", "target", "levels", "moving", "step", "steps", "rule"}, {"json"});
+  if (args.positionals().size() != 1) throw std::invalid_argument(std::string("doe path: one CSV file expected\n") + kUsage);
+  if (!args.value("target")) throw std::invalid_argument("doe path: --target is required");
+  const doe::Dataset data = read_dataset(args.positionals()[0], args);
+  std::vector<doe::Factor> levels = levels_for(data, args);
+  if (levels.empty())
+    for (const auto& n : data.factor_names) levels.push_back({n, -1, 1});
+  const doe::Fit fit = doe::fit_least_squares(data, doe::model_terms("linear", data.factor_names));
+  doe::SteepestPathOptions opt;
+  opt.step_coded = args.number("step", 0.5, 1e-6, 10);
+  opt.steps = static_cast<int>(args.integer("steps", 5, 2, 100));
+  const std::string rule = args.value_or("rule", "proportional");
+  if (rule != "proportional" && rule != "sign") throw std::invalid_argument("--rule must be proportional or sign");
+  opt.rule = rule == "sign" ? doe::StepRule::sign_only : doe::StepRule::proportional;
+  if (args.value("moving")) opt.moving = split_names(*args.value("moving"));
+  const auto p = doe::steepest_path(fit, levels, args.number("target", 0, -1e300, 1e300), opt);
+  const nlohmann::json j = path_to_json(p, data.factor_names);
+  if (args.has("json")) {
+    out << j.dump(2) << '\n';
+    return 0;
+  }
+  out << "Path of steepest " << j["direction"].get<std::string>() << " (first-order fit, natural units)\n";
+  out << std::setw(5) << "step";
+  for (const auto& n : data.factor_names) out << std::setw(12) << n;
+  out << std::setw(12) << "predicted" << '\n';
+  for (const auto& pt : p.points) {
+    out << std::setw(5) << pt.step;
+    for (Eigen::Index c = 0; c < pt.natural.size(); ++c) out << std::setw(12) << std::setprecision(5) << pt.natural(c);
+    out << std::setw(12) << std::setprecision(5) << pt.predicted << (pt.clipped ? "  (clipped)" : "") << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_doe_command(const std::vector<std::string>& args, std::ostream& out) {
+  if (args.empty()) throw std::invalid_argument(std::string("doe: which command?\n") + kUsage);
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "design") return design(rest, out);
+  if (args[0] == "analyze") return analyze(rest, out);
+  if (args[0] == "path") return path(rest, out);
+  throw std::invalid_argument("doe: unknown command '" + args[0] + "'\n" + kUsage);
+}
+
+}  // namespace soilcal::service
