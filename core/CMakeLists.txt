@@ -4,6 +4,7 @@ add_library(soilcal_core
   time_step.cpp
   neighbors/cell_grid.cpp
   world.cpp
+  scenes/settle_scene.cpp
 )
 target_include_directories(soilcal_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soilcal_core PUBLIC Eigen3::Eigen)

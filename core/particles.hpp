@@ -11,11 +11,10 @@ namespace soilcal::core {
 
 struct Particles {
   std::vector<Vec3> position_m;
-  std::vector<Vec3> velocity_m_s;
+  std::vector<Vec3> velocity_m_s;    ///< mid-step velocity once stepping (see World::step)
   std::vector<Vec3> omega_rad_s;
   std::vector<Vec3> force_N;         ///< total force of the last evaluation (contacts + gravity)
   std::vector<Vec3> torque_Nm;
-  std::vector<Vec3> position_at_build_m;  ///< for the Verlet skin check
   std::vector<double> radius_m;
   std::vector<double> mass_kg;
   std::vector<double> inv_mass;      ///< 0 for fixed (prescribed-velocity) particles
@@ -32,7 +31,7 @@ struct Particles {
   void permute(const std::vector<std::uint32_t>& order) {
     permute_one(position_m, order); permute_one(velocity_m_s, order);
     permute_one(omega_rad_s, order); permute_one(force_N, order);
-    permute_one(torque_Nm, order); permute_one(position_at_build_m, order);
+    permute_one(torque_Nm, order);
     permute_one(radius_m, order); permute_one(mass_kg, order); permute_one(inv_mass, order);
     permute_one(inertia_kg_m2, order); permute_one(inv_inertia, order);
     permute_one(gravity_mass_kg, order); permute_one(rolling_magnitude_Nm, order);

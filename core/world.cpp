@@ -74,7 +74,6 @@ ParticleId World::add_sphere(const SphereSpec& s) {
   p_.omega_rad_s.push_back(s.angular_velocity_rad_s);
   p_.force_N.push_back({});
   p_.torque_Nm.push_back({});
-  p_.position_at_build_m.push_back(s.position_m);
   p_.radius_m.push_back(s.radius_m);
   p_.mass_kg.push_back(m);
   p_.inv_mass.push_back(s.fixed ? 0.0 : 1.0 / m);
@@ -202,7 +201,7 @@ void World::rebuild_neighbors() {
   SavedHistory saved;
   for (std::size_t i = 0; i + 1 < pairs_.first.size(); ++i)
     for (std::uint32_t e = pairs_.first[i]; e < pairs_.first[i + 1]; ++e)
-      if (pairs_.history[e].active || pairs_.history[e].touched)
+      if (pairs_.active[e])
         saved.save(p_.id[i], p_.id[pairs_.other[e]], pairs_.history[e]);
   saved.finish();
   std::vector<SavedHistory> saved_wall(walls_.size());
@@ -225,6 +224,7 @@ void World::rebuild_neighbors() {
   pairs_.first.assign(n + 1, 0);
   pairs_.other.clear();
   pairs_.history.clear();
+  pairs_.active.clear();
   for (std::size_t i = 0; i < n; ++i) {
     pairs_.first[i] = static_cast<std::uint32_t>(pairs_.other.size());
     const std::uint32_t c = grid_.cell_of[i];
@@ -248,6 +248,7 @@ void World::rebuild_neighbors() {
             if (norm_squared(p_.position_m[j] - xi) < reach * reach) {
               pairs_.other.push_back(j);
               pairs_.history.push_back(saved.load(p_.id[i], p_.id[j]));
+              pairs_.active.push_back(pairs_.history.back().active || pairs_.history.back().touched ? 1 : 0);
             }
           }
         }
@@ -272,7 +273,7 @@ void World::rebuild_neighbors() {
       }
     }, wall.shape);
   }
-  for (std::size_t i = 0; i < n; ++i) p_.position_at_build_m[i] = p_.position_m[i];
+  travel_since_build_m_ = 0.0;
   wall_travel_since_build_m_ = 0.0;
   rebuild_requested_ = false;
   ++rebuilds_;
@@ -292,33 +293,45 @@ void World::pair_forces() {
   std::size_t contacts = 0;
   Vec3* const force = p_.force_N.data();
   Vec3* const torque = p_.torque_Nm.data();
+  double* const roll = p_.rolling_magnitude_Nm.data();
   const Vec3* const pos = p_.position_m.data();
   const Vec3* const vel = p_.velocity_m_s.data();
   const Vec3* const omega = p_.omega_rad_s.data();
   const double* const rad = p_.radius_m.data();
+  const double* const inv_mass = p_.inv_mass.data();
+  const std::uint32_t* const mat = p_.material.data();
+  const PairLaw* const laws = laws_.data();
+  const std::uint32_t* const first = pairs_.first.data();
+  const std::uint32_t* const other = pairs_.other.data();
+  ContactHistory* const history = pairs_.history.data();
+  std::uint8_t* const active = pairs_.active.data();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = pos[i];
     const double ri = rad[i];
-    const std::uint32_t mi = p_.material[i];
+    const PairLaw* const row_laws = laws + mat[i] * nm;
     Vec3 fi{}, ti{};
-    for (std::uint32_t e = pairs_.first[i]; e < pairs_.first[i + 1]; ++e) {
-      const std::uint32_t j = pairs_.other[e];
+    double roll_i = 0.0;
+    for (std::uint32_t e = first[i]; e < first[i + 1]; ++e) {
+      const std::uint32_t j = other[e];
       const Vec3 d = pos[j] - xi;
       const double rsq = norm_squared(d);
-      const PairLaw& law = laws_[mi * nm + p_.material[j]];
+      const PairLaw& law = row_laws[mat[j]];
       const double rj = rad[j];
       const double touch = ri + rj + law.max_gap_m;
-      ContactHistory& h = pairs_.history[e];
       if (rsq >= touch * touch) {  // reject non-touching neighbours before anything else
-        if (h.active) h = ContactHistory{};
+        if (active[e]) {
+          history[e] = ContactHistory{};
+          active[e] = 0;
+        }
         continue;
       }
+      ContactHistory& h = history[e];
       const double r = std::sqrt(rsq);
       ContactInput in;
       in.normal = d * (1.0 / r);
       in.overlap_m = ri + rj - r;
       in.effective_radius_m = ri * rj / (ri + rj);
-      const double inv_m = p_.inv_mass[i] + p_.inv_mass[j];
+      const double inv_m = inv_mass[i] + inv_mass[j];
       in.effective_mass_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
       const double li = ri - 0.5 * in.overlap_m, lj = rj - 0.5 * in.overlap_m;  // lever arms
       in.velocity_m_s = vel[i] - vel[j] + cross(li * omega[i] + lj * omega[j], in.normal);
@@ -332,18 +345,19 @@ void World::pair_forces() {
       in.radius_j_m = rj;
       in.dt_s = dt;
       const ContactOutput out = resolve_contact<N, R>(law, in, h);
+      active[e] = h.active || h.touched ? 1 : 0;
       if (!out.in_contact) continue;
       ++contacts;
       if (in.overlap_m > overlap_bound * std::min(ri, rj)) [[unlikely]]
-        record(SimulationError::Kind::overlap, i, in.overlap_m);
+        record(SimulationError::Kind::overlap, static_cast<std::uint32_t>(i), in.overlap_m);
       fi += out.force_N;
       force[j] -= out.force_N;
       const Vec3 nxf = cross(in.normal, out.tangential_N);
       ti += li * nxf;
       torque[j] += lj * nxf;
       if constexpr (R == RollingModel::constant_torque) {
-        p_.rolling_magnitude_Nm[i] += out.rolling_magnitude_i_Nm;
-        p_.rolling_magnitude_Nm[j] += out.rolling_magnitude_j_Nm;
+        roll_i += out.rolling_magnitude_i_Nm;
+        roll[j] += out.rolling_magnitude_j_Nm;
       } else if constexpr (R == RollingModel::epsd) {
         ti += out.rolling_torque_Nm;
         torque[j] -= out.rolling_torque_Nm;
@@ -351,6 +365,7 @@ void World::pair_forces() {
     }
     force[i] += fi;
     torque[i] += ti;
+    roll[i] += roll_i;
   }
   contacts_ += contacts;
 }
@@ -405,73 +420,92 @@ void World::wall_forces() {
         wall.torque_Nm -= cross(contact_point - ref, out.force_N);
       }
     }, wall.shape);
-    contacts_ += contacts;
+    wall_contacts_ += contacts;
   }
 }
 
 void World::compute_forces() {
   contacts_ = 0;
+  wall_contacts_ = 0;
   dispatch(settings_.models, [&]<NormalModel N, RollingModel R>() {
     pair_forces<N, R>();
     wall_forces<N, R>();
   });
-  // constant-torque rolling: one limited torque per particle (rolling_constant_torque.hpp)
-  if (settings_.models.rolling == RollingModel::constant_torque) {
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if (p_.rolling_magnitude_Nm[i] > 0.0)
-        p_.torque_Nm[i] += limited_rolling_torque(p_.rolling_magnitude_Nm[i], p_.omega_rad_s[i],
-                                                  p_.inertia_kg_m2[i], dt_);
-  }
 }
 
-// second half-kick of velocity Verlet and the divergence checks, one pass
-void World::kick_and_check() {
-  const double half = 0.5 * dt_;
-  const double vmax2 = settings_.max_speed_m_s * settings_.max_speed_m_s;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    p_.velocity_m_s[i] += (half * p_.inv_mass[i]) * p_.force_N[i];
-    p_.omega_rad_s[i] += (half * p_.inv_inertia[i]) * p_.torque_Nm[i];
-    const double v2 = norm_squared(p_.velocity_m_s[i]);
-    const double w2 = norm_squared(p_.omega_rad_s[i]);
-    if (!(v2 <= vmax2) || !std::isfinite(w2)) [[unlikely]]
-      record(std::isfinite(v2) && std::isfinite(w2) ? SimulationError::Kind::speed
-                                                    : SimulationError::Kind::not_finite,
-             static_cast<std::uint32_t>(i), std::sqrt(v2));
-  }
+// Constant-torque rolling of particle slot i: one limited torque from the summed magnitude
+// (rolling_constant_torque.hpp), evaluated with the spin the forces saw (mid-step).
+Vec3 World::rolling_torque(std::size_t i) const {
+  if (settings_.models.rolling != RollingModel::constant_torque || !(p_.rolling_magnitude_Nm[i] > 0.0))
+    return {};
+  return limited_rolling_torque(p_.rolling_magnitude_Nm[i], p_.omega_rad_s[i], p_.inertia_kg_m2[i], dt_);
 }
 
+Vec3 World::velocity_at(std::size_t i) const {
+  if (synchronized_) return p_.velocity_m_s[i];
+  return p_.velocity_m_s[i] + (0.5 * dt_ * p_.inv_mass[i]) * p_.force_N[i];
+}
+
+Vec3 World::omega_at(std::size_t i) const {
+  if (synchronized_) return p_.omega_rad_s[i];
+  return p_.omega_rad_s[i] + (0.5 * dt_ * p_.inv_inertia[i]) * (p_.torque_Nm[i] + rolling_torque(i));
+}
+
+// Velocity Verlet as one fused pass per step (leapfrog form): the stored velocities are the
+// mid-step ones that the contact forces use; the second half-kick of step n and the first of
+// step n+1 are one kick by dt. Accessors add the missing half-kick for full-step readouts.
+// The same pass applies the rolling torque, checks for divergence, drifts, and clears forces.
 bool World::step() {
   if (!initialized_ || error_) return false;
-  const double half = 0.5 * dt_;
+  const double dt = dt_;
+  const double kick = synchronized_ ? 0.5 * dt : dt;
   const std::size_t n = p_.size();
-  // fused pass: first half-kick, drift, skin check, clear forces and add gravity
-  double max_disp2 = 0.0;
+  const double vmax2 = settings_.max_speed_m_s * settings_.max_speed_m_s;
+  const bool constant_torque = settings_.models.rolling == RollingModel::constant_torque;
   const Vec3 g = settings_.gravity_m_s2;
+  double max_v2 = 0.0;
+  Vec3* const pos = p_.position_m.data();
+  Vec3* const vel = p_.velocity_m_s.data();
+  Vec3* const omega = p_.omega_rad_s.data();
+  Vec3* const force = p_.force_N.data();
+  Vec3* const torque = p_.torque_Nm.data();
+  double* const roll = p_.rolling_magnitude_Nm.data();
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 v = p_.velocity_m_s[i] + (half * p_.inv_mass[i]) * p_.force_N[i];
-    p_.velocity_m_s[i] = v;
-    p_.omega_rad_s[i] += (half * p_.inv_inertia[i]) * p_.torque_Nm[i];
-    const Vec3 x = p_.position_m[i] + dt_ * v;
-    p_.position_m[i] = x;
-    max_disp2 = std::max(max_disp2, norm_squared(x - p_.position_at_build_m[i]));
-    p_.force_N[i] = g * p_.gravity_mass_kg[i];
-    p_.torque_Nm[i] = {};
-    p_.rolling_magnitude_Nm[i] = 0.0;
+    Vec3 tau = torque[i];
+    if (constant_torque && roll[i] > 0.0)
+      tau += limited_rolling_torque(roll[i], omega[i], p_.inertia_kg_m2[i], dt);
+    const Vec3 v = vel[i] + (kick * p_.inv_mass[i]) * force[i];
+    const Vec3 w = omega[i] + (kick * p_.inv_inertia[i]) * tau;
+    const double v2 = norm_squared(v);
+    if (!(v2 <= vmax2) || !std::isfinite(norm_squared(w))) [[unlikely]]
+      record(std::isfinite(v2) && std::isfinite(norm_squared(w)) ? SimulationError::Kind::speed
+                                                                 : SimulationError::Kind::not_finite,
+             static_cast<std::uint32_t>(i), std::sqrt(v2));
+    max_v2 = std::max(max_v2, v2);
+    vel[i] = v;
+    omega[i] = w;
+    pos[i] += dt * v;
+    force[i] = g * p_.gravity_mass_kg[i];
+    torque[i] = {};
+    roll[i] = 0.0;
   }
+  synchronized_ = false;
   double wall_speed = 0.0;
-  for (Wall& w : walls_) {
-    if (norm_squared(w.velocity_m_s) > 0.0) translate(w.shape, dt_ * w.velocity_m_s);
-    wall_speed = std::max(wall_speed, norm(w.velocity_m_s));
+  for (Wall& wall : walls_) {
+    if (norm_squared(wall.velocity_m_s) > 0.0) translate(wall.shape, dt * wall.velocity_m_s);
+    wall_speed = std::max(wall_speed, norm(wall.velocity_m_s));
   }
-  wall_travel_since_build_m_ += wall_speed * dt_;
-  time_s_ += dt_;
+  time_s_ += dt;
   ++steps_;
-  // Verlet skin: two particles close by at most 2 max_disp, a particle and a wall by disp + travel
-  const double max_disp = std::sqrt(max_disp2);
-  if (rebuild_requested_ || 2.0 * max_disp > skin_ || max_disp + wall_travel_since_build_m_ > skin_)
+  if (failure_.set) [[unlikely]] return finish_step();
+  // Verlet skin: no particle moved more than the sum of per-step maximum speeds times dt; two
+  // particles close in by at most twice that, a particle and a wall by that plus the wall travel
+  travel_since_build_m_ += std::sqrt(max_v2) * dt;
+  wall_travel_since_build_m_ += wall_speed * dt;
+  if (rebuild_requested_ || 2.0 * travel_since_build_m_ > skin_ ||
+      travel_since_build_m_ + wall_travel_since_build_m_ > skin_)
     rebuild_neighbors();
   compute_forces();
-  kick_and_check();
   return finish_step();
 }
 
@@ -511,8 +545,8 @@ EnergyReport World::energy() const {
   const std::size_t nm = materials_.size();
   for (std::size_t i = 0; i < p_.size(); ++i) {
     if (p_.inv_mass[i] == 0.0) continue;
-    r.translational_J += 0.5 * p_.mass_kg[i] * norm_squared(p_.velocity_m_s[i]);
-    r.rotational_J += 0.5 * p_.inertia_kg_m2[i] * norm_squared(p_.omega_rad_s[i]);
+    r.translational_J += 0.5 * p_.mass_kg[i] * norm_squared(velocity_at(i));
+    r.rotational_J += 0.5 * p_.inertia_kg_m2[i] * norm_squared(omega_at(i));
     r.gravitational_J -= p_.mass_kg[i] * dot(settings_.gravity_m_s2, p_.position_m[i]);
   }
   auto spring = [&](const PairLaw& law, double overlap, double rstar, const ContactHistory& h) {

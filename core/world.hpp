@@ -106,8 +106,9 @@ class World {
   [[nodiscard]] std::uint64_t steps() const { return steps_; }
   [[nodiscard]] std::size_t particle_count() const { return p_.size(); }
   [[nodiscard]] Vec3 position_m(ParticleId id) const { return p_.position_m[slot_[id]]; }
-  [[nodiscard]] Vec3 velocity_m_s(ParticleId id) const { return p_.velocity_m_s[slot_[id]]; }
-  [[nodiscard]] Vec3 angular_velocity_rad_s(ParticleId id) const { return p_.omega_rad_s[slot_[id]]; }
+  /// Velocity at the current (full) step.
+  [[nodiscard]] Vec3 velocity_m_s(ParticleId id) const { return velocity_at(slot_[id]); }
+  [[nodiscard]] Vec3 angular_velocity_rad_s(ParticleId id) const { return omega_at(slot_[id]); }
   /// Total force of the last evaluation (contacts + gravity; fixed spheres: contacts only).
   [[nodiscard]] Vec3 force_N(ParticleId id) const { return p_.force_N[slot_[id]]; }
   [[nodiscard]] double radius_m(ParticleId id) const { return p_.radius_m[slot_[id]]; }
@@ -119,7 +120,11 @@ class World {
   [[nodiscard]] const WallShape& wall_shape(WallId wall) const { return walls_[wall].shape; }
   [[nodiscard]] const std::string& wall_name(WallId wall) const { return walls_[wall].name; }
   /// Number of particle-particle plus particle-wall contacts at the last evaluation.
-  [[nodiscard]] std::size_t contact_count() const { return contacts_; }
+  [[nodiscard]] std::size_t contact_count() const { return contacts_ + wall_contacts_; }
+  /// Particle-particle contacts only.
+  [[nodiscard]] std::size_t pair_contact_count() const { return contacts_; }
+  /// Particle-wall contacts only.
+  [[nodiscard]] std::size_t wall_contact_count() const { return wall_contacts_; }
   [[nodiscard]] std::uint64_t neighbor_rebuilds() const { return rebuilds_; }
   [[nodiscard]] const std::optional<SimulationError>& error() const { return error_; }
   [[nodiscard]] EnergyReport energy() const;
@@ -150,7 +155,9 @@ class World {
   void compute_forces();
   template <NormalModel N, RollingModel R> void pair_forces();
   template <NormalModel N, RollingModel R> void wall_forces();
-  void kick_and_check();
+  Vec3 rolling_torque(std::size_t slot) const;
+  Vec3 velocity_at(std::size_t slot) const;
+  Vec3 omega_at(std::size_t slot) const;
   bool finish_step();
   void record(SimulationError::Kind kind, std::uint32_t slot, double value);
 
@@ -166,10 +173,12 @@ class World {
   CellGrid grid_;
   bool initialized_ = false;
   bool rebuild_requested_ = false;
+  bool synchronized_ = true;  // stored velocities are at the full step (before the first step)
   double dt_ = 0.0, rayleigh_dt_ = 0.0, skin_ = 0.0, time_s_ = 0.0;
+  double travel_since_build_m_ = 0.0;       // bound on any particle's displacement since the build
   double wall_travel_since_build_m_ = 0.0;
   std::uint64_t steps_ = 0, rebuilds_ = 0;
-  std::size_t contacts_ = 0;
+  std::size_t contacts_ = 0, wall_contacts_ = 0;
   Failure failure_;
   std::optional<SimulationError> error_;
 };

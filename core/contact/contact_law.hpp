@@ -90,7 +90,7 @@ struct ContactOutput {
 
 /// One contact through the whole pipeline. `h` is read and updated (reset when out of contact).
 template <NormalModel Normal, RollingModel Rolling>
-inline ContactOutput resolve_contact(const PairLaw& law, const ContactInput& in, ContactHistory& h) {
+[[gnu::always_inline]] inline ContactOutput resolve_contact(const PairLaw& law, const ContactInput& in, ContactHistory& h) {
   ContactOutput out;
   const ContactGeometry g{in.overlap_m, in.effective_radius_m};
   NormalResult nr;

@@ -13,7 +13,7 @@ struct HertzNormalParams {
 };
 
 /// F_n = 4/3 E* sqrt(R*) delta^(3/2) for delta > 0, else no contact.
-inline NormalResult hertz_normal(const HertzNormalParams& p, const ContactGeometry& g) {
+[[gnu::always_inline]] inline NormalResult hertz_normal(const HertzNormalParams& p, const ContactGeometry& g) {
   NormalResult r;
   if (g.overlap_m <= 0.0) return r;
   // Hertz: contact radius a = sqrt(R* delta); F = 4/3 E* a^3 / R* = 4/3 E* a delta

@@ -59,7 +59,7 @@ inline JkrNormalParams make_jkr_params(double effective_youngs_modulus_Pa,
 
 /// Largest root s = sqrt(a) of s^4 - q s - p = 0 with q = c R* > 0, p = delta R*; `warm` is the
 /// previous step's root (0 if none). The caller guarantees a root exists (delta >= delta_c).
-inline double jkr_sqrt_contact_radius(double q, double p, double warm) {
+[[gnu::always_inline]] inline double jkr_sqrt_contact_radius(double q, double p, double warm) {
   double s = warm;
   if (!(s > 0.0) || 4.0 * s * s * s <= q) {  // not right of the minimum: use the upper bound
     s = std::cbrt(q) + (p > 0.0 ? std::sqrt(std::sqrt(p)) : 0.0);
@@ -77,7 +77,7 @@ inline double jkr_sqrt_contact_radius(double q, double p, double warm) {
 }
 
 /// JKR normal force (paper Eqs. 1-2). `previous` carries the warm start and the hysteretic state.
-inline NormalResult jkr_normal(const JkrNormalParams& p, const ContactGeometry& g,
+[[gnu::always_inline]] inline NormalResult jkr_normal(const JkrNormalParams& p, const ContactGeometry& g,
                                const ContactHistory& previous) {
   NormalResult r;
   const double delta = g.overlap_m, rs = g.effective_radius_m;

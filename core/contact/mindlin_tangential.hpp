@@ -19,7 +19,7 @@ struct TangentialResult {
 /// @param n unit normal from i to j, @param v_t tangential relative velocity of i's contact point
 /// with respect to j's, @param shear_m previous spring, @param k_t stiffness N/m, @param c_t damping
 /// N s/m, @param friction_limit_N mu_s |F_n repulsive|.
-inline TangentialResult mindlin_tangential(const Vec3& n, const Vec3& v_t, const Vec3& shear_m,
+[[gnu::always_inline]] inline TangentialResult mindlin_tangential(const Vec3& n, const Vec3& v_t, const Vec3& shear_m,
                                            double k_t, double c_t, double friction_limit_N,
                                            double dt_s) {
   TangentialResult r;

@@ -17,7 +17,7 @@ struct RollingResult {
   Vec3 spring_Nm{};       ///< updated spring torque (history)
 };
 
-inline RollingResult rolling_epsd(const Vec3& n, const Vec3& omega_rel, const Vec3& spring_Nm,
+[[gnu::always_inline]] inline RollingResult rolling_epsd(const Vec3& n, const Vec3& omega_rel, const Vec3& spring_Nm,
                                   double rolling_friction, double rolling_radius_m,
                                   double secant_stiffness_N_m, double repulsive_N,
                                   double damping_ratio, double rolling_inertia_kg_m2, double dt_s) {

@@ -21,6 +21,7 @@ struct PairList {
   std::vector<std::uint32_t> first;   ///< row i spans entries [first[i], first[i+1])
   std::vector<std::uint32_t> other;   ///< slot j of each entry
   std::vector<ContactHistory> history;  ///< in the view of row slot i
+  std::vector<std::uint8_t> active;     ///< 1 if history[e] is in use: rejected neighbours touch only this
 };
 
 /// Active histories saved across a rebuild, in the canonical view (smaller stable id), sorted.

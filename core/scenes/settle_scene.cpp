@@ -1,0 +1,71 @@
+#include "core/scenes/settle_scene.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "core/world.hpp"
+
+namespace soilcal::core {
+
+SettleResult run_settle(const SettleOptions& o) {
+  if (o.particles < 1 || o.particles > 50'000'000)
+    throw std::invalid_argument("settle.particles = " + std::to_string(o.particles) +
+                                " is outside the allowed range [1, 5e7]");
+  if (o.steps < 1) throw std::invalid_argument("settle.steps = 0 is outside the allowed range [1, inf)");
+  const auto n = static_cast<int>(std::llround(std::cbrt(static_cast<double>(o.particles))));
+  const double spacing = 3.2e-3, radius = 1.5e-3;
+  const double half_lattice = 0.5 * (n - 1) * spacing;
+  const double half_box = half_lattice + 2e-3;
+
+  WorldSettings s;
+  s.gravity_m_s2 = {0, 0, -9.81};
+  s.models.normal = o.jkr ? NormalModel::jkr : NormalModel::hertz;
+  s.models.rolling = RollingModel::constant_torque;
+  s.time_step_s = 1e-5;
+  s.skin_m = o.skin_m;
+  s.threads = o.threads;
+  World w(s);
+  const MaterialId soil = w.add_material({"soil", 8.4e6, 0.4, 2650.0});
+  PairProperties p;
+  p.restitution = 0.2;
+  p.sliding_friction = 0.6;
+  p.rolling_friction = 0.15;
+  p.surface_energy_J_m2 = o.jkr ? 0.33 : 0.0;
+  w.set_pair_properties(soil, soil, p);
+  w.add_wall("floor", PlaneWall{{0, 0, 0}, {0, 0, 1}}, soil);
+  w.add_wall("-x", PlaneWall{{-half_box, 0, 0}, {1, 0, 0}}, soil);
+  w.add_wall("+x", PlaneWall{{half_box, 0, 0}, {-1, 0, 0}}, soil);
+  w.add_wall("-y", PlaneWall{{0, -half_box, 0}, {0, 1, 0}}, soil);
+  w.add_wall("+y", PlaneWall{{0, half_box, 0}, {0, -1, 0}}, soil);
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> jitter(-0.08e-3, 0.08e-3);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        Vec3 x{-half_lattice + i * spacing, -half_lattice + j * spacing, 1.6e-3 + k * spacing};
+        if (o.dense) x += Vec3{jitter(rng), jitter(rng), jitter(rng)};
+        w.add_sphere({x, radius, soil});
+      }
+  w.initialize();
+
+  SettleResult r;
+  r.particles = w.particle_count();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::uint64_t k = 0; k < o.steps; ++k) {
+    if (!w.step()) {
+      r.ok = false;
+      r.error = w.error() ? w.error()->message : "stopped";
+      break;
+    }
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.steps = w.steps();
+  r.particle_steps_per_s = r.wall_s > 0 ? static_cast<double>(r.particles) * r.steps / r.wall_s : 0.0;
+  r.contacts = w.contact_count();
+  r.neighbor_rebuilds = w.neighbor_rebuilds();
+  return r;
+}
+
+}  // namespace soilcal::core
