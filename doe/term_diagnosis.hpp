@@ -24,7 +24,7 @@ struct CandidateTest {
   /// Candidates this design cannot tell apart from `term` given the model (their columns agree
   /// once the model's columns are projected out): in a Box-Behnken design A^2*B and B*C^2 are one
   /// such pair. The representative is the term with fewest held-out columns, then lowest order.
-  std::vector<std::string> aliases;
+  std::vector<std::string> aliases{};
 };
 
 struct DiagnosisRound {
