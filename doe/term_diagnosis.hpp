@@ -14,7 +14,7 @@ namespace soilcal::doe {
 struct DiagnosisOptions {
   double alpha = 0.05;   ///< family-wise significance of one round (Bonferroni over the candidates)
   int max_order = 3;     ///< candidates up to this total degree (3: A^2*B, A*B*C, ...)
-  int max_added = 3;     ///< rounds at most
+  int max_added = 5;     ///< rounds at most (each adds one term while significant)
   int min_df_residual = 2;  ///< a candidate must leave this many residual degrees of freedom
 };
 
