@@ -41,6 +41,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # PkgConfig::HTTPLIB
 
 add_subdirectory(core)
+# Virtual test rigs (angle of repose, direct shear) are part of soilcal_core; their sources are
+# listed in core/rigs/CMakeLists.txt, which adds them to that target.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/rigs/CMakeLists.txt)
+  add_subdirectory(core/rigs)
+endif()
 add_subdirectory(doe)
 add_subdirectory(store)
 add_subdirectory(service)
