@@ -8,3 +8,8 @@ add_library(soilcal_core
 )
 target_include_directories(soilcal_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soilcal_core PUBLIC Eigen3::Eigen)
+# Threads of the pair loop and the particle pass (settings.threads); without OpenMP only 1.
+find_package(OpenMP)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(soilcal_core PUBLIC OpenMP::OpenMP_CXX)
+endif()

@@ -8,6 +8,13 @@
 
 #include "core/time_step.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#define SOILCAL_OMP(x) _Pragma(#x)
+#else
+#define SOILCAL_OMP(x)
+#endif
+
 namespace soilcal::core {
 namespace {
 
@@ -118,8 +125,14 @@ void World::initialize() {
   const std::size_t nm = materials_.size();
   if (nm == 0) fail("initialize: no materials");
   for (const Material& m : materials_) validate(m);
-  if (settings_.threads != 1)
-    fail("settings.threads = " + std::to_string(settings_.threads) + " is outside the allowed range [1, 1]");
+#ifdef _OPENMP
+  constexpr int max_threads = 256;
+#else
+  constexpr int max_threads = 1;  // built without OpenMP
+#endif
+  if (settings_.threads < 1 || settings_.threads > max_threads)
+    fail("settings.threads = " + std::to_string(settings_.threads) + " is outside the allowed range [1, " +
+         std::to_string(max_threads) + "]");
   if (!(settings_.time_step_fraction > 0.0 && settings_.time_step_fraction <= 1.0))
     fail("settings.time_step_fraction = " + num(settings_.time_step_fraction) +
          " is outside the allowed range (0, 1]");
@@ -273,20 +286,79 @@ void World::rebuild_neighbors() {
       }
     }, wall.shape);
   }
+  partition_rows();
   travel_since_build_m_ = 0.0;
   wall_travel_since_build_m_ = 0.0;
   rebuild_requested_ = false;
   ++rebuilds_;
 }
 
+// Splits the pair rows into one contiguous chunk per thread with about equal work (rows plus
+// list entries). A thread writes reactions on slots inside its chunk directly, and on slots past
+// its end (the next cells, rows are cell-sorted) into its own halo buffer, added afterwards in
+// thread order: no atomics, and a fixed summation order for a given thread count.
+void World::partition_rows() {
+  const auto t_count = static_cast<std::size_t>(settings_.threads);
+  const std::size_t n = p_.size();
+  chunks_.assign(t_count, {});
+  const double total = static_cast<double>(n + pairs_.other.size());
+  std::size_t row = 0;
+  for (std::size_t t = 0; t < t_count; ++t) {
+    Chunk& c = chunks_[t];
+    c.begin = static_cast<std::uint32_t>(row);
+    const double target = total * static_cast<double>(t + 1) / static_cast<double>(t_count);
+    while (row < n && (t + 1 == t_count || static_cast<double>(row + pairs_.first[row]) < target)) ++row;
+    c.end = static_cast<std::uint32_t>(row);
+    c.halo_end = c.end;
+    for (std::uint32_t e = pairs_.first[c.begin]; e < pairs_.first[c.end]; ++e)
+      c.halo_end = std::max(c.halo_end, pairs_.other[e] + 1);
+  }
+  scratch_.resize(t_count);
+  for (std::size_t t = 0; t < t_count; ++t) {
+    const std::size_t h = chunks_[t].halo_end - chunks_[t].end;
+    scratch_[t].force_N.assign(h, {});
+    scratch_[t].torque_Nm.assign(h, {});
+    scratch_[t].rolling_Nm.assign(h, 0.0);
+  }
+}
+
+// Rare path. With threads the smallest slot wins, so the report does not depend on timing.
 void World::record(SimulationError::Kind kind, std::uint32_t slot, double value) {
-  if (failure_.set) return;
-  failure_ = {true, kind, slot, value};
+  SOILCAL_OMP(omp critical(soilcal_record))
+  {
+    if (!failure_.set || slot < failure_.slot) failure_ = {true, kind, slot, value};
+  }
 }
 
 template <NormalModel N, RollingModel R>
 void World::pair_forces() {
-  const std::size_t n = p_.size();
+  const int t_count = settings_.threads;
+  std::size_t contacts_total = 0;
+  SOILCAL_OMP(omp parallel num_threads(t_count) if (t_count > 1) reduction(+ : contacts_total))
+  {
+#ifdef _OPENMP
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+#else
+    const std::size_t t = 0;
+#endif
+    contacts_total += t_count > 1 ? pair_rows<N, R, true>(chunks_[t], scratch_[t])
+                                  : pair_rows<N, R, false>(chunks_[t], scratch_[t]);
+  }
+  // halo reactions, in thread order
+  for (std::size_t t = 0; t < chunks_.size(); ++t) {
+    const Chunk& c = chunks_[t];
+    Scratch& h = scratch_[t];
+    for (std::uint32_t j = c.end; j < c.halo_end; ++j) {
+      p_.force_N[j] += h.force_N[j - c.end];
+      p_.torque_Nm[j] += h.torque_Nm[j - c.end];
+      p_.rolling_magnitude_Nm[j] += h.rolling_Nm[j - c.end];
+    }
+  }
+  contacts_ += contacts_total;
+}
+
+template <NormalModel N, RollingModel R, bool Threaded>
+std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
   const std::size_t nm = materials_.size();
   const double dt = dt_;
   const double overlap_bound = settings_.max_overlap_fraction;
@@ -305,7 +377,16 @@ void World::pair_forces() {
   const std::uint32_t* const other = pairs_.other.data();
   ContactHistory* const history = pairs_.history.data();
   std::uint8_t* const active = pairs_.active.data();
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::uint32_t end = chunk.end;
+  Vec3* const halo_force = halo.force_N.data();
+  Vec3* const halo_torque = halo.torque_Nm.data();
+  double* const halo_roll = halo.rolling_Nm.data();
+  if constexpr (Threaded) {
+    std::fill(halo.force_N.begin(), halo.force_N.end(), Vec3{});
+    std::fill(halo.torque_Nm.begin(), halo.torque_Nm.end(), Vec3{});
+    std::fill(halo.rolling_Nm.begin(), halo.rolling_Nm.end(), 0.0);
+  }
+  for (std::size_t i = chunk.begin; i < end; ++i) {
     const Vec3 xi = pos[i];
     const double ri = rad[i];
     const PairLaw* const row_laws = laws + mat[i] * nm;
@@ -351,23 +432,30 @@ void World::pair_forces() {
       if (in.overlap_m > overlap_bound * std::min(ri, rj)) [[unlikely]]
         record(SimulationError::Kind::overlap, static_cast<std::uint32_t>(i), in.overlap_m);
       fi += out.force_N;
-      force[j] -= out.force_N;
       const Vec3 nxf = cross(in.normal, out.tangential_N);
       ti += li * nxf;
-      torque[j] += lj * nxf;
-      if constexpr (R == RollingModel::constant_torque) {
-        roll_i += out.rolling_magnitude_i_Nm;
-        roll[j] += out.rolling_magnitude_j_Nm;
-      } else if constexpr (R == RollingModel::epsd) {
+      Vec3 tj = lj * nxf;
+      if constexpr (R == RollingModel::epsd) {
         ti += out.rolling_torque_Nm;
-        torque[j] -= out.rolling_torque_Nm;
+        tj -= out.rolling_torque_Nm;
+      }
+      // reaction on j: own chunk directly, past its end (threads only) into the halo buffer
+      if constexpr (R == RollingModel::constant_torque) roll_i += out.rolling_magnitude_i_Nm;
+      if (!Threaded || j < end) {
+        force[j] -= out.force_N;
+        torque[j] += tj;
+        if constexpr (R == RollingModel::constant_torque) roll[j] += out.rolling_magnitude_j_Nm;
+      } else {
+        halo_force[j - end] -= out.force_N;
+        halo_torque[j - end] += tj;
+        if constexpr (R == RollingModel::constant_torque) halo_roll[j - end] += out.rolling_magnitude_j_Nm;
       }
     }
     force[i] += fi;
     torque[i] += ti;
     roll[i] += roll_i;
   }
-  contacts_ += contacts;
+  return contacts;
 }
 
 template <NormalModel N, RollingModel R>
@@ -470,6 +558,8 @@ bool World::step() {
   Vec3* const force = p_.force_N.data();
   Vec3* const torque = p_.torque_Nm.data();
   double* const roll = p_.rolling_magnitude_Nm.data();
+  const int t_count = settings_.threads;
+  SOILCAL_OMP(omp parallel for num_threads(t_count) if (t_count > 1) schedule(static) reduction(max : max_v2))
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 tau = torque[i];
     if (constant_torque && roll[i] > 0.0)

@@ -35,7 +35,7 @@ struct WorldSettings {
   std::optional<double> skin_m;             ///< Verlet skin; default 0.2 x smallest radius
   double max_speed_m_s = 100.0;             ///< divergence bound on any particle speed
   double max_overlap_fraction = 0.5;        ///< divergence bound on overlap / smaller radius
-  int threads = 1;                          ///< only 1 in this version
+  int threads = 1;                          ///< OpenMP threads of the pair loop and particle pass
 };
 
 /// One sphere to add. A `fixed` sphere keeps its prescribed velocity (infinite mass).
@@ -151,7 +151,17 @@ class World {
     double value = 0.0;
   };
 
+  struct Chunk {  // rows [begin, end) of one thread; reactions on [end, halo_end) go to its halo
+    std::uint32_t begin = 0, end = 0, halo_end = 0;
+  };
+  struct Scratch {  // one thread's halo buffers
+    std::vector<Vec3> force_N, torque_Nm;
+    std::vector<double> rolling_Nm;
+  };
+
   void rebuild_neighbors();
+  void partition_rows();
+  template <NormalModel N, RollingModel R, bool Threaded> std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
   void compute_forces();
   template <NormalModel N, RollingModel R> void pair_forces();
   template <NormalModel N, RollingModel R> void wall_forces();
@@ -170,6 +180,8 @@ class World {
   std::vector<std::uint32_t> slot_;  // stable id -> slot
   std::vector<Wall> walls_;
   PairList pairs_;
+  std::vector<Chunk> chunks_;
+  std::vector<Scratch> scratch_;
   CellGrid grid_;
   bool initialized_ = false;
   bool rebuild_requested_ = false;

@@ -64,14 +64,16 @@ inline JkrNormalParams make_jkr_params(double effective_youngs_modulus_Pa,
   if (!(s > 0.0) || 4.0 * s * s * s <= q) {  // not right of the minimum: use the upper bound
     s = std::cbrt(q) + (p > 0.0 ? std::sqrt(std::sqrt(p)) : 0.0);
   }
-  for (int k = 0; k < 60; ++k) {
+  // quadratic convergence: once a step is below 1e-8 s, the next error is ~1e-16 s; stop there
+  // (a tighter test would spin on rounding noise)
+  for (int k = 0; k < 40; ++k) {
     const double s2 = s * s;
     const double f = s2 * s2 - q * s - p;
     const double fp = 4.0 * s2 * s - q;
     if (!(fp > 0.0)) break;  // only at the double root delta = delta_c: s is the root already
     const double ds = f / fp;
     s -= ds;
-    if (std::abs(ds) <= 1e-15 * s) break;
+    if (std::abs(ds) <= 1e-8 * s) break;
   }
   return s;
 }

@@ -346,19 +346,33 @@ TEST(History, SurvivesNeighbourRebuildsAndResorting) {
   }
 }
 
+std::vector<Vec3> box_run(int threads, int steps) {
+  WorldSettings s;
+  s.threads = threads;
+  World w(s);
+  fill_box(w, 0.3, 0.5, 6, 42);
+  w.initialize();
+  for (int k = 0; k < steps; ++k) EXPECT_TRUE(w.step());
+  std::vector<Vec3> x;
+  for (ParticleId i = 0; i < w.particle_count(); ++i) x.push_back(w.position_m(i));
+  return x;
+}
+
 TEST(Determinism, SameInputGivesBitwiseIdenticalResult) {
-  auto run = [] {
-    World w{WorldSettings{}};
-    fill_box(w, 0.3, 0.5, 5, 42);
-    w.initialize();
-    EXPECT_TRUE(w.advance(2000 * w.time_step_s()));
-    std::vector<Vec3> x;
-    for (ParticleId i = 0; i < w.particle_count(); ++i) x.push_back(w.position_m(i));
-    return x;
-  };
-  const auto a = run(), b = run();
+  const auto a = box_run(1, 3000), b = box_run(1, 3000);
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)), 0);
+}
+
+TEST(Determinism, TwoThreadsBitwiseReproducibleAndCloseToOne) {
+  const auto a = box_run(2, 1000), b = box_run(2, 1000);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)), 0);
+  // another thread count sums in another order: same physics up to rounding (short run,
+  // before the rounding differences of a granular flow grow)
+  const auto one = box_run(1, 300), two = box_run(2, 300);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < one.size(); ++i) worst = std::max(worst, norm(one[i] - two[i]));
+  EXPECT_LT(worst, 1e-12);
 }
 
 // ---- walls, safety ------------------------------------------------------------------------------

@@ -1,0 +1,190 @@
+#include "core/rigs/aor_rig.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace soilcal::core {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+[[noreturn]] void fail(const std::string& field, double v, const std::string& range) {
+  throw std::invalid_argument("aor." + field + " = " + num(v) + " is outside the allowed range " + range);
+}
+
+double highest_top_m(const World& w, const std::vector<ParticleId>& ids) {
+  double top = -1e300;
+  for (ParticleId id : ids) top = std::max(top, w.position_m(id).z + w.radius_m(id));
+  return top;
+}
+
+}  // namespace
+
+void AorSpec::validate() const {
+  sizes.validate();
+  if (!(cylinder_diameter_m > 0.0 && cylinder_diameter_m <= 10.0)) fail("cylinder_diameter_m", cylinder_diameter_m, "(0, 10]");
+  if (!(cylinder_height_m > 0.0 && cylinder_height_m <= 10.0)) fail("cylinder_height_m", cylinder_height_m, "(0, 10]");
+  if (cylinder_facets < 8 || cylinder_facets > 720) fail("cylinder_facets", cylinder_facets, "[8, 720]");
+  if (!(fill_height_m > 0.0 && fill_height_m < cylinder_height_m)) fail("fill_height_m", fill_height_m, "(0, cylinder_height_m)");
+  if (!(lift_speed_m_s > 0.0 && lift_speed_m_s <= 10.0)) fail("lift_speed_m_s", lift_speed_m_s, "(0, 10]");
+  if (!(lift_clearance_m >= 0.0)) fail("lift_clearance_m", lift_clearance_m, "[0, inf)");
+  if (!(surface_energy_scale > 0.0 && surface_energy_scale <= 1e4)) fail("surface_energy_scale", surface_energy_scale, "(0, 1e4]");
+  if (!(solid_fraction_estimate > 0.05 && solid_fraction_estimate <= 0.74)) fail("solid_fraction_estimate", solid_fraction_estimate, "(0.05, 0.74]");
+  if (!(time_step_fraction > 0.0 && time_step_fraction <= 1.0)) fail("time_step_fraction", time_step_fraction, "(0, 1]");
+  if (threads < 1 || threads > 256) fail("threads", threads, "[1, 256]");
+  if (!(max_lift_time_s > 0.0 && max_lift_time_s <= 1e3)) fail("max_lift_time_s", max_lift_time_s, "(0, 1e3]");
+  if (!(2.0 * sizes.max_radius_m() * 4.0 < cylinder_diameter_m))
+    fail("sizes.radii_m (largest)", sizes.max_radius_m(), "(0, cylinder_diameter_m / 8]");
+  fill_settle.validate("aor.fill_settle");
+  final_settle.validate("aor.final_settle");
+  measure.validate();
+}
+
+AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64_t seed, const RunControl& control) {
+  spec.validate();
+  params.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  AorResult res;
+  res.preset = spec.preset;
+  res.seed = seed;
+
+  // ---- scene ----
+  const double rc = 0.5 * spec.cylinder_diameter_m;
+  const double r_max = spec.sizes.max_radius_m();
+  RainSpec rain;
+  rain.region = CylinderRegion{0.0, 0.0, rc, 0.0};
+  rain.sizes = spec.sizes;
+  rain.fill_height_m = spec.fill_height_m;
+  rain.density_kg_m3 = params.density_kg_m3;
+  rain.solid_fraction_estimate = spec.solid_fraction_estimate;
+  rain.wall_clearance_m = 0.05 * r_max;
+  rain.max_height_m = spec.cylinder_height_m;
+  const RainPacking pack = rain_pack(rain, seed);
+
+  WorldSettings ws;
+  ws.models.normal = NormalModel::jkr;
+  ws.models.rolling = RollingModel::constant_torque;  // EDEM's rolling friction (constant directional torque)
+  ws.time_step_fraction = spec.time_step_fraction;
+  ws.threads = spec.threads;
+  World world(ws);
+  const MaterialId soil = world.add_material(soil_material(params));
+  const MaterialId steel = world.add_material(steel_65mn());
+  world.set_pair_properties(soil, soil, soil_soil_properties(params, spec.surface_energy_scale));
+  world.set_pair_properties(soil, steel, soil_steel_properties(params, spec.surface_energy_scale));
+  world.add_wall("plate", PlaneWall{{0, 0, 0}, {0, 0, 1}}, steel);
+  // the tube: a ring of two-sided rectangles whose inner faces are tangent to the circle of
+  // radius rc (so outflow under the rim, and particles outside it, meet a real wall)
+  std::vector<WallId> tube;
+  const int nf = spec.cylinder_facets;
+  const double half_width = rc * std::tan(std::numbers::pi / nf);
+  const double half_h = 0.5 * spec.cylinder_height_m;
+  for (int k = 0; k < nf; ++k) {
+    const double phi = 2.0 * std::numbers::pi * k / nf;
+    const Vec3 radial{std::cos(phi), std::sin(phi), 0.0};
+    tube.push_back(world.add_wall("cylinder." + std::to_string(k),
+                                  RectangleWall{rc * radial + Vec3{0, 0, half_h}, -radial, {0, 0, 1}, half_h, half_width},
+                                  steel));
+  }
+  std::vector<ParticleId> ids;
+  ids.reserve(pack.positions_m.size());
+  for (std::size_t i = 0; i < pack.positions_m.size(); ++i) {
+    SphereSpec sp;
+    sp.position_m = pack.positions_m[i];
+    sp.radius_m = pack.radii_m[i];
+    sp.material = soil;
+    ids.push_back(world.add_sphere(sp));
+  }
+  world.initialize();
+  res.particles = ids.size();
+  res.mass_kg = pack.mass_kg;
+  res.time_step_s = world.time_step_s();
+  res.rayleigh_time_step_s = world.rayleigh_time_step_s();
+
+  auto finish = [&](const std::string& why) -> AorResult& {
+    res.ok = false;
+    res.error = why;
+    res.sim_time_s = world.time_s();
+    res.steps = world.steps();
+    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  };
+  auto stopped = [&](const SettleOutcome& o) -> std::optional<std::string> {
+    if (o.cancelled) { res.cancelled = true; return std::string("cancelled"); }
+    if (o.failed) return world.error() ? world.error()->message : std::string("the simulation stopped");
+    return std::nullopt;
+  };
+
+  // ---- filling: the rain falls and settles (never before the top layer could have landed) ----
+  SettleCriterion fill = spec.fill_settle;
+  fill.min_time_s = std::max(fill.min_time_s, std::sqrt(2.0 * pack.column_top_m / 9.81));
+  fill.max_time_s = std::max(fill.max_time_s, fill.min_time_s);
+  const SettleOutcome o1 = settle(world, ids, fill, control, "filling", 0.0, 0.3);
+  if (auto why = stopped(o1)) return finish(*why);
+  res.fill_settled = o1.settled;
+  res.fill_time_s = o1.time_s;
+  res.fill_height_m = highest_top_m(world, ids);
+
+  // ---- lifting ----
+  const double clearance = spec.lift_clearance_m > 0.0 ? spec.lift_clearance_m : 2.0 * r_max;
+  for (WallId w : tube) world.set_wall_velocity(w, {0, 0, spec.lift_speed_m_s});
+  const double dt = world.time_step_s();
+  const auto max_lift_steps = static_cast<std::uint64_t>(std::llround(spec.max_lift_time_s / dt));
+  const auto check = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.005 / dt)));
+  const double expected_lift = (res.fill_height_m + clearance) / spec.lift_speed_m_s;
+  control.report("lifting", 0.3);
+  double lifted = 0.0;
+  for (std::uint64_t k = 1; k <= max_lift_steps; ++k) {
+    if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
+    if (!world.step()) return finish(world.error() ? world.error()->message : "the simulation stopped");
+    lifted = static_cast<double>(k) * dt * spec.lift_speed_m_s;
+    if (k % check == 0) {
+      control.report("lifting", 0.3 + 0.4 * std::min(1.0, static_cast<double>(k) * dt / expected_lift));
+      if (lifted > highest_top_m(world, ids) + clearance) break;
+    }
+  }
+  for (WallId w : tube) world.set_wall_velocity(w, {});
+  res.lift_time_s = lifted / spec.lift_speed_m_s;
+
+  // ---- settling ----
+  const SettleOutcome o2 = settle(world, ids, spec.final_settle, control, "settling", 0.7, 0.95);
+  if (auto why = stopped(o2)) return finish(*why);
+  res.final_settled = o2.settled;
+  res.settle_time_s = o2.time_s;
+  res.final_ke_per_particle_J = o2.ke_per_particle_J;
+
+  // ---- measuring ----
+  control.report("measuring", 0.95);
+  res.positions_m.reserve(ids.size());
+  res.radii_m.reserve(ids.size());
+  for (ParticleId id : ids) {
+    res.positions_m.push_back(world.position_m(id));
+    res.radii_m.push_back(world.radius_m(id));
+  }
+  res.measurement = measure_heap(res.positions_m, res.radii_m, spec.measure);
+  const HeapMeasurement& m = res.measurement;
+  res.sim_time_s = world.time_s();
+  res.steps = world.steps();
+  if (m.valid_sectors == 0) return finish("no sector of the heap has a flank to fit (heap height " + num(m.heap_height_m) + " m)");
+  res.ok = true;
+  res.aor_deg = m.aor_deg;
+  res.aor_sd_deg = m.aor_sd_deg;
+  res.sectors_deg = m.sectors_deg;
+  res.silhouette_deg = m.silhouette_deg;
+  for (const FlankFit& f : m.silhouette_fits) res.silhouette_flanks_deg.push_back(f.angle_deg);
+  res.heap_height_m = m.heap_height_m;
+  res.base_radius_m = m.base_radius_m;
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  control.report("measuring", 1.0);
+  return res;
+}
+
+}  // namespace soilcal::core

@@ -1,0 +1,83 @@
+#pragma once
+/// The static angle-of-repose rig (paper Sec. 2.5): a 65Mn steel base plate and an open steel
+/// cylinder, filled by rain insertion and settled, lifted at constant speed until clear of the
+/// heap, settled again, and measured (heap_measure.hpp).
+///
+/// `run_aor(spec, params, seed, control)` is a pure function of its inputs (no file or network
+/// I/O): the same inputs give the same result bit for bit (wall_s aside).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/rigs/heap_measure.hpp"
+#include "core/rigs/packing.hpp"
+#include "core/rigs/run_control.hpp"
+#include "core/rigs/soil_parameters.hpp"
+
+namespace soilcal::core {
+
+/// Geometry and protocol of one AoR run (a preset fills it; see presets.hpp).
+struct AorSpec {
+  std::string preset = "custom";       ///< name, reported back
+  double cylinder_diameter_m = 0.080;  ///< inner diameter (paper: 80 mm)
+  double cylinder_height_m = 0.250;    ///< (paper: 250 mm)
+  int cylinder_facets = 36;            ///< the tube is a ring of two-sided steel rectangles, [8, 720]
+  double fill_height_m = 0.100;        ///< settled fill aimed at (sets the particle count)
+  double lift_speed_m_s = 0.1;         ///< paper: 0.1 m/s
+  double lift_clearance_m = 0.0;       ///< lifted until its rim is this far above the heap top; 0 = 2 r_max
+  SizeDistribution sizes = SizeDistribution::single(1.5e-3);
+  /// Multiplies both surface energies (the coarse preset's Bond-number scaling, (R/R_paper)^2).
+  double surface_energy_scale = 1.0;
+  double solid_fraction_estimate = 0.58;  ///< for the particle count from fill_height_m
+  double time_step_fraction = 0.2;     ///< of the Rayleigh step (paper Eq. 14), (0, 1]
+  int threads = 1;                     ///< engine threads
+  SettleCriterion fill_settle;         ///< after rain insertion
+  SettleCriterion final_settle;        ///< after lifting
+  double max_lift_time_s = 5.0;        ///< cap on the lifting phase
+  HeapMeasureSpec measure;             ///< sectors, flank rule
+  /// Throws std::invalid_argument naming the field and the allowed range.
+  void validate() const;
+};
+
+/// Outcome of one AoR run. `ok == false`: `error` says why (divergence, cancel); the
+/// measurement fields are then unset.
+struct AorResult {
+  bool ok = false;
+  bool cancelled = false;
+  std::string error;
+  std::string preset;
+  std::uint64_t seed = 0;
+  double aor_deg = 0.0;                          ///< mean of the sector angles
+  double aor_sd_deg = 0.0;                       ///< sd of the sector angles
+  std::vector<std::optional<double>> sectors_deg;  ///< per sector (none: too few flank points)
+  double silhouette_deg = 0.0;                   ///< mean of the 4 side-view flank angles
+  std::vector<std::optional<double>> silhouette_flanks_deg;  ///< -x, +x, -y, +y
+  double heap_height_m = 0.0;
+  double base_radius_m = 0.0;
+  std::size_t particles = 0;
+  double mass_kg = 0.0;
+  double fill_height_m = 0.0;                    ///< settled fill before lifting (top of the column)
+  double sim_time_s = 0.0;
+  double wall_s = 0.0;
+  std::uint64_t steps = 0;
+  double time_step_s = 0.0;
+  double rayleigh_time_step_s = 0.0;
+  double fill_time_s = 0.0;                      ///< simulated time of each phase
+  double lift_time_s = 0.0;
+  double settle_time_s = 0.0;
+  bool fill_settled = false;                     ///< KE criterion met before the cap
+  bool final_settled = false;
+  double final_ke_per_particle_J = 0.0;
+  HeapMeasurement measurement;                   ///< profiles and fits (for the picture)
+  std::vector<Vec3> positions_m;                 ///< final particle centres (for VTK, pictures)
+  std::vector<double> radii_m;
+};
+
+/// Runs the rig. Throws std::invalid_argument before simulating if `spec` or `params` is
+/// invalid; never throws once the simulation has started (errors go into the result).
+AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64_t seed,
+                  const RunControl& control = {});
+
+}  // namespace soilcal::core

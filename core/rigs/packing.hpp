@@ -1,0 +1,109 @@
+#pragma once
+/// Particle packing for the rigs: layered rain insertion of non-overlapping spheres into a
+/// cylinder or box from a size distribution, and settling under gravity until the kinetic energy
+/// per particle falls below a threshold (or a time cap). Seeded: the same seed gives the same
+/// packing bit for bit, different seeds give distinct, statistically equivalent packings.
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "core/rigs/run_control.hpp"
+#include "core/world.hpp"
+
+namespace soilcal::core {
+
+/// Radii with weights. Weights are number fractions, or mass fractions (sieve fractions) when
+/// `mass_weights` is set; they need not sum to 1.
+struct SizeDistribution {
+  std::vector<double> radii_m;
+  std::vector<double> weights;
+  bool mass_weights = false;
+
+  /// One radius (mono-disperse).
+  static SizeDistribution single(double radius_m) { return {{radius_m}, {1.0}, false}; }
+  /// Throws std::invalid_argument naming the field and the allowed range.
+  void validate() const;
+  [[nodiscard]] double max_radius_m() const;
+  [[nodiscard]] double min_radius_m() const;
+  /// Number-weighted mean of r^3 (for mass estimates).
+  [[nodiscard]] double mean_cubed_radius_m3() const;
+};
+
+/// Vertical cylinder region: axis through (x, y), from z_bottom upwards.
+struct CylinderRegion {
+  double center_x_m = 0.0;
+  double center_y_m = 0.0;
+  double radius_m = 0.0;
+  double z_bottom_m = 0.0;
+};
+/// Axis-aligned box region; particles are inserted above lo.z.
+struct BoxRegion {
+  Vec3 lo_m{};
+  Vec3 hi_m{};
+};
+using FillRegion = std::variant<CylinderRegion, BoxRegion>;
+
+/// How to rain particles into a region.
+struct RainSpec {
+  FillRegion region = CylinderRegion{};
+  SizeDistribution sizes;
+  /// Settled fill height to aim at; the particle count follows from the region's cross-section
+  /// and `solid_fraction_estimate` (ignored when `particle_count` or `mass_kg` is set).
+  double fill_height_m = 0.0;
+  std::optional<std::size_t> particle_count;  ///< insert exactly this many
+  std::optional<double> mass_kg;              ///< insert until this mass (needs density_kg_m3)
+  double density_kg_m3 = 2650.0;              ///< particle density, for mass targets
+  double solid_fraction_estimate = 0.58;      ///< settled solid fraction assumed for fill_height_m
+  double layer_area_fraction = 0.42;          ///< projected area fraction per layer, (0, 0.54]
+  double wall_clearance_m = 0.0;              ///< extra gap to the region's walls
+  double layer_gap_fraction = 0.05;           ///< vertical gap between layers / (2 r_max)
+  double initial_speed_m_s = 0.0;             ///< downward speed given to every particle
+  double max_height_m = 1.0;                  ///< refuse packings whose column would exceed this
+};
+
+/// The particles of a rain packing (not yet in a world).
+struct RainPacking {
+  std::vector<Vec3> positions_m;
+  std::vector<double> radii_m;
+  double column_top_m = 0.0;  ///< top of the inserted column
+  double mass_kg = 0.0;
+  std::size_t layers = 0;
+};
+
+/// Places non-overlapping spheres in horizontal layers (random sequential addition per layer,
+/// stacked 2 r_max apart) until the count or mass target is met. Throws std::invalid_argument
+/// for a bad spec (naming the field) or when the column would exceed `max_height_m`.
+RainPacking rain_pack(const RainSpec& spec, std::uint64_t seed);
+
+/// When a granular assembly counts as settled.
+struct SettleCriterion {
+  double ke_per_particle_J = 1e-7;  ///< (translational + rotational) kinetic energy per particle
+  double min_time_s = 0.05;         ///< never stop before this
+  double max_time_s = 2.0;          ///< time cap: stop even if not settled
+  double check_interval_s = 0.01;   ///< how often the energy is evaluated
+  /// Throws std::invalid_argument naming the field and the allowed range.
+  void validate(std::string_view name) const;
+};
+
+/// Outcome of one settling phase.
+struct SettleOutcome {
+  bool settled = false;       ///< the criterion was met (false: time cap, error or cancel)
+  bool cancelled = false;
+  bool failed = false;        ///< the engine reported divergence (world.error())
+  double time_s = 0.0;        ///< simulated time spent
+  double ke_per_particle_J = 0.0;  ///< at the end
+};
+
+/// Kinetic energy (translational + rotational) per particle of `ids`.
+double kinetic_energy_per_particle_J(const World& world, const std::vector<ParticleId>& ids);
+
+/// Steps `world` until `ids` settle (criterion) or the cap; reports progress as
+/// `fraction_from + elapsed / max_time * (fraction_to - fraction_from)` under `phase`.
+SettleOutcome settle(World& world, const std::vector<ParticleId>& ids, const SettleCriterion& c,
+                     const RunControl& control, std::string_view phase, double fraction_from,
+                     double fraction_to);
+
+}  // namespace soilcal::core

@@ -1,0 +1,98 @@
+#include "core/rigs/presets.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/time_step.hpp"
+
+namespace soilcal::core {
+namespace {
+
+// Radii r (1 - s), r, r (1 + s) with number weights 1 : 2 : 1: a little polydispersity keeps
+// the packing from crystallising against the walls.
+SizeDistribution spread(double r, double s) { return {{r * (1 - s), r, r * (1 + s)}, {1.0, 2.0, 1.0}, false}; }
+
+// Settling threshold: kinetic energy of a particle of mean radius (Table 6 density) moving at
+// `speed_m_s`.
+double ke_threshold_J(double r, double speed_m_s) {
+  const double m = 2650.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return 0.5 * m * speed_m_s * speed_m_s;
+}
+
+}  // namespace
+
+Preset preset_from_name(std::string_view name) {
+  if (name == "quick") return Preset::quick;
+  if (name == "paper") return Preset::paper;
+  throw std::invalid_argument("preset = '" + std::string(name) + "' is not one of the allowed values: quick, paper");
+}
+
+std::string_view preset_name(Preset p) { return p == Preset::quick ? "quick" : "paper"; }
+
+double radius_from_rayleigh_step_m(double t, double rho, double g, double nu) {
+  // paper Eq. 14 solved for R
+  return t * (0.1631 * nu + 0.8766) / (std::numbers::pi * std::sqrt(rho / g));
+}
+
+AorSpec aor_preset(Preset p) {
+  AorSpec s;
+  s.preset = std::string(preset_name(p));
+  s.cylinder_diameter_m = 0.080;
+  s.cylinder_height_m = 0.250;
+  s.fill_height_m = 0.100;
+  s.lift_speed_m_s = 0.1;
+  const double r = p == Preset::quick ? quick_particle_radius_m : paper_particle_radius_m;
+  s.sizes = spread(r, 0.1);
+  const double scale = r / paper_particle_radius_m;
+  s.surface_energy_scale = scale * scale;  // keeps the Bond number (see presets.hpp)
+  s.time_step_fraction = p == Preset::quick ? 0.25 : 0.2;
+  s.cylinder_facets = p == Preset::quick ? 36 : 48;
+  // settled: mean particle speed ~ 2 % of sqrt(g d) (about 4 mm/s quick, 2.4 mm/s paper)
+  const double v_settle = 0.02 * std::sqrt(9.81 * 2.0 * r);
+  s.fill_settle.ke_per_particle_J = ke_threshold_J(r, v_settle);
+  s.fill_settle.min_time_s = 0.1;
+  s.fill_settle.max_time_s = 1.5;
+  s.fill_settle.check_interval_s = 0.01;
+  s.final_settle = s.fill_settle;
+  s.final_settle.min_time_s = 0.05;
+  s.final_settle.max_time_s = 2.0;
+  s.max_lift_time_s = 3.0;
+  s.measure.sectors = 8;
+  return s;
+}
+
+PresetReport describe_aor(const AorSpec& s, const SoilParameters& params) {
+  s.validate();
+  params.validate();
+  PresetReport r;
+  r.preset = s.preset;
+  const double area = std::numbers::pi * 0.25 * s.cylinder_diameter_m * s.cylinder_diameter_m;
+  const double vol = 4.0 / 3.0 * std::numbers::pi * s.sizes.mean_cubed_radius_m3();
+  r.particles = static_cast<std::size_t>(std::llround(area * s.fill_height_m * s.solid_fraction_estimate / vol));
+  r.mean_radius_m = std::cbrt(s.sizes.mean_cubed_radius_m3());
+  const Material soil = soil_material(params);
+  r.rayleigh_time_step_s = rayleigh_time_step_s(s.sizes.min_radius_m(), soil.density_kg_m3,
+                                                shear_modulus_Pa(soil), soil.poisson_ratio);
+  r.time_step_s = s.time_step_fraction * r.rayleigh_time_step_s;
+  // typical phases: fall of a column ~2.4x the fill + settling, lift to ~90 % of the fill,
+  // final settling
+  const double fill = std::sqrt(2.0 * 2.4 * s.fill_height_m / 9.81) + 0.15;
+  const double lift = (0.9 * s.fill_height_m + 4.0 * s.sizes.max_radius_m()) / s.lift_speed_m_s;
+  r.sim_time_estimate_s = fill + lift + 0.3;
+  r.steps_estimate = static_cast<std::uint64_t>(r.sim_time_estimate_s / r.time_step_s);
+  r.expected_wall_s = static_cast<double>(r.steps_estimate) * static_cast<double>(r.particles) /
+                      (estimated_particle_steps_per_s * s.threads);
+  r.surface_energy_scale = s.surface_energy_scale;
+  std::ostringstream o;
+  o.precision(3);
+  o << "preset " << r.preset << ": ~" << r.particles << " particles (mean radius " << r.mean_radius_m * 1e3
+    << " mm), step " << r.time_step_s << " s (" << s.time_step_fraction << " x Rayleigh " << r.rayleigh_time_step_s
+    << " s), ~" << r.steps_estimate << " steps, expected ~" << r.expected_wall_s << " s on " << s.threads
+    << " thread(s); surface energy x " << r.surface_energy_scale << " (Bond number of the paper preset)";
+  r.notes = o.str();
+  return r;
+}
+
+}  // namespace soilcal::core
