@@ -3,10 +3,27 @@ add_library(soilcal_service
   cli/arguments.cpp
   cli/anova_report.cpp
   cli/doe_command.cpp
+  cli/serve_command.cpp
+  cli/run_command.cpp
   json/doe_json.cpp
+  json/rig_json.cpp
+  campaign/campaign_spec.cpp
+  exec/thread_pool_executor.cpp
+  exec/point_job.cpp
+  pipeline/stage_common.cpp
+  pipeline/screening_stage.cpp
+  pipeline/path_stage.cpp
+  pipeline/surface_stage.cpp
+  pipeline/verify_stage.cpp
+  pipeline/orchestrator.cpp
+  pipeline/progress.cpp
+  http/campaign_api.cpp
+  http/http_server.cpp
 )
 target_include_directories(soilcal_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(soilcal_service PUBLIC soilcal_doe soilcal_store soilcal_core nlohmann_json::nlohmann_json)
+target_link_libraries(soilcal_service PUBLIC soilcal_doe soilcal_store soilcal_core nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+target_compile_definitions(soilcal_service PRIVATE SOILCAL_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
 
 add_executable(soilcal main.cpp)
 target_link_libraries(soilcal PRIVATE soilcal_service)

@@ -5,12 +5,20 @@
 #include <vector>
 
 #include "service/cli/doe_command.hpp"
+#include "service/cli/run_command.hpp"
+#include "service/cli/serve_command.hpp"
 
 namespace {
 
 const char* kUsage =
     "soilcal - calibration of DEM soil models (Plackett-Burman -> steepest path -> Box-Behnken)\n"
     "usage: soilcal <command> [options]\n"
+    "  serve [--host 127.0.0.1] [--port 8080] [--db soilcal.sqlite] [--workers N] [--token T]\n"
+    "                            the REST API, campaign pipeline, worker pool and web page\n"
+    "  run aor --preset quick|paper [--params p.json] [--seed S] [--describe] [--points]\n"
+    "                            one angle-of-repose simulation, result JSON on stdout\n"
+    "  run-point --spec IN.json --out OUT.json\n"
+    "                            one campaign point (what a worker or a Slurm task runs)\n"
     "  doe design|analyze|path   designs of experiments and their analysis (soilcal doe for help)\n";
 
 }  // namespace
@@ -24,6 +32,9 @@ int main(int argc, char** argv) {
   try {
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (args[0] == "doe") return soilcal::service::run_doe_command(rest, std::cout);
+    if (args[0] == "serve") return soilcal::service::run_serve_command(rest);
+    if (args[0] == "run") return soilcal::service::run_rig_command(rest, std::cout);
+    if (args[0] == "run-point") return soilcal::service::run_point_command(rest);
     throw std::invalid_argument("unknown command '" + args[0] + "'\n" + kUsage);
   } catch (const std::invalid_argument& e) {
     std::cerr << "soilcal: error: " << e.what() << '\n';

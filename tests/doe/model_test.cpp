@@ -144,3 +144,25 @@ TEST(Csv, ErrorsNameTheProblem) {
 
 }  // namespace
 }  // namespace soilcal::doe
+
+#include "doe/hypothesis_tests.hpp"
+
+namespace soilcal::doe {
+namespace {
+
+TEST(WelchTTest, PaperVerificationAgainstThePhysicalTest) {
+  // Paper Sec. 3.3: simulated 44.034 +- 0.911 against physical 44.32 +- 2.001 (5 repetitions
+  // each): "no significant difference".
+  const TTestResult r = welch_t_test(44.034, 0.911, 5, 44.32, 2.001, 5);
+  EXPECT_NEAR(r.t, (44.034 - 44.32) / std::sqrt(0.911 * 0.911 / 5 + 2.001 * 2.001 / 5), 1e-12);
+  EXPECT_GT(r.p, 0.7);
+  EXPECT_GT(r.df, 4.0);
+  EXPECT_LT(r.df, 8.0);
+  // A clearly different mean is detected; t(0.975, 8) = 2.306 with equal sds reduces to Student.
+  EXPECT_LT(welch_t_test(40.0, 1.0, 5, 44.32, 1.0, 5).p, 0.001);
+  EXPECT_NEAR(welch_t_test(1.0, 1.0, 5, 0.0, 1.0, 5).df, 8.0, 1e-12);
+  EXPECT_THROW(welch_t_test(1, 1, 1, 0, 1, 5), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace soilcal::doe

@@ -1,0 +1,285 @@
+#include "service/campaign/campaign_spec.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "core/rigs/soil_parameters.hpp"
+
+namespace soilcal::service {
+namespace {
+using nlohmann::json;
+
+class Reader {
+ public:
+  explicit Reader(std::vector<FieldError>& errors) : errors_(errors) {}
+
+  void error(const std::string& field, const std::string& problem) { errors_.push_back({field, problem}); }
+
+  // Unknown keys are errors: a typo must not silently fall back to a default.
+  void only(const json& obj, const std::string& where, const std::set<std::string>& keys) {
+    if (!obj.is_object()) return;
+    for (const auto& [k, v] : obj.items())
+      if (!keys.count(k)) {
+        std::string allowed;
+        for (const auto& a : keys) allowed += (allowed.empty() ? "" : ", ") + a;
+        error(where.empty() ? k : where + "." + k, "unknown field (allowed: " + allowed + ")");
+      }
+  }
+
+  const json* object(const json& parent, const std::string& key, const std::string& field) {
+    if (!parent.contains(key)) return nullptr;
+    if (!parent[key].is_object()) {
+      error(field, "must be an object");
+      return nullptr;
+    }
+    return &parent[key];
+  }
+
+  void number(const json* obj, const std::string& key, const std::string& field, double& out, double min, double max,
+              bool min_open = false) {
+    if (!obj || !obj->contains(key)) return;
+    const json& v = (*obj)[key];
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < min || v.get<double>() > max ||
+        (min_open && v.get<double>() == min)) {
+      error(field, "must be a number in " + std::string(min_open ? "(" : "[") + fmt(min) + ", " + fmt(max) + "]");
+      return;
+    }
+    out = v.get<double>();
+  }
+
+  void integer(const json* obj, const std::string& key, const std::string& field, int& out, int min, int max) {
+    if (!obj || !obj->contains(key)) return;
+    const json& v = (*obj)[key];
+    if (!v.is_number_integer() || v.get<long long>() < min || v.get<long long>() > max) {
+      error(field, "must be an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+      return;
+    }
+    out = v.get<int>();
+  }
+
+  void choice(const json* obj, const std::string& key, const std::string& field, std::string& out,
+              const std::set<std::string>& allowed) {
+    if (!obj || !obj->contains(key)) return;
+    const json& v = (*obj)[key];
+    if (!v.is_string() || !allowed.count(v.get<std::string>())) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      error(field, "must be one of: " + list);
+      return;
+    }
+    out = v.get<std::string>();
+  }
+
+  static std::string fmt(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+ private:
+  std::vector<FieldError>& errors_;
+};
+
+using core::parameter_table;
+
+// The paper's Table 1: the nine screening factors A..I with their levels.
+std::vector<FactorSpec> default_factors() {
+  std::vector<FactorSpec> f;
+  for (const auto& p : parameter_table())
+    if (!p.factor.empty()) f.push_back({std::string(p.name), std::string(p.factor), p.pb_low, p.pb_high, false});
+  return f;
+}
+
+std::string known_names() {
+  std::string names;
+  for (const auto& p : parameter_table()) names += (names.empty() ? "" : ", ") + std::string(p.name);
+  return names;
+}
+
+// Parameters are looked up by full name only here (letters are symbols, not names).
+std::optional<core::ParameterInfo> parameter_named(const std::string& name) {
+  for (const auto& p : parameter_table())
+    if (p.name == name) return p;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const json& body) {
+  std::vector<FieldError> errors;
+  Reader r(errors);
+  CampaignSpec spec;
+  if (!body.is_object()) return std::vector<FieldError>{{"", "the body must be a JSON object"}};
+  r.only(body, "", {"name", "rig", "preset", "seed", "factors", "fixed", "target", "plan", "execution"});
+
+  if (body.contains("name")) {
+    if (!body["name"].is_string() || body["name"].get<std::string>().empty() || body["name"].get<std::string>().size() > 200)
+      r.error("name", "must be a string of 1..200 characters");
+    else spec.name = body["name"].get<std::string>();
+  }
+  r.choice(&body, "rig", "rig", spec.rig, {"aor"});
+  r.choice(&body, "preset", "preset", spec.preset, {"quick", "paper"});
+  if (body.contains("seed")) {
+    if (!body["seed"].is_number_unsigned() && !(body["seed"].is_number_integer() && body["seed"].get<long long>() >= 0))
+      r.error("seed", "must be a non-negative integer");
+    else spec.seed = body["seed"].get<std::uint64_t>();
+  }
+
+  if (body.contains("factors")) {
+    const json& fs = body["factors"];
+    if (!fs.is_array() || fs.empty() || fs.size() > 23) {
+      r.error("factors", "must be an array of 1..23 factors");
+    } else {
+      std::set<std::string> seen;
+      for (std::size_t i = 0; i < fs.size(); ++i) {
+        const std::string where = "factors[" + std::to_string(i) + "]";
+        const json& f = fs[i];
+        if (!f.is_object()) {
+          r.error(where, "must be an object {parameter, low, high}");
+          continue;
+        }
+        r.only(f, where, {"parameter", "symbol", "low", "high", "log_scale"});
+        FactorSpec fac;
+        std::optional<core::ParameterInfo> info;
+        if (!f.contains("parameter") || !f["parameter"].is_string() || !(info = parameter_named(f["parameter"].get<std::string>()))) {
+          r.error(where + ".parameter", "must name a known parameter (" + known_names() + ")");
+          continue;
+        }
+        fac.parameter = std::string(info->name);
+        if (!seen.insert(fac.parameter).second) r.error(where + ".parameter", "appears twice");
+        fac.symbol = info->factor.empty() ? std::string(1, static_cast<char>('A' + i)) : std::string(info->factor);
+        if (f.contains("symbol")) {
+          const json& s = f["symbol"];
+          const std::string sym = s.is_string() ? s.get<std::string>() : "";
+          const bool ok = !sym.empty() && sym.size() <= 16 && std::isalpha(static_cast<unsigned char>(sym[0])) &&
+                          std::all_of(sym.begin(), sym.end(), [](unsigned char c) { return std::isalnum(c) || c == '_'; });
+          if (!ok) r.error(where + ".symbol", "must be 1..16 letters, digits or '_', starting with a letter");
+          else fac.symbol = sym;
+        }
+        fac.low = std::nan(""), fac.high = std::nan("");
+        r.number(&f, "low", where + ".low", fac.low, info->min, info->max, info->min_open);
+        r.number(&f, "high", where + ".high", fac.high, info->min, info->max, info->min_open);
+        if (!f.contains("low") || !f.contains("high")) r.error(where, "needs low and high");
+        else if (std::isfinite(fac.low) && std::isfinite(fac.high) && !(fac.low < fac.high))
+          r.error(where + ".high", "must be greater than low");
+        if (f.contains("log_scale")) {
+          if (!f["log_scale"].is_boolean()) r.error(where + ".log_scale", "must be true or false");
+          else fac.log_scale = f["log_scale"].get<bool>();
+          if (fac.log_scale && !(fac.low > 0)) r.error(where + ".low", "must be > 0 for a log-scale factor");
+        }
+        spec.factors.push_back(fac);
+      }
+      std::set<std::string> symbols;
+      for (const auto& f : spec.factors)
+        if (!symbols.insert(f.symbol).second) r.error("factors", "symbol '" + f.symbol + "' is used twice");
+    }
+  } else {
+    spec.factors = default_factors();
+  }
+
+  if (const json* fixed = r.object(body, "fixed", "fixed")) {
+    for (const auto& [k, v] : fixed->items()) {
+      const auto info = parameter_named(k);
+      if (!info) {
+        r.error("fixed." + k, "unknown parameter (known: " + known_names() + ")");
+        continue;
+      }
+      double value = core::SoilParameters{}.*(info->field);
+      r.number(fixed, k, "fixed." + k, value, info->min, info->max, info->min_open);
+      spec.fixed[k] = value;
+    }
+  }
+
+  if (const json* t = r.object(body, "target", "target")) {
+    r.only(*t, "target", {"aor_mean_deg", "aor_sd_deg", "replicates"});
+    r.number(t, "aor_mean_deg", "target.aor_mean_deg", spec.target.mean_deg, 5.0, 85.0);
+    r.number(t, "aor_sd_deg", "target.aor_sd_deg", spec.target.sd_deg, 0.0, 30.0);
+    r.integer(t, "replicates", "target.replicates", spec.target.replicates, 1, 1000);
+  }
+
+  if (const json* plan = r.object(body, "plan", "plan")) {
+    r.only(*plan, "plan", {"pb", "sa", "bb", "solve", "verify"});
+    if (const json* pb = r.object(*plan, "pb", "plan.pb")) {
+      r.only(*pb, "plan.pb", {"runs", "center_points", "replicates", "max_factors", "alpha"});
+      r.integer(pb, "runs", "plan.pb.runs", spec.pb.runs, 8, 24);
+      if (!std::set<int>{8, 12, 16, 20, 24}.count(spec.pb.runs)) r.error("plan.pb.runs", "must be one of 8, 12, 16, 20, 24");
+      r.integer(pb, "center_points", "plan.pb.center_points", spec.pb.center_points, 0, 10);
+      r.integer(pb, "replicates", "plan.pb.replicates", spec.pb.replicates, 1, 10);
+      r.integer(pb, "max_factors", "plan.pb.max_factors", spec.pb.max_factors, 2, 7);
+      r.number(pb, "alpha", "plan.pb.alpha", spec.pb.alpha, 1e-4, 0.5);
+    }
+    if (const json* sa = r.object(*plan, "sa", "plan.sa")) {
+      r.only(*sa, "plan.sa", {"steps", "replicates", "step_coded", "rule"});
+      r.integer(sa, "steps", "plan.sa.steps", spec.sa.steps, 2, 20);
+      r.integer(sa, "replicates", "plan.sa.replicates", spec.sa.replicates, 1, 10);
+      r.number(sa, "step_coded", "plan.sa.step_coded", spec.sa.step_coded, 0.05, 2.0);
+      r.choice(sa, "rule", "plan.sa.rule", spec.sa.rule, {"sign", "proportional"});
+    }
+    if (const json* bb = r.object(*plan, "bb", "plan.bb")) {
+      r.only(*bb, "plan.bb", {"center_points", "replicates"});
+      r.integer(bb, "center_points", "plan.bb.center_points", spec.bb.center_points, 1, 10);
+      r.integer(bb, "replicates", "plan.bb.replicates", spec.bb.replicates, 1, 5);
+    }
+    if (const json* so = r.object(*plan, "solve", "plan.solve")) {
+      r.only(*so, "plan.solve", {"preference", "starts"});
+      r.choice(so, "preference", "plan.solve.preference", spec.solve.preference, {"nearest_center", "desirability"});
+      r.integer(so, "starts", "plan.solve.starts", spec.solve.starts, 1, 1000);
+    }
+    if (const json* v = r.object(*plan, "verify", "plan.verify")) {
+      r.only(*v, "plan.verify", {"replicates", "max_attempts", "alpha"});
+      r.integer(v, "replicates", "plan.verify.replicates", spec.verify.replicates, 2, 50);
+      r.integer(v, "max_attempts", "plan.verify.max_attempts", spec.verify.max_attempts, 1, 5);
+      r.number(v, "alpha", "plan.verify.alpha", spec.verify.alpha, 1e-4, 0.5);
+    }
+  }
+  if (const json* e = r.object(body, "execution", "execution")) {
+    r.only(*e, "execution", {"executor", "time_limit_s", "retries"});
+    r.choice(e, "executor", "execution.executor", spec.execution.executor, {"local"});
+    r.number(e, "time_limit_s", "execution.time_limit_s", spec.execution.time_limit_s, 1.0, 86400.0);
+    r.integer(e, "retries", "execution.retries", spec.execution.retries, 0, 10);
+  }
+  if (static_cast<int>(spec.factors.size()) > spec.pb.runs - 1)
+    r.error("factors", std::to_string(spec.factors.size()) + " factors need a screening design of more than " +
+                           std::to_string(spec.pb.runs) + " runs (plan.pb.runs)");
+  if (static_cast<int>(spec.factors.size()) < 2) r.error("factors", "at least 2 factors are needed");
+  for (const auto& f : spec.factors)
+    if (spec.fixed.count(f.parameter)) r.error("fixed." + f.parameter, "is also a factor; it cannot be fixed");
+  if (!errors.empty()) return errors;
+  return spec;
+}
+
+json to_json(const CampaignSpec& s) {
+  json factors = json::array();
+  for (const auto& f : s.factors)
+    factors.push_back({{"parameter", f.parameter}, {"symbol", f.symbol}, {"low", f.low}, {"high", f.high},
+                       {"log_scale", f.log_scale}});
+  return {{"name", s.name},
+          {"rig", s.rig},
+          {"preset", s.preset},
+          {"seed", s.seed},
+          {"factors", factors},
+          {"fixed", s.fixed},
+          {"target", {{"aor_mean_deg", s.target.mean_deg}, {"aor_sd_deg", s.target.sd_deg}, {"replicates", s.target.replicates}}},
+          {"plan",
+           {{"pb", {{"runs", s.pb.runs}, {"center_points", s.pb.center_points}, {"replicates", s.pb.replicates},
+                    {"max_factors", s.pb.max_factors}, {"alpha", s.pb.alpha}}},
+            {"sa", {{"steps", s.sa.steps}, {"replicates", s.sa.replicates}, {"step_coded", s.sa.step_coded}, {"rule", s.sa.rule}}},
+            {"bb", {{"center_points", s.bb.center_points}, {"replicates", s.bb.replicates}}},
+            {"solve", {{"preference", s.solve.preference}, {"starts", s.solve.starts}}},
+            {"verify", {{"replicates", s.verify.replicates}, {"max_attempts", s.verify.max_attempts}, {"alpha", s.verify.alpha}}}}},
+          {"execution", {{"executor", s.execution.executor}, {"time_limit_s", s.execution.time_limit_s}, {"retries", s.execution.retries}}}};
+}
+
+json parameter_set(const CampaignSpec& spec, const std::map<std::string, double>& factor_values) {
+  json p = json::object();
+  const core::SoilParameters table6;
+  for (const auto& info : parameter_table()) p[std::string(info.name)] = table6.*(info.field);
+  for (const auto& [k, v] : spec.fixed) p[k] = v;
+  for (const auto& [k, v] : factor_values) p[k] = v;
+  return p;
+}
+
+}  // namespace soilcal::service

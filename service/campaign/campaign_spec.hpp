@@ -1,0 +1,73 @@
+#pragma once
+/// A calibration campaign as the user submits it (JSON), with the paper's plan as defaults and
+/// every number overridable. Parsing validates every field and reports all problems at once.
+
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace soilcal::service {
+
+struct FactorSpec {
+  std::string parameter;  ///< catalogue name, e.g. "soil_soil_static_friction"
+  std::string symbol;     ///< short name in model terms (Table 1 letter by default)
+  double low = 0, high = 0;
+  bool log_scale = false;
+};
+
+struct CampaignSpec {
+  std::string name = "campaign";
+  std::string rig = "aor";
+  std::string preset = "quick";
+  std::uint64_t seed = 1;
+  std::vector<FactorSpec> factors;     ///< default: the paper's Table 1
+  std::map<std::string, double> fixed; ///< values of parameters that are not factors (default Table 6)
+  struct Target {
+    double mean_deg = 44.32, sd_deg = 2.001;
+    int replicates = 5;  ///< physical repetitions behind mean and sd
+  } target;
+  struct Screening {
+    int runs = 12, center_points = 1, replicates = 1, max_factors = 3;
+    double alpha = 0.05;
+  } pb;
+  struct Path {
+    int steps = 5, replicates = 3;
+    double step_coded = 0.5;
+    std::string rule = "sign";  ///< sign (the paper's Table 3) or proportional
+  } sa;
+  struct Surface {
+    int center_points = 5, replicates = 1;
+  } bb;
+  struct Solve {
+    std::string preference = "nearest_center";  ///< or desirability
+    int starts = 40;
+  } solve;
+  struct Verify {
+    int replicates = 5, max_attempts = 2;
+    double alpha = 0.05;
+  } verify;
+  struct Execution {
+    std::string executor = "local";
+    double time_limit_s = 900;  ///< per run
+    int retries = 2;            ///< per run, each with a new seed
+  } execution;
+};
+
+struct FieldError {
+  std::string field, problem;
+};
+
+/// Parses and validates; on failure returns every problem found, each naming its field
+/// ("plan.pb.runs") and the allowed values.
+std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const nlohmann::json& body);
+
+/// The normalised spec with every default filled in (what is stored and shown).
+nlohmann::json to_json(const CampaignSpec& spec);
+
+/// The full parameter set for given factor values: fixed values, then Table 6 for the rest.
+nlohmann::json parameter_set(const CampaignSpec& spec, const std::map<std::string, double>& factor_values);
+
+}  // namespace soilcal::service

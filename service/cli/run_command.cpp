@@ -1,0 +1,79 @@
+#include "service/cli/run_command.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+#include "core/rigs/presets.hpp"
+#include "service/cli/arguments.hpp"
+#include "service/exec/point_job.hpp"
+#include "service/json/rig_json.hpp"
+
+namespace soilcal::service {
+using nlohmann::json;
+
+namespace {
+
+json read_json_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(what + ": cannot read '" + path + "'");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(what + ": '" + path + "' is not valid JSON: " + e.what());
+  }
+}
+
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
+    out << text;
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
+  const Arguments args(argv, {"preset", "params", "seed", "svg", "vtk"}, {"points", "describe"});
+  if (args.positionals().size() != 1 || args.positionals()[0] != "aor")
+    throw std::invalid_argument("run: which rig? (available: aor)");
+  const core::SoilParameters params =
+      args.value("params") ? soil_parameters_from_json(read_json_file(*args.value("params"), "--params")) : core::SoilParameters{};
+  const core::AorSpec spec = core::aor_preset(core::preset_from_name(args.value_or("preset", "quick")));
+  const core::PresetReport report = core::describe_aor(spec, params);
+  std::cerr << "soilcal: " << report.notes << std::endl;
+  if (args.has("describe")) {
+    out << json{{"preset", report.preset}, {"particles", report.particles}, {"mean_radius_m", report.mean_radius_m},
+                {"time_step_s", report.time_step_s}, {"rayleigh_time_step_s", report.rayleigh_time_step_s},
+                {"steps_estimate", report.steps_estimate}, {"expected_wall_s", report.expected_wall_s},
+                {"surface_energy_scale", report.surface_energy_scale}}
+               .dump(2)
+        << '\n';
+    return 0;
+  }
+  const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, (1L << 62)));
+  core::RunControl control;
+  control.progress = [](std::string_view phase, double f) {
+    std::cerr << "\r" << phase << " " << static_cast<int>(100 * f) << "%   " << std::flush;
+  };
+  const core::AorResult r = core::run_aor(spec, params, seed, control);
+  std::cerr << '\n';
+  out << to_json(r, args.has("points")).dump(2) << '\n';
+  return r.ok ? 0 : 3;
+}
+
+int run_point_command(const std::vector<std::string>& argv) {
+  const Arguments args(argv, {"spec", "out"}, {});
+  if (!args.value("spec") || !args.value("out")) throw std::invalid_argument("run-point: --spec and --out are required");
+  const PointJob job = point_job_from_json(read_json_file(*args.value("spec"), "--spec"));
+  const std::atomic<bool> never{false};
+  const PointResult r = run_point(job, {}, never);
+  write_atomically(*args.value("out"), to_json(r).dump());
+  return r.ok ? 0 : 3;
+}
+
+}  // namespace soilcal::service

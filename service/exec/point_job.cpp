@@ -1,0 +1,73 @@
+#include "service/exec/point_job.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "core/rigs/presets.hpp"
+#include "service/json/rig_json.hpp"
+
+namespace soilcal::service {
+using nlohmann::json;
+
+json to_json(const PointJob& j) {
+  return {{"run_id", j.run_id}, {"campaign_id", j.campaign_id}, {"rig", j.rig}, {"preset", j.preset},
+          {"parameters", j.parameters}, {"seed", j.seed}, {"time_limit_s", j.time_limit_s}};
+}
+
+PointJob point_job_from_json(const json& j) {
+  PointJob p;
+  try {
+    p.run_id = j.value("run_id", std::int64_t{0});
+    p.campaign_id = j.value("campaign_id", std::int64_t{0});
+    p.rig = j.value("rig", std::string("aor"));
+    p.preset = j.value("preset", std::string("quick"));
+    p.parameters = j.value("parameters", json::object());
+    p.seed = j.value("seed", std::uint64_t{1});
+    p.time_limit_s = j.value("time_limit_s", 900.0);
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(std::string("point spec: ") + e.what());
+  }
+  return p;
+}
+
+json to_json(const PointResult& r) {
+  return {{"run_id", r.run_id}, {"ok", r.ok}, {"response", r.response}, {"result", r.result},
+          {"error", r.error}, {"wall_s", r.wall_s}};
+}
+
+PointResult point_result_from_json(const json& j) {
+  PointResult r;
+  r.run_id = j.at("run_id").get<std::int64_t>();
+  r.ok = j.at("ok").get<bool>();
+  r.response = j.value("response", 0.0);
+  r.result = j.value("result", json::object());
+  r.error = j.value("error", std::string());
+  r.wall_s = j.value("wall_s", 0.0);
+  return r;
+}
+
+PointResult run_point(const PointJob& job, const ProgressSink& progress, const std::atomic<bool>& cancel) {
+  PointResult out;
+  out.run_id = job.run_id;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    if (job.rig != "aor") throw std::invalid_argument("rig '" + job.rig + "' is not available (allowed: aor)");
+    const core::SoilParameters params = soil_parameters_from_json(job.parameters);
+    const core::AorSpec spec = core::aor_preset(core::preset_from_name(job.preset));
+    core::RunControl control;
+    control.cancel = &cancel;
+    if (progress) control.progress = [&](std::string_view phase, double f) { progress(f, std::string(phase)); };
+    const core::AorResult r = core::run_aor(spec, params, job.seed, control);
+    out.result = to_json(r);
+    out.ok = r.ok;
+    out.response = r.aor_deg;
+    if (!r.ok) out.error = r.cancelled ? "cancelled" : r.error;
+  } catch (const std::exception& e) {
+    out.ok = false;
+    out.error = e.what();
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace soilcal::service

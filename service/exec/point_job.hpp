@@ -1,0 +1,42 @@
+#pragma once
+/// One simulation of a design point, as an executor runs it, and what comes back.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace soilcal::service {
+
+struct PointJob {
+  std::int64_t run_id = 0, campaign_id = 0;
+  std::string rig = "aor", preset = "quick";
+  nlohmann::json parameters = nlohmann::json::object();  ///< complete parameter set (paper names)
+  std::uint64_t seed = 1;
+  double time_limit_s = 900;
+};
+
+struct PointResult {
+  std::int64_t run_id = 0;
+  bool ok = false;
+  double response = 0;  ///< the campaign's response (AoR in degrees for the aor rig)
+  nlohmann::json result = nlohmann::json::object();
+  std::string error;
+  double wall_s = 0;
+};
+
+/// Progress of a running job: fraction in [0, 1] and the phase name.
+using ProgressSink = std::function<void(double fraction, const std::string& phase)>;
+
+nlohmann::json to_json(const PointJob& job);
+/// Throws std::invalid_argument naming the field on malformed input.
+PointJob point_job_from_json(const nlohmann::json& j);
+nlohmann::json to_json(const PointResult& result);
+PointResult point_result_from_json(const nlohmann::json& j);
+
+/// Runs the job's rig in this thread. Never throws: failures come back as ok = false with the
+/// error (bad parameters, a diverging simulation, cancellation, the time limit).
+PointResult run_point(const PointJob& job, const ProgressSink& progress, const std::atomic<bool>& cancel);
+
+}  // namespace soilcal::service

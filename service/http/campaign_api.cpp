@@ -1,0 +1,205 @@
+#include "service/http/campaign_api.hpp"
+
+#include "service/campaign/campaign_spec.hpp"
+#include "service/pipeline/progress.hpp"
+#include "store/schema.hpp"
+
+namespace soilcal::service {
+using nlohmann::json;
+
+json error_body(const std::string& code, const std::string& message, const std::optional<std::string>& field,
+                const json& details) {
+  json e{{"code", code}, {"message", message}};
+  if (field) e["field"] = *field;
+  if (!details.is_null()) e["details"] = details;
+  return {{"error", e}};
+}
+
+namespace {
+
+std::int64_t id_param(const ApiRequest& req) {
+  const std::string& s = req.path_params.at("id");
+  std::size_t used = 0;
+  long long id = 0;
+  try {
+    id = std::stoll(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size() || id <= 0)
+    throw ApiError(400, "bad_request", "campaign id must be a positive integer", "id");
+  return id;
+}
+
+json parse_or_null(const std::optional<std::string>& s) { return s ? json::parse(*s) : json(nullptr); }
+
+}  // namespace
+
+CampaignApi::CampaignApi(const std::string& db_path, std::function<void()> wake, int workers)
+    : db_(store::open_store(db_path)), store_(db_), wake_(std::move(wake)), workers_(workers), started_at_(store::now_s()) {}
+
+store::CampaignRecord CampaignApi::campaign_or_404(const ApiRequest& req) {
+  const std::int64_t id = id_param(req);
+  auto c = store_.campaign(id);
+  if (!c) throw ApiError(404, "not_found", "no campaign " + std::to_string(id), "id");
+  return *c;
+}
+
+json CampaignApi::summary(const store::CampaignRecord& c) {
+  const auto parsed = parse_campaign_spec(json::parse(c.spec_json));
+  const CampaignSpec& spec = std::get<CampaignSpec>(parsed);
+  const CampaignProgress p = campaign_progress(spec, c, store_, workers_);
+  return {{"id", c.id},
+          {"name", c.name},
+          {"state", c.state},
+          {"current_stage", c.current_stage ? json(*c.current_stage) : json(nullptr)},
+          {"progress", p.fraction},
+          {"eta_s", p.eta_s ? json(*p.eta_s) : json(nullptr)},
+          {"runs_finished", p.runs_finished},
+          {"runs_planned", p.runs_planned},
+          {"stages", p.stages},
+          {"error", c.error ? json(*c.error) : json(nullptr)},
+          {"created_at", c.created_at},
+          {"updated_at", c.updated_at}};
+}
+
+ApiResponse CampaignApi::create_campaign(const ApiRequest& req) {
+  json body;
+  try {
+    body = req.body.empty() ? json::object() : json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    throw ApiError(400, "bad_json", std::string("the body is not valid JSON: ") + e.what());
+  }
+  const auto parsed = parse_campaign_spec(body);
+  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) {
+    json list = json::array();
+    for (const auto& e : *errors) list.push_back({{"field", e.field}, {"problem", e.problem}});
+    throw ApiError(422, "invalid_spec", std::to_string(errors->size()) + " problem(s) in the campaign spec",
+                   errors->front().field, list);
+  }
+  const CampaignSpec& spec = std::get<CampaignSpec>(parsed);
+  std::int64_t id;
+  {
+    std::lock_guard lock(mutex_);
+    id = store_.create_campaign(spec.name, to_json(spec).dump());
+  }
+  wake_();
+  ApiResponse r{201, {{"id", id}, {"state", "queued"}, {"spec", to_json(spec)}}, {}};
+  r.headers["Location"] = "/api/campaigns/" + std::to_string(id);
+  return r;
+}
+
+ApiResponse CampaignApi::list_campaigns(const ApiRequest&) {
+  std::lock_guard lock(mutex_);
+  json list = json::array();
+  for (const auto& c : store_.campaigns()) list.push_back(summary(c));
+  return {200, {{"campaigns", list}}, {}};
+}
+
+ApiResponse CampaignApi::get_campaign(const ApiRequest& req) {
+  std::lock_guard lock(mutex_);
+  const auto c = campaign_or_404(req);
+  json j = summary(c);
+  j["spec"] = json::parse(c.spec_json);
+  json events = json::array();
+  for (const auto& e : store_.events(c.id, 50)) events.push_back({{"at", e.at}, {"kind", e.kind}, {"message", e.message}});
+  j["events"] = events;
+  return {200, j, {}};
+}
+
+ApiResponse CampaignApi::get_points(const ApiRequest& req) {
+  std::lock_guard lock(mutex_);
+  const auto c = campaign_or_404(req);
+  json runs = json::array();
+  for (const auto& r : store_.runs_of_campaign(c.id))
+    runs.push_back({{"run_id", r.id}, {"stage", r.stage_name}, {"point", r.point_index}, {"replicate", r.replicate},
+                    {"seed", r.seed}, {"status", r.status}, {"attempts", r.attempts}, {"progress", r.progress},
+                    {"phase", r.phase ? json(*r.phase) : json(nullptr)},
+                    {"response", r.response ? json(*r.response) : json(nullptr)},
+                    {"wall_s", r.wall_s ? json(*r.wall_s) : json(nullptr)},
+                    {"error", r.error ? json(*r.error) : json(nullptr)}, {"coded", json::parse(r.coded_json)},
+                    {"parameters", json::parse(r.params_json)}});
+  return {200, {{"campaign_id", c.id}, {"points", runs}}, {}};
+}
+
+ApiResponse CampaignApi::get_stage(const ApiRequest& req) {
+  std::lock_guard lock(mutex_);
+  const auto c = campaign_or_404(req);
+  const std::string& name = req.path_params.at("stage");
+  const auto s = store_.stage(c.id, name);
+  if (!s) {
+    std::string have;
+    for (const auto& st : store_.stages(c.id)) have += (have.empty() ? "" : ", ") + st.name;
+    throw ApiError(404, "not_found", "campaign " + std::to_string(c.id) + " has no stage '" + name + "' (has: " +
+                                         (have.empty() ? "none yet" : have) + ")", "stage");
+  }
+  json results = json::array();
+  for (const auto& r : store_.runs_of_stage(s->id))
+    results.push_back({{"run_id", r.id}, {"point", r.point_index}, {"replicate", r.replicate}, {"status", r.status},
+                       {"response", r.response ? json(*r.response) : json(nullptr)}, {"coded", json::parse(r.coded_json)}});
+  return {200,
+          {{"campaign_id", c.id}, {"name", s->name}, {"state", s->state}, {"design", json::parse(s->design_json)},
+           {"results", results}, {"analysis", s->analysis_json.empty() ? json(nullptr) : json::parse(s->analysis_json)},
+           {"started_at", s->started_at}, {"finished_at", s->finished_at ? json(*s->finished_at) : json(nullptr)}},
+          {}};
+}
+
+ApiResponse CampaignApi::get_parameters(const ApiRequest& req) {
+  std::lock_guard lock(mutex_);
+  const auto c = campaign_or_404(req);
+  if (!c.result_json)
+    throw ApiError(409, "not_ready", "campaign " + std::to_string(c.id) + " has no fitted parameter set yet (state: " +
+                                         c.state + ")");
+  return {200, json::parse(*c.result_json), {}};
+}
+
+ApiResponse CampaignApi::get_run(const ApiRequest& req) {
+  std::lock_guard lock(mutex_);
+  const auto c = campaign_or_404(req);
+  const std::string& s = req.path_params.at("run");
+  std::int64_t run_id = 0;
+  try {
+    run_id = std::stoll(s);
+  } catch (const std::exception&) {
+    throw ApiError(400, "bad_request", "run id must be an integer", "run");
+  }
+  const auto r = store_.run(run_id);
+  if (!r || r->campaign_id != c.id) throw ApiError(404, "not_found", "no run " + s + " in campaign " + std::to_string(c.id), "run");
+  return {200,
+          {{"run_id", r->id}, {"stage", r->stage_name}, {"point", r->point_index}, {"status", r->status},
+           {"response", r->response ? json(*r->response) : json(nullptr)}, {"result", parse_or_null(r->result_json)},
+           {"parameters", json::parse(r->params_json)}, {"seed", r->seed}},
+          {}};
+}
+
+ApiResponse CampaignApi::cancel_campaign(const ApiRequest& req) {
+  std::lock_guard lock(mutex_);
+  const auto c = campaign_or_404(req);
+  if (c.state == "done" || c.state == "failed" || c.state == "cancelled")
+    throw ApiError(409, "finished", "campaign " + std::to_string(c.id) + " is already " + c.state);
+  store_.set_campaign_state(c.id, "cancelled", c.current_stage);
+  const int runs = store_.cancel_runs(c.id);
+  wake_();
+  return {200, {{"id", c.id}, {"state", "cancelled"}, {"runs_cancelled", runs}}, {}};
+}
+
+ApiResponse CampaignApi::delete_campaign(const ApiRequest& req) {
+  std::lock_guard lock(mutex_);
+  const auto c = campaign_or_404(req);
+  if (c.state == "running" || c.state == "queued") store_.cancel_runs(c.id);
+  store_.delete_campaign(c.id);
+  wake_();
+  return {204, nullptr, {}};
+}
+
+ApiResponse CampaignApi::health(const ApiRequest&) {
+  std::lock_guard lock(mutex_);
+  return {200, {{"status", "ok"}, {"workers", workers_}, {"uptime_s", store::now_s() - started_at_},
+                {"campaigns", store_.campaigns().size()}}, {}};
+}
+
+ApiResponse CampaignApi::defaults(const ApiRequest&) {
+  return {200, to_json(std::get<CampaignSpec>(parse_campaign_spec(json::object()))), {}};
+}
+
+}  // namespace soilcal::service

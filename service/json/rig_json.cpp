@@ -1,0 +1,65 @@
+#include "service/json/rig_json.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace soilcal::service {
+using nlohmann::json;
+
+core::SoilParameters soil_parameters_from_json(const json& j) {
+  if (!j.is_object()) throw std::invalid_argument("parameters: must be an object of name: value");
+  core::SoilParameters p;
+  for (const auto& [name, value] : j.items()) {
+    if (!value.is_number()) throw std::invalid_argument("parameters." + name + ": must be a number");
+    core::set_parameter(p, name, value.get<double>());  // names the field and its range on error
+  }
+  p.validate();
+  return p;
+}
+
+json to_json(const core::SoilParameters& p) {
+  json j = json::object();
+  for (const auto& info : core::parameter_table()) j[std::string(info.name)] = p.*(info.field);
+  return j;
+}
+
+namespace {
+json optional_list(const std::vector<std::optional<double>>& v) {
+  json a = json::array();
+  for (const auto& x : v) a.push_back(x ? json(*x) : json(nullptr));
+  return a;
+}
+double round_to(double v, double unit) { return std::round(v / unit) * unit; }
+}  // namespace
+
+json to_json(const core::AorResult& r, bool heap_points) {
+  json j{{"ok", r.ok},
+         {"preset", r.preset},
+         {"seed", r.seed},
+         {"aor_deg", r.aor_deg},
+         {"aor_sd_deg", r.aor_sd_deg},
+         {"sectors_deg", optional_list(r.sectors_deg)},
+         {"silhouette_deg", r.silhouette_deg},
+         {"silhouette_flanks_deg", optional_list(r.silhouette_flanks_deg)},
+         {"heap_height_m", r.heap_height_m},
+         {"base_radius_m", r.base_radius_m},
+         {"particles", r.particles},
+         {"mass_kg", r.mass_kg},
+         {"sim_time_s", r.sim_time_s},
+         {"wall_s", r.wall_s},
+         {"steps", r.steps},
+         {"time_step_s", r.time_step_s},
+         {"rayleigh_time_step_s", r.rayleigh_time_step_s},
+         {"settled", r.final_settled}};
+  if (!r.ok) j["error"] = r.error;
+  if (heap_points) {
+    json pts = json::array();
+    for (std::size_t i = 0; i < r.positions_m.size(); ++i)
+      pts.push_back({round_to(1e3 * r.positions_m[i].x, 0.1), round_to(1e3 * r.positions_m[i].y, 0.1),
+                     round_to(1e3 * r.positions_m[i].z, 0.1), round_to(1e3 * r.radii_m[i], 0.01)});
+    j["heap_points_mm"] = pts;  // x, y, z, radius
+  }
+  return j;
+}
+
+}  // namespace soilcal::service

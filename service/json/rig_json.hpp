@@ -1,0 +1,19 @@
+#pragma once
+/// JSON views of rig inputs and results (parameter sets by the paper's names).
+
+#include <nlohmann/json.hpp>
+
+#include "core/rigs/aor_rig.hpp"
+
+namespace soilcal::service {
+
+/// Reads a parameter set {"soil_soil_static_friction": 0.6, ...}; missing names keep Table 6
+/// values. Throws std::invalid_argument naming an unknown field or a value out of range.
+core::SoilParameters soil_parameters_from_json(const nlohmann::json& j);
+nlohmann::json to_json(const core::SoilParameters& p);
+
+/// The AoR result: aor_deg, aor_sd_deg, sectors_deg, silhouette, heap size, particles, times;
+/// with `heap_points` the final particle centres and radii (mm, rounded) for pictures.
+nlohmann::json to_json(const core::AorResult& r, bool heap_points = true);
+
+}  // namespace soilcal::service

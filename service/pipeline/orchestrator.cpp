@@ -1,0 +1,204 @@
+#include "service/pipeline/orchestrator.hpp"
+
+#include <chrono>
+
+#include "service/pipeline/stage_plan.hpp"
+#include "store/schema.hpp"
+
+namespace soilcal::service {
+using nlohmann::json;
+
+Orchestrator::Orchestrator(const std::string& db_path, Executor& executor)
+    : db_(store::open_store(db_path)), store_(db_), executor_(executor) {
+  const int requeued = store_.requeue_in_flight();
+  (void)requeued;
+}
+
+Orchestrator::~Orchestrator() { stop(); }
+
+void Orchestrator::start() {
+  thread_ = std::thread([this] {
+    while (!stopping_) {
+      tick();
+      std::unique_lock lock(mutex_);
+      wake_.wait_for(lock, std::chrono::milliseconds(100), [&] { return woken_ || stopping_.load(); });
+      woken_ = false;
+    }
+  });
+}
+
+void Orchestrator::stop() {
+  stopping_ = true;
+  wake();
+  if (thread_.joinable()) thread_.join();
+}
+
+void Orchestrator::wake() {
+  {
+    std::lock_guard lock(mutex_);
+    woken_ = true;
+  }
+  wake_.notify_all();
+}
+
+void Orchestrator::tick() {
+  start_queued_campaigns();
+  collect();
+  for (const auto& c : store_.campaigns_in("running")) advance(c);
+  dispatch();
+}
+
+void Orchestrator::start_queued_campaigns() {
+  for (const auto& c : store_.campaigns_in("queued")) store_.set_campaign_state(c.id, "running", std::nullopt);
+}
+
+void Orchestrator::dispatch() {
+  // Cancelled or deleted campaigns: stop their jobs.
+  for (const auto& [run_id, campaign_id] : in_flight_) {
+    const auto c = store_.campaign(campaign_id);
+    if (!c || c->state != "running") executor_.cancel(run_id);
+  }
+  int slots = executor_.free_slots();
+  if (slots <= 0) return;
+  std::map<std::int64_t, CampaignSpec> specs;
+  for (const auto& run : store_.queued_runs(slots)) {
+    if (!specs.count(run.campaign_id)) {
+      const auto c = store_.campaign(run.campaign_id);
+      specs.emplace(run.campaign_id, std::get<CampaignSpec>(parse_campaign_spec(json::parse(c->spec_json))));
+    }
+    const CampaignSpec& spec = specs.at(run.campaign_id);
+    if (!store_.start_run(run.id)) continue;
+    PointJob job;
+    job.run_id = run.id;
+    job.campaign_id = run.campaign_id;
+    job.rig = spec.rig;
+    job.preset = spec.preset;
+    job.parameters = json::parse(run.params_json);
+    job.seed = static_cast<std::uint64_t>(run.seed);
+    job.time_limit_s = spec.execution.time_limit_s;
+    in_flight_[run.id] = run.campaign_id;
+    executor_.submit(std::move(job));
+  }
+}
+
+void Orchestrator::collect() {
+  for (const auto& p : executor_.take_progress()) store_.set_progress(p.run_id, p.fraction, p.phase);
+  for (const auto& r : executor_.take_results()) {
+    in_flight_.erase(r.run_id);
+    if (r.ok) {
+      store_.finish_run(r.run_id, r.response, r.result.dump(), r.wall_s);
+      continue;
+    }
+    const auto run = store_.run(r.run_id);
+    if (!run || run->status != "running") continue;  // cancelled meanwhile: nothing to record
+    const auto c = store_.campaign(run->campaign_id);
+    const auto parsed = parse_campaign_spec(json::parse(c->spec_json));
+    const int retries = std::get<CampaignSpec>(parsed).execution.retries;
+    store_.fail_run(r.run_id, r.error, static_cast<std::int64_t>(retry_seed(static_cast<std::uint64_t>(run->seed), run->attempts)),
+                    retries);
+  }
+}
+
+void Orchestrator::finish(const store::CampaignRecord& c, const std::string& state, const json& result,
+                          const std::optional<std::string>& error) {
+  if (!result.is_null()) store_.set_campaign_result(c.id, result.dump());
+  store_.set_campaign_state(c.id, state, c.current_stage, error);
+}
+
+void Orchestrator::advance(const store::CampaignRecord& c) {
+  const CampaignSpec spec = std::get<CampaignSpec>(parse_campaign_spec(json::parse(c.spec_json)));
+  try {
+    auto stages = store_.stages(c.id);
+    if (stages.empty()) {
+      const StagePlan plan = plan_screening(spec);
+      store_.create_stage(c.id, plan.name, plan.design.dump(), plan.points);
+      return;
+    }
+    store::StageRecord last = stages.back();
+    if (last.state == "running") {
+      const store::RunCounts counts = store_.run_counts(c.id, last.id);
+      if (counts.queued + counts.running > 0) return;
+      const auto runs = store_.runs_of_stage(last.id);
+      StageAnalysis a;
+      if (counts.failed > 0) {
+        a.failed = true;
+        a.message = "stage " + last.name + ": " + std::to_string(counts.failed) + " runs failed after retries";
+        json errors = json::array();
+        for (const auto& r : runs)
+          if (r.status == "failed") errors.push_back({{"run_id", r.id}, {"point", r.point_index}, {"error", r.error.value_or("")}});
+        a.analysis = {{"error", a.message}, {"failed_runs", errors}};
+      } else if (last.name == "pb") {
+        a = analyze_screening(spec, runs);
+      } else if (last.name == "sa") {
+        a = analyze_path(spec, runs, json::parse(last.design_json));
+      } else if (last.name == "bb") {
+        a = analyze_surface(spec, runs, json::parse(last.design_json));
+      } else {
+        a = analyze_verify(spec, runs);
+      }
+      store_.finish_stage(last.id, a.failed ? "failed" : "done", a.analysis.dump());
+      store_.add_event(c.id, a.failed ? "error" : "analysis", a.message);
+      if (a.failed) {
+        finish(c, "failed", nullptr, a.message);
+        return;
+      }
+      last.state = "done";
+      last.analysis_json = a.analysis.dump();
+    }
+    if (last.state != "done") return;
+    const json analysis = json::parse(last.analysis_json);
+    auto analysis_of = [&](const std::string& name) {
+      for (const auto& s : stages)
+        if (s.name == name) return json::parse(s.analysis_json);
+      throw std::runtime_error("stage " + name + " missing");
+    };
+    auto design_of = [&](const std::string& name) {
+      for (const auto& s : stages)
+        if (s.name == name) return json::parse(s.design_json);
+      throw std::runtime_error("stage " + name + " missing");
+    };
+    StagePlan next;
+    if (last.name == "pb") {
+      next = plan_path(spec, store_.runs_of_stage(last.id), analysis);
+    } else if (last.name == "sa") {
+      next = plan_surface(spec, json::parse(last.design_json), analysis, analysis_of("pb"));
+    } else if (last.name == "bb") {
+      std::vector<std::string> sols;
+      for (const auto& s : analysis.at("solutions")) sols.push_back(s.dump());
+      store_.save_solutions(c.id, sols);
+      next = plan_verify(spec, analysis, 1);
+    } else {  // verify, verify_2, ...
+      const int attempt = design_of(last.name).at("solution_rank").get<int>();
+      const json surface = analysis_of("bb");
+      const json solution = design_of(last.name).at("solution");
+      const bool passed = analysis.at("passed").get<bool>();
+      const bool more = attempt < spec.verify.max_attempts && attempt < static_cast<int>(surface.at("solutions").size());
+      if (!passed && more) {
+        store_.add_event(c.id, "verification", "solution " + std::to_string(attempt) + " failed verification; trying solution " +
+                                                   std::to_string(attempt + 1));
+        next = plan_verify(spec, surface, attempt + 1);
+      } else {
+        json result = {{"parameters", solution.at("parameters")},
+                       {"calibrated", solution.at("values")},
+                       {"verified", passed},
+                       {"verification", analysis},
+                       {"solution_rank", attempt},
+                       {"predicted", solution.at("predicted")},
+                       {"prediction_interval", {solution.at("pi_low"), solution.at("pi_high")}},
+                       {"provenance",
+                        {{"campaign_id", c.id}, {"campaign", spec.name}, {"rig", spec.rig}, {"preset", spec.preset},
+                         {"seed", spec.seed}, {"screened_factors", analysis_of("pb").at("selected")},
+                         {"surface_r2", surface.at("r2")}, {"target_aor_deg", spec.target.mean_deg},
+                         {"method", "Plackett-Burman -> steepest path -> Box-Behnken -> NLopt solve -> verification"}}}};
+        if (!passed) result["note"] = "no solution passed verification; this is the last one tried";
+        finish(c, "done", result, std::nullopt);
+        return;
+      }
+    }
+    store_.create_stage(c.id, next.name, next.design.dump(), next.points);
+  } catch (const std::exception& e) {
+    finish(c, "failed", nullptr, std::string("pipeline error: ") + e.what());
+  }
+}
+
+}  // namespace soilcal::service

@@ -1,0 +1,51 @@
+#pragma once
+/// The campaign state machine: starts queued campaigns, hands queued runs to the executor,
+/// records their results, and when a stage's runs are all finished analyses it and plans the
+/// next stage (PB -> SA -> BB -> verify [-> verify_2 ...]). All state is in SQLite, so after a
+/// crash a new orchestrator continues where the old one stopped: in-flight runs are queued again,
+/// finished runs are never run twice.
+
+#include <atomic>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "service/exec/executor.hpp"
+#include "store/campaign_store.hpp"
+
+namespace soilcal::service {
+
+class Orchestrator {
+ public:
+  /// Opens its own connection to `db_path` (one connection per thread).
+  Orchestrator(const std::string& db_path, Executor& executor);
+  ~Orchestrator();
+
+  void start();  ///< runs the loop in a background thread
+  void stop();
+  void wake();   ///< something changed (a new campaign, a cancel): look now
+  /// One pass of the loop (public for tests that drive it by hand).
+  void tick();
+
+ private:
+  void start_queued_campaigns();
+  void dispatch();
+  void collect();
+  void advance(const store::CampaignRecord& campaign);
+  void finish(const store::CampaignRecord& campaign, const std::string& state, const nlohmann::json& result,
+              const std::optional<std::string>& error);
+
+  store::Database db_;
+  store::CampaignStore store_;
+  Executor& executor_;
+  std::map<std::int64_t, std::int64_t> in_flight_;  // run id -> campaign id
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool woken_ = false;
+  std::atomic<bool> stopping_{false};
+  std::thread thread_;
+};
+
+}  // namespace soilcal::service

@@ -1,0 +1,120 @@
+#pragma once
+/// Repository of campaigns and everything that belongs to one: stages, design points, runs,
+/// events and solutions. Every state change is one transaction. Domain structs in and out; JSON
+/// documents are stored as text and not interpreted here.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "store/database.hpp"
+
+namespace soilcal::store {
+
+struct CampaignRecord {
+  std::int64_t id = 0;
+  std::string name, spec_json, state;  ///< state: queued, running, done, failed, cancelled
+  std::optional<std::string> current_stage, result_json, error;
+  double created_at = 0, updated_at = 0;
+};
+
+struct StageRecord {
+  std::int64_t id = 0, campaign_id = 0;
+  std::string name;
+  int ordinal = 0;
+  std::string state;  ///< running, done, failed, cancelled
+  std::string design_json, analysis_json;
+  double started_at = 0;
+  std::optional<double> finished_at;
+};
+
+struct RunRecord {
+  std::int64_t id = 0, campaign_id = 0, point_id = 0, stage_id = 0;
+  int point_index = 0, replicate = 0;
+  std::int64_t seed = 0;
+  std::string status;  ///< queued, running, done, failed, cancelled
+  int attempts = 0;
+  std::optional<double> response, wall_s, started_at, finished_at;
+  std::optional<std::string> result_json, error, phase;
+  double progress = 0;
+  std::string coded_json, params_json;  ///< of the run's design point
+  std::string stage_name;
+};
+
+/// A design point to create with its replicate runs.
+struct NewPoint {
+  std::string coded_json, params_json;
+  std::vector<std::int64_t> replicate_seeds;
+};
+
+struct EventRecord {
+  std::int64_t id = 0;
+  double at = 0;
+  std::string kind, message;
+};
+
+struct RunCounts {
+  int queued = 0, running = 0, done = 0, failed = 0, cancelled = 0;
+  int total() const { return queued + running + done + failed + cancelled; }
+};
+
+class CampaignStore {
+ public:
+  explicit CampaignStore(Database& db) : db_(db) {}
+
+  std::int64_t create_campaign(const std::string& name, const std::string& spec_json);
+  std::optional<CampaignRecord> campaign(std::int64_t id);
+  std::vector<CampaignRecord> campaigns();
+  /// Campaigns in a state, oldest first.
+  std::vector<CampaignRecord> campaigns_in(const std::string& state);
+  void set_campaign_state(std::int64_t id, const std::string& state, const std::optional<std::string>& current_stage,
+                          const std::optional<std::string>& error = std::nullopt);
+  void set_campaign_result(std::int64_t id, const std::string& result_json);
+  /// Removes the campaign and everything that belongs to it; false if there was none.
+  bool delete_campaign(std::int64_t id);
+
+  void add_event(std::int64_t campaign_id, const std::string& kind, const std::string& message);
+  std::vector<EventRecord> events(std::int64_t campaign_id, int limit = 100);
+
+  /// Creates a stage with its points and queued runs in one transaction; returns the stage id.
+  std::int64_t create_stage(std::int64_t campaign_id, const std::string& name, const std::string& design_json,
+                            const std::vector<NewPoint>& points);
+  std::vector<StageRecord> stages(std::int64_t campaign_id);
+  std::optional<StageRecord> stage(std::int64_t campaign_id, const std::string& name);
+  void finish_stage(std::int64_t stage_id, const std::string& state, const std::string& analysis_json);
+
+  void save_solutions(std::int64_t campaign_id, const std::vector<std::string>& solution_json);
+  std::vector<std::string> solutions(std::int64_t campaign_id);
+
+  // ---- runs ----
+  /// Queued runs of running campaigns, oldest campaign first, at most `limit`.
+  std::vector<RunRecord> queued_runs(int limit);
+  std::vector<RunRecord> runs_of_stage(std::int64_t stage_id);
+  std::vector<RunRecord> runs_of_campaign(std::int64_t campaign_id);
+  std::optional<RunRecord> run(std::int64_t run_id);
+  /// queued -> running (attempts + 1); false if the run was not queued (cancelled meanwhile).
+  bool start_run(std::int64_t run_id);
+  /// running -> done; false (and no change) if the run was not running, so a result is never
+  /// recorded twice.
+  bool finish_run(std::int64_t run_id, double response, const std::string& result_json, double wall_s);
+  /// running -> queued with `new_seed` while attempts <= max_retries, else -> failed.
+  /// Returns the new status.
+  std::string fail_run(std::int64_t run_id, const std::string& error, std::int64_t new_seed, int max_retries);
+  void set_progress(std::int64_t run_id, double fraction, const std::string& phase);
+  /// After a restart: runs that were in flight are queued again. Returns how many.
+  int requeue_in_flight();
+  /// Cancels the queued and running runs of a campaign; returns how many.
+  int cancel_runs(std::int64_t campaign_id);
+  RunCounts run_counts(std::int64_t campaign_id, std::optional<std::int64_t> stage_id = std::nullopt);
+  /// Mean wall time of finished runs of the campaign (for the ETA).
+  std::optional<double> mean_run_wall_s(std::int64_t campaign_id);
+
+ private:
+  Database& db_;
+};
+
+/// Seconds since the Unix epoch (wall clock), as stored in *_at columns.
+double now_s();
+
+}  // namespace soilcal::store

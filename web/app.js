@@ -1,0 +1,217 @@
+// soilcal progress page: polls the REST API and draws with plotly.js (vendored from npm).
+"use strict";
+
+const state = { selected: null, defaults: null, drawn: {} };
+const $ = (sel) => document.querySelector(sel);
+
+async function api(path, options = {}) {
+  const res = await fetch(path, options);
+  const body = res.status === 204 ? null : await res.json();
+  if (!res.ok) throw Object.assign(new Error(body?.error?.message || res.statusText), { body, status: res.status });
+  return body;
+}
+
+function bar(fraction) {
+  const pct = Math.round(100 * (fraction || 0));
+  return `<span class="bar" data-progress="${pct}"><span style="width:${pct}%"></span></span> ${pct}%`;
+}
+
+function eta(seconds) {
+  if (seconds == null) return "";
+  return seconds > 90 ? `${Math.round(seconds / 60)} min` : `${Math.round(seconds)} s`;
+}
+
+// ---- submit form ----
+async function loadDefaults() {
+  state.defaults = await api("/api/defaults");
+  $("#campaign-form textarea[name=spec]").value = JSON.stringify(state.defaults, null, 2);
+}
+
+$("#campaign-form").addEventListener("submit", async (event) => {
+  event.preventDefault();
+  const form = event.target;
+  const errors = $("#form-errors");
+  errors.textContent = "";
+  let spec;
+  try {
+    spec = JSON.parse(form.spec.value || "{}");
+  } catch (e) {
+    errors.textContent = "The spec is not valid JSON: " + e.message;
+    return;
+  }
+  spec.name = form.name.value;
+  spec.preset = form.preset.value;
+  spec.seed = Number(form.seed.value);
+  spec.target = Object.assign(spec.target || {}, {
+    aor_mean_deg: Number(form.aor_mean_deg.value), aor_sd_deg: Number(form.aor_sd_deg.value) });
+  try {
+    const created = await api("/api/campaigns", { method: "POST", headers: { "Content-Type": "application/json" },
+                                                  body: JSON.stringify(spec) });
+    select(created.id);
+    refresh();
+  } catch (e) {
+    const details = e.body?.error?.details;
+    errors.textContent = details ? details.map((d) => `${d.field}: ${d.problem}`).join("\n") : e.message;
+  }
+});
+
+// ---- campaign list ----
+async function refreshList() {
+  const { campaigns } = await api("/api/campaigns");
+  $("#campaign-table tbody").innerHTML = campaigns.map((c) => `
+    <tr data-id="${c.id}" class="${c.id === state.selected ? "selected" : ""}">
+      <td>${c.id}</td><td>${escape(c.name)}</td><td class="state">${c.state}</td><td>${c.current_stage || ""}</td>
+      <td class="progress">${bar(c.progress)}</td><td>${eta(c.eta_s)}</td>
+      <td>${c.state === "running" || c.state === "queued" ? `<button data-cancel="${c.id}">cancel</button>` : ""}</td>
+    </tr>`).join("");
+}
+
+$("#campaign-table").addEventListener("click", async (event) => {
+  const cancel = event.target.dataset.cancel;
+  if (cancel) {
+    await api(`/api/campaigns/${cancel}/cancel`, { method: "POST" });
+    return refresh();
+  }
+  const row = event.target.closest("tr[data-id]");
+  if (row) select(Number(row.dataset.id));
+});
+
+function select(id) {
+  state.selected = id;
+  state.drawn = {};
+  state.heapRun = null;
+  $("#detail").hidden = false;
+  refresh();
+}
+
+// ---- one campaign ----
+async function refreshDetail() {
+  const id = state.selected;
+  if (!id) return;
+  const c = await api(`/api/campaigns/${id}`);
+  $("#detail-title").textContent = `Campaign ${c.id}: ${c.name} — ${c.state}`;
+  $("#stage-bars").innerHTML = `<div class="stage"><b>overall</b> <span id="overall-progress">${bar(c.progress)}</span></div>` +
+    c.stages.map((s) => `<div class="stage">${s.name} (${s.state}) ${bar(s.fraction)}</div>`).join("");
+  $("#events").innerHTML = c.events.slice(0, 12).map((e) => `<li>${new Date(e.at * 1000).toLocaleTimeString()} ${escape(e.message)}</li>`).join("");
+
+  const { points } = await api(`/api/campaigns/${id}/points`);
+  $("#points-table tbody").innerHTML = points.map((p) => `
+    <tr data-run="${p.run_id}"><td>${p.run_id}</td><td>${p.stage}</td><td>${p.point}</td><td>${p.replicate}</td>
+      <td>${p.status}${p.error ? " — " + escape(p.error) : ""}</td><td>${p.status === "running" ? bar(p.progress) + " " + (p.phase || "") : ""}</td>
+      <td>${p.response == null ? "" : p.response.toFixed(2)}</td><td>${p.wall_s == null ? "" : p.wall_s.toFixed(1)}</td></tr>`).join("");
+
+  for (const s of c.stages) {
+    if (s.state === "planned") continue;
+    const key = `${s.name}:${s.state}:${s.finished}`;
+    if (state.drawn[s.name] === key) continue;
+    const stage = await api(`/api/campaigns/${id}/stages/${s.name}`);
+    drawStage(stage, c);
+    state.drawn[s.name] = key;
+  }
+  const lastDone = points.filter((p) => p.status === "done").pop();
+  const heapRun = state.pinnedRun || lastDone?.run_id;
+  if (heapRun && heapRun !== state.heapRun) {
+    state.heapRun = heapRun;
+    drawHeap(await api(`/api/campaigns/${id}/runs/${heapRun}`));
+  }
+  if (c.state === "done") {
+    const p = await api(`/api/campaigns/${id}/parameters`);
+    const v = p.verification;
+    $("#result").innerHTML = `<p class="${p.verified ? "ok" : "bad"}">Verification ${p.verified ? "passed" : "failed"}:
+      ${v.mean.toFixed(2)} &plusmn; ${v.sd.toFixed(2)} deg against ${v.target_mean} &plusmn; ${v.target_sd}
+      (Welch p = ${v.p.toFixed(3)}). <a href="/api/campaigns/${id}/parameters">parameters JSON</a></p>
+      <pre>${escape(JSON.stringify(p.calibrated, null, 2))}</pre>`;
+  } else if (c.state === "failed") {
+    $("#result").innerHTML = `<p class="bad">${escape(c.error || "failed")}</p>`;
+  } else {
+    $("#result").innerHTML = "";
+  }
+}
+
+$("#points-table").addEventListener("click", (event) => {
+  const row = event.target.closest("tr[data-run]");
+  if (row) { state.pinnedRun = Number(row.dataset.run); state.heapRun = null; refreshDetail(); }
+});
+
+const layout = (title, x, y, extra = {}) => Object.assign({
+  margin: { l: 50, r: 10, t: 30, b: 45 }, title: { text: title, font: { size: 13 } },
+  xaxis: { title: { text: x } }, yaxis: { title: { text: y } }, showlegend: false }, extra);
+const plot = (id, traces, lay) => Plotly.react(id, traces, lay, { displayModeBar: false, responsive: true });
+
+function drawStage(stage, campaign) {
+  const a = stage.analysis;
+  if (!a || a.error) return;
+  const target = campaign.spec.target.aor_mean_deg, sd = campaign.spec.target.aor_sd_deg;
+  if (stage.name === "pb") {
+    const effects = [...a.effects].sort((p, q) => Math.abs(q.t) - Math.abs(p.t));
+    plot("plot-pareto", [{ type: "bar", x: effects.map((e) => `${e.symbol} ${e.parameter}`), y: effects.map((e) => Math.abs(e.t)),
+      marker: { color: effects.map((e) => (e.significant ? "#2d7d46" : "#9aa5b1")) },
+      hovertext: effects.map((e) => `effect ${e.effect.toFixed(2)} deg, p = ${e.p?.toFixed(4)}`) }],
+      layout("|t| of each main effect (green: significant)", "", "|t|", { xaxis: { tickangle: -35, automargin: true } }));
+  } else if (stage.name === "sa") {
+    const steps = a.steps;
+    plot("plot-path", [
+      { x: steps.map((s) => s.step), y: steps.map((s) => s.mean), error_y: { array: steps.map((s) => s.sd) }, mode: "lines+markers", name: "simulated" },
+      { x: steps.map((s) => s.step), y: steps.map((s) => s.predicted), mode: "lines", line: { dash: "dot" }, name: "first-order prediction" },
+      { x: [steps[0].step, steps[steps.length - 1].step], y: [target, target], mode: "lines", line: { color: "#b00020" }, name: "target" }],
+      layout(`best step ${a.best_step} (${a.best_relative_error_percent.toFixed(2)}% off)`, "step", "AoR (deg)", { showlegend: true, legend: { orientation: "h", y: -0.25 } }));
+  } else if (stage.name === "bb") {
+    const pv = a.predicted_vs_actual;
+    const lo = Math.min(...pv.map((p) => Math.min(p.actual, p.predicted))), hi = Math.max(...pv.map((p) => Math.max(p.actual, p.predicted)));
+    plot("plot-pva", [{ x: pv.map((p) => p.actual), y: pv.map((p) => p.predicted), mode: "markers" },
+                      { x: [lo, hi], y: [lo, hi], mode: "lines", line: { color: "#9aa5b1" } }],
+      layout(`R² ${a.r2.toFixed(3)}, adj ${a.adj_r2.toFixed(3)}`, "actual AoR (deg)", "predicted AoR (deg)"));
+    drawContour(stage, a, target);
+  } else if (stage.name.startsWith("verify")) {
+    const vals = a.values;
+    plot("plot-verify", [
+      { x: vals.map((_, i) => i + 1), y: vals, mode: "markers", marker: { size: 10 }, name: "runs" },
+      { x: [0.5, vals.length + 0.5], y: [target + sd, target + sd], mode: "lines", line: { width: 0 }, hoverinfo: "skip" },
+      { x: [0.5, vals.length + 0.5], y: [target - sd, target - sd], mode: "lines", fill: "tonexty", fillcolor: "#b0002022", line: { width: 0 }, name: "measured ± sd" },
+      { x: [0.5, vals.length + 0.5], y: [target, target], mode: "lines", line: { color: "#b00020" }, name: "measured mean" },
+      { x: [0.5, vals.length + 0.5], y: [a.mean, a.mean], mode: "lines", line: { color: "#2d7d46", dash: "dash" }, name: "simulated mean" }],
+      layout(`${a.passed ? "passed" : "failed"}: ${a.mean.toFixed(2)} ± ${a.sd.toFixed(2)} (p = ${a.p.toFixed(3)})`, "replicate", "AoR (deg)"));
+  }
+}
+
+function drawContour(stage, a, target) {
+  const names = stage.design.factors.map((f) => f.name);
+  const f0 = stage.design.factors[0], f1 = stage.design.factors[1];
+  const grid = Array.from({ length: 41 }, (_, i) => -1 + i / 20);
+  const predict = (x) => a.polynomial.reduce((sum, t) => sum + t.coef * t.exponents.reduce((p, e, j) => p * Math.pow(x[j] || 0, e), 1), 0);
+  const z = grid.map((c1) => grid.map((c0) => predict([c0, c1, ...Array(names.length - 2).fill(0)])));
+  const nat = (f, c) => (f.low + f.high) / 2 + c * (f.high - f.low) / 2;
+  const xs = grid.map((c) => nat(f0, c)), ys = grid.map((c) => nat(f1, c));
+  const sol = a.solutions?.[0];
+  plot("plot-contour", [
+    { type: "contour", x: xs, y: ys, z, colorscale: "Viridis", contours: { coloring: "heatmap", showlabels: true }, colorbar: { title: { text: "AoR" } } },
+    { type: "contour", x: xs, y: ys, z, showscale: false, contours: { start: target, end: target, size: 1, coloring: "none" }, line: { color: "#ff3050", width: 3 }, name: "target" },
+    ...(sol ? [{ x: [nat(f0, sol.coded[f0.name])], y: [nat(f1, sol.coded[f1.name])], mode: "markers", marker: { color: "#fff", size: 11, line: { color: "#000", width: 2 } }, name: "solution 1" }] : [])],
+    layout(`AoR over ${stage.design.parameters[f0.name]} and ${stage.design.parameters[f1.name]}; red: ${target}°`,
+      `${f0.name}: ${stage.design.parameters[f0.name]}`, `${f1.name}: ${stage.design.parameters[f1.name]}`));
+}
+
+function drawHeap(run) {
+  const pts = run.result?.heap_points_mm;
+  if (!pts || !pts.length) return;
+  $("#heap-caption").textContent = `Heap of run ${run.run_id} (${run.stage} point ${run.point}): AoR ${run.response?.toFixed(2)}° — side view, colour = depth`;
+  plot("plot-heap", [{ x: pts.map((p) => p[0]), y: pts.map((p) => p[2]), mode: "markers",
+    marker: { size: pts.map((p) => Math.max(2, p[3] * 1.6)), color: pts.map((p) => p[1]), colorscale: "Earth", line: { width: 0 } } }],
+    layout(`${pts.length} particles`, "x (mm)", "z (mm)", { yaxis: { title: { text: "z (mm)" }, scaleanchor: "x" } }));
+}
+
+function escape(s) {
+  return String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" }[c]));
+}
+
+async function refresh() {
+  try {
+    await refreshList();
+    await refreshDetail();
+  } catch (e) {
+    console.error(e);
+  }
+}
+
+loadDefaults().then(refresh);
+setInterval(refresh, 1500);
