@@ -17,13 +17,16 @@ struct Particles {
   std::vector<Vec3> torque_Nm;
   std::vector<double> radius_m;
   std::vector<double> mass_kg;
-  std::vector<double> inv_mass;      ///< 0 for fixed (prescribed-velocity) particles
-  std::vector<double> inertia_kg_m2;
+  std::vector<double> inv_mass;      ///< 0 for fixed particles; 1/clump mass for clump members (m*)
+  std::vector<double> inertia_kg_m2;  ///< clump members: the clump's smallest principal moment
   std::vector<double> inv_inertia;   ///< 0 for fixed particles
   std::vector<double> gravity_mass_kg;  ///< mass_kg, or 0 for fixed particles
   std::vector<double> rolling_magnitude_Nm;  ///< constant-torque rolling sum of this step
   std::vector<std::uint32_t> material;
   std::vector<std::uint32_t> id;
+  std::vector<std::uint32_t> body;   ///< clump index, or kNoBody for a free sphere
+
+  static constexpr std::uint32_t kNoBody = 0xffffffffu;
 
   [[nodiscard]] std::size_t size() const { return id.size(); }
 
@@ -35,7 +38,7 @@ struct Particles {
     permute_one(radius_m, order); permute_one(mass_kg, order); permute_one(inv_mass, order);
     permute_one(inertia_kg_m2, order); permute_one(inv_inertia, order);
     permute_one(gravity_mass_kg, order); permute_one(rolling_magnitude_Nm, order);
-    permute_one(material, order); permute_one(id, order);
+    permute_one(material, order); permute_one(id, order); permute_one(body, order);
   }
 
  private:

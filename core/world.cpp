@@ -76,6 +76,13 @@ ParticleId World::add_sphere(const SphereSpec& s) {
   const double rho = materials_[s.material].density_kg_m3;
   const double m = rho * 4.0 / 3.0 * std::numbers::pi * s.radius_m * s.radius_m * s.radius_m;
   const double inertia = 0.4 * m * s.radius_m * s.radius_m;  // solid sphere
+  return push_sphere(s, m, inertia, !s.fixed, Particles::kNoBody);
+}
+
+ParticleId World::push_sphere(const SphereSpec& s, double m, double inertia, bool integrated,
+                              std::uint32_t body) {
+  const auto id = static_cast<ParticleId>(p_.size());
+  const bool member = body != Particles::kNoBody;
   p_.position_m.push_back(s.position_m);
   p_.velocity_m_s.push_back(s.velocity_m_s);
   p_.omega_rad_s.push_back(s.angular_velocity_rad_s);
@@ -83,15 +90,141 @@ ParticleId World::add_sphere(const SphereSpec& s) {
   p_.torque_Nm.push_back({});
   p_.radius_m.push_back(s.radius_m);
   p_.mass_kg.push_back(m);
-  p_.inv_mass.push_back(s.fixed ? 0.0 : 1.0 / m);
+  p_.inv_mass.push_back(integrated || member ? 1.0 / m : 0.0);
   p_.inertia_kg_m2.push_back(inertia);
-  p_.inv_inertia.push_back(s.fixed ? 0.0 : 1.0 / inertia);
-  p_.gravity_mass_kg.push_back(s.fixed ? 0.0 : m);
+  p_.inv_inertia.push_back(integrated && !member ? 1.0 / inertia : 0.0);
+  p_.gravity_mass_kg.push_back(integrated && !member ? m : 0.0);
   p_.rolling_magnitude_Nm.push_back(0.0);
   p_.material.push_back(s.material);
   p_.id.push_back(id);
+  p_.body.push_back(body);
   slot_.push_back(id);
   return id;
+}
+
+TemplateId World::add_clump_template(const ClumpTemplate& shape) {
+  if (initialized_) fail("add_clump_template: the world is already initialized");
+  templates_.push_back({shape, union_mass_properties(shape.spheres)});
+  return static_cast<TemplateId>(templates_.size() - 1);
+}
+
+ClumpId World::add_clump(const ClumpSpec& spec) {
+  if (initialized_) fail("add_clump: the world is already initialized");
+  const auto cid = static_cast<ClumpId>(clumps_.size());
+  const std::string who = "clump " + std::to_string(cid);
+  if (spec.shape >= templates_.size())
+    fail(who + ".shape = " + std::to_string(spec.shape) + " is outside the allowed range [0, " +
+         std::to_string(templates_.size()) + ")");
+  if (spec.material >= materials_.size())
+    fail(who + ".material = " + std::to_string(spec.material) + " is outside the allowed range [0, " +
+         std::to_string(materials_.size()) + ")");
+  if (!(spec.scale > 0.0) || !std::isfinite(spec.scale))
+    fail(who + ".scale = " + num(spec.scale) + " is outside the allowed range (0, inf)");
+  const TemplateData& t = templates_[spec.shape];
+  const double rho = materials_[spec.material].density_kg_m3;
+  const double sc = spec.scale, s5 = sc * sc * sc * sc * sc;
+  Clump c;
+  c.mass_kg = rho * t.mass.volume_m3 * sc * sc * sc;  // the union's volume, not the spheres' sum
+  c.inertia_kg_m2 = {rho * t.mass.principal_m5[0] * s5, rho * t.mass.principal_m5[1] * s5,
+                     rho * t.mass.principal_m5[2] * s5};
+  c.orientation = normalized(normalized(spec.orientation) * t.mass.principal_axes);
+  c.position_m = spec.position_m;
+  c.velocity_m_s = spec.velocity_m_s;
+  const Vec3 w_body = rotate_inverse(c.orientation, spec.angular_velocity_rad_s);
+  c.angular_momentum = rotate(c.orientation, Vec3{c.inertia_kg_m2.x * w_body.x, c.inertia_kg_m2.y * w_body.y,
+                                                  c.inertia_kg_m2.z * w_body.z});
+  for (const SphereElement& e : t.shape.spheres) {
+    const Vec3 off = sc * rotate_inverse(t.mass.principal_axes, e.center_m - t.mass.center_m);
+    const Vec3 arm = rotate(c.orientation, off);
+    SphereSpec s;
+    s.position_m = c.position_m + arm;
+    s.radius_m = sc * e.radius_m;
+    s.material = spec.material;
+    s.velocity_m_s = c.velocity_m_s + cross(spec.angular_velocity_rad_s, arm);
+    s.angular_velocity_rad_s = spec.angular_velocity_rad_s;
+    c.offsets_m.push_back(off);
+    c.members.push_back(push_sphere(s, c.mass_kg, c.inertia_kg_m2.x, true, cid));
+  }
+  clumps_.push_back(std::move(c));
+  return cid;
+}
+
+Vec3 World::clump_omega(const Clump& c, const Vec3& angular_momentum) const {
+  const Vec3 l = rotate_inverse(c.orientation, angular_momentum);
+  return rotate(c.orientation, Vec3{l.x / c.inertia_kg_m2.x, l.y / c.inertia_kg_m2.y, l.z / c.inertia_kg_m2.z});
+}
+
+// Force and torque (about the centre of mass) on a clump from its spheres' last evaluation.
+World::Load World::clump_load(const Clump& c) const {
+  Load l;
+  l.force_N = settings_.gravity_m_s2 * c.mass_kg;
+  for (const ParticleId id : c.members) {
+    const std::uint32_t k = slot_[id];
+    l.force_N += p_.force_N[k];
+    l.torque_Nm += p_.torque_Nm[k] + rolling_torque(k) + cross(p_.position_m[k] - c.position_m, p_.force_N[k]);
+  }
+  return l;
+}
+
+// Leapfrog for clumps: kick momentum and angular momentum, drift the centre, rotate by the
+// symplectic splitting of Dullweber, Leimkuhler & McLachlan (1997): free rotations about the
+// principal axes 1 (dt/2), 2 (dt/2), 3 (dt), 2 (dt/2), 1 (dt/2); each rotates the body-frame
+// angular momentum and the orientation exactly. Then place the member spheres.
+double World::integrate_clumps(const std::vector<Load>& loads, double kick) {
+  const double dt = dt_;
+  double max_v2 = 0.0;
+  for (std::size_t ci = 0; ci < clumps_.size(); ++ci) {
+    Clump& c = clumps_[ci];
+    c.velocity_m_s += (kick / c.mass_kg) * loads[ci].force_N;
+    c.angular_momentum += kick * loads[ci].torque_Nm;
+    c.position_m += dt * c.velocity_m_s;
+    Vec3 pi = rotate_inverse(c.orientation, c.angular_momentum);
+    Quaternion q = c.orientation;
+    auto turn = [&](int axis, double h) {
+      const double moment = axis == 0 ? c.inertia_kg_m2.x : axis == 1 ? c.inertia_kg_m2.y : c.inertia_kg_m2.z;
+      const double comp = axis == 0 ? pi.x : axis == 1 ? pi.y : pi.z;
+      const double theta = h * comp / moment;
+      const double co = std::cos(theta), si = std::sin(theta);
+      const Vec3 e = axis == 0 ? Vec3{1, 0, 0} : axis == 1 ? Vec3{0, 1, 0} : Vec3{0, 0, 1};
+      // body-frame momentum turns by -theta about e, the orientation by +theta
+      if (axis == 0) pi = {pi.x, co * pi.y + si * pi.z, -si * pi.y + co * pi.z};
+      else if (axis == 1) pi = {co * pi.x - si * pi.z, pi.y, si * pi.x + co * pi.z};
+      else pi = {co * pi.x + si * pi.y, -si * pi.x + co * pi.y, pi.z};
+      q = q * axis_angle(e, theta);
+    };
+    turn(0, 0.5 * dt);
+    turn(1, 0.5 * dt);
+    turn(2, dt);
+    turn(1, 0.5 * dt);
+    turn(0, 0.5 * dt);
+    c.orientation = normalized(q);
+    const Vec3 w = clump_omega(c, c.angular_momentum);
+    for (std::size_t m = 0; m < c.members.size(); ++m) {
+      const std::uint32_t k = slot_[c.members[m]];
+      const Vec3 arm = rotate(c.orientation, c.offsets_m[m]);
+      p_.position_m[k] = c.position_m + arm;
+      p_.velocity_m_s[k] = c.velocity_m_s + cross(w, arm);
+      p_.omega_rad_s[k] = w;
+      max_v2 = std::max(max_v2, norm_squared(p_.velocity_m_s[k]));
+    }
+  }
+  return max_v2;
+}
+
+Vec3 World::clump_velocity_m_s(ClumpId id) const {
+  const Clump& c = clumps_[id];
+  if (synchronized_) return c.velocity_m_s;
+  return c.velocity_m_s + (0.5 * dt_ / c.mass_kg) * clump_load(c).force_N;
+}
+
+Vec3 World::clump_angular_momentum(ClumpId id) const {
+  const Clump& c = clumps_[id];
+  if (synchronized_) return c.angular_momentum;
+  return c.angular_momentum + (0.5 * dt_) * clump_load(c).torque_Nm;
+}
+
+Vec3 World::clump_angular_velocity_rad_s(ClumpId id) const {
+  return clump_omega(clumps_[id], clump_angular_momentum(id));
 }
 
 WallId World::add_wall(std::string name, WallShape shape, MaterialId material, Vec3 velocity_m_s) {
@@ -257,6 +390,7 @@ void World::rebuild_neighbors() {
           const int cell = grid_.cell_index(x, y, z);
           for (std::uint32_t j = std::max<std::uint32_t>(grid_.cell_start[cell], static_cast<std::uint32_t>(i + 1));
                j < grid_.cell_start[cell + 1]; ++j) {
+            if (p_.body[i] != Particles::kNoBody && p_.body[i] == p_.body[j]) continue;  // same clump
             const double reach = p_.radius_m[i] + p_.radius_m[j] + reach_[p_.material[i] * nm + p_.material[j]];
             if (norm_squared(p_.position_m[j] - xi) < reach * reach) {
               pairs_.other.push_back(j);
@@ -552,6 +686,9 @@ bool World::step() {
   const bool constant_torque = settings_.models.rolling == RollingModel::constant_torque;
   const Vec3 g = settings_.gravity_m_s2;
   double max_v2 = 0.0;
+  // clumps: loads from the last evaluation, before the fused pass clears the spheres' forces
+  clump_loads_.resize(clumps_.size());
+  for (std::size_t c = 0; c < clumps_.size(); ++c) clump_loads_[c] = clump_load(clumps_[c]);
   Vec3* const pos = p_.position_m.data();
   Vec3* const vel = p_.velocity_m_s.data();
   Vec3* const omega = p_.omega_rad_s.data();
@@ -579,6 +716,8 @@ bool World::step() {
     torque[i] = {};
     roll[i] = 0.0;
   }
+  // the pass moved clump members as free spheres; place them by their clump instead
+  if (!clumps_.empty()) max_v2 = std::max(max_v2, integrate_clumps(clump_loads_, kick));
   synchronized_ = false;
   double wall_speed = 0.0;
   for (Wall& wall : walls_) {
@@ -633,8 +772,15 @@ bool World::advance(double duration_s) {
 EnergyReport World::energy() const {
   EnergyReport r;
   const std::size_t nm = materials_.size();
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    const Clump& k = clumps_[c];
+    const Vec3 l = clump_angular_momentum(static_cast<ClumpId>(c));
+    r.translational_J += 0.5 * k.mass_kg * norm_squared(clump_velocity_m_s(static_cast<ClumpId>(c)));
+    r.rotational_J += 0.5 * dot(l, clump_omega(k, l));
+    r.gravitational_J -= k.mass_kg * dot(settings_.gravity_m_s2, k.position_m);
+  }
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (p_.inv_mass[i] == 0.0) continue;
+    if (p_.inv_mass[i] == 0.0 || p_.body[i] != Particles::kNoBody) continue;
     r.translational_J += 0.5 * p_.mass_kg[i] * norm_squared(velocity_at(i));
     r.rotational_J += 0.5 * p_.inertia_kg_m2[i] * norm_squared(omega_at(i));
     r.gravitational_J -= p_.mass_kg[i] * dot(settings_.gravity_m_s2, p_.position_m[i]);

@@ -17,6 +17,8 @@
 #include "core/neighbors/cell_grid.hpp"
 #include "core/neighbors/pair_list.hpp"
 #include "core/particles.hpp"
+#include "core/quaternion.hpp"
+#include "core/shape.hpp"
 #include "core/vec3.hpp"
 #include "core/walls/wall.hpp"
 
@@ -25,6 +27,8 @@ namespace soilcal::core {
 using MaterialId = std::uint32_t;
 using ParticleId = std::uint32_t;
 using WallId = std::uint32_t;
+using TemplateId = std::uint32_t;
+using ClumpId = std::uint32_t;
 
 /// Scene-wide settings, fixed at `initialize()`.
 struct WorldSettings {
@@ -46,6 +50,17 @@ struct SphereSpec {
   Vec3 velocity_m_s{};
   Vec3 angular_velocity_rad_s{};
   bool fixed = false;
+};
+
+/// One rigid multisphere body to add, from a template registered with add_clump_template.
+struct ClumpSpec {
+  TemplateId shape = 0;
+  Vec3 position_m{};            ///< where the centre of mass goes
+  Quaternion orientation{};     ///< template frame -> world
+  MaterialId material = 0;
+  double scale = 1.0;           ///< size scale applied to the template, > 0
+  Vec3 velocity_m_s{};
+  Vec3 angular_velocity_rad_s{};
 };
 
 /// Why a run stopped.
@@ -80,6 +95,10 @@ class World {
   void set_pair_properties(MaterialId a, MaterialId b, const PairProperties& properties);
   /// Adds a sphere (mass and inertia from its material density); returns its stable id.
   ParticleId add_sphere(const SphereSpec& sphere);
+  /// Registers a clump template; its union mass properties are computed here (voxels).
+  TemplateId add_clump_template(const ClumpTemplate& shape);
+  /// Adds a rigid clump; its spheres get sphere ids too (contacts between them are ignored).
+  ClumpId add_clump(const ClumpSpec& clump);
   /// Adds a named wall of `material` moving with `velocity_m_s`.
   WallId add_wall(std::string name, WallShape shape, MaterialId material, Vec3 velocity_m_s = {});
   /// Adds the five rectangles of an open-top box [lo, hi] (floor and four sides); returns the
@@ -113,6 +132,15 @@ class World {
   [[nodiscard]] Vec3 force_N(ParticleId id) const { return p_.force_N[slot_[id]]; }
   [[nodiscard]] double radius_m(ParticleId id) const { return p_.radius_m[slot_[id]]; }
   [[nodiscard]] double mass_kg(ParticleId id) const { return p_.mass_kg[slot_[id]]; }
+  [[nodiscard]] std::size_t clump_count() const { return clumps_.size(); }
+  [[nodiscard]] Vec3 clump_position_m(ClumpId c) const { return clumps_[c].position_m; }
+  [[nodiscard]] Vec3 clump_velocity_m_s(ClumpId c) const;
+  [[nodiscard]] Vec3 clump_angular_velocity_rad_s(ClumpId c) const;
+  [[nodiscard]] Vec3 clump_angular_momentum(ClumpId c) const;   ///< world frame, kg m^2/s
+  [[nodiscard]] Quaternion clump_orientation(ClumpId c) const { return clumps_[c].orientation; }  ///< principal -> world
+  [[nodiscard]] double clump_mass_kg(ClumpId c) const { return clumps_[c].mass_kg; }
+  [[nodiscard]] Vec3 clump_principal_inertia_kg_m2(ClumpId c) const { return clumps_[c].inertia_kg_m2; }
+  [[nodiscard]] const std::vector<ParticleId>& clump_spheres(ClumpId c) const { return clumps_[c].members; }
   /// Total force the particles exert on a wall at the last evaluation.
   [[nodiscard]] Vec3 wall_force_N(WallId wall) const { return walls_[wall].force_N; }
   /// Total torque on a wall about its reference point (plane point / shape centre).
@@ -144,6 +172,21 @@ class World {
     std::vector<std::uint32_t> candidates;  ///< particle slots within reach (rebuilt with the list)
     std::vector<ContactHistory> history;    ///< parallel to candidates, particle's view
   };
+  struct TemplateData {
+    ClumpTemplate shape;
+    MassProperties mass;
+  };
+  struct Clump {
+    std::vector<ParticleId> members;  // stable sphere ids
+    std::vector<Vec3> offsets_m;      // member centres from the centre of mass, principal frame
+    Vec3 position_m{}, velocity_m_s{}, angular_momentum{};  // world; mid-step once stepping
+    Quaternion orientation{};         // principal frame -> world
+    Vec3 inertia_kg_m2{};             // principal moments
+    double mass_kg = 0.0;
+  };
+  struct Load {
+    Vec3 force_N{}, torque_Nm{};
+  };
   struct Failure {  // recorded inside the loop, turned into a SimulationError after it
     bool set = false;
     SimulationError::Kind kind = SimulationError::Kind::not_finite;
@@ -159,6 +202,10 @@ class World {
     std::vector<double> rolling_Nm;
   };
 
+  ParticleId push_sphere(const SphereSpec& s, double mass, double inertia, bool integrated, std::uint32_t body);
+  Load clump_load(const Clump& c) const;
+  double integrate_clumps(const std::vector<Load>& loads, double kick);
+  Vec3 clump_omega(const Clump& c, const Vec3& angular_momentum) const;
   void rebuild_neighbors();
   void partition_rows();
   template <NormalModel N, RollingModel R, bool Threaded> std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
@@ -179,6 +226,9 @@ class World {
   Particles p_;
   std::vector<std::uint32_t> slot_;  // stable id -> slot
   std::vector<Wall> walls_;
+  std::vector<TemplateData> templates_;
+  std::vector<Clump> clumps_;
+  std::vector<Load> clump_loads_;  // scratch of step()
   PairList pairs_;
   std::vector<Chunk> chunks_;
   std::vector<Scratch> scratch_;

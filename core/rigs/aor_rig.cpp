@@ -29,6 +29,20 @@ double highest_top_m(const World& w, const std::vector<ParticleId>& ids) {
 
 }  // namespace
 
+RigContactSetup rig_contacts(const SoilParameters& p, double scale, RollingChoice rolling) {
+  RigContactSetup c;
+  c.models.normal = NormalModel::jkr;
+  c.soil_soil = soil_soil_properties(p, scale);
+  c.soil_steel = soil_steel_properties(p, scale);
+  if (rolling == RollingChoice::epsd) {
+    c.models.rolling = RollingModel::epsd;
+    c.soil_soil.rolling_friction *= 2.0;  // EPSD arm R* = R/2 for equal spheres; EDEM's arm is R
+  } else {
+    c.models.rolling = RollingModel::constant_torque;
+  }
+  return c;
+}
+
 void AorSpec::validate() const {
   sizes.validate();
   if (!(cylinder_diameter_m > 0.0 && cylinder_diameter_m <= 10.0)) fail("cylinder_diameter_m", cylinder_diameter_m, "(0, 10]");
@@ -41,6 +55,7 @@ void AorSpec::validate() const {
   if (!(solid_fraction_estimate > 0.05 && solid_fraction_estimate <= 0.74)) fail("solid_fraction_estimate", solid_fraction_estimate, "(0.05, 0.74]");
   if (!(time_step_fraction > 0.0 && time_step_fraction <= 1.0)) fail("time_step_fraction", time_step_fraction, "(0, 1]");
   if (threads < 1 || threads > 256) fail("threads", threads, "[1, 256]");
+  if (!(rolling_damping_ratio >= 0.0 && rolling_damping_ratio <= 1.0)) fail("rolling_damping_ratio", rolling_damping_ratio, "[0, 1]");
   if (!(max_lift_time_s > 0.0 && max_lift_time_s <= 1e3)) fail("max_lift_time_s", max_lift_time_s, "(0, 1e3]");
   if (!(2.0 * sizes.max_radius_m() * 4.0 < cylinder_diameter_m))
     fail("sizes.radii_m (largest)", sizes.max_radius_m(), "(0, cylinder_diameter_m / 8]");
@@ -70,16 +85,17 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   rain.max_height_m = spec.cylinder_height_m;
   const RainPacking pack = rain_pack(rain, seed);
 
+  RigContactSetup contacts = rig_contacts(params, spec.surface_energy_scale, spec.rolling);
+  contacts.soil_soil.rolling_damping_ratio = contacts.soil_steel.rolling_damping_ratio = spec.rolling_damping_ratio;
   WorldSettings ws;
-  ws.models.normal = NormalModel::jkr;
-  ws.models.rolling = RollingModel::constant_torque;  // EDEM's rolling friction (constant directional torque)
+  ws.models = contacts.models;
   ws.time_step_fraction = spec.time_step_fraction;
   ws.threads = spec.threads;
   World world(ws);
   const MaterialId soil = world.add_material(soil_material(params));
   const MaterialId steel = world.add_material(steel_65mn());
-  world.set_pair_properties(soil, soil, soil_soil_properties(params, spec.surface_energy_scale));
-  world.set_pair_properties(soil, steel, soil_steel_properties(params, spec.surface_energy_scale));
+  world.set_pair_properties(soil, soil, contacts.soil_soil);
+  world.set_pair_properties(soil, steel, contacts.soil_steel);
   world.add_wall("plate", PlaneWall{{0, 0, 0}, {0, 0, 1}}, steel);
   // the tube: a ring of two-sided rectangles whose inner faces are tangent to the circle of
   // radius rc (so outflow under the rim, and particles outside it, meet a real wall)
@@ -160,6 +176,7 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   res.final_settled = o2.settled;
   res.settle_time_s = o2.time_s;
   res.final_ke_per_particle_J = o2.ke_per_particle_J;
+  res.final_rotational_ke_per_particle_J = rotational_energy_per_particle_J(world, ids);
 
   // ---- measuring ----
   control.report("measuring", 0.95);

@@ -18,6 +18,24 @@
 
 namespace soilcal::core {
 
+/// Rolling resistance as the rigs apply it.
+///  - `epsd` (default): the engine's EPSD model (Ai et al. 2011) with the soil-soil coefficient
+///    doubled, so that its limiting torque mu_r' R* F_n equals EDEM's mu_r R F_n for equal
+///    spheres (R* = R/2); soil-wall contacts have R* = R and keep mu_r. It holds a heap at rest.
+///  - `constant_torque`: EDEM's type A as the engine implements it. In this engine version a
+///    particle under a steady external torque keeps a residual spin omega = T dt / I (the
+///    at-rest limiter acts on the spin before the step's torques), so heaps creep at a rate
+///    proportional to the step and never settle; kept for comparison.
+enum class RollingChoice { epsd, constant_torque };
+
+/// Engine contact settings of a rig from its rolling choice, with the pair properties adjusted.
+struct RigContactSetup {
+  ContactModels models;
+  PairProperties soil_soil;
+  PairProperties soil_steel;
+};
+RigContactSetup rig_contacts(const SoilParameters& p, double surface_energy_scale, RollingChoice rolling);
+
 /// Geometry and protocol of one AoR run (a preset fills it; see presets.hpp).
 struct AorSpec {
   std::string preset = "custom";       ///< name, reported back
@@ -32,6 +50,8 @@ struct AorSpec {
   double surface_energy_scale = 1.0;
   double solid_fraction_estimate = 0.58;  ///< for the particle count from fill_height_m
   double time_step_fraction = 0.2;     ///< of the Rayleigh step (paper Eq. 14), (0, 1]
+  RollingChoice rolling = RollingChoice::epsd;
+  double rolling_damping_ratio = 0.3;  ///< EPSD viscous rolling damping eta_r, [0, 1]
   int threads = 1;                     ///< engine threads
   SettleCriterion fill_settle;         ///< after rain insertion
   SettleCriterion final_settle;        ///< after lifting
@@ -69,7 +89,8 @@ struct AorResult {
   double settle_time_s = 0.0;
   bool fill_settled = false;                     ///< KE criterion met before the cap
   bool final_settled = false;
-  double final_ke_per_particle_J = 0.0;
+  double final_ke_per_particle_J = 0.0;          ///< translational, at the end
+  double final_rotational_ke_per_particle_J = 0.0;
   HeapMeasurement measurement;                   ///< profiles and fits (for the picture)
   std::vector<Vec3> positions_m;                 ///< final particle centres (for VTK, pictures)
   std::vector<double> radii_m;

@@ -35,9 +35,11 @@ struct Profile {
 FlankFit fit_flank(const Profile& p, double height, const HeapMeasureSpec& s) {
   FlankFit f;
   for (const auto& [b, pt] : p.bins) f.profile.push_back(pt);
-  const double lo = s.toe_fraction * height, hi = s.top_fraction * height;
-  // the flank: outward of the outermost point above top_fraction H, down to the first point
-  // below toe_fraction H
+  double own_top = 0.0;
+  for (const ProfilePoint& pt : f.profile) own_top = std::max(own_top, pt.h_m);
+  const double lo = s.toe_fraction * height, hi = s.top_fraction * own_top;
+  // the flank: outward of the outermost point above top_fraction of this profile's own top,
+  // down to the first point below toe_fraction of the heap height
   std::size_t begin = 0, end = f.profile.size();
   for (std::size_t k = 0; k < f.profile.size(); ++k)
     if (f.profile[k].h_m > hi) begin = k + 1;

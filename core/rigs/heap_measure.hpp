@@ -8,9 +8,9 @@
 /// with |x| (or |y|) as the radius: left and right flanks of two orthogonal views.
 ///
 /// Flank rule (documented choice): with H the heap height (highest particle top above the
-/// base), the flank of a profile is the run of points (ordered by r) outward of the outermost
-/// point higher than `top_fraction` H, up to (excluding) the first point lower than
-/// `toe_fraction` H. Above top_fraction H the apex is rounded (or, for cohesive soil, a plateau);
+/// base) and H_p the highest point of one profile (sector or silhouette side), the flank is the
+/// run of profile points (ordered by r) outward of the outermost point higher than
+/// `top_fraction` H_p, up to (excluding) the first point lower than `toe_fraction` H. Above top_fraction H the apex is rounded (or, for cohesive soil, a plateau);
 /// below toe_fraction H single particles roll out and form the toe. A line h = a + b r is fitted
 /// to the flank by least squares and the angle is atan(-b). Defaults 0.2 and 0.8: the middle
 /// 60 % of the height.

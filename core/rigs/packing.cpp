@@ -204,9 +204,16 @@ void SettleCriterion::validate(std::string_view name) const {
 double kinetic_energy_per_particle_J(const World& w, const std::vector<ParticleId>& ids) {
   if (ids.empty()) return 0.0;
   double e = 0.0;
+  for (ParticleId id : ids) e += 0.5 * w.mass_kg(id) * norm_squared(w.velocity_m_s(id));
+  return e / static_cast<double>(ids.size());
+}
+
+double rotational_energy_per_particle_J(const World& w, const std::vector<ParticleId>& ids) {
+  if (ids.empty()) return 0.0;
+  double e = 0.0;
   for (ParticleId id : ids) {
-    const double r = w.radius_m(id), m = w.mass_kg(id);
-    e += 0.5 * m * norm_squared(w.velocity_m_s(id)) + 0.2 * m * r * r * norm_squared(w.angular_velocity_rad_s(id));
+    const double r = w.radius_m(id);
+    e += 0.2 * w.mass_kg(id) * r * r * norm_squared(w.angular_velocity_rad_s(id));  // I = 2/5 m r^2
   }
   return e / static_cast<double>(ids.size());
 }

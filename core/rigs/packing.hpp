@@ -78,9 +78,11 @@ struct RainPacking {
 /// for a bad spec (naming the field) or when the column would exceed `max_height_m`.
 RainPacking rain_pack(const RainSpec& spec, std::uint64_t seed);
 
-/// When a granular assembly counts as settled.
+/// When a granular assembly counts as settled: its translational kinetic energy per particle
+/// stays below a threshold. Rotation is left out on purpose: a sphere can keep spinning about a
+/// contact normal (no rolling model resists twist), which stores energy but moves nothing.
 struct SettleCriterion {
-  double ke_per_particle_J = 1e-7;  ///< (translational + rotational) kinetic energy per particle
+  double ke_per_particle_J = 1e-7;  ///< translational kinetic energy per particle
   double min_time_s = 0.05;         ///< never stop before this
   double max_time_s = 2.0;          ///< time cap: stop even if not settled
   double check_interval_s = 0.01;   ///< how often the energy is evaluated
@@ -97,8 +99,10 @@ struct SettleOutcome {
   double ke_per_particle_J = 0.0;  ///< at the end
 };
 
-/// Kinetic energy (translational + rotational) per particle of `ids`.
+/// Translational kinetic energy per particle of `ids` (the settling measure).
 double kinetic_energy_per_particle_J(const World& world, const std::vector<ParticleId>& ids);
+/// Rotational kinetic energy per particle of `ids` (reported, not used to decide).
+double rotational_energy_per_particle_J(const World& world, const std::vector<ParticleId>& ids);
 
 /// Steps `world` until `ids` settle (criterion) or the cap; reports progress as
 /// `fraction_from + elapsed / max_time * (fraction_to - fraction_from)` under `phase`.

@@ -41,13 +41,14 @@ AorSpec aor_preset(Preset p) {
   s.preset = std::string(preset_name(p));
   s.cylinder_diameter_m = 0.080;
   s.cylinder_height_m = 0.250;
-  s.fill_height_m = 0.100;
+  s.fill_height_m = 0.140;
+  s.solid_fraction_estimate = 0.42;  // cohesive spheres settle loose (measured 0.40-0.45)
   s.lift_speed_m_s = 0.1;
   const double r = p == Preset::quick ? quick_particle_radius_m : paper_particle_radius_m;
   s.sizes = spread(r, 0.1);
   const double scale = r / paper_particle_radius_m;
   s.surface_energy_scale = scale * scale;  // keeps the Bond number (see presets.hpp)
-  s.time_step_fraction = p == Preset::quick ? 0.25 : 0.2;
+  s.time_step_fraction = 0.25;
   s.cylinder_facets = p == Preset::quick ? 36 : 48;
   // settled: mean particle speed ~ 2 % of sqrt(g d) (about 4 mm/s quick, 2.4 mm/s paper)
   const double v_settle = 0.02 * std::sqrt(9.81 * 2.0 * r);
