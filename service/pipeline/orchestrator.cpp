@@ -119,22 +119,19 @@ void Orchestrator::advance(const store::CampaignRecord& c) {
       const store::RunCounts counts = store_.run_counts(c.id, last.id);
       if (counts.queued + counts.running > 0) return;
       const auto runs = store_.runs_of_stage(last.id);
+      // Points that failed after their retries are reported with the analysis; the stage goes
+      // on with the points that ran, and fails only if its analysis cannot be made without them.
       StageAnalysis a;
+      if (last.name == "pb") a = analyze_screening(spec, runs);
+      else if (last.name == "sa") a = analyze_path(spec, runs, json::parse(last.design_json));
+      else if (last.name == "bb") a = analyze_surface(spec, runs, json::parse(last.design_json));
+      else a = analyze_verify(spec, runs);
       if (counts.failed > 0) {
-        a.failed = true;
-        a.message = "stage " + last.name + ": " + std::to_string(counts.failed) + " runs failed after retries";
         json errors = json::array();
         for (const auto& r : runs)
           if (r.status == "failed") errors.push_back({{"run_id", r.id}, {"point", r.point_index}, {"error", r.error.value_or("")}});
-        a.analysis = {{"error", a.message}, {"failed_runs", errors}};
-      } else if (last.name == "pb") {
-        a = analyze_screening(spec, runs);
-      } else if (last.name == "sa") {
-        a = analyze_path(spec, runs, json::parse(last.design_json));
-      } else if (last.name == "bb") {
-        a = analyze_surface(spec, runs, json::parse(last.design_json));
-      } else {
-        a = analyze_verify(spec, runs);
+        a.analysis["failed_runs"] = errors;
+        a.message += " (" + std::to_string(counts.failed) + " runs failed after retries and were left out)";
       }
       store_.finish_stage(last.id, a.failed ? "failed" : "done", a.analysis.dump());
       store_.add_event(c.id, a.failed ? "error" : "analysis", a.message);

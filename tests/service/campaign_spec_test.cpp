@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include "../doe/paper_tables.hpp"
+#include "service/campaign/campaign_spec.hpp"
+
+namespace soilcal::service {
+namespace {
+using nlohmann::json;
+
+std::vector<FieldError> errors_of(const json& body) {
+  const auto r = parse_campaign_spec(body);
+  if (std::holds_alternative<CampaignSpec>(r)) return {};
+  return std::get<std::vector<FieldError>>(r);
+}
+
+bool has_error(const std::vector<FieldError>& errors, const std::string& field, const std::string& fragment) {
+  for (const auto& e : errors)
+    if (e.field == field && e.problem.find(fragment) != std::string::npos) return true;
+  return false;
+}
+
+TEST(CampaignSpec, DefaultsAreThePapersPlanAndTable1) {
+  const auto spec = std::get<CampaignSpec>(parse_campaign_spec(json::object()));
+  EXPECT_EQ(spec.pb.runs, 12);
+  EXPECT_EQ(spec.pb.max_factors, 3);
+  EXPECT_EQ(spec.sa.steps, 5);
+  EXPECT_EQ(spec.bb.center_points, 5);
+  EXPECT_DOUBLE_EQ(spec.target.mean_deg, 44.32);
+  EXPECT_DOUBLE_EQ(spec.target.sd_deg, 2.001);
+  const auto& levels = test::paper_tables().at("pb_levels");
+  ASSERT_EQ(spec.factors.size(), levels.size());
+  for (const auto& f : spec.factors) {
+    SCOPED_TRACE(f.symbol);
+    const auto& l = levels.at(f.symbol);
+    EXPECT_EQ(f.parameter, l["name"].get<std::string>());
+    EXPECT_DOUBLE_EQ(f.low, l["low"].get<double>());
+    EXPECT_DOUBLE_EQ(f.high, l["high"].get<double>());
+  }
+  // Parameters not varied are Table 6's.
+  const json params = parameter_set(spec, {{"soil_soil_static_friction", 0.5}});
+  const auto& t6 = test::paper_tables().at("calibrated_table_6");
+  EXPECT_DOUBLE_EQ(params["soil_soil_static_friction"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(params["density_kg_m3"].get<double>(), t6["density_kg_m3"].get<double>());
+  EXPECT_DOUBLE_EQ(params["bond_critical_normal_stress_Pa"].get<double>(), t6["bond_critical_normal_stress_Pa"].get<double>());
+  // The normalised spec parses back to the same thing.
+  EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(spec)))), to_json(spec));
+}
+
+TEST(CampaignSpec, EveryProblemIsReportedWithItsFieldAndRange) {
+  const auto e = errors_of(json::parse(R"({
+    "preset": "fast", "seed": -3, "colour": "red",
+    "factors": [{"parameter": "soil_soil_static_friction", "low": 0.9, "high": 0.3},
+                {"parameter": "soil_soil_restitution", "low": 0.0, "high": 0.5},
+                {"parameter": "warp_drive", "low": 0, "high": 1}],
+    "target": {"aor_mean_deg": 120},
+    "plan": {"pb": {"runs": 10, "alpha": 2}, "sa": {"rule": "zigzag"}, "verify": {"replicates": 1}}
+  })"));
+  EXPECT_TRUE(has_error(e, "preset", "quick")) << e.size();
+  EXPECT_TRUE(has_error(e, "seed", "non-negative"));
+  EXPECT_TRUE(has_error(e, "colour", "unknown field"));
+  EXPECT_TRUE(has_error(e, "factors[0].high", "greater than low"));
+  EXPECT_TRUE(has_error(e, "factors[1].low", "(0, 1]"));  // restitution must be > 0
+  EXPECT_TRUE(has_error(e, "factors[2].parameter", "known parameter"));
+  EXPECT_TRUE(has_error(e, "target.aor_mean_deg", "[5, 85]"));
+  EXPECT_TRUE(has_error(e, "plan.pb.runs", "8, 12, 16, 20, 24"));
+  EXPECT_TRUE(has_error(e, "plan.pb.alpha", "[0.0001, 0.5]"));
+  EXPECT_TRUE(has_error(e, "plan.sa.rule", "sign"));
+  EXPECT_TRUE(has_error(e, "plan.verify.replicates", "[2, 50]"));
+  EXPECT_TRUE(has_error(errors_of(json::array()), "", "object"));
+  EXPECT_TRUE(has_error(errors_of({{"fixed", {{"soil_soil_static_friction", 0.5}}}}), "fixed.soil_soil_static_friction", "also a factor"));
+}
+
+}  // namespace
+}  // namespace soilcal::service

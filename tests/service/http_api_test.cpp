@@ -1,0 +1,160 @@
+// The REST API against the real server (cpp-httplib on a free loopback port) with the real
+// orchestrator, executor and SQLite store.
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "service/exec/thread_pool_executor.hpp"
+#include "service/http/http_server.hpp"
+#include "service/pipeline/orchestrator.hpp"
+
+namespace soilcal::service {
+namespace {
+using nlohmann::json;
+
+class Server {
+ public:
+  explicit Server(std::optional<std::string> token = std::nullopt)
+      : db_(fresh()), executor_(1), orchestrator_(db_, executor_), api_(db_, [this] { orchestrator_.wake(); }, 1),
+        server_(api_, ServerOptions{"127.0.0.1", 0, std::move(token), SOILCAL_SOURCE_DIR "/web", 64 * 1024}) {
+    port_ = server_.bind();
+    thread_ = std::thread([this] { server_.serve_bound(); });
+    orchestrator_.start();
+  }
+  ~Server() {
+    server_.stop();
+    thread_.join();
+    orchestrator_.stop();
+  }
+  httplib::Client client() const { return httplib::Client("127.0.0.1", port_); }
+
+ private:
+  static std::string fresh() {
+    static int n = 0;
+    const auto p = std::filesystem::temp_directory_path() / ("soilcal_api_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".sqlite");
+    for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + s);
+    return p.string();
+  }
+  std::string db_;
+  ThreadPoolExecutor executor_;
+  Orchestrator orchestrator_;
+  CampaignApi api_;
+  HttpServer server_;
+  int port_ = 0;
+  std::thread thread_;
+};
+
+// A campaign cheap enough to start in a test; it is cancelled before it costs anything.
+const char* kSmall = R"({"name": "api test", "plan": {"pb": {"runs": 8, "center_points": 0}},
+  "factors": [{"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
+              {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}]})";
+
+TEST(HttpApi, CreateGetCancelDeleteWithErrorsAsJson) {
+  Server server;
+  auto c = server.client();
+  auto created = c.Post("/api/campaigns", kSmall, "application/json");
+  ASSERT_TRUE(created);
+  ASSERT_EQ(created->status, 201) << created->body;
+  const json body = json::parse(created->body);
+  const auto id = body["id"].get<std::int64_t>();
+  EXPECT_EQ(created->get_header_value("Location"), "/api/campaigns/" + std::to_string(id));
+
+  auto got = c.Get(("/api/campaigns/" + std::to_string(id)).c_str());
+  ASSERT_EQ(got->status, 200);
+  const json g = json::parse(got->body);
+  EXPECT_EQ(g["name"], "api test");
+  for (const char* key : {"state", "current_stage", "progress", "eta_s", "stages", "events"}) EXPECT_TRUE(g.contains(key)) << key;
+  EXPECT_GE(g["progress"].get<double>(), 0.0);
+
+  auto invalid = c.Post("/api/campaigns", R"({"plan": {"pb": {"runs": 7}}, "preset": "slow"})", "application/json");
+  ASSERT_EQ(invalid->status, 422);
+  const json e = json::parse(invalid->body);
+  ASSERT_EQ(e["error"]["details"].size(), 2u);
+  EXPECT_EQ(e["error"]["details"][0]["field"], "preset");
+  EXPECT_EQ(e["error"]["details"][1]["field"], "plan.pb.runs");
+
+  auto bad_json = c.Post("/api/campaigns", "{not json", "application/json");
+  EXPECT_EQ(bad_json->status, 400);
+  EXPECT_EQ(json::parse(bad_json->body)["error"]["code"], "bad_json");
+
+  const std::string huge(200 * 1024, ' ');
+  auto too_big = c.Post("/api/campaigns", huge, "application/json");
+  ASSERT_TRUE(too_big);
+  EXPECT_EQ(too_big->status, 413);
+  EXPECT_EQ(json::parse(too_big->body)["error"]["code"], "payload_too_large");
+
+  auto missing = c.Get("/api/campaigns/9999");
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_EQ(json::parse(missing->body)["error"]["field"], "id");
+  EXPECT_EQ(c.Get("/api/campaigns/abc")->status, 400);
+  EXPECT_EQ(c.Get("/api/campaigns/" + std::to_string(id) + "/parameters")->status, 409);  // not ready
+  EXPECT_EQ(c.Get("/api/campaigns/" + std::to_string(id) + "/stages/bb")->status, 404);
+
+  auto cancel = c.Post(("/api/campaigns/" + std::to_string(id) + "/cancel").c_str(), "", "application/json");
+  ASSERT_EQ(cancel->status, 200);
+  EXPECT_EQ(json::parse(c.Get(("/api/campaigns/" + std::to_string(id)).c_str())->body)["state"], "cancelled");
+  EXPECT_EQ(c.Post(("/api/campaigns/" + std::to_string(id) + "/cancel").c_str(), "", "application/json")->status, 409);
+  EXPECT_EQ(c.Delete(("/api/campaigns/" + std::to_string(id)).c_str())->status, 204);
+  EXPECT_EQ(c.Get(("/api/campaigns/" + std::to_string(id)).c_str())->status, 404);
+}
+
+TEST(HttpApi, EveryDocumentedRouteAnswers) {
+  Server server;
+  auto c = server.client();
+  const auto id = json::parse(c.Post("/api/campaigns", kSmall, "application/json")->body)["id"].get<std::int64_t>();
+  // Wait for the screening stage to exist so that stage and run routes have something to show.
+  json points;
+  for (int i = 0; i < 100 && (points.is_null() || points["points"].empty()); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    points = json::parse(c.Get(("/api/campaigns/" + std::to_string(id) + "/points").c_str())->body);
+  }
+  ASSERT_FALSE(points["points"].empty());
+  const std::string run = std::to_string(points["points"][0]["run_id"].get<std::int64_t>());
+  c.Post(("/api/campaigns/" + std::to_string(id) + "/cancel").c_str(), "", "application/json");
+
+  const json doc = json::parse(c.Get("/api/openapi.json")->body);
+  EXPECT_EQ(doc["openapi"], "3.0.3");
+  int checked = 0;
+  for (const auto& [path, methods] : doc["paths"].items()) {
+    for (const auto& [method, op] : methods.items()) {
+      std::string url = std::regex_replace(path, std::regex(R"(\{id\})"), std::to_string(id));
+      url = std::regex_replace(url, std::regex(R"(\{stage\})"), "pb");
+      url = std::regex_replace(url, std::regex(R"(\{run\})"), run);
+      httplib::Result r = method == "get"    ? c.Get(url.c_str())
+                          : method == "post" ? (path == "/api/campaigns" ? c.Post(url.c_str(), kSmall, "application/json")
+                                                                         : c.Post(url.c_str(), "", "application/json"))
+                                             : c.Delete(url.c_str());
+      ASSERT_TRUE(r) << method << " " << url;
+      // Answered by its handler: success, or a JSON error that is not "no such route".
+      EXPECT_TRUE(r->status < 400 || json::parse(r->body)["error"]["code"] != "not_found" ||
+                  json::parse(r->body)["error"].contains("field"))
+          << method << " " << url << " -> " << r->status << " " << r->body;
+      EXPECT_NE(r->status, 405) << url;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 12);
+  // And the page is served.
+  auto page = c.Get("/");
+  ASSERT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find("soilcal"), std::string::npos);
+}
+
+TEST(HttpApi, BearerTokenGuardsChangesNotReads) {
+  Server server("s3cret");
+  auto c = server.client();
+  auto denied = c.Post("/api/campaigns", kSmall, "application/json");
+  EXPECT_EQ(denied->status, 401);
+  EXPECT_EQ(json::parse(denied->body)["error"]["code"], "unauthorized");
+  EXPECT_EQ(c.Get("/api/campaigns")->status, 200);
+  httplib::Headers auth{{"Authorization", "Bearer s3cret"}};
+  auto ok = c.Post("/api/campaigns", auth, kSmall, "application/json");
+  ASSERT_EQ(ok->status, 201);
+  const auto id = json::parse(ok->body)["id"].get<std::int64_t>();
+  EXPECT_EQ(c.Post(("/api/campaigns/" + std::to_string(id) + "/cancel").c_str(), auth, "", "application/json")->status, 200);
+}
+
+}  // namespace
+}  // namespace soilcal::service
