@@ -5,6 +5,7 @@ add_library(soilcal_service
   cli/doe_command.cpp
   cli/serve_command.cpp
   cli/run_command.cpp
+  cli/bench_command.cpp
   json/doe_json.cpp
   json/rig_json.cpp
   campaign/campaign_spec.cpp

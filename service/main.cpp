@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "service/cli/bench_command.hpp"
 #include "service/cli/doe_command.hpp"
 #include "service/cli/run_command.hpp"
 #include "service/cli/serve_command.hpp"
@@ -19,6 +20,8 @@ const char* kUsage =
     "                            one angle-of-repose simulation, result JSON on stdout\n"
     "  run-point --spec IN.json --out OUT.json\n"
     "                            one campaign point (what a worker or a Slurm task runs)\n"
+    "  bench settle [--jkr] [--dense] [--threads N] [--particles N] [--steps N]\n"
+    "                            the engine's settle benchmark, one JSON line\n"
     "  doe design|analyze|path   designs of experiments and their analysis (soilcal doe for help)\n";
 
 }  // namespace
@@ -35,6 +38,7 @@ int main(int argc, char** argv) {
     if (args[0] == "serve") return soilcal::service::run_serve_command(rest);
     if (args[0] == "run") return soilcal::service::run_rig_command(rest, std::cout);
     if (args[0] == "run-point") return soilcal::service::run_point_command(rest);
+    if (args[0] == "bench") return soilcal::service::run_bench_command(rest, std::cout);
     throw std::invalid_argument("unknown command '" + args[0] + "'\n" + kUsage);
   } catch (const std::invalid_argument& e) {
     std::cerr << "soilcal: error: " << e.what() << '\n';

@@ -296,8 +296,18 @@ void CampaignStore::set_progress(std::int64_t run_id, double fraction, const std
 }
 
 int CampaignStore::requeue_in_flight() {
+  Transaction tx(db_);
+  auto per_campaign = db_.prepare("SELECT campaign_id, count(*) FROM runs WHERE status = 'running' GROUP BY campaign_id");
+  std::vector<std::pair<std::int64_t, std::int64_t>> counts;
+  while (per_campaign.step()) counts.emplace_back(per_campaign.column_int(0), per_campaign.column_int(1));
   db_.prepare("UPDATE runs SET status = 'queued', progress = 0, phase = NULL WHERE status = 'running'").run();
-  return db_.changes();
+  const int n = db_.changes();
+  auto event = db_.prepare("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, 'restart', :m)");
+  for (const auto& [campaign, count] : counts)
+    event.bind(":c", campaign).bind(":now", now_s())
+        .bind(":m", std::to_string(count) + " runs in flight at the last stop re-queued after a restart").run();
+  tx.commit();
+  return n;
 }
 
 int CampaignStore::cancel_runs(std::int64_t campaign_id) {

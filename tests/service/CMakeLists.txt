@@ -8,3 +8,10 @@ soilcal_test(service_tests
 target_link_libraries(service_tests PRIVATE soilcal_service PkgConfig::HTTPLIB)
 target_compile_definitions(service_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
 add_dependencies(service_tests soilcal)
+
+# Long: a whole (small) campaign with a kill -9 in the middle. Runs alone.
+add_executable(restart_tests restart_test.cpp)
+target_link_libraries(restart_tests PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(restart_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
+add_dependencies(restart_tests soilcal)
+gtest_discover_tests(restart_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 1500)

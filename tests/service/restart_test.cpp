@@ -1,0 +1,119 @@
+// Restart safety with the real binary: kill -9 the server mid-campaign, start it again on the
+// same database, and check the campaign finishes with every run recorded once: runs finished
+// before the kill are never run again, runs in flight are run again.
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+namespace {
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+int free_port() {
+  httplib::Server probe;
+  const int port = probe.bind_to_any_port("127.0.0.1");
+  probe.stop();
+  return port;
+}
+
+pid_t start_server(const std::string& db, int port) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string p = std::to_string(port);
+    execl(SOILCAL_BINARY, SOILCAL_BINARY, "serve", "--port", p.c_str(), "--db", db.c_str(), "--workers", "2",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+json get(httplib::Client& c, const std::string& path) {
+  for (int i = 0; i < 200; ++i) {  // the server may still be starting
+    if (auto r = c.Get(path.c_str()); r && r->status == 200) return json::parse(r->body);
+    std::this_thread::sleep_for(50ms);
+  }
+  throw std::runtime_error("GET " + path + " failed");
+}
+
+// Three factors, the smallest designs: 8 + 3 + 13 + 2 = 26 runs.
+const char* kCampaign = R"({"name": "restart", "seed": 5,
+  "factors": [{"parameter": "soil_soil_static_friction", "low": 0.3, "high": 0.9},
+              {"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
+              {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}],
+  "plan": {"pb": {"runs": 8, "center_points": 0}, "sa": {"steps": 3, "replicates": 1, "step_coded": 1.0},
+           "bb": {"center_points": 1}, "verify": {"replicates": 2, "max_attempts": 1}}})";
+
+TEST(Restart, KillNineMidCampaignLosesAndDuplicatesNothing) {
+  const std::string db = (std::filesystem::temp_directory_path() / ("soilcal_restart_" + std::to_string(getpid()) + ".sqlite")).string();
+  for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(db + s);
+  const int port = free_port();
+  pid_t server = start_server(db, port);
+  httplib::Client c("127.0.0.1", port);
+  get(c, "/api/health");
+  auto created = c.Post("/api/campaigns", kCampaign, "application/json");
+  ASSERT_TRUE(created && created->status == 201);
+  const std::string base = "/api/campaigns/" + std::to_string(json::parse(created->body)["id"].get<int>());
+
+  // Wait until some runs are finished and others are in flight, then kill -9.
+  std::map<std::int64_t, json> finished_before;
+  std::vector<std::int64_t> in_flight;
+  for (int i = 0; i < 3000; ++i) {
+    const json pts = get(c, base + "/points")["points"];
+    finished_before.clear();
+    in_flight.clear();
+    for (const auto& p : pts) {
+      if (p["status"] == "done") finished_before[p["run_id"]] = p;
+      if (p["status"] == "running" && p["progress"].get<double>() > 0.05) in_flight.push_back(p["run_id"]);
+    }
+    if (finished_before.size() >= 3 && !in_flight.empty()) break;
+    std::this_thread::sleep_for(200ms);
+  }
+  ASSERT_GE(finished_before.size(), 3u);
+  ASSERT_FALSE(in_flight.empty());
+  ::kill(server, SIGKILL);
+  waitpid(server, nullptr, 0);
+
+  server = start_server(db, port);
+  json campaign;
+  for (int i = 0; i < 6000; ++i) {  // up to 20 minutes
+    campaign = get(c, base);
+    if (campaign["state"] != "running" && campaign["state"] != "queued") break;
+    std::this_thread::sleep_for(200ms);
+  }
+  ::kill(server, SIGTERM);
+  waitpid(server, nullptr, 0);
+  ASSERT_EQ(campaign["state"], "done") << campaign.dump(2);
+
+  const json pts = get(c, base + "/points")["points"];
+  EXPECT_EQ(pts.size(), 26u);  // every planned run exists once (no duplicates)
+  std::map<std::string, int> per_stage;
+  for (const auto& p : pts) {
+    ++per_stage[p["stage"]];
+    EXPECT_TRUE(p["status"] == "done" || p["status"] == "failed") << p.dump();
+    const auto id = p["run_id"].get<std::int64_t>();
+    if (finished_before.count(id)) {  // never run again: same result, same attempt count
+      EXPECT_EQ(p["response"], finished_before[id]["response"]);
+      EXPECT_EQ(p["wall_s"], finished_before[id]["wall_s"]);
+      EXPECT_EQ(p["attempts"], finished_before[id]["attempts"]);
+    }
+    if (std::find(in_flight.begin(), in_flight.end(), id) != in_flight.end())
+      EXPECT_GE(p["attempts"].get<int>(), 2) << "run " << id << " was in flight and must have been run again";
+  }
+  EXPECT_EQ(per_stage["pb"], 8);
+  EXPECT_EQ(per_stage["sa"], 3);
+  EXPECT_EQ(per_stage["bb"], 13);
+  EXPECT_EQ(per_stage["verify"], 2);
+  bool restarted_event = false;
+  for (const auto& e : campaign["events"]) restarted_event |= e["message"].get<std::string>().find("re-queued") != std::string::npos;
+  EXPECT_TRUE(restarted_event) << "the restart is visible in the event log";
+}
+
+}  // namespace
