@@ -8,13 +8,19 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev libgsl-dev libsqlite3-dev
   libcpp-httplib-dev nlohmann-json3-dev libgtest-dev
 )
-# Extra groups a caller can ask for: SOILCAL_EXTRA="peers browser slurm"
+# Extra groups a caller can ask for: SOILCAL_EXTRA="web browser peers slurm"
+#   web      node and npm, to vendor the page's charting library (skipped if node is on PATH)
+#   browser  web + Debian's chromium, for the page test
+#   peers    LAMMPS and LIGGGHTS, the engines our benchmark compares against
+#   slurm    Slurm and munge, for the distributed executor
+need_node() { command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || packages+=(nodejs npm); }
 for group in ${SOILCAL_EXTRA:-}; do
   case "$group" in
+    web)     need_node ;;
+    browser) need_node; packages+=(chromium) ;;
     peers)   packages+=(lammps liggghts) ;;
-    browser) packages+=(chromium nodejs npm) ;;
     slurm)   packages+=(slurm-wlm munge) ;;
-    *) echo "setup.sh: unknown extra group '$group' (allowed: peers browser slurm)" >&2; exit 2 ;;
+    *) echo "setup.sh: unknown extra group '$group' (allowed: web browser peers slurm)" >&2; exit 2 ;;
   esac
 done
 

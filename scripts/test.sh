@@ -2,7 +2,8 @@
 # Set up, build and run every test (the README's test command; .ci/run calls it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+SOILCAL_EXTRA="browser ${SOILCAL_EXTRA:-}" scripts/setup.sh
+scripts/vendor_web.sh
 scripts/build.sh -DSOILCAL_WERROR=ON
 # The seed data sits beside the project (../shared/seed); tests find it through this variable.
 export SOILCAL_SEED_DIR="${SOILCAL_SEED_DIR:-$(cd .. && pwd)/shared/seed}"
