@@ -237,7 +237,7 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
   }
   if (const json* e = r.object(body, "execution", "execution")) {
     r.only(*e, "execution", {"executor", "time_limit_s", "retries"});
-    r.choice(e, "executor", "execution.executor", spec.execution.executor, {"local"});
+    r.choice(e, "executor", "execution.executor", spec.execution.executor, {"local", "slurm"});
     r.number(e, "time_limit_s", "execution.time_limit_s", spec.execution.time_limit_s, 1.0, 86400.0);
     r.integer(e, "retries", "execution.retries", spec.execution.retries, 0, 10);
   }

@@ -8,10 +8,9 @@
 namespace soilcal::service {
 using nlohmann::json;
 
-Orchestrator::Orchestrator(const std::string& db_path, Executor& executor)
-    : db_(store::open_store(db_path)), store_(db_), executor_(executor) {
-  const int requeued = store_.requeue_in_flight();
-  (void)requeued;
+Orchestrator::Orchestrator(const std::string& db_path, std::map<std::string, Executor*> executors)
+    : db_(store::open_store(db_path)), store_(db_), executors_(std::move(executors)) {
+  store_.requeue_in_flight();  // a previous process died with these runs in flight
 }
 
 Orchestrator::~Orchestrator() { stop(); }
@@ -54,11 +53,12 @@ void Orchestrator::start_queued_campaigns() {
 
 void Orchestrator::dispatch() {
   // Cancelled or deleted campaigns: stop their jobs.
-  for (const auto& [run_id, campaign_id] : in_flight_) {
-    const auto c = store_.campaign(campaign_id);
-    if (!c || c->state != "running") executor_.cancel(run_id);
+  for (const auto& [run_id, f] : in_flight_) {
+    const auto c = store_.campaign(f.campaign_id);
+    if (!c || c->state != "running") f.executor->cancel(run_id);
   }
-  int slots = executor_.free_slots();
+  int slots = 0;
+  for (const auto& [name, e] : executors_) slots += e->free_slots();
   if (slots <= 0) return;
   std::map<std::int64_t, CampaignSpec> specs;
   for (const auto& run : store_.queued_runs(slots)) {
@@ -67,7 +67,13 @@ void Orchestrator::dispatch() {
       specs.emplace(run.campaign_id, std::get<CampaignSpec>(parse_campaign_spec(json::parse(c->spec_json))));
     }
     const CampaignSpec& spec = specs.at(run.campaign_id);
-    if (!store_.start_run(run.id)) continue;
+    const auto e = executors_.find(spec.execution.executor);
+    if (e == executors_.end()) {
+      const auto c = store_.campaign(run.campaign_id);
+      finish(*c, "failed", nullptr, "this service has no '" + spec.execution.executor + "' executor");
+      continue;
+    }
+    if (e->second->free_slots() <= 0 || !store_.start_run(run.id)) continue;
     PointJob job;
     job.run_id = run.id;
     job.campaign_id = run.campaign_id;
@@ -76,26 +82,27 @@ void Orchestrator::dispatch() {
     job.parameters = json::parse(run.params_json);
     job.seed = static_cast<std::uint64_t>(run.seed);
     job.time_limit_s = spec.execution.time_limit_s;
-    in_flight_[run.id] = run.campaign_id;
-    executor_.submit(std::move(job));
+    in_flight_[run.id] = {run.campaign_id, e->second};
+    e->second->submit(std::move(job));
   }
 }
 
 void Orchestrator::collect() {
-  for (const auto& p : executor_.take_progress()) store_.set_progress(p.run_id, p.fraction, p.phase);
-  for (const auto& r : executor_.take_results()) {
-    in_flight_.erase(r.run_id);
-    if (r.ok) {
-      store_.finish_run(r.run_id, r.response, r.result.dump(), r.wall_s);
-      continue;
+  for (const auto& [name, executor] : executors_) {
+    for (const auto& p : executor->take_progress()) store_.set_progress(p.run_id, p.fraction, p.phase);
+    for (const auto& r : executor->take_results()) {
+      in_flight_.erase(r.run_id);
+      if (r.ok) {
+        store_.finish_run(r.run_id, r.response, r.result.dump(), r.wall_s);
+        continue;
+      }
+      const auto run = store_.run(r.run_id);
+      if (!run || run->status != "running") continue;  // cancelled meanwhile: nothing to record
+      const auto c = store_.campaign(run->campaign_id);
+      const int retries = std::get<CampaignSpec>(parse_campaign_spec(json::parse(c->spec_json))).execution.retries;
+      store_.fail_run(r.run_id, r.error,
+                      static_cast<std::int64_t>(retry_seed(static_cast<std::uint64_t>(run->seed), run->attempts)), retries);
     }
-    const auto run = store_.run(r.run_id);
-    if (!run || run->status != "running") continue;  // cancelled meanwhile: nothing to record
-    const auto c = store_.campaign(run->campaign_id);
-    const auto parsed = parse_campaign_spec(json::parse(c->spec_json));
-    const int retries = std::get<CampaignSpec>(parsed).execution.retries;
-    store_.fail_run(r.run_id, r.error, static_cast<std::int64_t>(retry_seed(static_cast<std::uint64_t>(run->seed), run->attempts)),
-                    retries);
   }
 }
 

@@ -19,8 +19,10 @@ namespace soilcal::service {
 
 class Orchestrator {
  public:
-  /// Opens its own connection to `db_path` (one connection per thread).
-  Orchestrator(const std::string& db_path, Executor& executor);
+  /// Opens its own connection to `db_path` (one connection per thread). `executors` by name
+  /// ("local", "slurm"): each campaign's spec says which one runs its points.
+  Orchestrator(const std::string& db_path, std::map<std::string, Executor*> executors);
+  Orchestrator(const std::string& db_path, Executor& local) : Orchestrator(db_path, {{"local", &local}}) {}
   ~Orchestrator();
 
   void start();  ///< runs the loop in a background thread
@@ -39,8 +41,12 @@ class Orchestrator {
 
   store::Database db_;
   store::CampaignStore store_;
-  Executor& executor_;
-  std::map<std::int64_t, std::int64_t> in_flight_;  // run id -> campaign id
+  std::map<std::string, Executor*> executors_;
+  struct InFlight {
+    std::int64_t campaign_id;
+    Executor* executor;
+  };
+  std::map<std::int64_t, InFlight> in_flight_;  // by run id
   std::mutex mutex_;
   std::condition_variable wake_;
   bool woken_ = false;
