@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/time_step.hpp"
+
 namespace soilcal::core {
 namespace {
 
@@ -43,6 +45,19 @@ RigContactSetup rig_contacts(const SoilParameters& p, double scale, RollingChoic
   return c;
 }
 
+double rig_time_step_s(const Material& soil, const PairProperties& ss, double r_min, double fraction) {
+  const double rayleigh = rayleigh_time_step_s(r_min, soil.density_kg_m3, shear_modulus_Pa(soil), soil.poisson_ratio);
+  double dt = fraction * rayleigh;
+  if (ss.surface_energy_J_m2 > 0.0) {
+    const double e_star = effective_youngs_modulus_Pa(soil, soil);
+    const double r_star = 0.5 * r_min;
+    const double m_star = 0.5 * soil.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * r_min * r_min * r_min;
+    const double a0 = std::cbrt(9.0 * std::numbers::pi * ss.surface_energy_J_m2 * r_star * r_star / e_star);
+    dt = std::min(dt, 0.2 * std::sqrt(m_star / (2.0 * e_star * a0)));
+  }
+  return dt;
+}
+
 void AorSpec::validate() const {
   sizes.validate();
   if (!(cylinder_diameter_m > 0.0 && cylinder_diameter_m <= 10.0)) fail("cylinder_diameter_m", cylinder_diameter_m, "(0, 10]");
@@ -55,6 +70,7 @@ void AorSpec::validate() const {
   if (!(solid_fraction_estimate > 0.05 && solid_fraction_estimate <= 0.74)) fail("solid_fraction_estimate", solid_fraction_estimate, "(0.05, 0.74]");
   if (!(time_step_fraction > 0.0 && time_step_fraction <= 1.0)) fail("time_step_fraction", time_step_fraction, "(0, 1]");
   if (threads < 1 || threads > 256) fail("threads", threads, "[1, 256]");
+  if (!(max_speed_m_s > 0.0)) fail("max_speed_m_s", max_speed_m_s, "(0, inf)");
   if (!(rolling_damping_ratio >= 0.0 && rolling_damping_ratio <= 1.0)) fail("rolling_damping_ratio", rolling_damping_ratio, "[0, 1]");
   if (!(max_lift_time_s > 0.0 && max_lift_time_s <= 1e3)) fail("max_lift_time_s", max_lift_time_s, "(0, 1e3]");
   if (!(2.0 * sizes.max_radius_m() * 4.0 < cylinder_diameter_m))
@@ -89,8 +105,10 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   contacts.soil_soil.rolling_damping_ratio = contacts.soil_steel.rolling_damping_ratio = spec.rolling_damping_ratio;
   WorldSettings ws;
   ws.models = contacts.models;
-  ws.time_step_fraction = spec.time_step_fraction;
+  ws.time_step_s = rig_time_step_s(soil_material(params), contacts.soil_soil, spec.sizes.min_radius_m(),
+                                   spec.time_step_fraction);
   ws.threads = spec.threads;
+  ws.max_speed_m_s = spec.max_speed_m_s;
   World world(ws);
   const MaterialId soil = world.add_material(soil_material(params));
   const MaterialId steel = world.add_material(steel_65mn());

@@ -36,6 +36,14 @@ struct RigContactSetup {
 };
 RigContactSetup rig_contacts(const SoilParameters& p, double surface_energy_scale, RollingChoice rolling);
 
+/// The rigs' time step: the smaller of `fraction` x the Rayleigh step (paper Eq. 14) of the
+/// smallest particle and a JKR stiffness limit, 0.2 sqrt(m* / k0). Adhesion gives a contact
+/// radius at zero load a0 = (9 pi gamma R*^2 / E*)^(1/3) (paper Eq. 1 with F = 0), so a normal
+/// stiffness k0 = 2 E* a0 that, for soft or very adhesive soil (a0/R > 0.1 at G = 3e6 Pa and the
+/// PB high gamma), is far above the Hertz stiffness the Rayleigh step assumes; above about
+/// 0.3 sqrt(m*/k0) such packings were seen to gain energy and never settle.
+double rig_time_step_s(const Material& soil, const PairProperties& soil_soil, double min_radius_m, double fraction);
+
 /// Geometry and protocol of one AoR run (a preset fills it; see presets.hpp).
 struct AorSpec {
   std::string preset = "custom";       ///< name, reported back
@@ -53,6 +61,7 @@ struct AorSpec {
   RollingChoice rolling = RollingChoice::epsd;
   double rolling_damping_ratio = 0.3;  ///< EPSD viscous rolling damping eta_r, [0, 1]
   int threads = 1;                     ///< engine threads
+  double max_speed_m_s = 50.0;         ///< divergence bound on any particle speed (engine)
   SettleCriterion fill_settle;         ///< after rain insertion
   SettleCriterion final_settle;        ///< after lifting
   double max_lift_time_s = 5.0;        ///< cap on the lifting phase

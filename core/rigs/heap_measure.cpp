@@ -40,11 +40,14 @@ FlankFit fit_flank(const Profile& p, double height, const HeapMeasureSpec& s) {
   const double lo = s.toe_fraction * height, hi = s.top_fraction * own_top;
   // the flank: outward of the outermost point above top_fraction of this profile's own top,
   // down to the first point below toe_fraction of the heap height
+  // both end points are kept (the last point above the top threshold, the first below the toe
+  // one): they lie on the flank line of a cone, and a near-vertical flank (a standing column)
+  // still has two points
   std::size_t begin = 0, end = f.profile.size();
   for (std::size_t k = 0; k < f.profile.size(); ++k)
-    if (f.profile[k].h_m > hi) begin = k + 1;
-  for (std::size_t k = begin; k < f.profile.size(); ++k)
-    if (f.profile[k].h_m < lo) { end = k; break; }
+    if (f.profile[k].h_m > hi) begin = k;
+  for (std::size_t k = begin + 1; k < f.profile.size(); ++k)
+    if (f.profile[k].h_m < lo) { end = k + 1; break; }
   double n = 0, sr = 0, sh = 0, srr = 0, srh = 0, shh = 0;
   for (std::size_t k = begin; k < end; ++k) {
     ProfilePoint& pt = f.profile[k];

@@ -9,8 +9,9 @@
 ///
 /// Flank rule (documented choice): with H the heap height (highest particle top above the
 /// base) and H_p the highest point of one profile (sector or silhouette side), the flank is the
-/// run of profile points (ordered by r) outward of the outermost point higher than
-/// `top_fraction` H_p, up to (excluding) the first point lower than `toe_fraction` H. Above top_fraction H the apex is rounded (or, for cohesive soil, a plateau);
+/// run of profile points (ordered by r) from the outermost point higher than `top_fraction` H_p
+/// to the first point after it lower than `toe_fraction` H, both included (they lie on a cone's
+/// flank line; a standing column, whose flank drops within one bin, keeps two points). Above top_fraction H the apex is rounded (or, for cohesive soil, a plateau);
 /// below toe_fraction H single particles roll out and form the toe. A line h = a + b r is fitted
 /// to the flank by least squares and the angle is atan(-b). Defaults 0.2 and 0.8: the middle
 /// 60 % of the height.
@@ -30,7 +31,7 @@ struct HeapMeasureSpec {
   double bin_width_m = 0.0;       ///< radial bin width; 0 = the mean particle radius
   double toe_fraction = 0.2;      ///< flank starts above this fraction of H, [0, top_fraction)
   double top_fraction = 0.8;      ///< flank ends below this fraction of H, (toe_fraction, 1]
-  int min_points = 3;             ///< fewer flank points: the sector has no angle, [2, inf)
+  int min_points = 2;             ///< fewer flank points: the sector has no angle, [2, inf)
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };

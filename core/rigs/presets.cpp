@@ -76,7 +76,8 @@ PresetReport describe_aor(const AorSpec& s, const SoilParameters& params) {
   const Material soil = soil_material(params);
   r.rayleigh_time_step_s = rayleigh_time_step_s(s.sizes.min_radius_m(), soil.density_kg_m3,
                                                 shear_modulus_Pa(soil), soil.poisson_ratio);
-  r.time_step_s = s.time_step_fraction * r.rayleigh_time_step_s;
+  const RigContactSetup contacts = rig_contacts(params, s.surface_energy_scale, s.rolling);
+  r.time_step_s = rig_time_step_s(soil, contacts.soil_soil, s.sizes.min_radius_m(), s.time_step_fraction);
   // typical phases: fall of a column ~2.4x the fill + settling, lift to ~90 % of the fill,
   // final settling
   const double fill = std::sqrt(2.0 * 2.4 * s.fill_height_m / 9.81) + 0.15;
@@ -89,8 +90,7 @@ PresetReport describe_aor(const AorSpec& s, const SoilParameters& params) {
   std::ostringstream o;
   o.precision(3);
   o << "preset " << r.preset << ": ~" << r.particles << " particles (mean radius " << r.mean_radius_m * 1e3
-    << " mm), step " << r.time_step_s << " s (" << s.time_step_fraction << " x Rayleigh " << r.rayleigh_time_step_s
-    << " s), ~" << r.steps_estimate << " steps, expected ~" << r.expected_wall_s << " s on " << s.threads
+    << " mm), step " << r.time_step_s << " s (Rayleigh " << r.rayleigh_time_step_s << " s), ~" << r.steps_estimate << " steps, expected ~" << r.expected_wall_s << " s on " << s.threads
     << " thread(s); surface energy x " << r.surface_energy_scale << " (Bond number of the paper preset)";
   r.notes = o.str();
   return r;

@@ -97,6 +97,13 @@ SoilParameters at_pb_level(SoilParameters p, std::string_view key, double coded)
   return p;
 }
 
+SoilParameters pb_center() {
+  SoilParameters p;
+  for (const ParameterInfo& i : parameter_table())
+    if (!i.factor.empty()) p.*(i.field) = 0.5 * (i.pb_low + i.pb_high);
+  return p;
+}
+
 Material steel_65mn() { return {"65Mn", 2.06e11, 0.3, 7850.0}; }
 
 Material soil_material(const SoilParameters& p) {

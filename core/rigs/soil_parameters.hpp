@@ -62,6 +62,9 @@ std::optional<ParameterInfo> find_parameter(std::string_view name_or_factor);
 void set_parameter(SoilParameters& p, std::string_view name, double value);
 /// Reads one parameter by name (or factor letter); throws std::invalid_argument if unknown.
 double get_parameter(const SoilParameters& p, std::string_view name);
+/// Table 6 with the nine PB factors A-I at the centre of their Table 1 ranges (coded 0): the
+/// base point of one-factor PB effects.
+SoilParameters pb_center();
 /// The parameters with one PB factor set to its low (-1), centre (0) or high (+1) level.
 SoilParameters at_pb_level(SoilParameters p, std::string_view name_or_factor, double coded);
 

@@ -1,0 +1,8 @@
+# Tests of the virtual test rigs (core/rigs): measurement on synthetic heaps, packing
+# determinism, and quick-preset runs of the AoR rig (the slow part, a few seconds each).
+soilcal_test(rigs_tests
+  soil_parameters_test.cpp
+  heap_measure_test.cpp
+  packing_test.cpp
+)
+target_link_libraries(rigs_tests PRIVATE soilcal_core nlohmann_json::nlohmann_json)
