@@ -47,10 +47,13 @@ std::pair<std::string, std::vector<std::string>> to_regex(const std::string& pat
   return {std::regex_replace(path, param, "([^/]+)"), names};
 }
 
+// With the charset parameter httplib does not brotli-compress the body (see the constructor).
+constexpr const char* kJson = "application/json; charset=utf-8";
+
 void send(httplib::Response& res, const ApiResponse& r) {
   res.status = r.status;
   for (const auto& [k, v] : r.headers) res.set_header(k, v);
-  if (r.status != 204) res.set_content(r.body.dump(), "application/json");
+  if (r.status != 204) res.set_content(r.body.dump(), kJson);
 }
 
 }  // namespace
@@ -109,9 +112,13 @@ HttpServer::HttpServer(CampaignApi& api, ServerOptions options) : impl_(new Impl
     else if (m == "DELETE") s.Delete(pattern, handler);
   }
   s.Get("/api/openapi.json", [](const httplib::Request&, httplib::Response& res) {
-    res.set_content(openapi_document().dump(2), "application/json");
+    res.set_content(openapi_document().dump(2), kJson);
   });
   if (!o.web_dir.empty()) s.set_mount_point("/", o.web_dir);
+  // Debian's cpp-httplib answers "Accept-Encoding: br" with brotli at quality 11 for the MIME
+  // types it deems compressible, which takes ~20 s for the 4.8 MB plotly bundle on this machine.
+  // Scripts and API JSON are sent with equivalent types it leaves alone (see kJson).
+  s.set_file_extension_and_mimetype_mapping("js", "application/x-javascript");
   // Errors httplib produces itself (unknown route, 413 body too large, ...) get the JSON shape.
   s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;
@@ -119,7 +126,7 @@ HttpServer::HttpServer(CampaignApi& api, ServerOptions options) : impl_(new Impl
     const std::string msg = res.status == 404 ? "no route " + req.method + " " + req.path
                             : res.status == 413 ? "the body is larger than the server accepts"
                                                 : "HTTP error " + std::to_string(res.status);
-    res.set_content(error_body(code, msg).dump(), "application/json");
+    res.set_content(error_body(code, msg).dump(), kJson);
   });
 }
 

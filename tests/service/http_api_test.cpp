@@ -136,10 +136,17 @@ TEST(HttpApi, EveryDocumentedRouteAnswers) {
     }
   }
   EXPECT_EQ(checked, 12);
-  // And the page is served.
+  // And the page is served; scripts and JSON go out uncompressed even to a browser that offers
+  // brotli (Debian's httplib compresses at quality 11: ~20 s for the plotly bundle).
   auto page = c.Get("/");
   ASSERT_EQ(page->status, 200);
   EXPECT_NE(page->body.find("soilcal"), std::string::npos);
+  httplib::Headers browser{{"Accept-Encoding", "gzip, deflate, br"}};
+  for (const char* path : {"/app.js", "/api/defaults", "/api/campaigns"}) {
+    auto r = c.Get(path, browser);
+    ASSERT_EQ(r->status, 200) << path;
+    EXPECT_FALSE(r->has_header("Content-Encoding")) << path << ": " << r->get_header_value("Content-Encoding");
+  }
 }
 
 TEST(HttpApi, BearerTokenGuardsChangesNotReads) {
