@@ -6,4 +6,5 @@ target_sources(soilcal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/heap_measure.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/aor_rig.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/presets.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shear_rig.cpp
 )

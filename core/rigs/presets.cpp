@@ -64,6 +64,23 @@ AorSpec aor_preset(Preset p) {
   return s;
 }
 
+ShearSpec shear_preset(Preset p) {
+  ShearSpec s;
+  s.preset = std::string(preset_name(p));
+  const double r = p == Preset::quick ? quick_shear_particle_radius_m : paper_particle_radius_m;
+  s.sizes = spread(r, 0.1);
+  const double scale = r / paper_particle_radius_m;
+  s.surface_energy_scale = scale * scale;
+  s.box_facets = 24;
+  s.shear_speed_m_s = 0.02;
+  s.shear_displacement_m = 0.006;
+  const double v_settle = 0.02 * std::sqrt(9.81 * 2.0 * r);
+  s.fill_settle.ke_per_particle_J = ke_threshold_J(r, v_settle);
+  s.fill_settle.min_time_s = 0.05;
+  s.fill_settle.max_time_s = 1.0;
+  return s;
+}
+
 PresetReport describe_aor(const AorSpec& s, const SoilParameters& params) {
   s.validate();
   params.validate();

@@ -23,6 +23,7 @@
 #include <string_view>
 
 #include "core/rigs/aor_rig.hpp"
+#include "core/rigs/shear_rig.hpp"
 
 namespace soilcal::core {
 
@@ -46,6 +47,15 @@ inline constexpr double estimated_particle_steps_per_s = 1.7e7;
 
 /// The AoR rig of a preset.
 AorSpec aor_preset(Preset p);
+
+/// Mean particle radius of the quick direct-shear preset: the 20 mm specimen stays 5 diameters
+/// high (4 mm spheres would leave 2.5).
+inline constexpr double quick_shear_particle_radius_m = 2.0e-3;
+
+/// The direct shear rig of a preset: 61.8 mm x 20 mm cylindrical box; quick: 2 mm spheres
+/// (~950), surface energy x (2/1.5)^2; paper: 1.5 mm spheres (~2,300). Shear speed 0.02 m/s
+/// (10x the physical 0.002 m/s), inertial number < 1e-3 from 50 kPa up.
+ShearSpec shear_preset(Preset p);
 
 /// What a preset will cost with these parameters (printed by the service before a run).
 struct PresetReport {

@@ -4,5 +4,7 @@ soilcal_test(rigs_tests
   soil_parameters_test.cpp
   heap_measure_test.cpp
   packing_test.cpp
+  aor_rig_test.cpp
+  aor_effects_test.cpp
 )
 target_link_libraries(rigs_tests PRIVATE soilcal_core nlohmann_json::nlohmann_json)

@@ -1,0 +1,320 @@
+#include "core/rigs/shear_rig.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/rigs/servo.hpp"
+
+namespace soilcal::core {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+[[noreturn]] void fail(const std::string& field, double v, const std::string& range) {
+  throw std::invalid_argument("shear." + field + " = " + num(v) + " is outside the allowed range " + range);
+}
+
+double mean_radius_m(const SizeDistribution& d) {
+  // number-weighted mean radius
+  double sum_w = 0.0, sum = 0.0;
+  for (std::size_t i = 0; i < d.radii_m.size(); ++i) {
+    const double r = d.radii_m[i];
+    const double w = d.mass_weights ? d.weights[i] / (r * r * r) : d.weights[i];
+    sum_w += w;
+    sum += w * r;
+  }
+  return sum / sum_w;
+}
+
+// Side walls of one half of the box between z0 and z1: a ring of facets tangent to the circle
+// (cylindrical box) or four rectangles (square box), all two-sided steel.
+std::vector<WallId> add_ring(World& w, const std::string& name, const ShearSpec& s, double z0, double z1, MaterialId steel) {
+  std::vector<WallId> ids;
+  const double half_h = 0.5 * (z1 - z0), zc = 0.5 * (z0 + z1), a = 0.5 * s.box_diameter_m;
+  if (s.square_box) {
+    const Vec3 normals[4] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 n = normals[k];
+      const Vec3 u{0, 0, 1};
+      ids.push_back(w.add_wall(name + "." + std::to_string(k), RectangleWall{-a * n + Vec3{0, 0, zc}, n, u, half_h, a}, steel));
+    }
+    return ids;
+  }
+  const int nf = s.box_facets;
+  const double half_width = a * std::tan(std::numbers::pi / nf);
+  for (int k = 0; k < nf; ++k) {
+    const double phi = 2.0 * std::numbers::pi * k / nf;
+    const Vec3 radial{std::cos(phi), std::sin(phi), 0.0};
+    ids.push_back(w.add_wall(name + "." + std::to_string(k),
+                             RectangleWall{a * radial + Vec3{0, 0, zc}, -radial, {0, 0, 1}, half_h, half_width}, steel));
+  }
+  return ids;
+}
+
+}  // namespace
+
+void ShearSpec::validate() const {
+  sizes.validate();
+  if (!(box_diameter_m > 0.0 && box_diameter_m <= 2.0)) fail("box_diameter_m", box_diameter_m, "(0, 2]");
+  if (!(specimen_height_m > 0.0 && specimen_height_m <= box_diameter_m)) fail("specimen_height_m", specimen_height_m, "(0, box_diameter_m]");
+  if (box_facets < 8 || box_facets > 720) fail("box_facets", box_facets, "[8, 720]");
+  if (!(4.0 * sizes.max_radius_m() <= specimen_height_m))
+    fail("sizes.radii_m (largest)", sizes.max_radius_m(), "(0, specimen_height_m / 4]");
+  if (!(surface_energy_scale > 0.0 && surface_energy_scale <= 1e4)) fail("surface_energy_scale", surface_energy_scale, "(0, 1e4]");
+  if (!(solid_fraction_estimate > 0.05 && solid_fraction_estimate <= 0.74)) fail("solid_fraction_estimate", solid_fraction_estimate, "(0.05, 0.74]");
+  if (!(time_step_fraction > 0.0 && time_step_fraction <= 1.0)) fail("time_step_fraction", time_step_fraction, "(0, 1]");
+  if (!(rolling_damping_ratio >= 0.0 && rolling_damping_ratio <= 1.0)) fail("rolling_damping_ratio", rolling_damping_ratio, "[0, 1]");
+  if (threads < 1 || threads > 256) fail("threads", threads, "[1, 256]");
+  if (!(max_speed_m_s > 0.0)) fail("max_speed_m_s", max_speed_m_s, "(0, inf)");
+  fill_settle.validate("shear.fill_settle");
+  if (!(consolidation_min_time_s >= 0.0)) fail("consolidation_min_time_s", consolidation_min_time_s, "[0, consolidation_max_time_s]");
+  if (!(consolidation_max_time_s >= consolidation_min_time_s && consolidation_max_time_s <= 100.0))
+    fail("consolidation_max_time_s", consolidation_max_time_s, "[consolidation_min_time_s, 100]");
+  if (!(consolidation_tolerance > 0.0 && consolidation_tolerance < 1.0)) fail("consolidation_tolerance", consolidation_tolerance, "(0, 1)");
+  if (!(servo_max_speed_m_s > 0.0 && servo_max_speed_m_s <= 1.0)) fail("servo_max_speed_m_s", servo_max_speed_m_s, "(0, 1]");
+  if (!(shear_speed_m_s > 0.0 && shear_speed_m_s <= 1.0)) fail("shear_speed_m_s", shear_speed_m_s, "(0, 1]");
+  if (!(shear_displacement_m > 0.0 && shear_displacement_m <= 0.5 * box_diameter_m))
+    fail("shear_displacement_m", shear_displacement_m, "(0, box_diameter_m / 2]");
+  if (!(record_interval_m > 0.0 && record_interval_m <= shear_displacement_m)) fail("record_interval_m", record_interval_m, "(0, shear_displacement_m]");
+  if (!(residual_fraction > 0.0 && residual_fraction < 1.0)) fail("residual_fraction", residual_fraction, "(0, 1)");
+  if (!(max_inertial_number > 0.0)) fail("max_inertial_number", max_inertial_number, "(0, inf)");
+}
+
+MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma, const std::vector<double>& tau) {
+  if (sigma.size() != tau.size())
+    throw std::invalid_argument("fit_mohr_coulomb: " + std::to_string(sigma.size()) + " normal stresses but " +
+                                std::to_string(tau.size()) + " shear stresses");
+  if (sigma.size() < 2) throw std::invalid_argument("fit_mohr_coulomb: needs at least 2 points, got " + std::to_string(sigma.size()));
+  const double n = static_cast<double>(sigma.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+  for (std::size_t i = 0; i < sigma.size(); ++i) {
+    sx += sigma[i]; sy += tau[i]; sxx += sigma[i] * sigma[i]; sxy += sigma[i] * tau[i]; syy += tau[i] * tau[i];
+  }
+  const double vxx = sxx - sx * sx / n, vxy = sxy - sx * sy / n, vyy = syy - sy * sy / n;
+  if (!(vxx > 0.0)) throw std::invalid_argument("fit_mohr_coulomb: the normal stresses are all equal");
+  MohrCoulombFit f;
+  const double slope = vxy / vxx;  // tau = c + sigma tan(phi)
+  f.cohesion_Pa = (sy - slope * sx) / n;
+  f.friction_angle_deg = std::atan(slope) * 180.0 / std::numbers::pi;
+  f.r2 = vyy > 0.0 ? vxy * vxy / (vxx * vyy) : 1.0;
+  return f;
+}
+
+ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, double sigma, std::uint64_t seed,
+                      const RunControl& control) {
+  spec.validate();
+  params.validate();
+  if (!(sigma > 0.0 && sigma <= 1e8)) fail("normal_stress_Pa", sigma, "(0, 1e8]");
+  const double a = 0.5 * spec.box_diameter_m;
+  const double area = spec.square_box ? spec.box_diameter_m * spec.box_diameter_m : std::numbers::pi * a * a;
+  const double r_mean = mean_radius_m(spec.sizes), r_max = spec.sizes.max_radius_m();
+  // inertial number (GDR MiDi 2004) of the planned shear
+  const double band = std::min(spec.specimen_height_m, 20.0 * r_mean);
+  const double inertial = spec.shear_speed_m_s / band * 2.0 * r_mean * std::sqrt(params.density_kg_m3 / sigma);
+  if (spec.refuse_inertial_number_above && inertial > spec.max_inertial_number)
+    throw std::invalid_argument("shear.shear_speed_m_s = " + num(spec.shear_speed_m_s) + " gives an inertial number " +
+                                num(inertial) + " at " + num(sigma) + " Pa, above max_inertial_number = " +
+                                num(spec.max_inertial_number) + " (not quasi-static); lower the speed");
+  const auto t0 = std::chrono::steady_clock::now();
+  ShearResult res;
+  res.preset = spec.preset;
+  res.seed = seed;
+  res.normal_stress_target_Pa = sigma;
+  res.inertial_number = inertial;
+  res.area_m2 = area;
+  if (inertial > spec.max_inertial_number)
+    res.warnings.push_back("inertial number " + num(inertial) + " > " + num(spec.max_inertial_number) +
+                           ": the shear is not quasi-static at this speed");
+
+  // ---- scene ----
+  RainSpec rain;
+  if (spec.square_box) rain.region = BoxRegion{{-a, -a, 0.0}, {a, a, 1.0}};
+  else rain.region = CylinderRegion{0.0, 0.0, a, 0.0};
+  rain.sizes = spec.sizes;
+  rain.fill_height_m = spec.specimen_height_m;
+  rain.solid_fraction_estimate = spec.solid_fraction_estimate;
+  rain.density_kg_m3 = params.density_kg_m3;
+  rain.wall_clearance_m = 0.05 * r_max;
+  rain.max_height_m = 20.0 * spec.specimen_height_m;
+  const RainPacking pack = rain_pack(rain, seed);
+
+  RigContactSetup contacts = rig_contacts(params, spec.surface_energy_scale, spec.rolling);
+  contacts.soil_soil.rolling_damping_ratio = contacts.soil_steel.rolling_damping_ratio = spec.rolling_damping_ratio;
+  WorldSettings ws;
+  ws.models = contacts.models;
+  ws.time_step_s = rig_time_step_s(soil_material(params), contacts.soil_soil, spec.sizes.min_radius_m(), spec.time_step_fraction);
+  ws.threads = spec.threads;
+  ws.max_speed_m_s = spec.max_speed_m_s;
+  World world(ws);
+  const MaterialId soil = world.add_material(soil_material(params));
+  const MaterialId steel = world.add_material(steel_65mn());
+  world.set_pair_properties(soil, soil, contacts.soil_soil);
+  world.set_pair_properties(soil, steel, contacts.soil_steel);
+  const double split = 0.5 * spec.specimen_height_m;
+  const double top = pack.column_top_m + 2.0 * r_max;
+  const WallId bottom = world.add_wall("box.bottom", PlaneWall{{0, 0, 0}, {0, 0, 1}}, steel);
+  std::vector<WallId> lower = add_ring(world, "box.lower", spec, 0.0, split, steel);
+  std::vector<WallId> upper = add_ring(world, "box.upper", spec, split, top + spec.specimen_height_m, steel);
+  lower.push_back(bottom);
+  const WallId plate = world.add_wall("box.plate", RectangleWall{{0, 0, top}, {0, 0, -1}, {1, 0, 0}, a, a}, steel);
+  std::vector<ParticleId> ids;
+  for (std::size_t i = 0; i < pack.positions_m.size(); ++i) {
+    SphereSpec sp;
+    sp.position_m = pack.positions_m[i];
+    sp.radius_m = pack.radii_m[i];
+    sp.material = soil;
+    ids.push_back(world.add_sphere(sp));
+  }
+  world.initialize();
+  res.particles = ids.size();
+  res.time_step_s = world.time_step_s();
+  const double dt = world.time_step_s();
+
+  auto finish = [&](const std::string& why) -> ShearResult& {
+    res.ok = false;
+    res.error = why;
+    res.sim_time_s = world.time_s();
+    res.steps = world.steps();
+    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  };
+  auto engine_error = [&] { return world.error() ? world.error()->message : std::string("the simulation stopped"); };
+
+  // ---- filling ----
+  SettleCriterion fill = spec.fill_settle;
+  fill.min_time_s = std::max(fill.min_time_s, std::sqrt(2.0 * pack.column_top_m / 9.81));
+  fill.max_time_s = std::max(fill.max_time_s, fill.min_time_s);
+  const SettleOutcome o = settle(world, ids, fill, control, "filling", 0.0, 0.2);
+  if (o.cancelled) { res.cancelled = true; return finish("cancelled"); }
+  if (o.failed) return finish(engine_error());
+
+  // ---- consolidating: the servo plate moves down to the normal stress ----
+  ServoWall servo;
+  servo.wall = plate;
+  servo.axis = {0, 0, -1};
+  servo.target_force_N = sigma * area;
+  servo.max_speed_m_s = spec.servo_max_speed_m_s;
+  servo.gain_m_s_per_N = spec.servo_max_speed_m_s / (0.5 * servo.target_force_N);  // full speed at 50 % error
+  const auto min_steps = static_cast<std::uint64_t>(std::llround(spec.consolidation_min_time_s / dt));
+  const auto max_steps = static_cast<std::uint64_t>(std::llround(spec.consolidation_max_time_s / dt));
+  // accepted when the stress averaged over the last 0.02 s is within tolerance (the plate force
+  // of a few hundred contacts fluctuates by more than the tolerance from step to step)
+  const auto window = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.02 / dt)));
+  double window_sum = 0.0;
+  control.report("consolidating", 0.2);
+  for (std::uint64_t k = 1; k <= max_steps; ++k) {
+    if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
+    servo.update(world);
+    if (!world.step()) return finish(engine_error());
+    window_sum += servo.measured_force_N(world);
+    if (k % window == 0) {
+      const double err = std::abs(window_sum / static_cast<double>(window) - servo.target_force_N) / servo.target_force_N;
+      window_sum = 0.0;
+      control.report("consolidating", 0.2 + 0.2 * static_cast<double>(k) / static_cast<double>(max_steps));
+      if (k >= min_steps && err < spec.consolidation_tolerance) { res.consolidated = true; break; }
+    }
+  }
+  const auto plate_z = [&] { return std::get<RectangleWall>(world.wall_shape(plate)).center_m.z; };
+  res.specimen_height_m = plate_z();
+  if (!res.consolidated)
+    res.warnings.push_back("normal stress not within " + num(100 * spec.consolidation_tolerance) + " % of the target after " +
+                           num(spec.consolidation_max_time_s) + " s of consolidation");
+
+  // ---- shearing: the lower half moves along +x, the upper half is held ----
+  for (WallId w : lower) world.set_wall_velocity(w, {spec.shear_speed_m_s, 0, 0});
+  const auto shear_steps = static_cast<std::uint64_t>(std::llround(spec.shear_displacement_m / spec.shear_speed_m_s / dt));
+  const auto record_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(spec.record_interval_m / spec.shear_speed_m_s / dt)));
+  control.report("shearing", 0.4);
+  // each curve point is the mean over its record interval (instantaneous wall forces of coarse
+  // particles fluctuate by more than the signal)
+  double sigma_sum = 0.0, fx_acc = 0.0, fn_acc = 0.0;
+  std::uint64_t acc_n = 0;
+  for (std::uint64_t k = 1; k <= shear_steps; ++k) {
+    if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
+    servo.update(world);
+    if (!world.step()) return finish(engine_error());
+    double fx = world.wall_force_N(plate).x;
+    for (WallId w : upper) fx += world.wall_force_N(w).x;
+    fx_acc += fx;
+    fn_acc += servo.measured_force_N(world);
+    ++acc_n;
+    if (k % record_every == 0 || k == shear_steps) {
+      ShearCurvePoint p;
+      p.displacement_m = static_cast<double>(k) * dt * spec.shear_speed_m_s;
+      p.shear_stress_Pa = fx_acc / static_cast<double>(acc_n) / area;
+      p.normal_stress_Pa = fn_acc / static_cast<double>(acc_n) / area;
+      p.plate_z_m = plate_z();
+      fx_acc = fn_acc = 0.0;
+      acc_n = 0;
+      sigma_sum += p.normal_stress_Pa;
+      res.curve.push_back(p);
+      control.report("shearing", 0.4 + 0.6 * static_cast<double>(k) / static_cast<double>(shear_steps));
+    }
+  }
+  // ---- strengths ----
+  const double from = (1.0 - spec.residual_fraction) * spec.shear_displacement_m;
+  double resid = 0.0;
+  int n_resid = 0;
+  res.peak_shear_Pa = -1e300;
+  for (const ShearCurvePoint& p : res.curve) {
+    if (p.shear_stress_Pa > res.peak_shear_Pa) {
+      res.peak_shear_Pa = p.shear_stress_Pa;
+      res.peak_displacement_m = p.displacement_m;
+    }
+    if (p.displacement_m >= from) { resid += p.shear_stress_Pa; ++n_resid; }
+  }
+  res.residual_shear_Pa = n_resid ? resid / n_resid : 0.0;
+  res.normal_stress_mean_Pa = res.curve.empty() ? 0.0 : sigma_sum / static_cast<double>(res.curve.size());
+  res.ok = true;
+  res.sim_time_s = world.time_s();
+  res.steps = world.steps();
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  control.report("shearing", 1.0);
+  return res;
+}
+
+ShearSeriesResult run_shear_series(const ShearSpec& spec, const SoilParameters& params,
+                                   const std::vector<double>& stresses, std::uint64_t seed, const RunControl& control) {
+  if (stresses.size() < 2) throw std::invalid_argument("shear series: needs at least 2 normal stresses, got " + std::to_string(stresses.size()));
+  spec.validate();
+  params.validate();
+  ShearSeriesResult out;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double n = static_cast<double>(stresses.size());
+  for (std::size_t i = 0; i < stresses.size(); ++i) {
+    RunControl sub;
+    sub.cancel = control.cancel;
+    if (control.progress)
+      sub.progress = [&, i](std::string_view phase, double f) { control.progress(phase, (static_cast<double>(i) + f) / n); };
+    out.points.push_back(run_shear(spec, params, stresses[i], seed, sub));
+    const ShearResult& r = out.points.back();
+    if (!r.ok) {
+      out.cancelled = r.cancelled;
+      out.error = "at " + num(stresses[i]) + " Pa: " + r.error;
+      out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return out;
+    }
+  }
+  std::vector<double> s, peak, resid;
+  for (const ShearResult& r : out.points) {
+    s.push_back(r.normal_stress_target_Pa);
+    peak.push_back(r.peak_shear_Pa);
+    resid.push_back(r.residual_shear_Pa);
+  }
+  out.peak_fit = fit_mohr_coulomb(s, peak);
+  out.residual_fit = fit_mohr_coulomb(s, resid);
+  out.ok = true;
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace soilcal::core

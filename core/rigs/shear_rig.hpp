@@ -1,0 +1,117 @@
+#pragma once
+/// The direct shear rig (paper Sec. 2.7 and 3.4): a split steel box (default cylindrical,
+/// 61.8 mm diameter, 20 mm specimen split at mid-height, as the ZJ-type apparatus; a square box
+/// as an option), packed by rain, consolidated by a servo-controlled top plate to the normal
+/// stress, then sheared by moving the lower half at constant speed while the upper half is held
+/// and the servo keeps the normal stress. Records shear stress against displacement, the peak
+/// and the residual strength.
+///
+/// Shear speed: the physical 0.002 m/s would cost ~3 s of simulated time per millimetre. The
+/// rig allows faster shearing while the test stays quasi-static, judged by the inertial number
+/// I = gamma_dot d sqrt(rho / sigma) (GDR MiDi 2004), gamma_dot = v / h_band with the shear band
+/// h_band = min(specimen height, 10 mean diameters). I <= 1e-3 is the quasi-static regime; above
+/// it the result carries a warning (or, with `refuse_inertial_number_above`, the run is refused).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/rigs/aor_rig.hpp"
+#include "core/rigs/packing.hpp"
+#include "core/rigs/run_control.hpp"
+#include "core/rigs/soil_parameters.hpp"
+
+namespace soilcal::core {
+
+struct ShearSpec {
+  std::string preset = "custom";
+  double box_diameter_m = 0.0618;      ///< inner diameter (or side of the square box)
+  bool square_box = false;             ///< square box of side box_diameter_m
+  double specimen_height_m = 0.020;    ///< consolidated specimen, split at mid-height
+  int box_facets = 24;                 ///< facets of the cylindrical rings, [8, 720]
+  SizeDistribution sizes = SizeDistribution::single(1.5e-3);
+  double surface_energy_scale = 1.0;   ///< Bond-number scaling (see presets.hpp)
+  double solid_fraction_estimate = 0.55;  ///< of the consolidated specimen, sets the count
+  double time_step_fraction = 0.25;    ///< of the Rayleigh step, (0, 1]
+  RollingChoice rolling = RollingChoice::epsd;
+  double rolling_damping_ratio = 0.3;
+  int threads = 1;
+  double max_speed_m_s = 50.0;         ///< divergence bound (engine)
+  SettleCriterion fill_settle;         ///< after rain insertion
+  double consolidation_min_time_s = 0.05;
+  double consolidation_max_time_s = 0.6;
+  double consolidation_tolerance = 0.03;  ///< |sigma - target| / target to accept, (0, 1)
+  double servo_max_speed_m_s = 0.05;   ///< top plate speed limit
+  double shear_speed_m_s = 0.01;       ///< lower half speed (physical: 0.002)
+  double shear_displacement_m = 0.006; ///< total displacement (~10 % of the diameter)
+  double record_interval_m = 1e-4;     ///< curve sampling in displacement (each point: mean over it)
+  double residual_fraction = 0.25;     ///< residual = mean tau over the last part of the curve, (0, 1)
+  double max_inertial_number = 1e-3;   ///< warn above
+  bool refuse_inertial_number_above = false;  ///< refuse (throw) instead of warning
+  /// Throws std::invalid_argument naming the field and the allowed range.
+  void validate() const;
+};
+
+struct ShearCurvePoint {
+  double displacement_m = 0.0;
+  double shear_stress_Pa = 0.0;   ///< force on the held upper half (ring + plate) along x / area
+  double normal_stress_Pa = 0.0;  ///< servo plate force / area
+  double plate_z_m = 0.0;         ///< top plate height (dilatancy)
+};
+
+struct ShearResult {
+  bool ok = false;
+  bool cancelled = false;
+  std::string error;
+  std::string preset;
+  std::uint64_t seed = 0;
+  double normal_stress_target_Pa = 0.0;
+  double normal_stress_mean_Pa = 0.0;  ///< measured during shearing
+  double peak_shear_Pa = 0.0;
+  double peak_displacement_m = 0.0;
+  double residual_shear_Pa = 0.0;
+  double inertial_number = 0.0;
+  std::vector<std::string> warnings;
+  std::vector<ShearCurvePoint> curve;
+  double specimen_height_m = 0.0;      ///< after consolidation (plate height)
+  double area_m2 = 0.0;                ///< nominal area used for the stresses
+  std::size_t particles = 0;
+  double sim_time_s = 0.0;
+  double wall_s = 0.0;
+  std::uint64_t steps = 0;
+  double time_step_s = 0.0;
+  bool consolidated = false;           ///< stress within tolerance before the cap
+};
+
+/// One direct shear test at `normal_stress_Pa`. Throws std::invalid_argument for bad input
+/// before simulating; never throws once running (errors go into the result).
+ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, double normal_stress_Pa,
+                      std::uint64_t seed, const RunControl& control = {});
+
+/// Mohr-Coulomb line tau = c + sigma tan(phi) by least squares.
+struct MohrCoulombFit {
+  double cohesion_Pa = 0.0;
+  double friction_angle_deg = 0.0;
+  double r2 = 0.0;
+};
+/// Throws std::invalid_argument with fewer than 2 points or mismatched sizes.
+MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& normal_stress_Pa, const std::vector<double>& shear_stress_Pa);
+
+struct ShearSeriesResult {
+  bool ok = false;
+  bool cancelled = false;
+  std::string error;
+  std::vector<ShearResult> points;   ///< one per normal stress, in the given order
+  MohrCoulombFit peak_fit;           ///< on the peak strengths
+  MohrCoulombFit residual_fit;       ///< on the residual strengths
+  double wall_s = 0.0;
+};
+
+/// Runs one test per normal stress (same seed: the same packing before loading) and fits
+/// Mohr-Coulomb. Progress fractions are spread over the points.
+ShearSeriesResult run_shear_series(const ShearSpec& spec, const SoilParameters& params,
+                                   const std::vector<double>& normal_stresses_Pa, std::uint64_t seed,
+                                   const RunControl& control = {});
+
+}  // namespace soilcal::core
