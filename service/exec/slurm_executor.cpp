@@ -1,0 +1,741 @@
+#include "service/exec/slurm_executor.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace soilcal::service {
+using nlohmann::json;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// ---------------------------------------------------------------------------------------------
+// Child processes
+
+CommandOutput run_command(const std::vector<std::string>& argv, double timeout_s) {
+  CommandOutput out;
+  if (argv.empty()) {
+    out.status = 127;
+    out.err = "empty command";
+    return out;
+  }
+  int out_pipe[2], err_pipe[2];
+  if (pipe2(out_pipe, O_CLOEXEC) != 0) {
+    out.status = 127;
+    out.err = std::string("pipe: ") + std::strerror(errno);
+    return out;
+  }
+  if (pipe2(err_pipe, O_CLOEXEC) != 0) {
+    close(out_pipe[0]);
+    close(out_pipe[1]);
+    out.status = 127;
+    out.err = std::string("pipe: ") + std::strerror(errno);
+    return out;
+  }
+  // posix_spawn, not fork: this process has threads, and the child only dup2s and execs.
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(out_pipe[1]);
+  close(err_pipe[1]);
+  if (rc != 0) {
+    close(out_pipe[0]);
+    close(err_pipe[0]);
+    out.status = 127;
+    out.err = argv[0] + ": " + std::strerror(rc);
+    return out;
+  }
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+  int open_fds = 2;
+  bool timed_out = false;
+  char buf[4096];
+  while (open_fds > 0) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    if (left <= 0) {
+      timed_out = true;
+      break;
+    }
+    const int n = ::poll(fds, 2, static_cast<int>(std::min<long long>(left, 1000)));
+    if (n < 0 && errno != EINTR) break;
+    for (int i = 0; i < 2; ++i) {
+      if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      const ssize_t got = read(fds[i].fd, buf, sizeof buf);
+      if (got > 0) {
+        (i == 0 ? out.out : out.err).append(buf, static_cast<std::size_t>(got));
+      } else if (got == 0 || errno != EINTR) {
+        close(fds[i].fd);
+        fds[i].fd = -1;
+        --open_fds;
+      }
+    }
+  }
+  if (timed_out) kill(pid, SIGKILL);
+  for (auto& f : fds)
+    if (f.fd >= 0) close(f.fd);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    out.status = 124;
+    out.err += argv[0] + ": timed out after " + std::to_string(timeout_s) + " s";
+  } else {
+    out.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  return out;
+}
+
+namespace {
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::string last_line(const std::string& text) {
+  const std::string t = trim(text);
+  const auto nl = t.find_last_of('\n');
+  return nl == std::string::npos ? t : t.substr(nl + 1);
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
+
+std::optional<std::string> read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_atomically(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write '" + tmp.string() + "'");
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write '" + tmp.string() + "'");
+  }
+  fs::rename(tmp, p);
+}
+
+/// States after which a task runs no more (squeue -t all keeps them for MinJobAge seconds).
+bool is_terminal(const std::string& state) {
+  static const std::set<std::string> ended = {"BOOT_FAIL", "CANCELLED", "COMPLETED", "DEADLINE", "FAILED",
+                                              "NODE_FAIL", "OUT_OF_MEMORY", "PREEMPTED", "TIMEOUT", "REVOKED"};
+  return ended.count(state) > 0;
+}
+
+/// sbatch --time from seconds: minutes, rounded up, with a minute for start-up and writing.
+std::string minutes_for(double seconds) {
+  const long minutes = std::max(1L, static_cast<long>(std::ceil(seconds / 60.0)) + 1);
+  return std::to_string(minutes);
+}
+
+std::string task_id(const std::string& array_id, int index) { return array_id + "_" + std::to_string(index); }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// SlurmExecutor
+
+SlurmExecutor::SlurmExecutor(SlurmOptions options) : options_([&] {
+  if (options.work_dir.empty()) throw std::invalid_argument("slurm: work_dir is required (a directory on the shared filesystem)");
+  if (options.binary.empty()) throw std::invalid_argument("slurm: binary is required (the soilcal binary as the nodes see it)");
+  if (!fs::exists(options.binary)) throw std::invalid_argument("slurm: binary '" + options.binary + "' does not exist");
+  if (options.cpus_per_task < 1) throw std::invalid_argument("slurm: cpus_per_task must be at least 1");
+  if (options.max_parallel < 0) throw std::invalid_argument("slurm: max_parallel must be 0 (no throttle) or more");
+  if (options.max_batch < 1) throw std::invalid_argument("slurm: max_batch must be at least 1");
+  if (options.max_in_flight < 1) throw std::invalid_argument("slurm: max_in_flight must be at least 1");
+  if (options.max_resubmits < 0) throw std::invalid_argument("slurm: max_resubmits must be 0 or more");
+  if (!(options.poll_interval_s > 0)) throw std::invalid_argument("slurm: poll_interval_s must be positive");
+  options.work_dir = fs::absolute(options.work_dir).lexically_normal().string();
+  options.binary = fs::absolute(options.binary).lexically_normal().string();
+  return options;
+}()) {
+  fs::create_directories(fs::path(options_.work_dir) / "logs");
+  fs::create_directories(fs::path(options_.work_dir) / "arrays");
+  if (options_.background) thread_ = std::thread([this] { loop(); });
+}
+
+SlurmExecutor::~SlurmExecutor() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  // Jobs are left to run: a service that starts again re-attaches to them.
+}
+
+std::string SlurmExecutor::key_of(const PointJob& job) const {
+  return "c" + std::to_string(job.campaign_id) + "-r" + std::to_string(job.run_id) + "-s" + std::to_string(job.seed);
+}
+
+std::string SlurmExecutor::path_of(const std::string& key, const std::string& suffix) const {
+  return (fs::path(options_.work_dir) / (key + suffix)).string();
+}
+
+std::optional<std::string> SlurmExecutor::task_of(std::int64_t run_id) const {
+  std::lock_guard lock(mutex_);
+  const auto it = tasks_.find(run_id);
+  if (it == tasks_.end() || it->second.phase != Phase::submitted || it->second.array_id.empty()) return std::nullopt;
+  return task_id(it->second.array_id, it->second.index);
+}
+
+int SlurmExecutor::free_slots() const {
+  std::lock_guard lock(mutex_);
+  return std::max(0, options_.max_in_flight - static_cast<int>(tasks_.size()));
+}
+
+int SlurmExecutor::in_flight() const {
+  std::lock_guard lock(mutex_);
+  return static_cast<int>(tasks_.size());
+}
+
+void SlurmExecutor::submit(PointJob job) {
+  {
+    std::lock_guard lock(mutex_);
+    Task t;
+    t.key = key_of(job);
+    t.job = std::move(job);
+    tasks_[t.job.run_id] = std::move(t);
+  }
+  // Not flushed here: the orchestrator submits a batch in a loop, and the next poll turns the
+  // whole buffer into one array.
+}
+
+void SlurmExecutor::cancel(std::int64_t run_id) {
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = tasks_.find(run_id);
+    if (it == tasks_.end() || it->second.cancel_requested) return;
+    it->second.cancel_requested = true;
+    flush_requested_ = true;
+  }
+  wake_.notify_all();
+}
+
+std::vector<PointResult> SlurmExecutor::take_results() {
+  if (options_.background) {
+    {
+      std::lock_guard lock(mutex_);
+      for (const auto& [id, t] : tasks_)
+        if (t.phase == Phase::buffered && t.fresh) flush_requested_ = true;
+    }
+    wake_.notify_all();
+  } else if (due()) {
+    poll();
+  }
+  std::lock_guard lock(mutex_);
+  std::vector<PointResult> out;
+  out.swap(results_);
+  for (const auto& r : out)
+    if (const auto it = tasks_.find(r.run_id); it != tasks_.end() && it->second.done) tasks_.erase(it);
+  return out;
+}
+
+std::vector<ProgressUpdate> SlurmExecutor::take_progress() {
+  if (options_.background) {
+    {
+      std::lock_guard lock(mutex_);
+      for (const auto& [id, t] : tasks_)
+        if (t.phase == Phase::buffered && t.fresh) flush_requested_ = true;
+    }
+    wake_.notify_all();
+  } else if (due()) {
+    poll();
+  }
+  std::lock_guard lock(mutex_);
+  std::vector<ProgressUpdate> out;
+  for (auto& [id, p] : progress_) out.push_back(p);
+  progress_.clear();
+  return out;
+}
+
+bool SlurmExecutor::due() const {
+  std::lock_guard lock(mutex_);
+  if (flush_requested_) return true;
+  for (const auto& [id, t] : tasks_)
+    if ((t.phase == Phase::buffered && t.fresh) || (t.cancel_requested && !t.scancel_sent)) return true;
+  const bool waiting = std::any_of(tasks_.begin(), tasks_.end(), [](const auto& kv) { return !kv.second.done; });
+  return waiting && Clock::now() - last_follow_ >= std::chrono::duration<double>(options_.poll_interval_s);
+}
+
+void SlurmExecutor::loop() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    wake_.wait_for(lock, std::chrono::duration<double>(std::min(options_.poll_interval_s, 1.0)),
+                   [&] { return stopping_ || flush_requested_; });
+    if (stopping_) break;
+    lock.unlock();
+    // Buffered jobs wait for a take_*() call (the orchestrator's next tick) so that a batch
+    // submitted in a loop becomes one array, or for one poll interval when nobody asks.
+    bool run = false;
+    {
+      std::lock_guard l(mutex_);
+      const auto now = Clock::now();
+      const bool interval = now - last_follow_ >= std::chrono::duration<double>(options_.poll_interval_s);
+      run = flush_requested_ || (interval && std::any_of(tasks_.begin(), tasks_.end(), [](const auto& kv) { return !kv.second.done; }));
+    }
+    if (run) poll();
+    lock.lock();
+  }
+}
+
+void SlurmExecutor::poll() {
+  std::lock_guard poll_lock(poll_mutex_);
+  {
+    std::lock_guard lock(mutex_);
+    flush_requested_ = false;
+  }
+  // Cancelled before they were submitted: no Slurm job to stop.
+  {
+    std::lock_guard lock(mutex_);
+    for (auto& [id, t] : tasks_) {
+      if (t.phase == Phase::buffered && t.cancel_requested && !t.scancel_sent) {
+        t.scancel_sent = true;
+        PointResult r;
+        r.run_id = id;
+        r.error = "cancelled";
+        finish(t, std::move(r));
+      }
+    }
+  }
+  // Never throws: a poll that failed (a full disk, a work dir gone, a client that cannot start)
+  // is tried again at the next one.
+  try {
+    flush_buffer();
+    send_cancels();
+    follow();
+  } catch (const std::exception& e) {
+    std::lock_guard lock(mutex_);
+    last_error_ = e.what();
+  }
+}
+
+std::string SlurmExecutor::last_error() const {
+  std::lock_guard lock(mutex_);
+  return last_error_;
+}
+
+void SlurmExecutor::finish(Task& t, PointResult r) {
+  // Called with mutex_ held.
+  r.run_id = t.job.run_id;
+  t.phase = Phase::submitted;
+  t.done = true;
+  t.missing_since.reset();
+  t.cancel_requested = true;  // nothing more to do for it
+  t.scancel_sent = true;
+  progress_.erase(t.job.run_id);
+  results_.push_back(std::move(r));
+}
+
+void SlurmExecutor::write_jobid(const Task& t) const {
+  const json j{{"array_job_id", t.array_id}, {"task", t.index}, {"task_id", task_id(t.array_id, t.index)},
+               {"resubmits", t.resubmits}, {"run_id", t.job.run_id}, {"seed", t.job.seed}};
+  write_atomically(path_of(t.key, ".jobid"), j.dump() + "\n");
+}
+
+void SlurmExecutor::flush_buffer() {
+  struct Pending {
+    std::int64_t run_id;
+    std::string key, spec;
+    int resubmits;
+  };
+  std::vector<Pending> pending;
+  {
+    std::lock_guard lock(mutex_);
+    for (auto& [id, t] : tasks_)
+      if (t.phase == Phase::buffered && !t.cancel_requested) {
+        t.fresh = false;
+        pending.push_back({id, t.key, to_json(t.job).dump(2) + "\n", t.resubmits});
+      }
+  }
+  if (pending.empty()) return;
+
+  // Re-attach: the same spec already on disk with a result, or with a task still in squeue.
+  std::vector<Pending> to_submit;
+  struct Attach {
+    std::int64_t run_id;
+    std::string array_id;
+    int index, resubmits;
+  };
+  std::vector<Attach> attach;
+  std::map<std::string, std::vector<std::pair<Pending, json>>> by_array;  // candidates to check in squeue
+  for (auto& p : pending) {
+    const fs::path spec = path_of(p.key, ".json"), result = path_of(p.key, ".result.json"), jobid = path_of(p.key, ".jobid");
+    const auto on_disk = read_text(spec);
+    const bool same_spec = on_disk && *on_disk == p.spec;
+    json id_file;
+    if (same_spec) {
+      if (const auto text = read_text(jobid)) {
+        try {
+          id_file = json::parse(*text);
+        } catch (const json::exception&) {
+          id_file = nullptr;
+        }
+      }
+    }
+    const bool resubmission = p.resubmits > 0;  // our own retry of a lost task: never re-attach
+    if (same_spec && !resubmission && fs::exists(result)) {
+      attach.push_back({p.run_id, id_file.is_object() ? id_file.value("array_job_id", std::string()) : std::string(),
+                        id_file.is_object() ? id_file.value("task", -1) : -1,
+                        id_file.is_object() ? id_file.value("resubmits", 0) : 0});
+      continue;
+    }
+    if (same_spec && !resubmission && id_file.is_object() && !id_file.value("array_job_id", std::string()).empty()) {
+      by_array[id_file.value("array_job_id", std::string())].push_back({p, id_file});
+      continue;
+    }
+    // A new job (or a different one under a key used before, e.g. a fresh database): start clean.
+    std::error_code ec;
+    fs::remove(result, ec);
+    fs::remove(jobid, ec);
+    write_atomically(spec, p.spec);
+    to_submit.push_back(p);
+  }
+  if (!by_array.empty()) {
+    std::set<std::string> ids;
+    for (const auto& [a, v] : by_array) ids.insert(a);
+    bool ok = false;
+    const auto states = squeue_states(ids, ok);
+    for (auto& [array_id, cands] : by_array) {
+      for (auto& [p, id_file] : cands) {
+        const int index = id_file.value("task", -1);
+        const auto it = states.find(task_id(array_id, index));
+        if (ok && it != states.end() && !is_terminal(it->second)) {
+          attach.push_back({p.run_id, array_id, index, id_file.value("resubmits", 0)});
+        } else if (!ok) {
+          // Cannot tell now: leave it buffered for the next poll rather than submit it twice.
+        } else {
+          to_submit.push_back(p);
+        }
+      }
+    }
+  }
+  if (!attach.empty()) {
+    std::lock_guard lock(mutex_);
+    for (const auto& a : attach) {
+      const auto it = tasks_.find(a.run_id);
+      if (it == tasks_.end() || it->second.phase != Phase::buffered) continue;
+      Task& t = it->second;
+      t.phase = Phase::submitted;
+      t.array_id = a.array_id;
+      t.index = a.index;
+      t.resubmits = a.resubmits;
+      t.state = "ATTACHED";
+      reattached_++;
+    }
+  }
+  for (std::size_t i = 0; i < to_submit.size(); i += static_cast<std::size_t>(options_.max_batch)) {
+    std::vector<std::int64_t> ids;
+    std::vector<std::string> keys;
+    for (std::size_t j = i; j < std::min(to_submit.size(), i + static_cast<std::size_t>(options_.max_batch)); ++j) {
+      ids.push_back(to_submit[j].run_id);
+      keys.push_back(to_submit[j].key);
+    }
+    // One array: task i runs keys[i].
+    double longest_s = 0;
+    {
+      std::lock_guard lock(mutex_);
+      for (auto id : ids)
+        if (auto it = tasks_.find(id); it != tasks_.end()) longest_s = std::max(longest_s, it->second.job.time_limit_s);
+    }
+    static std::atomic<int> counter{0};
+    const auto stamp = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const fs::path script = fs::path(options_.work_dir) / "arrays" /
+                            ("array-" + std::to_string(stamp) + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".sh");
+    std::ostringstream s;
+    s << "#!/bin/bash\n"
+      << "# soilcal SlurmExecutor: " << keys.size() << " points; task i runs keys[i] (docs/SLURM.md)\n"
+      << "keys=(";
+    for (const auto& k : keys) s << ' ' << k;
+    s << " )\n"
+      << "key=${keys[$SLURM_ARRAY_TASK_ID]}\n"
+      << "dir=" << shell_quote(options_.work_dir) << "\n"
+      << "echo \"soilcal: task ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} runs $key on $(hostname)\" >&2\n"
+      << "exec " << shell_quote(options_.binary) << " run-point --spec \"$dir/$key.json\" --out \"$dir/$key.result.json\"\n";
+    write_atomically(script, s.str());
+    fs::permissions(script, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
+
+    std::vector<std::string> argv = {"sbatch", "--parsable"};
+    std::string array = "--array=0-" + std::to_string(keys.size() - 1);
+    if (options_.max_parallel > 0) array += "%" + std::to_string(options_.max_parallel);
+    argv.push_back(array);
+    argv.push_back("--job-name=" + options_.job_name);
+    argv.push_back("--output=" + (fs::path(options_.work_dir) / "logs" / "%A_%a.out").string());
+    argv.push_back("--chdir=" + options_.work_dir);
+    if (!options_.partition.empty()) argv.push_back("--partition=" + options_.partition);
+    argv.push_back("--time=" + (options_.time_limit.empty() ? minutes_for(longest_s) : options_.time_limit));
+    argv.push_back("--cpus-per-task=" + std::to_string(options_.cpus_per_task));
+    if (!options_.mem.empty()) argv.push_back("--mem=" + options_.mem);
+    for (const auto& a : options_.extra_sbatch_args) argv.push_back(a);
+    argv.push_back(script.string());
+    const CommandOutput r = run_command(argv, options_.command_timeout_s);
+    sbatch_calls_++;
+    const std::string array_id = trim(r.out.substr(0, r.out.find(';')));
+    const bool ok = r.status == 0 && !array_id.empty() &&
+                    std::all_of(array_id.begin(), array_id.end(), [](char c) { return c >= '0' && c <= '9'; });
+    std::lock_guard lock(mutex_);
+    if (!ok) last_error_ = "sbatch failed (status " + std::to_string(r.status) + "): " + trim(r.err.empty() ? r.out : r.err);
+    for (std::size_t j = 0; j < ids.size(); ++j) {
+      const auto it = tasks_.find(ids[j]);
+      if (it == tasks_.end() || it->second.phase != Phase::buffered || it->second.key != keys[j]) continue;
+      Task& t = it->second;
+      if (!ok) {
+        // Kept buffered and tried at the next poll; a cluster that keeps refusing fails the job.
+        if (++t.submit_failures >= 3) {
+          PointResult res;
+          res.error = "sbatch failed: " + trim(r.err.empty() ? r.out : r.err);
+          finish(t, std::move(res));
+        }
+        continue;
+      }
+      t.phase = Phase::submitted;
+      t.array_id = array_id;
+      t.index = static_cast<int>(j);
+      t.state = "SUBMITTED";
+      t.submit_failures = 0;
+      t.missing_since.reset();
+      try {
+        write_jobid(t);
+      } catch (const std::exception&) {
+        // Without the file a restart submits the job again; it still runs now.
+      }
+      progress_[t.job.run_id] = {t.job.run_id, 0.0, "slurm " + task_id(array_id, t.index) + " submitted"};
+    }
+  }
+}
+
+void SlurmExecutor::send_cancels() {
+  std::vector<std::pair<std::int64_t, std::string>> to_cancel;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [id, t] : tasks_)
+      if (t.phase == Phase::submitted && t.cancel_requested && !t.scancel_sent)
+        to_cancel.emplace_back(id, t.array_id.empty() ? std::string() : task_id(t.array_id, t.index));
+  }
+  if (to_cancel.empty()) return;
+  std::vector<std::string> argv = {"scancel"};
+  for (const auto& [id, task] : to_cancel)
+    if (!task.empty()) argv.push_back(task);
+  if (argv.size() > 1) {
+    const CommandOutput r = run_command(argv, options_.command_timeout_s);
+    // scancel of a task that already ended fails harmlessly; a cluster that does not answer is
+    // tried again at the next poll.
+    if (r.status != 0 && r.err.find("Invalid job id") == std::string::npos && r.err.find("already completed") == std::string::npos &&
+        r.err.find("is being cancelled") == std::string::npos)
+      return;
+  }
+  std::lock_guard lock(mutex_);
+  for (const auto& [id, task] : to_cancel) {
+    const auto it = tasks_.find(id);
+    if (it == tasks_.end() || it->second.scancel_sent) continue;
+    Task& t = it->second;
+    t.scancel_sent = true;
+    if (fs::exists(path_of(t.key, ".result.json"))) continue;  // finished first: follow() takes it
+    PointResult res;
+    res.error = "cancelled";
+    finish(t, std::move(res));
+  }
+}
+
+std::map<std::string, std::string> SlurmExecutor::squeue_states(const std::set<std::string>& array_ids, bool& ok) {
+  std::map<std::string, std::string> states;
+  ok = false;
+  if (array_ids.empty()) {
+    ok = true;
+    return states;
+  }
+  std::string list;
+  for (const auto& a : array_ids) list += (list.empty() ? "" : ",") + a;
+  // -r: one line per array task, pending ones too; -t all: ended tasks stay for MinJobAge.
+  const CommandOutput r = run_command({"squeue", "-h", "-r", "-t", "all", "-j", list, "-o", "%i|%T"}, options_.command_timeout_s);
+  if (r.status != 0) {
+    // Every listed job already purged from the controller: nothing is queued or running.
+    if (r.err.find("Invalid job id") != std::string::npos) ok = true;
+    return states;
+  }
+  std::istringstream in(r.out);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto bar = line.find('|');
+    if (bar == std::string::npos) continue;
+    states[trim(line.substr(0, bar))] = trim(line.substr(bar + 1));
+  }
+  ok = true;
+  return states;
+}
+
+std::map<std::string, std::string> SlurmExecutor::sacct_states(const std::set<std::string>& task_ids) {
+  std::map<std::string, std::string> states;
+  if (task_ids.empty() || accounting_ == false) return states;
+  std::string list;
+  for (const auto& t : task_ids) list += (list.empty() ? "" : ",") + t;
+  const CommandOutput r = run_command({"sacct", "-n", "-P", "-X", "-j", list, "-o", "JobID,State"}, options_.command_timeout_s);
+  if (r.status != 0 || r.err.find("disabled") != std::string::npos || r.out.find("disabled") != std::string::npos) {
+    accounting_ = false;  // accounting is off here: the result files are the ground truth
+    return states;
+  }
+  accounting_ = true;
+  std::istringstream in(r.out);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto bar = line.find('|');
+    if (bar == std::string::npos) continue;
+    std::string state = trim(line.substr(bar + 1));
+    state = state.substr(0, state.find(' '));  // "CANCELLED by 0"
+    states[trim(line.substr(0, bar))] = state;
+  }
+  return states;
+}
+
+bool SlurmExecutor::take_result_file(Task& t) {
+  // Called with mutex_ held.
+  const auto text = read_text(path_of(t.key, ".result.json"));
+  if (!text) return false;
+  take_result_text(t, *text);
+  return true;
+}
+
+void SlurmExecutor::take_result_text(Task& t, const std::string& text) {
+  // Called with mutex_ held.
+  PointResult r;
+  try {
+    r = point_result_from_json(json::parse(text));
+  } catch (const std::exception& e) {
+    r = PointResult{};
+    r.error = "slurm task " + task_id(t.array_id, t.index) + " wrote an unreadable result: " + e.what();
+  }
+  if (t.cancel_requested && !r.ok && r.error.empty()) r.error = "cancelled";
+  finish(t, std::move(r));
+}
+
+void SlurmExecutor::lost(Task& t, const std::string& state) {
+  // Called with mutex_ held.
+  const std::string id = task_id(t.array_id, t.index);
+  if (t.resubmits < options_.max_resubmits) {
+    t.resubmits++;
+    resubmitted_++;
+    t.phase = Phase::buffered;
+    t.fresh = true;
+    t.missing_since.reset();
+    t.state.clear();
+    flush_requested_ = true;
+    progress_[t.job.run_id] = {t.job.run_id, 0.0,
+                               "slurm " + id + " ended without a result (state " + state + "); resubmitting (" +
+                                   std::to_string(t.resubmits) + "/" + std::to_string(options_.max_resubmits) + ")"};
+    return;
+  }
+  PointResult r;
+  r.error = "slurm task " + id + " ended without a result (state " + state + ")";
+  if (t.resubmits > 0) r.error += " after " + std::to_string(t.resubmits) + " resubmits";
+  const fs::path log = fs::path(options_.work_dir) / "logs" / (id + ".out");
+  if (const auto text = read_text(log); text && !trim(*text).empty()) r.error += "; " + log.string() + ": " + last_line(*text);
+  finish(t, std::move(r));
+}
+
+void SlurmExecutor::follow() {
+  struct Seen {
+    std::int64_t run_id;
+    std::string key, tid;
+    std::optional<std::string> result;
+  };
+  std::vector<Seen> seen;
+  std::set<std::string> arrays;
+  {
+    std::lock_guard lock(mutex_);
+    last_follow_ = Clock::now();
+    for (const auto& [id, t] : tasks_) {
+      if (t.phase != Phase::submitted || t.done) continue;
+      seen.push_back({id, t.key, t.array_id.empty() ? std::string() : task_id(t.array_id, t.index), std::nullopt});
+      if (!t.array_id.empty()) arrays.insert(t.array_id);
+    }
+  }
+  if (seen.empty()) return;
+  // squeue first, files second: a task that is gone from squeue wrote its file before it went.
+  bool ok = true;
+  const auto states = squeue_states(arrays, ok);
+  for (auto& s : seen) s.result = read_text(path_of(s.key, ".result.json"));  // outside the lock: a shared FS
+  const auto now = Clock::now();
+  const auto grace = std::chrono::duration<double>(options_.lost_grace_s);
+
+  std::set<std::string> ask_sacct;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& s : seen) {
+      const auto found = tasks_.find(s.run_id);
+      if (found == tasks_.end()) continue;
+      Task& t = found->second;
+      const std::int64_t id = s.run_id;
+      if (t.phase != Phase::submitted || t.done || t.key != s.key) continue;
+      if (s.result) {
+        take_result_text(t, *s.result);
+        continue;
+      }
+      if (!ok) continue;  // the controller did not answer: nothing is known to be lost
+      const std::string& tid = s.tid;
+      const auto it = tid.empty() ? states.end() : states.find(tid);
+      if (it != states.end() && !is_terminal(it->second)) {
+        if (it->second != t.state) progress_[id] = {id, 0.0, "slurm " + tid + " " + it->second};
+        t.state = it->second;
+        t.missing_since.reset();
+        continue;
+      }
+      const std::string ended = it != states.end() ? it->second : std::string();
+      if (!t.missing_since) {
+        t.missing_since = now;
+        t.state = ended.empty() ? "GONE" : ended;
+        continue;
+      }
+      if (!ended.empty()) t.state = ended;
+      if (now - *t.missing_since >= grace && !tid.empty() && t.state == "GONE") ask_sacct.insert(tid);
+    }
+  }
+  const auto accounted = sacct_states(ask_sacct);
+  std::lock_guard lock(mutex_);
+  for (auto& [id, t] : tasks_) {
+    if (t.phase != Phase::submitted || t.done || !t.missing_since || !ok) continue;
+    if (now - *t.missing_since < grace) continue;
+    if (take_result_file(t)) continue;  // it showed up during the grace period
+    std::string state = t.state;
+    if (const auto a = accounted.find(task_id(t.array_id, t.index)); a != accounted.end()) state = a->second;
+    if (state == "GONE") state = t.array_id.empty() ? "not submitted" : "unknown: no longer in squeue";
+    lost(t, state);
+  }
+}
+
+}  // namespace soilcal::service

@@ -75,8 +75,11 @@ class SlurmExecutor final : public Executor {
   void cancel(std::int64_t run_id) override;
   int in_flight() const override;
 
-  /// One poll now: submit the buffer, scancel, squeue, read result files. Thread-safe.
+  /// One poll now: submit the buffer, scancel, squeue, read result files. Thread-safe; never
+  /// throws (see last_error()).
   void poll();
+  /// What went wrong in the last poll that failed (empty if none did).
+  std::string last_error() const;
   const SlurmOptions& options() const { return options_; }
   /// Arrays submitted with sbatch by this executor (re-attached tasks do not count).
   int sbatch_calls() const { return sbatch_calls_.load(); }
@@ -99,6 +102,9 @@ class SlurmExecutor final : public Executor {
     std::string array_id;  ///< "123"
     int index = -1;        ///< the array task index
     int resubmits = 0;
+    int submit_failures = 0;  ///< sbatch refusals in a row
+    bool fresh = true;        ///< buffered and not yet looked at by a poll
+    bool done = false;        ///< its result is in results_
     bool cancel_requested = false, scancel_sent = false;
     std::string state;     ///< last squeue state
     std::optional<std::chrono::steady_clock::time_point> missing_since;
@@ -111,6 +117,7 @@ class SlurmExecutor final : public Executor {
   void send_cancels();
   void follow();
   bool take_result_file(Task& t);
+  void take_result_text(Task& t, const std::string& text);
   void finish(Task& t, PointResult r);
   void lost(Task& t, const std::string& state);
   std::map<std::string, std::string> squeue_states(const std::set<std::string>& array_ids, bool& ok);
@@ -127,6 +134,7 @@ class SlurmExecutor final : public Executor {
   std::chrono::steady_clock::time_point last_follow_{};
   bool flush_requested_ = false;
   bool stopping_ = false;
+  std::string last_error_;
   std::optional<bool> accounting_;  ///< unknown until sacct is tried
   std::atomic<int> sbatch_calls_{0}, reattached_{0}, resubmitted_{0};
   std::thread thread_;

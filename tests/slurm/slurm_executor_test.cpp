@@ -1,0 +1,350 @@
+// SlurmExecutor against real Slurm daemons (scripts/slurm_ci.sh start). Tests that need the
+// cluster skip, with the reason, when sinfo is not on PATH or the cluster does not answer; the
+// ones at the top need no cluster (no squeue or sbatch is called for them).
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+#include "core/rigs/aor_rig.hpp"
+#include "service/exec/slurm_executor.hpp"
+#include "service/exec/thread_pool_executor.hpp"
+#include "service/json/rig_json.hpp"
+
+namespace soilcal::service {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("soilcal-slurm-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+PointJob quick_job(std::int64_t run_id, std::uint64_t seed, std::int64_t campaign_id = 7) {
+  PointJob j;
+  j.run_id = run_id;
+  j.campaign_id = campaign_id;
+  j.rig = "aor";
+  j.preset = "quick";
+  j.parameters = to_json(core::SoilParameters{});  // the complete set, Table 6 values
+  j.seed = seed;
+  j.time_limit_s = 600;
+  return j;
+}
+
+SlurmOptions options_for(const std::string& dir, const std::string& job_name) {
+  SlurmOptions o;
+  o.work_dir = dir;
+  o.binary = SOILCAL_BINARY;
+  o.time_limit = "00:10:00";
+  o.cpus_per_task = 1;
+  o.mem = "500M";
+  o.max_parallel = 2;
+  o.poll_interval_s = 0.5;
+  o.lost_grace_s = 1.5;
+  o.max_resubmits = 2;
+  o.job_name = job_name;
+  return o;
+}
+
+/// Why the cluster cannot be used, or empty when sinfo answers with a usable node.
+std::string cluster_unavailable() {
+  const CommandOutput r = run_command({"sinfo", "-h", "-o", "%T"}, 15);
+  if (r.status == 127) return "sinfo is not on PATH (start a cluster with scripts/slurm_ci.sh start)";
+  if (r.status != 0) return "the Slurm cluster does not answer: " + r.err;
+  for (const char* s : {"idle", "mix", "alloc"})
+    if (r.out.find(s) != std::string::npos) return {};
+  return "no Slurm node is up (sinfo says: " + r.out + ")";
+}
+
+#define REQUIRE_CLUSTER()                                   \
+  do {                                                      \
+    const std::string why = cluster_unavailable();          \
+    if (!why.empty()) GTEST_SKIP() << why;                  \
+  } while (0)
+
+/// Takes results until `n` arrived or `timeout_s` passed.
+std::vector<PointResult> wait_results(Executor& e, std::size_t n, double timeout_s) {
+  std::vector<PointResult> all;
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (all.size() < n && Clock::now() < end) {
+    e.take_progress();
+    for (auto& r : e.take_results()) all.push_back(std::move(r));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return all;
+}
+
+std::string squeue_state(const std::string& task) {
+  const CommandOutput r = run_command({"squeue", "-h", "-r", "-j", task, "-o", "%T"}, 15);
+  std::string s = r.out;
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+/// Array job ids in squeue (any state) with this job name.
+std::set<std::string> arrays_named(const std::string& name) {
+  const CommandOutput r = run_command({"squeue", "-h", "-r", "-t", "all", "-n", name, "-o", "%F"}, 15);
+  std::set<std::string> ids;
+  std::istringstream in(r.out);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) ids.insert(line);
+  return ids;
+}
+
+/// The result without what differs between two runs of the same simulation (the wall time).
+json comparable(json result) {
+  result.erase("wall_s");
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Without a cluster
+
+TEST(SlurmCommand, CapturesOutputAndExitStatus) {
+  const CommandOutput ok = run_command({"sh", "-c", "echo out; echo err >&2; exit 3"});
+  EXPECT_EQ(ok.status, 3);
+  EXPECT_EQ(ok.out, "out\n");
+  EXPECT_EQ(ok.err, "err\n");
+  EXPECT_EQ(run_command({"soilcal-no-such-command"}).status, 127);
+  const auto t0 = Clock::now();
+  EXPECT_EQ(run_command({"sleep", "5"}, 0.3).status, 124);
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 3.0);
+}
+
+TEST(SlurmOptionsTest, RejectsIncompleteOptions) {
+  SlurmOptions o = options_for(fresh_dir("options"), "soilcal-test-options");
+  o.background = false;
+  SlurmOptions no_dir = o;
+  no_dir.work_dir.clear();
+  EXPECT_THROW(SlurmExecutor{no_dir}, std::invalid_argument);
+  SlurmOptions no_binary = o;
+  no_binary.binary = "/nonexistent/soilcal";
+  EXPECT_THROW(SlurmExecutor{no_binary}, std::invalid_argument);
+  SlurmOptions bad_batch = o;
+  bad_batch.max_batch = 0;
+  EXPECT_THROW(SlurmExecutor{bad_batch}, std::invalid_argument);
+}
+
+TEST(SlurmExecutorOffline, ResultFileOfTheSameSpecIsTakenWithoutSubmitting) {
+  const std::string dir = fresh_dir("offline-result");
+  SlurmOptions o = options_for(dir, "soilcal-test-offline");
+  o.background = false;
+  SlurmExecutor e(o);
+  const PointJob job = quick_job(5, 99);
+  const std::string key = e.key_of(job);
+  EXPECT_EQ(key, "c7-r5-s99");
+  // What a task of an earlier service wrote before that service stopped.
+  std::ofstream(e.path_of(key, ".json")) << to_json(job).dump(2) << "\n";
+  PointResult earlier;
+  earlier.run_id = 5;
+  earlier.ok = true;
+  earlier.response = 41.5;
+  std::ofstream(e.path_of(key, ".result.json")) << to_json(earlier).dump();
+  e.submit(job);
+  EXPECT_EQ(e.in_flight(), 1);
+  const auto results = wait_results(e, 1, 10);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_TRUE(results[0].ok);
+  EXPECT_EQ(results[0].response, 41.5);
+  EXPECT_EQ(e.sbatch_calls(), 0);
+  EXPECT_EQ(e.reattached(), 1);
+  EXPECT_EQ(e.in_flight(), 0);
+}
+
+TEST(SlurmExecutorOffline, CancelBeforeSubmissionNeedsNoSlurm) {
+  SlurmOptions o = options_for(fresh_dir("offline-cancel"), "soilcal-test-offline");
+  o.background = false;
+  SlurmExecutor e(o);
+  e.submit(quick_job(1, 1));
+  e.cancel(1);
+  const auto results = wait_results(e, 1, 10);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_FALSE(results[0].ok);
+  EXPECT_EQ(results[0].error, "cancelled");
+  EXPECT_EQ(e.sbatch_calls(), 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Against the daemons
+
+TEST(SlurmExecutorCluster, ArrayOfThreeGivesTheInProcessResultsBitForBit) {
+  REQUIRE_CLUSTER();
+  const std::string dir = fresh_dir("same");
+  const auto t0 = Clock::now();
+  SlurmExecutor slurm(options_for(dir, "soilcal-test-same"));
+  const std::vector<PointJob> jobs = {quick_job(1, 11), quick_job(2, 12), quick_job(3, 13)};
+  for (const auto& j : jobs) slurm.submit(j);
+  EXPECT_EQ(slurm.in_flight(), 3);
+  slurm.take_progress();  // the next poll: one array of three
+
+  // The same jobs in process, meanwhile (one worker: the cluster has the other core).
+  ThreadPoolExecutor local(1);
+  for (const auto& j : jobs) local.submit(j);
+  auto in_process = wait_results(local, 3, 240);
+  auto on_slurm = wait_results(slurm, 3, 240);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_EQ(on_slurm.size(), 3u);
+  ASSERT_EQ(in_process.size(), 3u);
+  EXPECT_EQ(slurm.sbatch_calls(), 1) << "the three jobs are one array";
+  EXPECT_EQ(slurm.in_flight(), 0);
+  std::map<std::int64_t, PointResult> by_run;
+  for (auto& r : in_process) by_run[r.run_id] = r;
+  for (const auto& r : on_slurm) {
+    SCOPED_TRACE("run " + std::to_string(r.run_id));
+    ASSERT_TRUE(r.ok) << r.error;
+    const PointResult& local_r = by_run.at(r.run_id);
+    ASSERT_TRUE(local_r.ok) << local_r.error;
+    std::uint64_t a = 0, b = 0;
+    std::memcpy(&a, &r.response, sizeof a);
+    std::memcpy(&b, &local_r.response, sizeof b);
+    EXPECT_EQ(a, b) << "slurm " << r.response << " vs in process " << local_r.response;
+    EXPECT_EQ(comparable(r.result), comparable(local_r.result));
+  }
+  // Files: spec, result and jobid per key; one array script.
+  for (const auto& j : jobs) {
+    const std::string key = slurm.key_of(j);
+    EXPECT_TRUE(fs::exists(slurm.path_of(key, ".json")));
+    EXPECT_TRUE(fs::exists(slurm.path_of(key, ".result.json")));
+    const json id = json::parse(slurp(slurm.path_of(key, ".jobid")));
+    EXPECT_EQ(id.at("task").get<int>(), j.run_id - 1);
+  }
+  std::cout << "[ timing ] 3 quick AoR points on Slurm (%2) with 3 in process alongside: " << wall << " s\n";
+}
+
+TEST(SlurmExecutorCluster, ScancelledTaskIsResubmittedAndItsResultArrives) {
+  REQUIRE_CLUSTER();
+  const std::string dir = fresh_dir("scancel");
+  const auto t0 = Clock::now();
+  SlurmExecutor slurm(options_for(dir, "soilcal-test-scancel"));
+  slurm.submit(quick_job(1, 21));
+  slurm.take_progress();
+  // Wait until the task runs, then kill it from outside, as a node failure or an admin would.
+  std::string task;
+  const auto end = Clock::now() + std::chrono::seconds(60);
+  while (Clock::now() < end) {
+    slurm.take_progress();
+    if (const auto t = slurm.task_of(1); t && squeue_state(*t) == "RUNNING") {
+      task = *t;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_FALSE(task.empty()) << "the task never ran";
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const CommandOutput c = run_command({"scancel", task});
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto results = wait_results(slurm, 1, 180);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_TRUE(results[0].ok) << results[0].error;
+  EXPECT_EQ(slurm.resubmitted(), 1);
+  EXPECT_EQ(slurm.sbatch_calls(), 2) << "the first array and the resubmission";
+  const json id = json::parse(slurp(slurm.path_of(slurm.key_of(quick_job(1, 21)), ".jobid")));
+  EXPECT_NE(id.at("task_id").get<std::string>(), task) << "the result came from a new task";
+  EXPECT_EQ(id.at("resubmits").get<int>(), 1);
+  std::cout << "[ timing ] scancel of " << task << " and its resubmission: " << wall << " s\n";
+}
+
+TEST(SlurmExecutorCluster, LostTaskFailsAfterItsResubmitsWithTheSlurmState) {
+  REQUIRE_CLUSTER();
+  // A binary that exits without writing a result, like a task killed on its node.
+  const std::string dir = fresh_dir("lost");
+  const fs::path fake = fs::path(dir) / "fake-soilcal";
+  std::ofstream(fake) << "#!/bin/sh\necho 'fake soilcal: exits without a result' >&2\nexit 1\n";
+  fs::permissions(fake, fs::perms::owner_all);
+  SlurmOptions o = options_for(dir, "soilcal-test-lost");
+  o.binary = fake.string();
+  o.max_resubmits = 1;
+  SlurmExecutor slurm(o);
+  slurm.submit(quick_job(1, 1));
+  const auto results = wait_results(slurm, 1, 90);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_FALSE(results[0].ok);
+  EXPECT_NE(results[0].error.find("ended without a result (state FAILED)"), std::string::npos) << results[0].error;
+  EXPECT_NE(results[0].error.find("fake soilcal: exits without a result"), std::string::npos) << results[0].error;
+  EXPECT_EQ(slurm.sbatch_calls(), 2);
+}
+
+TEST(SlurmExecutorCluster, CancelScancelsTheArrayTask) {
+  REQUIRE_CLUSTER();
+  const std::string dir = fresh_dir("cancel");
+  SlurmExecutor slurm(options_for(dir, "soilcal-test-cancel"));
+  slurm.submit(quick_job(1, 41));
+  slurm.take_progress();
+  std::optional<std::string> task;
+  const auto end = Clock::now() + std::chrono::seconds(30);
+  while (!task && Clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    task = slurm.task_of(1);
+  }
+  ASSERT_TRUE(task);
+  slurm.cancel(1);
+  const auto results = wait_results(slurm, 1, 30);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_FALSE(results[0].ok);
+  EXPECT_EQ(results[0].error, "cancelled");
+  // Gone from the queue (or shown as cancelled while the controller keeps it).
+  const auto gone_by = Clock::now() + std::chrono::seconds(20);
+  std::string state = squeue_state(*task);
+  while (!state.empty() && state != "CANCELLED" && Clock::now() < gone_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    state = squeue_state(*task);
+  }
+  EXPECT_TRUE(state.empty() || state == "CANCELLED") << *task << " is still " << state;
+  EXPECT_EQ(slurm.resubmitted(), 0);
+}
+
+TEST(SlurmExecutorCluster, SecondExecutorReattachesInsteadOfSubmittingAgain) {
+  REQUIRE_CLUSTER();
+  const std::string dir = fresh_dir("reattach");
+  const std::string name = "soilcal-test-reattach";
+  const auto t0 = Clock::now();
+  const std::vector<PointJob> jobs = {quick_job(1, 31), quick_job(2, 32)};
+  std::map<std::string, std::string> jobid_files;
+  {
+    SlurmExecutor first(options_for(dir, name));
+    for (const auto& j : jobs) first.submit(j);
+    first.take_progress();
+    const auto end = Clock::now() + std::chrono::seconds(30);
+    while (Clock::now() < end && !(first.task_of(1) && first.task_of(2)))
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_TRUE(first.task_of(1) && first.task_of(2));
+    EXPECT_EQ(first.sbatch_calls(), 1);
+    for (const auto& j : jobs) jobid_files[first.key_of(j)] = slurp(first.path_of(first.key_of(j), ".jobid"));
+  }  // the service stops; its jobs go on
+  ASSERT_EQ(arrays_named(name).size(), 1u);
+
+  SlurmExecutor second(options_for(dir, name));
+  for (const auto& j : jobs) second.submit(j);
+  const auto results = wait_results(second, 2, 180);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_EQ(results.size(), 2u);
+  for (const auto& r : results) EXPECT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(second.sbatch_calls(), 0) << "re-attached, not submitted again";
+  EXPECT_EQ(second.reattached(), 2);
+  EXPECT_LE(arrays_named(name).size(), 1u) << "one array job in squeue";
+  for (const auto& [key, text] : jobid_files) EXPECT_EQ(slurp(second.path_of(key, ".jobid")), text) << key;
+  std::cout << "[ timing ] re-attach to 2 running points: " << wall << " s\n";
+}
+
+}  // namespace
+}  // namespace soilcal::service
