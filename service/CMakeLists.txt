@@ -9,6 +9,7 @@ add_library(soilcal_service
   json/doe_json.cpp
   json/rig_json.cpp
   campaign/campaign_spec.cpp
+  campaign/measurements.cpp
   exec/thread_pool_executor.cpp
   exec/point_job.cpp
   pipeline/stage_common.cpp

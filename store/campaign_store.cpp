@@ -208,6 +208,24 @@ void CampaignStore::finish_stage(std::int64_t stage_id, const std::string& state
       .bind(":state", state).bind(":a", analysis_json).bind(":now", now_s()).bind(":id", stage_id).run();
 }
 
+void CampaignStore::add_measurement(std::int64_t campaign_id, const std::string& test, const std::string& data_json) {
+  Transaction tx(db_);
+  db_.prepare("INSERT INTO measurements (campaign_id, test, data_json, created_at) VALUES (:c, :t, :d, :now)")
+      .bind(":c", campaign_id).bind(":t", test).bind(":d", data_json).bind(":now", now_s()).run();
+  db_.prepare("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, 'measurement', :m)")
+      .bind(":c", campaign_id).bind(":now", now_s()).bind(":m", "measured " + test + " data received").run();
+  tx.commit();
+}
+
+std::vector<std::pair<std::string, std::string>> CampaignStore::measurements(std::int64_t campaign_id) {
+  auto s = db_.prepare("SELECT test, data_json FROM measurements m WHERE campaign_id = :c AND id = "
+                       "(SELECT max(id) FROM measurements WHERE campaign_id = m.campaign_id AND test = m.test) ORDER BY test");
+  s.bind(":c", campaign_id);
+  std::vector<std::pair<std::string, std::string>> out;
+  while (s.step()) out.emplace_back(s.column_text(0), s.column_text(1));
+  return out;
+}
+
 void CampaignStore::save_solutions(std::int64_t campaign_id, const std::vector<std::string>& solution_json) {
   Transaction tx(db_);
   db_.prepare("DELETE FROM solutions WHERE campaign_id = :c").bind(":c", campaign_id).run();

@@ -84,6 +84,11 @@ class CampaignStore {
   std::optional<StageRecord> stage(std::int64_t campaign_id, const std::string& name);
   void finish_stage(std::int64_t stage_id, const std::string& state, const std::string& analysis_json);
 
+  /// Stores a measurement document for `test` (angle_of_repose, direct_shear); the latest wins.
+  void add_measurement(std::int64_t campaign_id, const std::string& test, const std::string& data_json);
+  /// The latest document per test.
+  std::vector<std::pair<std::string, std::string>> measurements(std::int64_t campaign_id);
+
   void save_solutions(std::int64_t campaign_id, const std::vector<std::string>& solution_json);
   std::vector<std::string> solutions(std::int64_t campaign_id);
 

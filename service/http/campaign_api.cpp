@@ -1,6 +1,7 @@
 #include "service/http/campaign_api.hpp"
 
 #include "service/campaign/campaign_spec.hpp"
+#include "service/campaign/measurements.hpp"
 #include "service/pipeline/progress.hpp"
 #include "store/schema.hpp"
 
@@ -170,6 +171,37 @@ ApiResponse CampaignApi::get_run(const ApiRequest& req) {
            {"response", r->response ? json(*r->response) : json(nullptr)}, {"result", parse_or_null(r->result_json)},
            {"parameters", json::parse(r->params_json)}, {"seed", r->seed}},
           {}};
+}
+
+ApiResponse CampaignApi::post_measurements(const ApiRequest& req) {
+  json body;
+  try {
+    body = json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    throw ApiError(400, "bad_json", std::string("the body is not valid JSON: ") + e.what());
+  }
+  const auto parsed = parse_measurements(body);
+  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) {
+    json list = json::array();
+    for (const auto& e : *errors) list.push_back({{"field", e.field}, {"problem", e.problem}});
+    throw ApiError(422, "invalid_measurements", std::to_string(errors->size()) + " problem(s) in the measurements",
+                   errors->front().field, list);
+  }
+  const json normalised = to_json(std::get<Measurements>(parsed));
+  std::lock_guard lock(mutex_);
+  const auto c = campaign_or_404(req);
+  for (const auto& [test, data] : normalised.items()) store_.add_measurement(c.id, test, data.dump());
+  ApiResponse r{201, {{"campaign_id", c.id}, {"measurements", normalised}}, {}};
+  r.headers["Location"] = "/api/campaigns/" + std::to_string(c.id) + "/measurements";
+  return r;
+}
+
+ApiResponse CampaignApi::get_measurements(const ApiRequest& req) {
+  std::lock_guard lock(mutex_);
+  const auto c = campaign_or_404(req);
+  json m = json::object();
+  for (const auto& [test, data] : store_.measurements(c.id)) m[test] = json::parse(data);
+  return {200, {{"campaign_id", c.id}, {"measurements", m}}, {}};
 }
 
 ApiResponse CampaignApi::cancel_campaign(const ApiRequest& req) {

@@ -32,6 +32,8 @@ const std::vector<Route>& routes() {
       {"GET",    "/api/campaigns/{id}/stages/{stage}",       &CampaignApi::get_stage,       "A stage's design, results and analysis (pb, sa, bb, verify)"},
       {"GET",    "/api/campaigns/{id}/runs/{run}",           &CampaignApi::get_run,         "One run with its full rig result"},
       {"GET",    "/api/campaigns/{id}/parameters",           &CampaignApi::get_parameters,  "The fitted DEM parameter set with provenance"},
+      {"POST",   "/api/campaigns/{id}/measurements",         &CampaignApi::post_measurements, "Physical test data: AoR replicates, direct shear strengths per normal stress"},
+      {"GET",    "/api/campaigns/{id}/measurements",         &CampaignApi::get_measurements, "The latest measured data per test"},
       {"POST",   "/api/campaigns/{id}/cancel",               &CampaignApi::cancel_campaign, "Cancel a queued or running campaign"},
       {"DELETE", "/api/campaigns/{id}",                      &CampaignApi::delete_campaign, "Delete a campaign and everything it stored"},
   };

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <regex>
+#include <set>
 
 #include "service/exec/thread_pool_executor.hpp"
 #include "service/http/http_server.hpp"
@@ -50,6 +51,40 @@ class Server {
 const char* kSmall = R"({"name": "api test", "plan": {"pb": {"runs": 8, "center_points": 0}},
   "factors": [{"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
               {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}]})";
+
+// The paper's DS test layout: 3 specimens at each of 50, 100, 200, 300 kPa.
+const char* kMeasured = R"({"angle_of_repose": {"replicates_deg": [42.1, 44.9, 46.0, 41.8, 46.8]},
+  "direct_shear": [{"normal_stress_kPa": 50, "shear_strength_kPa": [48, 51, 50]},
+                   {"normal_stress_kPa": 100, "shear_strength_kPa": [70, 74, 72]},
+                   {"normal_stress_kPa": 200, "shear_strength_kPa": [115, 119, 117]},
+                   {"normal_stress_kPa": 300, "shear_strength_kPa": [160, 166, 163]}]})";
+
+TEST(HttpApi, MeasurementsAreValidatedStoredAndSummarised) {
+  Server server;
+  auto c = server.client();
+  const auto id = json::parse(c.Post("/api/campaigns", kSmall, "application/json")->body)["id"].get<std::int64_t>();
+  const std::string base = "/api/campaigns/" + std::to_string(id);
+  c.Post((base + "/cancel").c_str(), "", "application/json");
+  auto bad = c.Post((base + "/measurements").c_str(),
+                    R"({"angle_of_repose": {"replicates_deg": [44, 95]}, "direct_shear": [{"normal_stress_kPa": -5, "shear_strength_kPa": []}], "colour": 1})",
+                    "application/json");
+  ASSERT_EQ(bad->status, 422) << bad->body;
+  std::set<std::string> fields;
+  const json problems = json::parse(bad->body)["error"]["details"];
+  for (const auto& d : problems) fields.insert(d["field"].get<std::string>());
+  EXPECT_TRUE(fields.count("angle_of_repose.replicates_deg[1]"));
+  EXPECT_TRUE(fields.count("direct_shear[0].normal_stress_kPa"));
+  EXPECT_TRUE(fields.count("direct_shear[0].shear_strength_kPa"));
+  EXPECT_TRUE(fields.count("colour")) << bad->body;
+  auto ok = c.Post((base + "/measurements").c_str(), kMeasured, "application/json");
+  ASSERT_EQ(ok->status, 201) << ok->body;
+  const json got = json::parse(c.Get((base + "/measurements").c_str())->body)["measurements"];
+  EXPECT_NEAR(got["angle_of_repose"]["summary"]["mean"].get<double>(), 44.32, 1e-9);
+  ASSERT_EQ(got["direct_shear"].size(), 4u);
+  EXPECT_NEAR(got["direct_shear"][3]["summary"]["mean"].get<double>(), 163.0, 1e-9);
+  EXPECT_EQ(got["direct_shear"][0]["summary"]["n"], 3);
+  EXPECT_EQ(c.Post("/api/campaigns/999/measurements", kMeasured, "application/json")->status, 404);
+}
 
 TEST(HttpApi, CreateGetCancelDeleteWithErrorsAsJson) {
   Server server;
@@ -124,7 +159,8 @@ TEST(HttpApi, EveryDocumentedRouteAnswers) {
       url = std::regex_replace(url, std::regex(R"(\{run\})"), run);
       httplib::Result r = method == "get"    ? c.Get(url.c_str())
                           : method == "post" ? (path == "/api/campaigns" ? c.Post(url.c_str(), kSmall, "application/json")
-                                                                         : c.Post(url.c_str(), "", "application/json"))
+                                                : path.ends_with("/measurements") ? c.Post(url.c_str(), kMeasured, "application/json")
+                                                                                   : c.Post(url.c_str(), "", "application/json"))
                                              : c.Delete(url.c_str());
       ASSERT_TRUE(r) << method << " " << url;
       // Answered by its handler: success, or a JSON error that is not "no such route".
@@ -135,7 +171,7 @@ TEST(HttpApi, EveryDocumentedRouteAnswers) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 12);
+  EXPECT_EQ(checked, 14);
   // And the page is served; scripts and JSON go out uncompressed even to a browser that offers
   // brotli (Debian's httplib compresses at quality 11: ~20 s for the plotly bundle).
   auto page = c.Get("/");
