@@ -34,6 +34,21 @@ std::int64_t id_param(const ApiRequest& req) {
 
 json parse_or_null(const std::optional<std::string>& s) { return s ? json::parse(*s) : json(nullptr); }
 
+json parse_body(const ApiRequest& req) {
+  try {
+    return req.body.empty() ? json::object() : json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    throw ApiError(400, "bad_json", std::string("the body is not valid JSON: ") + e.what());
+  }
+}
+
+// 422 with every problem as {field, problem}.
+[[noreturn]] void reject(const std::string& code, const std::string& what, const std::vector<FieldError>& errors) {
+  json list = json::array();
+  for (const auto& e : errors) list.push_back({{"field", e.field}, {"problem", e.problem}});
+  throw ApiError(422, code, std::to_string(errors.size()) + " problem(s) in the " + what, errors.front().field, list);
+}
+
 }  // namespace
 
 CampaignApi::CampaignApi(const std::string& db_path, std::function<void()> wake, int workers)
@@ -65,19 +80,8 @@ json CampaignApi::summary(const store::CampaignRecord& c) {
 }
 
 ApiResponse CampaignApi::create_campaign(const ApiRequest& req) {
-  json body;
-  try {
-    body = req.body.empty() ? json::object() : json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    throw ApiError(400, "bad_json", std::string("the body is not valid JSON: ") + e.what());
-  }
-  const auto parsed = parse_campaign_spec(body);
-  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) {
-    json list = json::array();
-    for (const auto& e : *errors) list.push_back({{"field", e.field}, {"problem", e.problem}});
-    throw ApiError(422, "invalid_spec", std::to_string(errors->size()) + " problem(s) in the campaign spec",
-                   errors->front().field, list);
-  }
+  const auto parsed = parse_campaign_spec(parse_body(req));
+  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) reject("invalid_spec", "campaign spec", *errors);
   const CampaignSpec& spec = std::get<CampaignSpec>(parsed);
   std::int64_t id;
   {
@@ -174,19 +178,8 @@ ApiResponse CampaignApi::get_run(const ApiRequest& req) {
 }
 
 ApiResponse CampaignApi::post_measurements(const ApiRequest& req) {
-  json body;
-  try {
-    body = json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    throw ApiError(400, "bad_json", std::string("the body is not valid JSON: ") + e.what());
-  }
-  const auto parsed = parse_measurements(body);
-  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) {
-    json list = json::array();
-    for (const auto& e : *errors) list.push_back({{"field", e.field}, {"problem", e.problem}});
-    throw ApiError(422, "invalid_measurements", std::to_string(errors->size()) + " problem(s) in the measurements",
-                   errors->front().field, list);
-  }
+  const auto parsed = parse_measurements(parse_body(req));
+  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) reject("invalid_measurements", "measurements", *errors);
   const json normalised = to_json(std::get<Measurements>(parsed));
   std::lock_guard lock(mutex_);
   const auto c = campaign_or_404(req);
