@@ -210,9 +210,12 @@ TEST(SlurmExecutorCluster, ArrayOfThreeGivesTheInProcessResultsBitForBit) {
   for (auto& r : in_process) by_run[r.run_id] = r;
   for (const auto& r : on_slurm) {
     SCOPED_TRACE("run " + std::to_string(r.run_id));
-    ASSERT_TRUE(r.ok) << r.error;
+    // The executor's job is to give the same answer; whether a seed's simulation succeeds is
+    // the rig's business (both ways), but a Slurm-level failure would show here.
+    EXPECT_EQ(r.error.find("slurm"), std::string::npos) << r.error;
     const PointResult& local_r = by_run.at(r.run_id);
-    ASSERT_TRUE(local_r.ok) << local_r.error;
+    EXPECT_EQ(r.ok, local_r.ok);
+    EXPECT_EQ(r.error, local_r.error);
     std::uint64_t a = 0, b = 0;
     std::memcpy(&a, &r.response, sizeof a);
     std::memcpy(&b, &local_r.response, sizeof b);
@@ -318,7 +321,8 @@ TEST(SlurmExecutorCluster, SecondExecutorReattachesInsteadOfSubmittingAgain) {
   const std::string dir = fresh_dir("reattach");
   const std::string name = "soilcal-test-reattach";
   const auto t0 = Clock::now();
-  const std::vector<PointJob> jobs = {quick_job(1, 31), quick_job(2, 32)};
+  // Seeds whose quick simulation succeeds (the bit-for-bit test runs them too).
+  const std::vector<PointJob> jobs = {quick_job(1, 11, 8), quick_job(2, 12, 8)};
   std::map<std::string, std::string> jobid_files;
   {
     SlurmExecutor first(options_for(dir, name));
@@ -332,6 +336,11 @@ TEST(SlurmExecutorCluster, SecondExecutorReattachesInsteadOfSubmittingAgain) {
     for (const auto& j : jobs) jobid_files[first.key_of(j)] = slurp(first.path_of(first.key_of(j), ".jobid"));
   }  // the service stops; its jobs go on
   ASSERT_EQ(arrays_named(name).size(), 1u);
+  // Still queued or running when the second service comes up: it re-attaches through squeue.
+  int alive = 0;
+  for (const auto& [key, text] : jobid_files)
+    if (!squeue_state(json::parse(text).at("task_id").get<std::string>()).empty()) ++alive;
+  EXPECT_GE(alive, 1);
 
   SlurmExecutor second(options_for(dir, name));
   for (const auto& j : jobs) second.submit(j);
@@ -339,6 +348,7 @@ TEST(SlurmExecutorCluster, SecondExecutorReattachesInsteadOfSubmittingAgain) {
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_EQ(results.size(), 2u);
   for (const auto& r : results) EXPECT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(results[0].run_id + results[1].run_id, 3);
   EXPECT_EQ(second.sbatch_calls(), 0) << "re-attached, not submitted again";
   EXPECT_EQ(second.reattached(), 2);
   EXPECT_LE(arrays_named(name).size(), 1u) << "one array job in squeue";

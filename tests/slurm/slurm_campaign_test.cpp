@@ -1,0 +1,121 @@
+// A quick campaign entirely through Slurm: the orchestrator with a SlurmExecutor under the
+// name "slurm", a campaign whose spec says execution.executor = "slurm", one array task killed
+// with scancel mid-campaign and resubmitted. Long (26 quick AoR points on this machine's two
+// cores, ~4-6 min): its own executable, run alone. Skips when there is no cluster.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+#include "service/exec/slurm_executor.hpp"
+#include "service/exec/thread_pool_executor.hpp"
+#include "service/http/campaign_api.hpp"
+#include "service/pipeline/orchestrator.hpp"
+#include "store/campaign_store.hpp"
+#include "store/schema.hpp"
+
+namespace soilcal::service {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+std::string cluster_unavailable() {
+  const CommandOutput r = run_command({"sinfo", "-h", "-o", "%T"}, 15);
+  if (r.status == 127) return "sinfo is not on PATH (start a cluster with scripts/slurm_ci.sh start)";
+  if (r.status != 0) return "the Slurm cluster does not answer: " + r.err;
+  for (const char* s : {"idle", "mix", "alloc"})
+    if (r.out.find(s) != std::string::npos) return {};
+  return "no Slurm node is up (sinfo says: " + r.out + ")";
+}
+
+// Three factors, the smallest designs: 8 + 3 + 13 + 2 = 26 runs (as tests/service/restart_test).
+const char* kCampaign = R"({"name": "slurm", "seed": 5,
+  "factors": [{"parameter": "soil_soil_static_friction", "low": 0.3, "high": 0.9},
+              {"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
+              {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}],
+  "plan": {"pb": {"runs": 8, "center_points": 0}, "sa": {"steps": 3, "replicates": 1, "step_coded": 1.0},
+           "bb": {"center_points": 1}, "verify": {"replicates": 2, "max_attempts": 1}},
+  "execution": {"executor": "slurm", "time_limit_s": 600, "retries": 2}})";
+
+TEST(SlurmCampaign, QuickCampaignRunsEntirelyOnSlurmAndSurvivesAScancel) {
+  if (const std::string why = cluster_unavailable(); !why.empty()) GTEST_SKIP() << why;
+  const fs::path root = fs::temp_directory_path() / ("soilcal-slurm-campaign-" + std::to_string(getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  const std::string db = (root / "soilcal.sqlite").string();
+  const std::string name = "soilcal-test-campaign";
+
+  SlurmOptions o;
+  o.work_dir = (root / "work").string();
+  o.binary = SOILCAL_BINARY;
+  o.time_limit = "00:10:00";
+  o.mem = "500M";
+  o.poll_interval_s = 1;
+  o.lost_grace_s = 2;
+  o.job_name = name;
+  SlurmExecutor slurm(o);
+  ThreadPoolExecutor local(1);
+  Orchestrator orchestrator(db, {{"local", &local}, {"slurm", &slurm}});
+  CampaignApi api(db, [&] { orchestrator.wake(); }, 2);
+  ApiRequest req;
+  req.method = "POST";
+  req.path = "/api/campaigns";
+  req.body = kCampaign;
+  const ApiResponse created = api.create_campaign(req);
+  ASSERT_EQ(created.status, 201) << created.body.dump();
+  const auto id = created.body.at("id").get<std::int64_t>();
+  const auto t0 = Clock::now();
+  orchestrator.start();
+
+  store::Database conn = store::open_store(db);
+  store::CampaignStore store(conn);
+  std::string killed;  // the array task we scancel once it runs
+  std::string state;
+  while (Clock::now() - t0 < std::chrono::minutes(20)) {
+    state = store.campaign(id)->state;
+    if (state != "queued" && state != "running") break;
+    if (killed.empty()) {
+      const CommandOutput q = run_command({"squeue", "-h", "-r", "-n", name, "-t", "RUNNING", "-o", "%i"}, 15);
+      std::istringstream in(q.out);
+      std::string task;
+      if (std::getline(in, task) && !task.empty() && Clock::now() - t0 > std::chrono::seconds(5)) {
+        const CommandOutput c = run_command({"scancel", task}, 15);
+        EXPECT_EQ(c.status, 0) << c.err;
+        killed = task;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  orchestrator.stop();
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto c = store.campaign(id);
+  ASSERT_EQ(c->state, "done") << c->error.value_or("");
+  ASSERT_FALSE(killed.empty()) << "no task was seen running";
+
+  const auto runs = store.runs_of_campaign(id);
+  EXPECT_EQ(runs.size(), 26u);
+  int done = 0;
+  for (const auto& r : runs) {
+    EXPECT_TRUE(r.status == "done" || r.status == "failed") << r.id << " " << r.status;
+    done += r.status == "done";
+    if (r.error) {
+      EXPECT_EQ(r.error->find("slurm task"), std::string::npos) << "run " << r.id << ": " << *r.error;
+    }
+  }
+  EXPECT_GE(done, 20);
+  EXPECT_GE(slurm.resubmitted(), 1) << killed << " was not resubmitted";
+  // One array per stage batch, plus the resubmission(s) and the retries of points that failed.
+  EXPECT_LE(slurm.sbatch_calls(), 12);
+  EXPECT_EQ(local.in_flight(), 0);
+  std::cout << "[ timing ] 26-run quick campaign on Slurm with " << killed << " scancelled: " << wall << " s, "
+            << slurm.sbatch_calls() << " arrays, " << slurm.resubmitted() << " resubmitted, " << done << " runs done\n";
+}
+
+}  // namespace
+}  // namespace soilcal::service
