@@ -104,8 +104,9 @@ TEST(Restart, KillNineMidCampaignLosesAndDuplicatesNothing) {
       EXPECT_EQ(p["wall_s"], finished_before[id]["wall_s"]);
       EXPECT_EQ(p["attempts"], finished_before[id]["attempts"]);
     }
-    if (std::find(in_flight.begin(), in_flight.end(), id) != in_flight.end())
+    if (std::find(in_flight.begin(), in_flight.end(), id) != in_flight.end()) {
       EXPECT_GE(p["attempts"].get<int>(), 2) << "run " << id << " was in flight and must have been run again";
+    }
   }
   EXPECT_EQ(per_stage["pb"], 8);
   EXPECT_EQ(per_stage["sa"], 3);
