@@ -5,6 +5,7 @@ add_library(soilcal_core
   time_step.cpp
   neighbors/cell_grid.cpp
   world.cpp
+  vtk_writer.cpp
   scenes/settle_scene.cpp
 )
 target_include_directories(soilcal_core PUBLIC ${PROJECT_SOURCE_DIR})

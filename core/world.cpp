@@ -253,11 +253,29 @@ WallId World::add_open_box(const std::string& name, Vec3 lo, Vec3 hi, MaterialId
 
 void World::set_wall_velocity(WallId wall, Vec3 velocity_m_s) { walls_.at(wall).velocity_m_s = velocity_m_s; }
 
+void World::set_wall_servo(WallId wall, std::optional<ServoControl> servo) {
+  walls_.at(wall).servo = servo;
+  if (initialized_) validate_servo(walls_[wall]);
+}
+
+void World::validate_servo(const Wall& w) const {
+  if (!w.servo) return;
+  const std::string who = "wall '" + w.name + "'.servo";
+  if (std::holds_alternative<CylinderWall>(w.shape)) fail(who + ": only plane and rectangle walls can be servo-controlled");
+  if (!(w.servo->target_force_N >= 0.0) || !std::isfinite(w.servo->target_force_N))
+    fail(who + ".target_force_N = " + num(w.servo->target_force_N) + " is outside the allowed range [0, inf)");
+  if (!(w.servo->gain_m_per_N_s > 0.0) || !std::isfinite(w.servo->gain_m_per_N_s))
+    fail(who + ".gain_m_per_N_s = " + num(w.servo->gain_m_per_N_s) + " is outside the allowed range (0, inf)");
+  if (!(w.servo->max_speed_m_s > 0.0) || !std::isfinite(w.servo->max_speed_m_s))
+    fail(who + ".max_speed_m_s = " + num(w.servo->max_speed_m_s) + " is outside the allowed range (0, inf)");
+}
+
 void World::initialize() {
   if (initialized_) fail("initialize: already initialized");
   const std::size_t nm = materials_.size();
   if (nm == 0) fail("initialize: no materials");
   for (const Material& m : materials_) validate(m);
+  for (const Wall& w : walls_) validate_servo(w);
 #ifdef _OPENMP
   constexpr int max_threads = 256;
 #else
@@ -721,6 +739,17 @@ bool World::step() {
   synchronized_ = false;
   double wall_speed = 0.0;
   for (Wall& wall : walls_) {
+    if (wall.servo) {  // force control from the last evaluation's wall force
+      const Vec3 n = std::holds_alternative<PlaneWall>(wall.shape) ? std::get<PlaneWall>(wall.shape).normal
+                                                                   : std::get<RectangleWall>(wall.shape).normal;
+      const double measured = -dot(wall.force_N, n);
+      // no contact yet: approach at full speed; then the proportional law
+      const double v = measured == 0.0 && wall.servo->target_force_N > 0.0
+                           ? wall.servo->max_speed_m_s
+                           : std::clamp(wall.servo->gain_m_per_N_s * (wall.servo->target_force_N - measured),
+                                        -wall.servo->max_speed_m_s, wall.servo->max_speed_m_s);
+      wall.velocity_m_s = v * n;
+    }
     if (norm_squared(wall.velocity_m_s) > 0.0) translate(wall.shape, dt * wall.velocity_m_s);
     wall_speed = std::max(wall_speed, norm(wall.velocity_m_s));
   }

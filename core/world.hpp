@@ -52,6 +52,16 @@ struct SphereSpec {
   bool fixed = false;
 };
 
+/// Force control of a plane or rectangle wall (a servo plate): each step the wall moves along its
+/// normal (towards the particles) at  v = clamp(gain (target - measured), -max, max),  measured
+/// being the normal force the particles exert on it; while it touches nothing it approaches at
+/// max speed.
+struct ServoControl {
+  double target_force_N = 0.0;      ///< >= 0 (target stress times the plate area)
+  double gain_m_per_N_s = 0.0;      ///< > 0; stable for gain * contact stiffness * dt well below 1
+  double max_speed_m_s = 0.0;       ///< > 0
+};
+
 /// One rigid multisphere body to add, from a template registered with add_clump_template.
 struct ClumpSpec {
   TemplateId shape = 0;
@@ -115,6 +125,9 @@ class World {
   bool advance(double duration_s);
   /// Changes a wall's prescribed velocity (allowed between steps).
   void set_wall_velocity(WallId wall, Vec3 velocity_m_s);
+  /// Puts a plane or rectangle wall under force control (or back to its prescribed velocity
+  /// with std::nullopt). Validated at initialize(), or immediately once initialized.
+  void set_wall_servo(WallId wall, std::optional<ServoControl> servo);
   /// Forces a neighbour rebuild and particle re-sort before the next force evaluation.
   void request_rebuild() { rebuild_requested_ = true; }
 
@@ -133,6 +146,12 @@ class World {
   [[nodiscard]] double radius_m(ParticleId id) const { return p_.radius_m[slot_[id]]; }
   [[nodiscard]] double mass_kg(ParticleId id) const { return p_.mass_kg[slot_[id]]; }
   [[nodiscard]] std::size_t clump_count() const { return clumps_.size(); }
+  /// The clump a sphere belongs to, if any.
+  [[nodiscard]] std::optional<ClumpId> clump_of(ParticleId id) const {
+    const std::uint32_t b = p_.body[slot_[id]];
+    return b == Particles::kNoBody ? std::nullopt : std::optional<ClumpId>(b);
+  }
+  [[nodiscard]] std::size_t wall_count() const { return walls_.size(); }
   [[nodiscard]] Vec3 clump_position_m(ClumpId c) const { return clumps_[c].position_m; }
   [[nodiscard]] Vec3 clump_velocity_m_s(ClumpId c) const;
   [[nodiscard]] Vec3 clump_angular_velocity_rad_s(ClumpId c) const;
@@ -167,6 +186,7 @@ class World {
     WallShape shape;
     MaterialId material = 0;
     Vec3 velocity_m_s{};
+    std::optional<ServoControl> servo;
     Vec3 force_N{};
     Vec3 torque_Nm{};
     std::vector<std::uint32_t> candidates;  ///< particle slots within reach (rebuilt with the list)
@@ -206,6 +226,7 @@ class World {
   Load clump_load(const Clump& c) const;
   double integrate_clumps(const std::vector<Load>& loads, double kick);
   Vec3 clump_omega(const Clump& c, const Vec3& angular_momentum) const;
+  void validate_servo(const Wall& w) const;
   void rebuild_neighbors();
   void partition_rows();
   template <NormalModel N, RollingModel R, bool Threaded> std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
