@@ -36,6 +36,8 @@ RigContactSetup rig_contacts(const SoilParameters& p, double scale, RollingChoic
   c.models.normal = NormalModel::jkr;
   c.soil_soil = soil_soil_properties(p, scale);
   c.soil_steel = soil_steel_properties(p, scale);
+  // JKR with no surface energy is Hertz; the Hertz kernel skips the JKR root solve
+  if (c.soil_soil.surface_energy_J_m2 == 0.0 && c.soil_steel.surface_energy_J_m2 == 0.0) c.models.normal = NormalModel::hertz;
   if (rolling == RollingChoice::epsd) {
     c.models.rolling = RollingModel::epsd;
     c.soil_soil.rolling_friction *= 2.0;  // EPSD arm R* = R/2 for equal spheres; EDEM's arm is R

@@ -41,9 +41,10 @@ double radius_from_rayleigh_step_m(double rayleigh_step_s, double density_kg_m3,
 inline constexpr double paper_particle_radius_m = 1.5e-3;
 /// Mean particle radius of the quick preset.
 inline constexpr double quick_particle_radius_m = 4.0e-3;
-/// Single-core engine throughput used for run-time estimates (JKR + constant-torque rolling,
-/// measured with this engine on the development machine, GCC 12 -O3 -march=native).
-inline constexpr double estimated_particle_steps_per_s = 1.7e7;
+/// Single-core throughput used for run-time estimates: particle-steps per CPU second of the AoR
+/// rig (JKR + EPSD, the faceted tube), measured on the development machine (GCC 12 -O3
+/// -march=native): 1.0-1.2e7.
+inline constexpr double estimated_particle_steps_per_s = 1.1e7;
 
 /// The AoR rig of a preset.
 AorSpec aor_preset(Preset p);

@@ -81,6 +81,7 @@ void ShearSpec::validate() const {
     fail("consolidation_max_time_s", consolidation_max_time_s, "[consolidation_min_time_s, 100]");
   if (!(consolidation_tolerance > 0.0 && consolidation_tolerance < 1.0)) fail("consolidation_tolerance", consolidation_tolerance, "(0, 1)");
   if (!(servo_max_speed_m_s > 0.0 && servo_max_speed_m_s <= 1.0)) fail("servo_max_speed_m_s", servo_max_speed_m_s, "(0, 1]");
+  if (!(approach_speed_m_s > 0.0 && approach_speed_m_s <= 5.0)) fail("approach_speed_m_s", approach_speed_m_s, "(0, 5]");
   if (!(shear_speed_m_s > 0.0 && shear_speed_m_s <= 1.0)) fail("shear_speed_m_s", shear_speed_m_s, "(0, 1]");
   if (!(shear_displacement_m > 0.0 && shear_displacement_m <= 0.5 * box_diameter_m))
     fail("shear_displacement_m", shear_displacement_m, "(0, box_diameter_m / 2]");
@@ -162,8 +163,9 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   const double split = 0.5 * spec.specimen_height_m;
   const double top = pack.column_top_m + 2.0 * r_max;
   const WallId bottom = world.add_wall("box.bottom", PlaneWall{{0, 0, 0}, {0, 0, 1}}, steel);
-  std::vector<WallId> lower = add_ring(world, "box.lower", spec, 0.0, split, steel);
-  std::vector<WallId> upper = add_ring(world, "box.upper", spec, split, top + spec.specimen_height_m, steel);
+  const double gap = spec.split_gap_m >= 0.0 ? spec.split_gap_m : r_mean;
+  std::vector<WallId> lower = add_ring(world, "box.lower", spec, 0.0, split - 0.5 * gap, steel);
+  std::vector<WallId> upper = add_ring(world, "box.upper", spec, split + 0.5 * gap, top + spec.specimen_height_m, steel);
   lower.push_back(bottom);
   const WallId plate = world.add_wall("box.plate", RectangleWall{{0, 0, top}, {0, 0, -1}, {1, 0, 0}, a, a}, steel);
   std::vector<ParticleId> ids;
@@ -197,7 +199,16 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   if (o.cancelled) { res.cancelled = true; return finish("cancelled"); }
   if (o.failed) return finish(engine_error());
 
-  // ---- consolidating: the servo plate moves down to the normal stress ----
+  const auto plate_z = [&] { return std::get<RectangleWall>(world.wall_shape(plate)).center_m.z; };
+  // ---- consolidating: the plate comes down fast to the fill, then the servo takes over ----
+  double fill_top = 0.0;
+  for (ParticleId id : ids) fill_top = std::max(fill_top, world.position_m(id).z + world.radius_m(id));
+  control.report("consolidating", 0.2);
+  world.set_wall_velocity(plate, {0, 0, -spec.approach_speed_m_s});
+  while (plate_z() > fill_top + 0.2 * r_max && world.wall_force_N(plate).z < 0.05 * sigma * area) {
+    if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
+    if (!world.step()) return finish(engine_error());
+  }
   ServoWall servo;
   servo.wall = plate;
   servo.axis = {0, 0, -1};
@@ -210,7 +221,6 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   // of a few hundred contacts fluctuates by more than the tolerance from step to step)
   const auto window = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.02 / dt)));
   double window_sum = 0.0;
-  control.report("consolidating", 0.2);
   for (std::uint64_t k = 1; k <= max_steps; ++k) {
     if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
     servo.update(world);
@@ -223,7 +233,6 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
       if (k >= min_steps && err < spec.consolidation_tolerance) { res.consolidated = true; break; }
     }
   }
-  const auto plate_z = [&] { return std::get<RectangleWall>(world.wall_shape(plate)).center_m.z; };
   res.specimen_height_m = plate_z();
   if (!res.consolidated)
     res.warnings.push_back("normal stress not within " + num(100 * spec.consolidation_tolerance) + " % of the target after " +
@@ -236,7 +245,7 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   control.report("shearing", 0.4);
   // each curve point is the mean over its record interval (instantaneous wall forces of coarse
   // particles fluctuate by more than the signal)
-  double sigma_sum = 0.0, fx_acc = 0.0, fn_acc = 0.0;
+  double sigma_sum = 0.0, fx_acc = 0.0, fxl_acc = 0.0, fn_acc = 0.0;
   std::uint64_t acc_n = 0;
   for (std::uint64_t k = 1; k <= shear_steps; ++k) {
     if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
@@ -244,16 +253,20 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
     if (!world.step()) return finish(engine_error());
     double fx = world.wall_force_N(plate).x;
     for (WallId w : upper) fx += world.wall_force_N(w).x;
+    double fx_lower = 0.0;
+    for (WallId w : lower) fx_lower += world.wall_force_N(w).x;
     fx_acc += fx;
+    fxl_acc -= fx_lower;
     fn_acc += servo.measured_force_N(world);
     ++acc_n;
     if (k % record_every == 0 || k == shear_steps) {
       ShearCurvePoint p;
       p.displacement_m = static_cast<double>(k) * dt * spec.shear_speed_m_s;
       p.shear_stress_Pa = fx_acc / static_cast<double>(acc_n) / area;
+      p.lower_shear_stress_Pa = fxl_acc / static_cast<double>(acc_n) / area;
       p.normal_stress_Pa = fn_acc / static_cast<double>(acc_n) / area;
       p.plate_z_m = plate_z();
-      fx_acc = fn_acc = 0.0;
+      fx_acc = fxl_acc = fn_acc = 0.0;
       acc_n = 0;
       sigma_sum += p.normal_stress_Pa;
       res.curve.push_back(p);

@@ -29,10 +29,13 @@ struct ShearSpec {
   double box_diameter_m = 0.0618;      ///< inner diameter (or side of the square box)
   bool square_box = false;             ///< square box of side box_diameter_m
   double specimen_height_m = 0.020;    ///< consolidated specimen, split at mid-height
+  /// Vertical gap between the halves, centred on the split; < 0: one mean particle radius (half a
+  /// diameter: no particle passes, and none is pinched between the two rims).
+  double split_gap_m = -1.0;
   int box_facets = 24;                 ///< facets of the cylindrical rings, [8, 720]
   SizeDistribution sizes = SizeDistribution::single(1.5e-3);
   double surface_energy_scale = 1.0;   ///< Bond-number scaling (see presets.hpp)
-  double solid_fraction_estimate = 0.55;  ///< of the consolidated specimen, sets the count
+  double solid_fraction_estimate = 0.62;  ///< of the consolidated specimen, sets the count
   double time_step_fraction = 0.25;    ///< of the Rayleigh step, (0, 1]
   RollingChoice rolling = RollingChoice::epsd;
   double rolling_damping_ratio = 0.3;
@@ -42,7 +45,8 @@ struct ShearSpec {
   double consolidation_min_time_s = 0.05;
   double consolidation_max_time_s = 0.6;
   double consolidation_tolerance = 0.03;  ///< |sigma - target| / target to accept, (0, 1)
-  double servo_max_speed_m_s = 0.05;   ///< top plate speed limit
+  double servo_max_speed_m_s = 0.05;   ///< top plate speed limit under servo control
+  double approach_speed_m_s = 0.2;     ///< plate speed down to the settled fill before the servo
   double shear_speed_m_s = 0.01;       ///< lower half speed (physical: 0.002)
   double shear_displacement_m = 0.006; ///< total displacement (~10 % of the diameter)
   double record_interval_m = 1e-4;     ///< curve sampling in displacement (each point: mean over it)
@@ -56,6 +60,7 @@ struct ShearSpec {
 struct ShearCurvePoint {
   double displacement_m = 0.0;
   double shear_stress_Pa = 0.0;   ///< force on the held upper half (ring + plate) along x / area
+  double lower_shear_stress_Pa = 0.0;  ///< minus the force on the driven lower half (ring + base) / area
   double normal_stress_Pa = 0.0;  ///< servo plate force / area
   double plate_z_m = 0.0;         ///< top plate height (dilatancy)
 };

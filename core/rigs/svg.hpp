@@ -1,0 +1,25 @@
+#pragma once
+/// Pictures of rig results as SVG text (the caller writes the file; rigs do no I/O).
+
+#include <string>
+#include <vector>
+
+#include "core/rigs/aor_rig.hpp"
+#include "core/rigs/heap_measure.hpp"
+#include "core/rigs/shear_rig.hpp"
+
+namespace soilcal::core {
+
+/// Side view of a heap (particles projected on the x-z plane) with the fitted left and right
+/// silhouette flank lines and their angles, and one panel of the sector profiles with their
+/// flank fits; the title gives the sector mean, sd and the silhouette angle.
+std::string heap_svg(const std::vector<Vec3>& centers_m, const std::vector<double>& radii_m,
+                     const HeapMeasurement& m, const std::string& title = "");
+/// heap_svg of a finished AoR run.
+std::string aor_svg(const AorResult& r);
+
+/// Shear stress against displacement (one curve per normal stress) and the tau-sigma plane with
+/// the peak and residual points and the Mohr-Coulomb line (c, phi, R^2).
+std::string shear_svg(const ShearSeriesResult& r);
+
+}  // namespace soilcal::core
