@@ -64,6 +64,7 @@ run_peer() {  # $1 threads, $2 binary, $3 input, $4.. -var args
     (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$t" "$bin" -in "$input" -log none -var nsteps "$steps" "$@" > "$out" 2>&1)
   fi
   echo "$(loop_time "$out") 29791"
+  echo "$bin $* threads=$t loop_s=$(loop_time "$out")" >> "$work/peers.log"
 }
 
 declare -A best
@@ -100,7 +101,8 @@ for t in $threads; do
     done
   done
 done
-echo "soilcal contacts at the last step: hertz ${best[contacts-hertz]:-?}, jkr ${best[contacts-jkr]:-?} (pair + wall)"
+echo "soilcal contacts at the last step: hertz ${best[contacts-hertz]:-?}, jkr ${best[contacts-jkr]:-?} (pair + wall; LIGGGHTS counts 28,830 pair contacts)"
+echo "every run:"; cat "$work/soilcal.jsonl" "$work/peers.log" 2>/dev/null | sed 's/^/  /'
 
 if [[ $scaling == 1 ]]; then
   echo
@@ -108,6 +110,6 @@ if [[ $scaling == 1 ]]; then
   printf "%10s %10s %14s %16s\n" particles wall_s part_steps/s ns/particle-step
   for n in 10000 30000 100000 300000; do
     line=$($SOILCAL_SETTLE --threads 1 --steps "$steps" --particles "$n")
-    python3 -c 'import json,sys; d=json.loads(sys.argv[1]); print(f"{d[\"particles\"]:>10} {d[\"wall_s\"]:>10.2f} {d[\"particle_steps_per_s\"]:>14.3e} {1e9/d[\"particle_steps_per_s\"]:>16.1f}")' "$line"
+    python3 -c 'import json,sys; d=json.loads(sys.argv[1]); r=d["particle_steps_per_s"]; print("%10d %10.2f %14.3e %16.1f" % (d["particles"], d["wall_s"], r, 1e9 / r))' "$line"
   done
 fi

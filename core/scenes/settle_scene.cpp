@@ -64,6 +64,8 @@ SettleResult run_settle(const SettleOptions& o) {
   r.steps = w.steps();
   r.particle_steps_per_s = r.wall_s > 0 ? static_cast<double>(r.particles) * r.steps / r.wall_s : 0.0;
   r.contacts = w.contact_count();
+  r.pair_contacts = w.pair_contact_count();
+  r.wall_contacts = w.wall_contact_count();
   r.neighbor_rebuilds = w.neighbor_rebuilds();
   return r;
 }
