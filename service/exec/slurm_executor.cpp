@@ -169,6 +169,49 @@ std::string task_id(const std::string& array_id, int index) { return array_id + 
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
+// Per-job settings
+
+SlurmJobSettings slurm_job_settings_from_json(const json& j) {
+  SlurmJobSettings s;
+  if (j.is_null()) return s;
+  if (!j.is_object()) throw std::invalid_argument("slurm: settings must be an object");
+  for (const auto& [name, value] : j.items()) {
+    const auto text = [&](std::string& field) {
+      if (!value.is_string()) throw std::invalid_argument("slurm." + name + ": must be a string");
+      field = value.get<std::string>();
+    };
+    if (name == "partition") text(s.partition);
+    else if (name == "time_limit") text(s.time_limit);
+    else if (name == "mem") text(s.mem);
+    else if (name == "cpus_per_task") {
+      if (!value.is_number_integer() || value.get<long>() < 1 || value.get<long>() > 1024)
+        throw std::invalid_argument("slurm.cpus_per_task: must be an integer in [1, 1024]");
+      s.cpus_per_task = value.get<int>();
+    } else if (name == "sbatch_args") {
+      if (!value.is_array()) throw std::invalid_argument("slurm.sbatch_args: must be a list of strings");
+      for (const auto& a : value) {
+        if (!a.is_string() || a.get<std::string>().rfind("--", 0) != 0)
+          throw std::invalid_argument("slurm.sbatch_args: each must be a string starting with --");
+        s.extra_sbatch_args.push_back(a.get<std::string>());
+      }
+    } else {
+      throw std::invalid_argument("slurm." + name + ": unknown (allowed: partition, time_limit, cpus_per_task, mem, sbatch_args)");
+    }
+  }
+  return s;
+}
+
+json to_json(const SlurmJobSettings& s) {
+  json j = json::object();
+  if (!s.partition.empty()) j["partition"] = s.partition;
+  if (!s.time_limit.empty()) j["time_limit"] = s.time_limit;
+  if (!s.mem.empty()) j["mem"] = s.mem;
+  if (s.cpus_per_task > 0) j["cpus_per_task"] = s.cpus_per_task;
+  if (!s.extra_sbatch_args.empty()) j["sbatch_args"] = s.extra_sbatch_args;
+  return j;
+}
+
+// ---------------------------------------------------------------------------------------------
 // SlurmExecutor
 
 SlurmExecutor::SlurmExecutor(SlurmOptions options) : options_([&] {
@@ -374,17 +417,23 @@ void SlurmExecutor::flush_buffer() {
     std::int64_t run_id;
     std::string key, spec;
     int resubmits;
+    double time_limit_s;
+    SlurmJobSettings settings;
   };
   std::vector<Pending> pending;
+  std::vector<PointJob> jobs;
   {
     std::lock_guard lock(mutex_);
     for (auto& [id, t] : tasks_)
       if (t.phase == Phase::buffered && !t.cancel_requested) {
         t.fresh = false;
-        pending.push_back({id, t.key, to_json(t.job).dump(2) + "\n", t.resubmits});
+        pending.push_back({id, t.key, to_json(t.job).dump(2) + "\n", t.resubmits, t.job.time_limit_s, {}});
+        jobs.push_back(t.job);
       }
   }
   if (pending.empty()) return;
+  if (options_.settings_for)  // the caller's hook, outside our lock
+    for (std::size_t i = 0; i < pending.size(); ++i) pending[i].settings = options_.settings_for(jobs[i]);
 
   // Re-attach: the same spec already on disk with a result, or with a task still in squeue.
   std::vector<Pending> to_submit;
@@ -460,20 +509,26 @@ void SlurmExecutor::flush_buffer() {
       reattached_++;
     }
   }
-  for (std::size_t i = 0; i < to_submit.size(); i += static_cast<std::size_t>(options_.max_batch)) {
+  // Jobs with the same sbatch settings go in one array (of at most max_batch tasks).
+  std::vector<std::vector<const Pending*>> groups;
+  for (const auto& p : to_submit) {
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& v) {
+      return v.front()->settings == p.settings && v.size() < static_cast<std::size_t>(options_.max_batch);
+    });
+    if (g == groups.end()) groups.push_back({&p});
+    else g->push_back(&p);
+  }
+  for (const auto& group : groups) {
     std::vector<std::int64_t> ids;
     std::vector<std::string> keys;
-    for (std::size_t j = i; j < std::min(to_submit.size(), i + static_cast<std::size_t>(options_.max_batch)); ++j) {
-      ids.push_back(to_submit[j].run_id);
-      keys.push_back(to_submit[j].key);
-    }
-    // One array: task i runs keys[i].
     double longest_s = 0;
-    {
-      std::lock_guard lock(mutex_);
-      for (auto id : ids)
-        if (auto it = tasks_.find(id); it != tasks_.end()) longest_s = std::max(longest_s, it->second.job.time_limit_s);
+    for (const Pending* p : group) {
+      ids.push_back(p->run_id);
+      keys.push_back(p->key);
+      longest_s = std::max(longest_s, p->time_limit_s);
     }
+    const SlurmJobSettings& job_settings = group.front()->settings;
+    // One array: task i runs keys[i].
     static std::atomic<int> counter{0};
     const auto stamp = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
     const fs::path script = fs::path(options_.work_dir) / "arrays" /
@@ -498,11 +553,17 @@ void SlurmExecutor::flush_buffer() {
     argv.push_back("--job-name=" + options_.job_name);
     argv.push_back("--output=" + (fs::path(options_.work_dir) / "logs" / "%A_%a.out").string());
     argv.push_back("--chdir=" + options_.work_dir);
-    if (!options_.partition.empty()) argv.push_back("--partition=" + options_.partition);
-    argv.push_back("--time=" + (options_.time_limit.empty() ? minutes_for(longest_s) : options_.time_limit));
-    argv.push_back("--cpus-per-task=" + std::to_string(options_.cpus_per_task));
-    if (!options_.mem.empty()) argv.push_back("--mem=" + options_.mem);
+    const auto pick = [](const std::string& job, const std::string& service) { return job.empty() ? service : job; };
+    const std::string partition = pick(job_settings.partition, options_.partition);
+    const std::string time_limit = pick(job_settings.time_limit, options_.time_limit);
+    const std::string mem = pick(job_settings.mem, options_.mem);
+    const int cpus = job_settings.cpus_per_task > 0 ? job_settings.cpus_per_task : options_.cpus_per_task;
+    if (!partition.empty()) argv.push_back("--partition=" + partition);
+    argv.push_back("--time=" + (time_limit.empty() ? minutes_for(longest_s) : time_limit));
+    argv.push_back("--cpus-per-task=" + std::to_string(cpus));
+    if (!mem.empty()) argv.push_back("--mem=" + mem);
     for (const auto& a : options_.extra_sbatch_args) argv.push_back(a);
+    for (const auto& a : job_settings.extra_sbatch_args) argv.push_back(a);
     argv.push_back(script.string());
     const CommandOutput r = run_command(argv, options_.command_timeout_s);
     sbatch_calls_++;

@@ -32,6 +32,20 @@
 
 namespace soilcal::service {
 
+/// One job's sbatch settings where they differ from the service's (a campaign's own partition,
+/// time limit, memory...): empty strings and 0 keep the SlurmOptions value; sbatch_args are
+/// added after SlurmOptions::extra_sbatch_args. Jobs with different settings go in different arrays.
+struct SlurmJobSettings {
+  std::string partition, time_limit, mem;
+  int cpus_per_task = 0;
+  std::vector<std::string> extra_sbatch_args;
+  bool operator==(const SlurmJobSettings&) const = default;
+};
+/// From {"partition", "time_limit", "cpus_per_task", "mem", "sbatch_args": ["--qos=x"]} (all
+/// optional; null is no override). Throws std::invalid_argument naming the field.
+SlurmJobSettings slurm_job_settings_from_json(const nlohmann::json& j);
+nlohmann::json to_json(const SlurmJobSettings& s);
+
 struct SlurmOptions {
   std::string work_dir;                  ///< on a filesystem shared with the compute nodes
   std::string binary;                    ///< the soilcal binary, as the nodes see it
@@ -49,6 +63,9 @@ struct SlurmOptions {
   std::string job_name = "soilcal";      ///< sbatch --job-name
   double command_timeout_s = 60;         ///< a Slurm client that takes longer is killed (poll retried)
   bool background = true;                ///< poll in a thread; false: only poll() and take_*() poll
+  /// Per-job settings (e.g. from the job's campaign spec); empty: every job uses the above.
+  /// Called from the polling thread without the executor's lock.
+  std::function<SlurmJobSettings(const PointJob&)> settings_for;
 };
 
 /// Runs a Slurm client command: argv[0] found on PATH. Returns the exit status (127 when it
@@ -113,7 +130,6 @@ class SlurmExecutor final : public Executor {
   void loop();
   bool due() const;
   void flush_buffer();
-  void submit_array(std::vector<Task*> batch);
   void send_cancels();
   void follow();
   bool take_result_file(Task& t);

@@ -1,13 +1,14 @@
 // A quick campaign entirely through Slurm: the orchestrator with a SlurmExecutor under the
 // name "slurm", a campaign whose spec says execution.executor = "slurm", one array task killed
-// with scancel mid-campaign and resubmitted. Long (26 quick AoR points on this machine's two
-// cores, ~4-6 min): its own executable, run alone. Skips when there is no cluster.
+// with scancel mid-campaign and resubmitted. Long (22-26 quick AoR points and their retries on
+// this machine's two cores, ~5 min): its own executable, run alone. Skips when there is no cluster.
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
@@ -34,7 +35,7 @@ std::string cluster_unavailable() {
   return "no Slurm node is up (sinfo says: " + r.out + ")";
 }
 
-// Three factors, the smallest designs: 8 + 3 + 13 + 2 = 26 runs (as tests/service/restart_test).
+// Three factors, the smallest designs: 8 + 3 + 13 (or 9 with two factors left) + 2 runs.
 const char* kCampaign = R"({"name": "slurm", "seed": 5,
   "factors": [{"parameter": "soil_soil_static_friction", "low": 0.3, "high": 0.9},
               {"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
@@ -98,23 +99,42 @@ TEST(SlurmCampaign, QuickCampaignRunsEntirelyOnSlurmAndSurvivesAScancel) {
   ASSERT_EQ(c->state, "done") << c->error.value_or("");
   ASSERT_FALSE(killed.empty()) << "no task was seen running";
 
+  // The run whose task was killed: its log names its key, c<campaign>-r<run>-s<seed>.
+  std::ifstream log(fs::path(o.work_dir) / "logs" / (killed + ".out"));
+  std::stringstream log_text;
+  log_text << log.rdbuf();
+  const auto at = log_text.str().find("-r");
+  ASSERT_NE(at, std::string::npos) << log_text.str();
+  const std::int64_t killed_run = std::stoll(log_text.str().substr(at + 2));
+
+  // Every planned run exists and ended (how many depends on the screening: 2 or 3 factors go on).
   const auto runs = store.runs_of_campaign(id);
-  EXPECT_EQ(runs.size(), 26u);
-  int done = 0;
+  EXPECT_GE(runs.size(), 20u);
+  std::map<std::string, int> per_stage;
+  int done = 0, attempts = 0;
   for (const auto& r : runs) {
     EXPECT_TRUE(r.status == "done" || r.status == "failed") << r.id << " " << r.status;
+    ++per_stage[r.stage_name];
     done += r.status == "done";
+    attempts += r.attempts;
     if (r.error) {
       EXPECT_EQ(r.error->find("slurm task"), std::string::npos) << "run " << r.id << ": " << *r.error;
     }
+    if (r.id == killed_run) {
+      // Resubmitted by the executor, not retried by the orchestrator: one attempt, same seed.
+      EXPECT_EQ(r.status, "done") << r.error.value_or("");
+      EXPECT_EQ(r.attempts, 1);
+    }
   }
-  EXPECT_GE(done, 20);
+  for (const char* stage : {"pb", "sa", "bb", "verify"}) EXPECT_GT(per_stage[stage], 0) << stage;
+  EXPECT_GE(done, 16);
   EXPECT_GE(slurm.resubmitted(), 1) << killed << " was not resubmitted";
-  // One array per stage batch, plus the resubmission(s) and the retries of points that failed.
-  EXPECT_LE(slurm.sbatch_calls(), 12);
+  // Runs go in arrays per dispatch (a stage's points together): fewer arrays than attempts.
+  EXPECT_LT(slurm.sbatch_calls(), attempts);
   EXPECT_EQ(local.in_flight(), 0);
-  std::cout << "[ timing ] 26-run quick campaign on Slurm with " << killed << " scancelled: " << wall << " s, "
-            << slurm.sbatch_calls() << " arrays, " << slurm.resubmitted() << " resubmitted, " << done << " runs done\n";
+  std::cout << "[ timing ] quick campaign on Slurm, " << runs.size() << " runs (" << attempts << " attempts), " << killed
+            << " scancelled: " << wall << " s, " << slurm.sbatch_calls() << " arrays, " << slurm.resubmitted()
+            << " resubmitted, " << done << " runs done\n";
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 #include <thread>
 #include <unistd.h>
 
+#include <cstdlib>
+
 #include "core/rigs/aor_rig.hpp"
 #include "service/exec/slurm_executor.hpp"
 #include "service/exec/thread_pool_executor.hpp"
@@ -181,6 +183,70 @@ TEST(SlurmExecutorOffline, CancelBeforeSubmissionNeedsNoSlurm) {
   EXPECT_FALSE(results[0].ok);
   EXPECT_EQ(results[0].error, "cancelled");
   EXPECT_EQ(e.sbatch_calls(), 0);
+}
+
+/// Puts stand-ins for sbatch and squeue first on PATH for the life of the object: sbatch records
+/// its arguments (one line per call) in DIR/sbatch.calls and answers with array job 4242.
+class FakeSlurm {
+ public:
+  explicit FakeSlurm(const std::string& dir) : bin_(fs::path(dir) / "fake-bin"), old_path_(std::getenv("PATH")) {
+    fs::create_directories(bin_);
+    std::ofstream(bin_ / "sbatch") << "#!/bin/sh\necho \"$@\" >> " << (fs::path(dir) / "sbatch.calls").string()
+                                   << "\necho '4242;cluster'\n";
+    std::ofstream(bin_ / "squeue") << "#!/bin/sh\nexit 0\n";
+    fs::permissions(bin_ / "sbatch", fs::perms::owner_all);
+    fs::permissions(bin_ / "squeue", fs::perms::owner_all);
+    setenv("PATH", (bin_.string() + ":" + old_path_).c_str(), 1);
+  }
+  ~FakeSlurm() { setenv("PATH", old_path_.c_str(), 1); }
+  std::vector<std::string> calls() const {
+    std::vector<std::string> lines;
+    std::istringstream in(slurp(bin_.parent_path() / "sbatch.calls"));
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    return lines;
+  }
+
+ private:
+  fs::path bin_;
+  std::string old_path_;
+};
+
+TEST(SlurmExecutorOffline, OneArrayPerBatchAndPerJobSettings) {
+  const std::string dir = fresh_dir("offline-settings");
+  FakeSlurm fake(dir);
+  SlurmOptions o = options_for(dir, "soilcal-test-settings");
+  o.background = false;
+  o.partition = "debug";
+  o.max_parallel = 3;
+  o.extra_sbatch_args = {"--qos=normal"};
+  // Campaign 8 asks for its own partition, memory and an extra option.
+  o.settings_for = [](const PointJob& j) {
+    return j.campaign_id == 8 ? slurm_job_settings_from_json({{"partition", "big"}, {"mem", "8G"}, {"sbatch_args", {"--exclusive"}}})
+                              : SlurmJobSettings{};
+  };
+  SlurmExecutor e(o);
+  for (int i = 1; i <= 3; ++i) e.submit(quick_job(i, 100 + i, 7));
+  e.submit(quick_job(4, 104, 8));
+  e.poll();
+  const auto calls = fake.calls();
+  ASSERT_EQ(calls.size(), 2u);
+  EXPECT_NE(calls[0].find("--array=0-2%3"), std::string::npos) << calls[0];
+  EXPECT_NE(calls[0].find("--partition=debug"), std::string::npos) << calls[0];
+  EXPECT_NE(calls[0].find("--mem=500M"), std::string::npos) << calls[0];
+  EXPECT_NE(calls[0].find("--time=00:10:00"), std::string::npos) << calls[0];
+  EXPECT_NE(calls[0].find("--qos=normal"), std::string::npos) << calls[0];
+  EXPECT_NE(calls[1].find("--array=0-0%3"), std::string::npos) << calls[1];
+  EXPECT_NE(calls[1].find("--partition=big"), std::string::npos) << calls[1];
+  EXPECT_NE(calls[1].find("--mem=8G"), std::string::npos) << calls[1];
+  EXPECT_NE(calls[1].find("--qos=normal --exclusive"), std::string::npos) << calls[1];
+  EXPECT_EQ(e.task_of(2), "4242_1");
+  EXPECT_EQ(e.task_of(4), "4242_0");
+  const json id = json::parse(slurp(e.path_of(e.key_of(quick_job(3, 103, 7)), ".jobid")));
+  EXPECT_EQ(id.at("array_job_id"), "4242");
+  EXPECT_EQ(id.at("task"), 2);
+  // The spec a task reads is the job as run-point takes it.
+  EXPECT_EQ(point_job_from_json(json::parse(slurp(e.path_of("c7-r1-s101", ".json")))).seed, 101u);
+  EXPECT_THROW(slurm_job_settings_from_json({{"partiton", "x"}}), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------------------------------------
