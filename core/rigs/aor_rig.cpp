@@ -60,6 +60,17 @@ double rig_time_step_s(const Material& soil, const PairProperties& ss, double r_
   return dt;
 }
 
+double stressed_time_step_s(const Material& soil, const PairProperties& ss, double r_min, double r_mean, double stress,
+                            double chain_factor) {
+  const double e_star = effective_youngs_modulus_Pa(soil, soil);
+  const double r_star = 0.5 * r_min;
+  const double m_star = 0.5 * soil.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * r_min * r_min * r_min;
+  const double f = chain_factor * stress * 4.0 * r_mean * r_mean;
+  const double p = 3.0 * std::numbers::pi * ss.surface_energy_J_m2 * r_star;  // JKR pull-off
+  const double a = std::cbrt(3.0 * r_star / (4.0 * e_star) * (f + p + std::sqrt(2.0 * p * f + p * p)));
+  return 0.3 * std::sqrt(m_star / (2.0 * e_star * a));
+}
+
 void AorSpec::validate() const {
   sizes.validate();
   if (!(cylinder_diameter_m > 0.0 && cylinder_diameter_m <= 10.0)) fail("cylinder_diameter_m", cylinder_diameter_m, "(0, 10]");

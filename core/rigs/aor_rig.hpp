@@ -44,6 +44,15 @@ RigContactSetup rig_contacts(const SoilParameters& p, double surface_energy_scal
 /// 0.3 sqrt(m*/k0) such packings were seen to gain energy and never settle.
 double rig_time_step_s(const Material& soil, const PairProperties& soil_soil, double min_radius_m, double fraction);
 
+/// A further limit for a packing under a confining stress (the shear box): contacts of the
+/// smallest particles carrying `chain_factor` x sigma (2 r_mean)^2 have the JKR (Hertz when
+/// gamma = 0) contact radius a^3 = 3 R* / (4 E*) (F + 3 pi gamma R* + sqrt(6 pi gamma R* F +
+/// (3 pi gamma R*)^2)) and stiffness k = 2 E* a; the step is kept below 0.3 sqrt(m* / k). At
+/// 100 kPa the Rayleigh-based step (1.4e-5 s for 2 mm soil spheres, G = 3e7 Pa) blew up in the
+/// shear box; 6.8e-6 s did not.
+double stressed_time_step_s(const Material& soil, const PairProperties& soil_soil, double min_radius_m,
+                            double mean_radius_m, double stress_Pa, double chain_factor = 3.0);
+
 /// Geometry and protocol of one AoR run (a preset fills it; see presets.hpp).
 struct AorSpec {
   std::string preset = "custom";       ///< name, reported back

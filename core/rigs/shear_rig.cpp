@@ -152,7 +152,8 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   contacts.soil_soil.rolling_damping_ratio = contacts.soil_steel.rolling_damping_ratio = spec.rolling_damping_ratio;
   WorldSettings ws;
   ws.models = contacts.models;
-  ws.time_step_s = rig_time_step_s(soil_material(params), contacts.soil_soil, spec.sizes.min_radius_m(), spec.time_step_fraction);
+  ws.time_step_s = std::min(rig_time_step_s(soil_material(params), contacts.soil_soil, spec.sizes.min_radius_m(), spec.time_step_fraction),
+                            stressed_time_step_s(soil_material(params), contacts.soil_soil, spec.sizes.min_radius_m(), r_mean, sigma));
   ws.threads = spec.threads;
   ws.max_speed_m_s = spec.max_speed_m_s;
   World world(ws);

@@ -35,7 +35,7 @@ struct ShearSpec {
   int box_facets = 24;                 ///< facets of the cylindrical rings, [8, 720]
   SizeDistribution sizes = SizeDistribution::single(1.5e-3);
   double surface_energy_scale = 1.0;   ///< Bond-number scaling (see presets.hpp)
-  double solid_fraction_estimate = 0.62;  ///< of the consolidated specimen, sets the count
+  double solid_fraction_estimate = 0.52;  ///< of the consolidated specimen, sets the count
   double time_step_fraction = 0.25;    ///< of the Rayleigh step, (0, 1]
   RollingChoice rolling = RollingChoice::epsd;
   double rolling_damping_ratio = 0.3;
