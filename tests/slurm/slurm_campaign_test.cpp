@@ -26,13 +26,19 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-std::string cluster_unavailable() {
+std::string ask_cluster() {
   const CommandOutput r = run_command({"sinfo", "-h", "-o", "%T"}, 15);
   if (r.status == 127) return "sinfo is not on PATH (start a cluster with scripts/slurm_ci.sh start)";
   if (r.status != 0) return "the Slurm cluster does not answer: " + r.err;
   for (const char* s : {"idle", "mix", "alloc"})
     if (r.out.find(s) != std::string::npos) return {};
   return "no Slurm node is up (sinfo says: " + r.out + ")";
+}
+
+/// Asked once per test program (a cluster that does not answer takes sinfo ~9 s to say so).
+std::string cluster_unavailable() {
+  static const std::string why = ask_cluster();
+  return why;
 }
 
 // Three factors, the smallest designs: 8 + 3 + 13 (or 9 with two factors left) + 2 runs.

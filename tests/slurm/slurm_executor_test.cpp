@@ -68,13 +68,19 @@ SlurmOptions options_for(const std::string& dir, const std::string& job_name) {
 }
 
 /// Why the cluster cannot be used, or empty when sinfo answers with a usable node.
-std::string cluster_unavailable() {
+std::string ask_cluster() {
   const CommandOutput r = run_command({"sinfo", "-h", "-o", "%T"}, 15);
   if (r.status == 127) return "sinfo is not on PATH (start a cluster with scripts/slurm_ci.sh start)";
   if (r.status != 0) return "the Slurm cluster does not answer: " + r.err;
   for (const char* s : {"idle", "mix", "alloc"})
     if (r.out.find(s) != std::string::npos) return {};
   return "no Slurm node is up (sinfo says: " + r.out + ")";
+}
+
+/// Asked once per test program (a cluster that does not answer takes sinfo ~9 s to say so).
+std::string cluster_unavailable() {
+  static const std::string why = ask_cluster();
+  return why;
 }
 
 #define REQUIRE_CLUSTER()                                   \
@@ -247,6 +253,27 @@ TEST(SlurmExecutorOffline, OneArrayPerBatchAndPerJobSettings) {
   // The spec a task reads is the job as run-point takes it.
   EXPECT_EQ(point_job_from_json(json::parse(slurp(e.path_of("c7-r1-s101", ".json")))).seed, 101u);
   EXPECT_THROW(slurm_job_settings_from_json({{"partiton", "x"}}), std::invalid_argument);
+}
+
+TEST(SlurmExecutorOffline, TimeLimitFollowsTheJobsWhenNotSet) {
+  const std::string dir = fresh_dir("offline-time");
+  FakeSlurm fake(dir);
+  SlurmOptions o = options_for(dir, "soilcal-test-time");
+  o.background = false;
+  o.time_limit.clear();
+  o.mem.clear();
+  SlurmExecutor e(o);
+  PointJob a = quick_job(1, 1), b = quick_job(2, 2);
+  a.time_limit_s = 300;
+  b.time_limit_s = 900;  // the longest of the array: 15 min + 1 for start-up
+  e.submit(a);
+  e.submit(b);
+  e.poll();
+  const auto calls = fake.calls();
+  ASSERT_EQ(calls.size(), 1u);
+  EXPECT_NE(calls[0].find("--time=16 "), std::string::npos) << calls[0];
+  EXPECT_EQ(calls[0].find("--mem"), std::string::npos) << calls[0];
+  EXPECT_EQ(calls[0].find("--partition"), std::string::npos) << calls[0];
 }
 
 // ---------------------------------------------------------------------------------------------
