@@ -114,3 +114,39 @@ PresetReport describe_aor(const AorSpec& s, const SoilParameters& params) {
 }
 
 }  // namespace soilcal::core
+
+namespace soilcal::core {
+
+PresetReport describe_shear(const ShearSpec& s, const SoilParameters& params, double sigma) {
+  s.validate();
+  params.validate();
+  PresetReport r;
+  r.preset = s.preset;
+  const double a = 0.5 * s.box_diameter_m;
+  const double area = s.square_box ? s.box_diameter_m * s.box_diameter_m : std::numbers::pi * a * a;
+  const double vol = 4.0 / 3.0 * std::numbers::pi * s.sizes.mean_cubed_radius_m3();
+  r.particles = static_cast<std::size_t>(std::llround(area * s.specimen_height_m * s.solid_fraction_estimate / vol));
+  r.mean_radius_m = std::cbrt(s.sizes.mean_cubed_radius_m3());
+  const Material soil = soil_material(params);
+  r.rayleigh_time_step_s = rayleigh_time_step_s(s.sizes.min_radius_m(), soil.density_kg_m3, shear_modulus_Pa(soil), soil.poisson_ratio);
+  const RigContactSetup c = rig_contacts(params, s.surface_energy_scale, s.rolling);
+  r.time_step_s = std::min(rig_time_step_s(soil, c.soil_soil, s.sizes.min_radius_m(), s.time_step_fraction),
+                           stressed_time_step_s(soil, c.soil_soil, s.sizes.min_radius_m(), r.mean_radius_m, sigma));
+  // filling ~0.25 s, consolidation ~0.15 s, then the shear
+  r.sim_time_estimate_s = 0.4 + s.shear_displacement_m / s.shear_speed_m_s;
+  r.steps_estimate = static_cast<std::uint64_t>(r.sim_time_estimate_s / r.time_step_s);
+  // dense stressed packings cost about 2x more per particle-step than a heap
+  r.expected_wall_s = 2.0 * static_cast<double>(r.steps_estimate) * static_cast<double>(r.particles) /
+                      (estimated_particle_steps_per_s * s.threads);
+  r.surface_energy_scale = s.surface_energy_scale;
+  std::ostringstream o;
+  o.precision(3);
+  o << "preset " << r.preset << " shear at " << sigma / 1e3 << " kPa: ~" << r.particles << " particles (mean radius "
+    << r.mean_radius_m * 1e3 << " mm), step " << r.time_step_s << " s (Rayleigh " << r.rayleigh_time_step_s << " s), ~"
+    << r.steps_estimate << " steps, expected ~" << r.expected_wall_s << " s on " << s.threads
+    << " thread(s); surface energy x " << r.surface_energy_scale;
+  r.notes = o.str();
+  return r;
+}
+
+}  // namespace soilcal::core

@@ -74,5 +74,7 @@ struct PresetReport {
 
 /// Estimates particle count, time step and run time of an AoR spec (no simulation).
 PresetReport describe_aor(const AorSpec& spec, const SoilParameters& params);
+/// The same for one direct shear test at `normal_stress_Pa` (the step depends on the stress).
+PresetReport describe_shear(const ShearSpec& spec, const SoilParameters& params, double normal_stress_Pa);
 
 }  // namespace soilcal::core

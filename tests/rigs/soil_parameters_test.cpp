@@ -137,6 +137,11 @@ TEST(Presets, QuickKeepsThePaperBondNumber) {
   EXPECT_LT(rq_report.expected_wall_s, 10.0);
   EXPECT_NE(rq_report.notes.find("particles"), std::string::npos);
   EXPECT_THROW(preset_from_name("fast"), std::invalid_argument);
+  const PresetReport ds = describe_shear(shear_preset(Preset::quick), SoilParameters{}, 100e3);
+  EXPECT_GT(ds.particles, 500u);
+  EXPECT_LT(ds.particles, 2000u);
+  EXPECT_LT(ds.time_step_s, ds.rayleigh_time_step_s * 0.25);  // the stress limit is tighter
+  EXPECT_NE(ds.notes.find("100 kPa"), std::string::npos) << ds.notes;
   EXPECT_EQ(preset_from_name("paper"), Preset::paper);
 }
 
