@@ -224,6 +224,7 @@ SlurmExecutor::SlurmExecutor(SlurmOptions options) : options_([&] {
   if (options.max_in_flight < 1) throw std::invalid_argument("slurm: max_in_flight must be at least 1");
   if (options.max_resubmits < 0) throw std::invalid_argument("slurm: max_resubmits must be 0 or more");
   if (!(options.poll_interval_s > 0)) throw std::invalid_argument("slurm: poll_interval_s must be positive");
+  if (!(options.batch_settle_s >= 0)) throw std::invalid_argument("slurm: batch_settle_s must be 0 or more");
   options.work_dir = fs::absolute(options.work_dir).lexically_normal().string();
   options.binary = fs::absolute(options.binary).lexically_normal().string();
   return options;
@@ -273,6 +274,7 @@ void SlurmExecutor::submit(PointJob job) {
     std::lock_guard lock(mutex_);
     Task t;
     t.key = key_of(job);
+    t.buffered_at = Clock::now();
     t.job = std::move(job);
     tasks_[t.job.run_id] = std::move(t);
   }
@@ -292,16 +294,8 @@ void SlurmExecutor::cancel(std::int64_t run_id) {
 }
 
 std::vector<PointResult> SlurmExecutor::take_results() {
-  if (options_.background) {
-    {
-      std::lock_guard lock(mutex_);
-      for (const auto& [id, t] : tasks_)
-        if (t.phase == Phase::buffered && t.fresh) flush_requested_ = true;
-    }
-    wake_.notify_all();
-  } else if (due()) {
-    poll();
-  }
+  if (options_.background) wake_.notify_all();
+  else if (due()) poll_once(false);
   std::lock_guard lock(mutex_);
   std::vector<PointResult> out;
   out.swap(results_);
@@ -311,16 +305,8 @@ std::vector<PointResult> SlurmExecutor::take_results() {
 }
 
 std::vector<ProgressUpdate> SlurmExecutor::take_progress() {
-  if (options_.background) {
-    {
-      std::lock_guard lock(mutex_);
-      for (const auto& [id, t] : tasks_)
-        if (t.phase == Phase::buffered && t.fresh) flush_requested_ = true;
-    }
-    wake_.notify_all();
-  } else if (due()) {
-    poll();
-  }
+  if (options_.background) wake_.notify_all();
+  else if (due()) poll_once(false);
   std::lock_guard lock(mutex_);
   std::vector<ProgressUpdate> out;
   for (auto& [id, p] : progress_) out.push_back(p);
@@ -328,11 +314,25 @@ std::vector<ProgressUpdate> SlurmExecutor::take_progress() {
   return out;
 }
 
+bool SlurmExecutor::batch_ready() const {
+  // Called with mutex_ held. The orchestrator submits a batch in a loop: the buffer goes out
+  // once nothing was added to it for batch_settle_s (or it holds max_batch jobs).
+  int fresh = 0;
+  Clock::time_point newest{};
+  for (const auto& [id, t] : tasks_)
+    if (t.phase == Phase::buffered && t.fresh && !t.cancel_requested) {
+      ++fresh;
+      newest = std::max(newest, t.buffered_at);
+    }
+  if (fresh == 0) return false;
+  return fresh >= options_.max_batch || Clock::now() - newest >= std::chrono::duration<double>(options_.batch_settle_s);
+}
+
 bool SlurmExecutor::due() const {
   std::lock_guard lock(mutex_);
-  if (flush_requested_) return true;
+  if (flush_requested_ || batch_ready()) return true;
   for (const auto& [id, t] : tasks_)
-    if ((t.phase == Phase::buffered && t.fresh) || (t.cancel_requested && !t.scancel_sent)) return true;
+    if (t.cancel_requested && !t.scancel_sent) return true;
   const bool waiting = std::any_of(tasks_.begin(), tasks_.end(), [](const auto& kv) { return !kv.second.done; });
   return waiting && Clock::now() - last_follow_ >= std::chrono::duration<double>(options_.poll_interval_s);
 }
@@ -340,25 +340,19 @@ bool SlurmExecutor::due() const {
 void SlurmExecutor::loop() {
   std::unique_lock lock(mutex_);
   while (!stopping_) {
-    wake_.wait_for(lock, std::chrono::duration<double>(std::min(options_.poll_interval_s, 1.0)),
+    wake_.wait_for(lock, std::chrono::duration<double>(std::max(0.02, std::min({options_.poll_interval_s, options_.batch_settle_s, 0.25}))),
                    [&] { return stopping_ || flush_requested_; });
     if (stopping_) break;
     lock.unlock();
-    // Buffered jobs wait for a take_*() call (the orchestrator's next tick) so that a batch
-    // submitted in a loop becomes one array, or for one poll interval when nobody asks.
-    bool run = false;
-    {
-      std::lock_guard l(mutex_);
-      const auto now = Clock::now();
-      const bool interval = now - last_follow_ >= std::chrono::duration<double>(options_.poll_interval_s);
-      run = flush_requested_ || (interval && std::any_of(tasks_.begin(), tasks_.end(), [](const auto& kv) { return !kv.second.done; }));
-    }
-    if (run) poll();
+    const bool run = due();
+    if (run) poll_once(false);
     lock.lock();
   }
 }
 
-void SlurmExecutor::poll() {
+void SlurmExecutor::poll() { poll_once(true); }
+
+void SlurmExecutor::poll_once(bool flush_all) {
   std::lock_guard poll_lock(poll_mutex_);
   {
     std::lock_guard lock(mutex_);
@@ -380,7 +374,7 @@ void SlurmExecutor::poll() {
   // Never throws: a poll that failed (a full disk, a work dir gone, a client that cannot start)
   // is tried again at the next one.
   try {
-    flush_buffer();
+    flush_buffer(flush_all);
     send_cancels();
     follow();
   } catch (const std::exception& e) {
@@ -412,7 +406,7 @@ void SlurmExecutor::write_jobid(const Task& t) const {
   write_atomically(path_of(t.key, ".jobid"), j.dump() + "\n");
 }
 
-void SlurmExecutor::flush_buffer() {
+void SlurmExecutor::flush_buffer(bool all) {
   struct Pending {
     std::int64_t run_id;
     std::string key, spec;
@@ -424,8 +418,9 @@ void SlurmExecutor::flush_buffer() {
   std::vector<PointJob> jobs;
   {
     std::lock_guard lock(mutex_);
+    const bool take_fresh = all || batch_ready();  // jobs tried before (sbatch refused) always go
     for (auto& [id, t] : tasks_)
-      if (t.phase == Phase::buffered && !t.cancel_requested) {
+      if (t.phase == Phase::buffered && !t.cancel_requested && (take_fresh || !t.fresh)) {
         t.fresh = false;
         pending.push_back({id, t.key, to_json(t.job).dump(2) + "\n", t.resubmits, t.job.time_limit_s, {}});
         jobs.push_back(t.job);
@@ -713,6 +708,7 @@ void SlurmExecutor::lost(Task& t, const std::string& state) {
     resubmitted_++;
     t.phase = Phase::buffered;
     t.fresh = true;
+    t.buffered_at = Clock::now();
     t.missing_since.reset();
     t.state.clear();
     flush_requested_ = true;

@@ -59,6 +59,7 @@ struct SlurmOptions {
   std::vector<std::string> extra_sbatch_args;  ///< passed to sbatch as they are (e.g. "--qos=long")
   int max_resubmits = 2;                 ///< per key, for tasks that ended without a result
   double poll_interval_s = 5;            ///< squeue at most this often
+  double batch_settle_s = 0.3;           ///< the buffer goes out when nothing was added for this long
   double lost_grace_s = 3;               ///< a task gone from squeue gets this long for its file to show
   std::string job_name = "soilcal";      ///< sbatch --job-name
   double command_timeout_s = 60;         ///< a Slurm client that takes longer is killed (poll retried)
@@ -92,8 +93,9 @@ class SlurmExecutor final : public Executor {
   void cancel(std::int64_t run_id) override;
   int in_flight() const override;
 
-  /// One poll now: submit the buffer, scancel, squeue, read result files. Thread-safe; never
-  /// throws (see last_error()).
+  /// One poll now: submit the whole buffer, scancel, squeue, read result files. Thread-safe;
+  /// never throws (see last_error()). The background thread (or take_*() without it) polls by
+  /// itself: the buffer once it settled, squeue every poll_interval_s.
   void poll();
   /// What went wrong in the last poll that failed (empty if none did).
   std::string last_error() const;
@@ -121,6 +123,7 @@ class SlurmExecutor final : public Executor {
     int resubmits = 0;
     int submit_failures = 0;  ///< sbatch refusals in a row
     bool fresh = true;        ///< buffered and not yet looked at by a poll
+    std::chrono::steady_clock::time_point buffered_at{};
     bool done = false;        ///< its result is in results_
     bool cancel_requested = false, scancel_sent = false;
     std::string state;     ///< last squeue state
@@ -129,7 +132,9 @@ class SlurmExecutor final : public Executor {
 
   void loop();
   bool due() const;
-  void flush_buffer();
+  void poll_once(bool flush_all);
+  bool batch_ready() const;
+  void flush_buffer(bool all);
   void send_cancels();
   void follow();
   bool take_result_file(Task& t);
