@@ -178,6 +178,7 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   if (auto why = stopped(o1)) return finish(*why);
   res.fill_settled = o1.settled;
   res.fill_time_s = o1.time_s;
+  control.phase_done("filling", world);
   res.fill_height_m = highest_top_m(world, ids);
 
   // ---- lifting ----
@@ -200,12 +201,14 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   }
   for (WallId w : tube) world.set_wall_velocity(w, {});
   res.lift_time_s = lifted / spec.lift_speed_m_s;
+  control.phase_done("lifting", world);
 
   // ---- settling ----
   const SettleOutcome o2 = settle(world, ids, spec.final_settle, control, "settling", 0.7, 0.95);
   if (auto why = stopped(o2)) return finish(*why);
   res.final_settled = o2.settled;
   res.settle_time_s = o2.time_s;
+  control.phase_done("settling", world);
   res.final_ke_per_particle_J = o2.ke_per_particle_J;
   res.final_rotational_ke_per_particle_J = rotational_energy_per_particle_J(world, ids);
 

@@ -10,6 +10,8 @@
 
 namespace soilcal::core {
 
+class World;
+
 /// Progress and cancellation of one rig run (runnable from a worker thread).
 struct RunControl {
   /// Called with the phase name ("filling", "settling", "lifting", "measuring",
@@ -17,8 +19,14 @@ struct RunControl {
   std::function<void(std::string_view phase, double fraction)> progress;
   /// Checked between steps; when it becomes true the rig stops and returns a cancelled result.
   const std::atomic<bool>* cancel = nullptr;
+  /// Called at the end of each phase with the phase name and the world (read-only), e.g. to
+  /// write a VTK snapshot; the rig itself writes nothing.
+  std::function<void(std::string_view phase, const World& world)> snapshot;
 
   [[nodiscard]] bool cancelled() const { return cancel != nullptr && cancel->load(std::memory_order_relaxed); }
+  void phase_done(std::string_view phase, const World& world) const {
+    if (snapshot) snapshot(phase, world);
+  }
   void report(std::string_view phase, double fraction) const {
     if (progress) progress(phase, fraction < 0.0 ? 0.0 : (fraction > 1.0 ? 1.0 : fraction));
   }

@@ -199,6 +199,7 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   const SettleOutcome o = settle(world, ids, fill, control, "filling", 0.0, 0.2);
   if (o.cancelled) { res.cancelled = true; return finish("cancelled"); }
   if (o.failed) return finish(engine_error());
+  control.phase_done("filling", world);
 
   const auto plate_z = [&] { return std::get<RectangleWall>(world.wall_shape(plate)).center_m.z; };
   // ---- consolidating: the plate comes down fast to the fill, then the servo takes over ----
@@ -235,6 +236,7 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
     }
   }
   res.specimen_height_m = plate_z();
+  control.phase_done("consolidating", world);
   if (!res.consolidated)
     res.warnings.push_back("normal stress not within " + num(100 * spec.consolidation_tolerance) + " % of the target after " +
                            num(spec.consolidation_max_time_s) + " s of consolidation");
@@ -274,6 +276,7 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
       control.report("shearing", 0.4 + 0.6 * static_cast<double>(k) / static_cast<double>(shear_steps));
     }
   }
+  control.phase_done("shearing", world);
   // ---- strengths ----
   const double from = (1.0 - spec.residual_fraction) * spec.shear_displacement_m;
   double resid = 0.0;
@@ -307,6 +310,7 @@ ShearSeriesResult run_shear_series(const ShearSpec& spec, const SoilParameters& 
   for (std::size_t i = 0; i < stresses.size(); ++i) {
     RunControl sub;
     sub.cancel = control.cancel;
+    sub.snapshot = control.snapshot;
     if (control.progress)
       sub.progress = [&, i](std::string_view phase, double f) { control.progress(phase, (static_cast<double>(i) + f) / n); };
     out.points.push_back(run_shear(spec, params, stresses[i], seed, sub));

@@ -47,6 +47,12 @@ TEST(AorRig, ProgressPhasesAndCancel) {
     fractions.push_back(f);
     if (phase == "lifting") cancel = true;  // stop as soon as lifting starts
   };
+  std::vector<std::string> snapshots;
+  std::size_t snapshot_particles = 0;
+  control.snapshot = [&](std::string_view phase, const World& w) {
+    snapshots.emplace_back(phase);
+    snapshot_particles = w.particle_count();
+  };
   const AorResult r = run_aor(aor_preset(Preset::quick), pb_center(), 1, control);
   EXPECT_FALSE(r.ok);
   EXPECT_TRUE(r.cancelled);
@@ -56,6 +62,9 @@ TEST(AorRig, ProgressPhasesAndCancel) {
   EXPECT_EQ(phases[1], "lifting");
   for (std::size_t i = 1; i < fractions.size(); ++i) EXPECT_GE(fractions[i], fractions[i - 1]);
   EXPECT_LT(r.lift_time_s, 0.01);
+  ASSERT_EQ(snapshots.size(), 1u);  // the end of filling, before the cancel
+  EXPECT_EQ(snapshots[0], "filling");
+  EXPECT_EQ(snapshot_particles, r.particles);
 }
 
 TEST(AorRig, DivergingRunIsAnErrorResult) {
