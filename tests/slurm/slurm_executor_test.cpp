@@ -195,10 +195,11 @@ TEST(SlurmExecutorOffline, CancelBeforeSubmissionNeedsNoSlurm) {
 /// its arguments (one line per call) in DIR/sbatch.calls and answers with array job 4242.
 class FakeSlurm {
  public:
-  explicit FakeSlurm(const std::string& dir) : bin_(fs::path(dir) / "fake-bin"), old_path_(std::getenv("PATH")) {
+  explicit FakeSlurm(const std::string& dir, const std::string& sbatch_answer = "echo '4242;cluster'")
+      : bin_(fs::path(dir) / "fake-bin"), old_path_(std::getenv("PATH")) {
     fs::create_directories(bin_);
-    std::ofstream(bin_ / "sbatch") << "#!/bin/sh\necho \"$@\" >> " << (fs::path(dir) / "sbatch.calls").string()
-                                   << "\necho '4242;cluster'\n";
+    std::ofstream(bin_ / "sbatch") << "#!/bin/sh\necho \"$@\" >> " << (fs::path(dir) / "sbatch.calls").string() << "\n"
+                                   << sbatch_answer << "\n";
     std::ofstream(bin_ / "squeue") << "#!/bin/sh\nexit 0\n";
     fs::permissions(bin_ / "sbatch", fs::perms::owner_all);
     fs::permissions(bin_ / "squeue", fs::perms::owner_all);
@@ -274,6 +275,42 @@ TEST(SlurmExecutorOffline, TimeLimitFollowsTheJobsWhenNotSet) {
   EXPECT_NE(calls[0].find("--time=16 "), std::string::npos) << calls[0];
   EXPECT_EQ(calls[0].find("--mem"), std::string::npos) << calls[0];
   EXPECT_EQ(calls[0].find("--partition"), std::string::npos) << calls[0];
+}
+
+TEST(SlurmExecutorOffline, JobIdFileOfAVanishedTaskIsSubmittedAgain) {
+  // A restart finds the job id of a task that ended without a result while the service was down
+  // (squeue no longer knows it): that job is submitted again, not waited for.
+  const std::string dir = fresh_dir("offline-vanished");
+  FakeSlurm fake(dir);
+  SlurmOptions o = options_for(dir, "soilcal-test-vanished");
+  o.background = false;
+  SlurmExecutor e(o);
+  const PointJob job = quick_job(3, 33);
+  const std::string key = e.key_of(job);
+  std::ofstream(e.path_of(key, ".json")) << to_json(job).dump(2) << "\n";
+  std::ofstream(e.path_of(key, ".jobid")) << json{{"array_job_id", "17"}, {"task", 0}, {"task_id", "17_0"}, {"resubmits", 0}}.dump();
+  e.submit(job);
+  e.poll();
+  ASSERT_EQ(fake.calls().size(), 1u);
+  EXPECT_EQ(e.reattached(), 0);
+  EXPECT_EQ(e.task_of(3), "4242_0");
+  EXPECT_EQ(json::parse(slurp(e.path_of(key, ".jobid"))).at("array_job_id"), "4242");
+}
+
+TEST(SlurmExecutorOffline, ClusterThatRefusesSbatchFailsTheJobsAfterThreeTries) {
+  const std::string dir = fresh_dir("offline-refused");
+  FakeSlurm fake(dir, "echo 'sbatch: error: invalid partition specified: nope' >&2; exit 1");
+  SlurmOptions o = options_for(dir, "soilcal-test-refused");
+  o.background = false;
+  o.poll_interval_s = 0.1;
+  SlurmExecutor e(o);
+  e.submit(quick_job(1, 1));
+  const auto results = wait_results(e, 1, 10);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_FALSE(results[0].ok);
+  EXPECT_EQ(results[0].error, "sbatch failed: sbatch: error: invalid partition specified: nope");
+  EXPECT_EQ(fake.calls().size(), 3u);
+  EXPECT_NE(e.last_error().find("invalid partition"), std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------
