@@ -43,7 +43,7 @@ json get(httplib::Client& c, const std::string& path) {
   throw std::runtime_error("GET " + path + " failed");
 }
 
-// Three factors, the smallest designs: 8 + 3 + 13 + 2 = 26 runs.
+// Three factors, the smallest designs: 8 + 3 + (9 or 13) + 2 runs.
 const char* kCampaign = R"({"name": "restart", "seed": 5,
   "factors": [{"parameter": "soil_soil_static_friction", "low": 0.3, "high": 0.9},
               {"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
@@ -59,7 +59,8 @@ TEST(Restart, KillNineMidCampaignLosesAndDuplicatesNothing) {
   httplib::Client c("127.0.0.1", port);
   get(c, "/api/health");
   auto created = c.Post("/api/campaigns", kCampaign, "application/json");
-  ASSERT_TRUE(created && created->status == 201);
+  ASSERT_TRUE(created) << httplib::to_string(created.error());
+  ASSERT_EQ(created->status, 201) << created->body;
   const std::string base = "/api/campaigns/" + std::to_string(json::parse(created->body)["id"].get<int>());
 
   // Wait until some runs are finished and others are in flight, then kill -9.
@@ -88,13 +89,19 @@ TEST(Restart, KillNineMidCampaignLosesAndDuplicatesNothing) {
     if (campaign["state"] != "running" && campaign["state"] != "queued") break;
     std::this_thread::sleep_for(200ms);
   }
+  const json pts = get(c, base + "/points")["points"];
+  // Runs each stage's design calls for (the surface design depends on how many factors the
+  // screening sent forward: a Box-Behnken for 3, a face-centred composite for 2).
+  std::map<std::string, std::size_t> planned{{"pb", get(c, base + "/stages/pb")["design"]["runs"].size()},
+                                             {"sa", get(c, base + "/stages/sa")["design"]["points"].size()},
+                                             {"bb", get(c, base + "/stages/bb")["design"]["runs"].size()},
+                                             {"verify", 2}};
   ::kill(server, SIGTERM);
   waitpid(server, nullptr, 0);
   ASSERT_EQ(campaign["state"], "done") << campaign.dump(2);
 
-  const json pts = get(c, base + "/points")["points"];
-  EXPECT_EQ(pts.size(), 26u);  // every planned run exists once (no duplicates)
-  std::map<std::string, int> per_stage;
+  EXPECT_EQ(pts.size(), planned["pb"] + planned["sa"] + planned["bb"] + planned["verify"]);  // no duplicates
+  std::map<std::string, std::size_t> per_stage;
   for (const auto& p : pts) {
     ++per_stage[p["stage"]];
     EXPECT_TRUE(p["status"] == "done" || p["status"] == "failed") << p.dump();
@@ -108,10 +115,9 @@ TEST(Restart, KillNineMidCampaignLosesAndDuplicatesNothing) {
       EXPECT_GE(p["attempts"].get<int>(), 2) << "run " << id << " was in flight and must have been run again";
     }
   }
-  EXPECT_EQ(per_stage["pb"], 8);
-  EXPECT_EQ(per_stage["sa"], 3);
-  EXPECT_EQ(per_stage["bb"], 13);
-  EXPECT_EQ(per_stage["verify"], 2);
+  EXPECT_EQ(planned["pb"], 8u);
+  EXPECT_EQ(planned["sa"], 3u);
+  for (const auto& [stage, n] : planned) EXPECT_EQ(per_stage[stage], n) << stage;
   bool restarted_event = false;
   for (const auto& e : campaign["events"]) restarted_event |= e["message"].get<std::string>().find("re-queued") != std::string::npos;
   EXPECT_TRUE(restarted_event) << "the restart is visible in the event log";
