@@ -35,11 +35,14 @@ StageAnalysis analyze_verify(const CampaignSpec& spec, const std::vector<store::
     if (r.status == "done" && r.response) values.push_back(*r.response);
   const int n_target = std::max(2, spec.target.replicates);
   const doe::TTestResult t = doe::welch_t_test(s.mean, s.sd, s.n, spec.target.mean_deg, spec.target.sd_deg, n_target);
-  const bool passed = t.p >= spec.verify.alpha;
+  // A t-test alone passes any mean when the replicates scatter widely; the mean must also lie
+  // within the measured sd of the target (the paper's criterion: "not significantly different").
+  const bool within_sd = std::abs(s.mean - spec.target.mean_deg) <= spec.target.sd_deg;
+  const bool passed = t.p >= spec.verify.alpha && within_sd;
   out.analysis = {{"mean", s.mean}, {"sd", s.sd}, {"n", s.n}, {"values", values},
                   {"target_mean", spec.target.mean_deg}, {"target_sd", spec.target.sd_deg},
                   {"relative_error_percent", 100.0 * (s.mean - spec.target.mean_deg) / spec.target.mean_deg},
-                  {"within_target_sd", std::abs(s.mean - spec.target.mean_deg) <= spec.target.sd_deg},
+                  {"within_target_sd", within_sd},
                   {"t", t.t}, {"df", t.df}, {"p", t.p}, {"passed", passed}};
   out.message = std::string("verification ") + (passed ? "passed" : "failed") + ": " + std::to_string(s.mean) +
                 " +- " + std::to_string(s.sd) + " against " + std::to_string(spec.target.mean_deg) +
