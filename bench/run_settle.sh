@@ -6,7 +6,9 @@
 # Usage: bench/run_settle.sh [--steps N] [--reps R] [--threads "1 2"] [--no-scaling] [--no-peers]
 #   SOILCAL_SETTLE: command printing the settle JSON line (default: the soilcal_bench_settle
 #   binary of build-core/ or build/). Needs root for the apt-get install of liggghts / lammps.
-# Wall times are the time-loop only for every engine ("Loop time" of LIGGGHTS / LAMMPS).
+# Wall times are the time loop only for every engine ("Loop time" of LIGGGHTS / LAMMPS); CPU
+# times are user + sys of each whole process (/usr/bin/time), the fairer number when the machine
+# is shared.
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -46,25 +48,29 @@ work=$(mktemp -d /tmp/soilcal-settle.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 "$here/write_settle_inputs.sh" "$work"
 
-# ---- runners: each prints "<wall_s> <particles>" ----
+# ---- runners: each prints "<loop wall_s> <process cpu_s>" ----
+# CPU time (user + sys of the whole process, set-up included: < 1 s for every engine) is the
+# fairer measure on a shared machine, where wall time also counts time spent descheduled.
+cpu_of() { awk '{print $1 + $2}' "$1"; }
 run_soilcal() {  # $1 threads, $2.. extra flags
   local t=$1; shift
   local line
-  line=$($SOILCAL_SETTLE --threads "$t" --steps "$steps" "$@")
+  line=$(/usr/bin/time -f "%U %S" -o "$work/time.txt" $SOILCAL_SETTLE --threads "$t" --steps "$steps" "$@")
   echo "$line" >> "$work/soilcal.jsonl"
-  python3 -c 'import json,sys; d=json.loads(sys.argv[1]); print(d["wall_s"], d["particles"], d.get("contacts", ""))' "$line"
+  echo "$(python3 -c 'import json,sys; print(json.loads(sys.argv[1])["wall_s"])' "$line") $(cpu_of "$work/time.txt")"
+  python3 -c 'import json,sys; d=json.loads(sys.argv[1]); print(d.get("pair_contacts", ""), d.get("wall_contacts", ""))' "$line" > "$work/contacts.txt"
 }
 loop_time() { grep -m1 "Loop time of" "$1" | awk '{print $4}'; }
 run_peer() {  # $1 threads, $2 binary, $3 input, $4.. -var args
   local t=$1 bin=$2 input=$3; shift 3
   local out="$work/peer.out"
   if [[ $t == 1 ]]; then
-    (cd "$work" && "$bin" -in "$input" -log none -var nsteps "$steps" "$@" > "$out" 2>&1)
+    (cd "$work" && /usr/bin/time -f "%U %S" -o "$work/time.txt" "$bin" -in "$input" -log none -var nsteps "$steps" "$@" > "$out" 2>&1)
   else
-    (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$t" "$bin" -in "$input" -log none -var nsteps "$steps" "$@" > "$out" 2>&1)
+    (cd "$work" && /usr/bin/time -f "%U %S" -o "$work/time.txt" mpirun --allow-run-as-root --oversubscribe -np "$t" "$bin" -in "$input" -log none -var nsteps "$steps" "$@" > "$out" 2>&1)
   fi
-  echo "$(loop_time "$out") 29791"
-  echo "$bin $* threads=$t loop_s=$(loop_time "$out")" >> "$work/peers.log"
+  echo "$bin $* threads=$t loop_wall_s=$(loop_time "$out") cpu_s=$(cpu_of "$work/time.txt")" >> "$work/peers.log"
+  echo "$(loop_time "$out") $(cpu_of "$work/time.txt")"
 }
 
 declare -A best
@@ -72,15 +78,18 @@ keep_min() {  # $1 key, $2 value
   local k=$1 v=$2
   if [[ -z "${best[$k]:-}" ]] || python3 -c "import sys; sys.exit(0 if float('$v') < float('${best[$k]}') else 1)"; then best[$k]=$v; fi
 }
+record() {  # $1 key, $2 wall, $3 cpu
+  keep_min "wall-$1" "$2"; keep_min "cpu-$1" "$3"
+}
 
 for t in $threads; do
   for ((r = 1; r <= reps; ++r)); do
-    read -r w n c < <(run_soilcal "$t");          keep_min "soilcal-hertz-$t" "$w"; best["contacts-hertz"]=$c
-    read -r w n c < <(run_soilcal "$t" --jkr);    keep_min "soilcal-jkr-$t" "$w";   best["contacts-jkr"]=$c
+    read -r w c < <(run_soilcal "$t");          record "soilcal-hertz-$t" "$w" "$c"
+    read -r w c < <(run_soilcal "$t" --jkr);    record "soilcal-jkr-$t" "$w" "$c"
     if [[ $peers == 1 ]]; then
-      read -r w n < <(run_peer "$t" liggghts settle_liggghts.in); keep_min "liggghts-hertz-$t" "$w"
-      read -r w n < <(run_peer "$t" lmp settle_lammps.in -var jkr 0); keep_min "lammps-hertz-$t" "$w"
-      read -r w n < <(run_peer "$t" lmp settle_lammps.in -var jkr 1); keep_min "lammps-jkr-$t" "$w"
+      read -r w c < <(run_peer "$t" liggghts settle_liggghts.in);      record "liggghts-hertz-$t" "$w" "$c"
+      read -r w c < <(run_peer "$t" lmp settle_lammps.in -var jkr 0);  record "lammps-hertz-$t" "$w" "$c"
+      read -r w c < <(run_peer "$t" lmp settle_lammps.in -var jkr 1);  record "lammps-jkr-$t" "$w" "$c"
     fi
   done
 done
@@ -88,28 +97,29 @@ done
 ps() { python3 -c "print(f'{29791*$steps/float(\"$1\"):.3e}')"; }
 ratio() { python3 -c "print(f'{float(\"$1\")/float(\"$2\"):.2f}')"; }
 echo
-echo "settle, 29,791 spheres, $steps steps, min of $reps run(s); wall_s = time loop only"
-printf "%-9s %-8s %-7s %10s %14s %10s\n" engine model threads wall_s part_steps/s soilcal/peer
+echo "settle, 29,791 spheres, $steps steps, min of $reps run(s); wall = time loop, cpu = whole process"
+echo "load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
+printf "%-9s %-6s %-7s %9s %9s %14s %10s %10s\n" engine model threads wall_s cpu_s cpu_part_st/s wall_ratio cpu_ratio
 for t in $threads; do
   for model in hertz jkr; do
-    s=${best["soilcal-$model-$t"]:-}
-    [[ -n "$s" ]] && printf "%-9s %-8s %-7s %10.2f %14s %10s\n" soilcal "$model" "$t" "$s" "$(ps "$s")" "-"
+    sw=${best["wall-soilcal-$model-$t"]:-}; sc=${best["cpu-soilcal-$model-$t"]:-}
+    [[ -n "$sw" ]] && printf "%-9s %-6s %-7s %9.2f %9.2f %14s %10s %10s\n" soilcal "$model" "$t" "$sw" "$sc" "$(ps "$sc")" "-" "-"
     for peer in liggghts lammps; do
-      v=${best["$peer-$model-$t"]:-}
-      [[ -z "$v" ]] && continue
-      printf "%-9s %-8s %-7s %10.2f %14s %10s\n" "$peer" "$model" "$t" "$v" "$(ps "$v")" "$(ratio "$s" "$v")"
+      pw=${best["wall-$peer-$model-$t"]:-}; pc=${best["cpu-$peer-$model-$t"]:-}
+      [[ -z "$pw" ]] && continue
+      printf "%-9s %-6s %-7s %9.2f %9.2f %14s %10s %10s\n" "$peer" "$model" "$t" "$pw" "$pc" "$(ps "$pc")" "$(ratio "$sw" "$pw")" "$(ratio "$sc" "$pc")"
     done
   done
 done
-echo "soilcal contacts at the last step: hertz ${best[contacts-hertz]:-?}, jkr ${best[contacts-jkr]:-?} (pair + wall; LIGGGHTS counts 28,830 pair contacts)"
+echo "soilcal contacts at the last step (pair, wall): $(cat "$work/contacts.txt" 2>/dev/null) (LIGGGHTS: 28,830 pair contacts)"
 echo "every run:"; cat "$work/soilcal.jsonl" "$work/peers.log" 2>/dev/null | sed 's/^/  /'
 
 if [[ $scaling == 1 ]]; then
   echo
   echo "soilcal scaling (1 thread, $steps steps)"
-  printf "%10s %10s %14s %16s\n" particles wall_s part_steps/s ns/particle-step
+  printf "%10s %10s %10s %16s\n" particles wall_s cpu_s ns/particle-step_cpu
   for n in 10000 30000 100000 300000; do
     line=$($SOILCAL_SETTLE --threads 1 --steps "$steps" --particles "$n")
-    python3 -c 'import json,sys; d=json.loads(sys.argv[1]); r=d["particle_steps_per_s"]; print("%10d %10.2f %14.3e %16.1f" % (d["particles"], d["wall_s"], r, 1e9 / r))' "$line"
+    python3 -c 'import json,sys; d=json.loads(sys.argv[1]); print("%10d %10.2f %10.2f %16.1f" % (d["particles"], d["wall_s"], d["cpu_s"], 1e9 * d["cpu_s"] / (d["particles"] * d["steps"])))' "$line"
   done
 fi

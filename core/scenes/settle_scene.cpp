@@ -1,6 +1,7 @@
 #include "core/scenes/settle_scene.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -52,6 +53,12 @@ SettleResult run_settle(const SettleOptions& o) {
 
   SettleResult r;
   r.particles = w.particle_count();
+  auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  const double c0 = cpu_now();
   const auto t0 = std::chrono::steady_clock::now();
   for (std::uint64_t k = 0; k < o.steps; ++k) {
     if (!w.step()) {
@@ -61,6 +68,7 @@ SettleResult run_settle(const SettleOptions& o) {
     }
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpu_s = cpu_now() - c0;
   r.steps = w.steps();
   r.particle_steps_per_s = r.wall_s > 0 ? static_cast<double>(r.particles) * r.steps / r.wall_s : 0.0;
   r.contacts = w.contact_count();

@@ -29,6 +29,7 @@ struct SettleResult {
   std::uint64_t particles = 0;
   std::uint64_t steps = 0;            ///< steps actually run
   double wall_s = 0.0;                ///< wall-clock time of the time loop (set-up excluded)
+  double cpu_s = 0.0;                 ///< process CPU time of the time loop (all threads)
   double particle_steps_per_s = 0.0;
   std::uint64_t contacts = 0;         ///< pair + wall contacts at the last step
   std::uint64_t pair_contacts = 0;    ///< sphere-sphere contacts (28,830 = 961 columns x 30 for 31^3)
