@@ -484,6 +484,8 @@ void SlurmExecutor::flush_buffer(bool all) {
           attach.push_back({p.run_id, array_id, index, id_file.value("resubmits", 0)});
         } else if (!ok) {
           // Cannot tell now: leave it buffered for the next poll rather than submit it twice.
+        } else if (fs::exists(path_of(p.key, ".result.json"))) {
+          attach.push_back({p.run_id, array_id, index, id_file.value("resubmits", 0)});  // it just finished
         } else {
           to_submit.push_back(p);
         }
