@@ -7,4 +7,14 @@ scripts/vendor_web.sh
 scripts/build.sh -DSOILCAL_WERROR=ON
 # The seed data sits beside the project (../shared/seed); tests find it through this variable.
 export SOILCAL_SEED_DIR="${SOILCAL_SEED_DIR:-$(cd .. && pwd)/shared/seed}"
+# A real single-node Slurm cluster for the Slurm executor's tests (root only; in CI it must come
+# up, elsewhere those tests skip and say why).
+if [ "$(id -u)" -eq 0 ]; then
+  if scripts/slurm_ci.sh start; then
+    trap 'scripts/slurm_ci.sh stop || true' EXIT
+  elif [ "${CI:-}" = true ]; then
+    echo "test.sh: the Slurm cluster did not start" >&2
+    exit 1
+  fi
+fi
 ctest --test-dir build --output-on-failure -j"$(nproc)"

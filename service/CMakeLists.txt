@@ -11,6 +11,7 @@ add_library(soilcal_service
   campaign/campaign_spec.cpp
   campaign/measurements.cpp
   exec/thread_pool_executor.cpp
+  exec/slurm_executor.cpp
   exec/point_job.cpp
   pipeline/stage_common.cpp
   pipeline/screening_stage.cpp

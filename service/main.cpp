@@ -15,6 +15,8 @@ const char* kUsage =
     "soilcal - calibration of DEM soil models (Plackett-Burman -> steepest path -> Box-Behnken)\n"
     "usage: soilcal <command> [options]\n"
     "  serve [--host 127.0.0.1] [--port 8080] [--db soilcal.sqlite] [--workers N] [--token T]\n"
+    "        [--slurm-workdir DIR [--slurm-partition P] [--slurm-time HH:MM:SS] [--slurm-cpus N]\n"
+    "         [--slurm-mem 1G] [--slurm-parallel K] [--slurm-sbatch-arg ARG]]\n"
     "                            the REST API, campaign pipeline, worker pool and web page\n"
     "  run aor --preset quick|paper [--params p.json] [--seed S] [--describe] [--points]\n"
     "                            one angle-of-repose simulation, result JSON on stdout\n"

@@ -1,10 +1,13 @@
 #include "service/cli/serve_command.hpp"
 
 #include <csignal>
+#include <filesystem>
+#include <memory>
 #include <iostream>
 #include <thread>
 
 #include "service/cli/arguments.hpp"
+#include "service/exec/slurm_executor.hpp"
 #include "service/exec/thread_pool_executor.hpp"
 #include "service/http/http_server.hpp"
 #include "service/pipeline/orchestrator.hpp"
@@ -20,7 +23,9 @@ extern "C" void on_signal(int) {
 }  // namespace
 
 int run_serve_command(const std::vector<std::string>& argv) {
-  const Arguments args(argv, {"host", "port", "db", "workers", "token", "web"}, {});
+  const Arguments args(argv, {"host", "port", "db", "workers", "token", "web", "slurm-workdir", "slurm-partition",
+                              "slurm-time", "slurm-cpus", "slurm-mem", "slurm-parallel", "slurm-sbatch-arg"},
+                       {});
   ServerOptions opt;
   opt.host = args.value_or("host", "127.0.0.1");
   opt.port = static_cast<int>(args.integer("port", 8080, 0, 65535));
@@ -31,7 +36,24 @@ int run_serve_command(const std::vector<std::string>& argv) {
   const int workers = static_cast<int>(args.integer("workers", hw, 1, 256));
 
   ThreadPoolExecutor executor(workers);
-  Orchestrator orchestrator(db, executor);
+  std::map<std::string, Executor*> executors{{"local", &executor}};
+  // With a shared work directory, campaigns whose spec says execution.executor = "slurm" run
+  // their points as Slurm job arrays (docs/SLURM.md).
+  std::unique_ptr<SlurmExecutor> slurm;
+  if (const auto dir = args.value("slurm-workdir")) {
+    SlurmOptions so;
+    so.work_dir = *dir;
+    so.binary = std::filesystem::canonical("/proc/self/exe").string();
+    so.partition = args.value_or("slurm-partition", "");
+    so.time_limit = args.value_or("slurm-time", so.time_limit);
+    so.cpus_per_task = static_cast<int>(args.integer("slurm-cpus", so.cpus_per_task, 1, 1024));
+    so.mem = args.value_or("slurm-mem", so.mem);
+    so.max_parallel = static_cast<int>(args.integer("slurm-parallel", so.max_parallel, 0, 100000));
+    if (const auto extra = args.value("slurm-sbatch-arg")) so.extra_sbatch_args.push_back(*extra);
+    slurm = std::make_unique<SlurmExecutor>(so);
+    executors["slurm"] = slurm.get();
+  }
+  Orchestrator orchestrator(db, executors);
   CampaignApi api(db, [&] { orchestrator.wake(); }, workers);
   HttpServer server(api, opt);
   const int port = server.bind();
@@ -44,7 +66,8 @@ int run_serve_command(const std::vector<std::string>& argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::cout << "soilcal: serving http://" << opt.host << ":" << port << "/ (database " << db << ", " << workers
-            << " workers" << (opt.token ? ", token required for changes" : "") << ")" << std::endl;
+            << " workers" << (slurm ? ", Slurm work dir " + *args.value("slurm-workdir") : std::string())
+            << (opt.token ? ", token required for changes" : "") << ")" << std::endl;
   server.serve_bound();
   g_server = nullptr;
   orchestrator.stop();

@@ -50,7 +50,7 @@ struct SlurmOptions {
   std::string work_dir;                  ///< on a filesystem shared with the compute nodes
   std::string binary;                    ///< the soilcal binary, as the nodes see it
   std::string partition;                 ///< sbatch --partition; empty: the cluster's default
-  std::string time_limit = "00:30:00";   ///< sbatch --time; empty: the partition's default
+  std::string time_limit;                ///< sbatch --time ("00:30:00"); empty: the jobs' time_limit_s + 1 min
   int cpus_per_task = 1;                 ///< sbatch --cpus-per-task
   std::string mem = "1G";                ///< sbatch --mem; empty: the partition's default
   int max_parallel = 0;                  ///< array throttle %K; 0: no throttle
