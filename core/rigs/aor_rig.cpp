@@ -111,7 +111,8 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   rain.density_kg_m3 = params.density_kg_m3;
   rain.solid_fraction_estimate = spec.solid_fraction_estimate;
   rain.wall_clearance_m = 0.05 * r_max;
-  rain.max_height_m = spec.cylinder_height_m;
+  // the open tube can be filled from above its rim: the top layers of the rain may start above it
+  rain.max_height_m = 2.0 * spec.cylinder_height_m;
   const RainPacking pack = rain_pack(rain, seed);
 
   RigContactSetup contacts = rig_contacts(params, spec.surface_energy_scale, spec.rolling);
