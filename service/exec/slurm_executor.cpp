@@ -641,7 +641,7 @@ std::map<std::string, std::string> SlurmExecutor::squeue_states(const std::set<s
   std::string list;
   for (const auto& a : array_ids) list += (list.empty() ? "" : ",") + a;
   // -r: one line per array task, pending ones too; -t all: ended tasks stay for MinJobAge.
-  const CommandOutput r = run_command({"squeue", "-h", "-r", "-t", "all", "-j", list, "-o", "%i|%T"}, options_.command_timeout_s);
+  const CommandOutput r = run_command({"squeue", "-h", "-r", "-t", "all", "-j", list, "-o", "%i|%T|%j"}, options_.command_timeout_s);
   if (r.status != 0) {
     // Every listed job already purged from the controller: nothing is queued or running.
     if (r.err.find("Invalid job id") != std::string::npos) ok = true;
@@ -651,8 +651,12 @@ std::map<std::string, std::string> SlurmExecutor::squeue_states(const std::set<s
   std::string line;
   while (std::getline(in, line)) {
     const auto bar = line.find('|');
-    if (bar == std::string::npos) continue;
-    states[trim(line.substr(0, bar))] = trim(line.substr(bar + 1));
+    const auto bar2 = bar == std::string::npos ? bar : line.find('|', bar + 1);
+    if (bar2 == std::string::npos) continue;
+    // A job id in an old .jobid file may belong to someone else's job by now (a controller
+    // whose state was cleared counts from 1 again): only jobs of our name are ours.
+    if (trim(line.substr(bar2 + 1)) != options_.job_name) continue;
+    states[trim(line.substr(0, bar))] = trim(line.substr(bar + 1, bar2 - bar - 1));
   }
   ok = true;
   return states;

@@ -195,12 +195,13 @@ TEST(SlurmExecutorOffline, CancelBeforeSubmissionNeedsNoSlurm) {
 /// its arguments (one line per call) in DIR/sbatch.calls and answers with array job 4242.
 class FakeSlurm {
  public:
-  explicit FakeSlurm(const std::string& dir, const std::string& sbatch_answer = "echo '4242;cluster'")
+  explicit FakeSlurm(const std::string& dir, const std::string& sbatch_answer = "echo '4242;cluster'",
+                     const std::string& squeue_answer = "exit 0")
       : bin_(fs::path(dir) / "fake-bin"), old_path_(std::getenv("PATH")) {
     fs::create_directories(bin_);
     std::ofstream(bin_ / "sbatch") << "#!/bin/sh\necho \"$@\" >> " << (fs::path(dir) / "sbatch.calls").string() << "\n"
                                    << sbatch_answer << "\n";
-    std::ofstream(bin_ / "squeue") << "#!/bin/sh\nexit 0\n";
+    std::ofstream(bin_ / "squeue") << "#!/bin/sh\n" << squeue_answer << "\n";
     fs::permissions(bin_ / "sbatch", fs::perms::owner_all);
     fs::permissions(bin_ / "squeue", fs::perms::owner_all);
     setenv("PATH", (bin_.string() + ":" + old_path_).c_str(), 1);
@@ -278,10 +279,11 @@ TEST(SlurmExecutorOffline, TimeLimitFollowsTheJobsWhenNotSet) {
 }
 
 TEST(SlurmExecutorOffline, JobIdFileOfAVanishedTaskIsSubmittedAgain) {
-  // A restart finds the job id of a task that ended without a result while the service was down
-  // (squeue no longer knows it): that job is submitted again, not waited for.
+  // A restart finds the job id of a task that ended without a result while the service was down:
+  // squeue no longer knows it, or the id now belongs to another job (a controller whose state was
+  // cleared counts from 1 again). That job is submitted again, not waited for.
   const std::string dir = fresh_dir("offline-vanished");
-  FakeSlurm fake(dir);
+  FakeSlurm fake(dir, "echo '4242;cluster'", "echo '17_0|RUNNING|someone-elses-job'");
   SlurmOptions o = options_for(dir, "soilcal-test-vanished");
   o.background = false;
   SlurmExecutor e(o);
