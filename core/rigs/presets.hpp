@@ -16,6 +16,12 @@
 /// Bo ~ gamma / (rho g R^2). To keep the paper preset's Bo the quick preset multiplies the
 /// surface energies by (R_quick / R_paper)^2 = (4 / 1.5)^2 = 7.1 (AorSpec::surface_energy_scale);
 /// parameter sets stay in the paper's units (the PB range 0.1..1 J/m^2 of factor I).
+/// What this scaling does not keep: the JKR work of separation, ~ gamma^(5/3) R^(4/3) / E*^(2/3),
+/// against the kinetic energy of a particle, ~ rho g R^4, grows as R^(2/3) under gamma ~ R^2
+/// (1.9x for the quick preset), so coarse particles stick more in collisions. Measured (seed 1):
+/// Table 6 parameters - paper preset 29.8 deg (20,598 spheres), quick 46.8 / 50.8 deg (seeds 1,
+/// 2); PB centre - paper 45.2 deg, quick 49.8 / 48.1 / 52.9. The quick preset is for CI and
+/// demos (trends, plumbing), not for calibrating numbers.
 
 #include <cstdint>
 #include <optional>

@@ -12,6 +12,10 @@
 //   centre, E low / high                    54.0/33.4  64.8/45.1  48.4/47.9  (no growth)
 //   centre, D low / high                    49.1/60.8  64.4/38.0            (no sign)
 //
+// For comparison, the paper preset (20,598 spheres of 1.5 mm, seed 1): PB centre 45.2 deg (the
+// paper's centre run: 45.76), Table 6 29.8 deg (the paper's verification: 44.2; our spheres lack
+// the multisphere shapes, and the quick preset's Bond scaling over-sticks, see presets.hpp).
+//
 // Surface energy dominates: at the paper's Bond number (pull-off / weight ~ 10 at the centre)
 // the heap is a slumped cohesive column whose angle varies by +-8 deg between replicates, and the
 // rolling and sliding friction effects (+5 deg from low to high for cohesionless spheres) are
