@@ -427,8 +427,25 @@ void SlurmExecutor::flush_buffer(bool all) {
       }
   }
   if (pending.empty()) return;
-  if (options_.settings_for)  // the caller's hook, outside our lock
-    for (std::size_t i = 0; i < pending.size(); ++i) pending[i].settings = options_.settings_for(jobs[i]);
+  if (options_.settings_for) {  // the caller's hook, outside our lock
+    std::vector<Pending> usable;
+    for (std::size_t i = 0; i < pending.size(); ++i) {
+      try {
+        pending[i].settings = options_.settings_for(jobs[i]);
+        usable.push_back(std::move(pending[i]));
+      } catch (const std::exception& e) {
+        // Bad settings fail their job only, with the reason; the rest of the batch goes on.
+        std::lock_guard lock(mutex_);
+        if (const auto it = tasks_.find(pending[i].run_id); it != tasks_.end() && !it->second.done) {
+          PointResult r;
+          r.error = std::string("slurm settings: ") + e.what();
+          finish(it->second, std::move(r));
+        }
+      }
+    }
+    pending.swap(usable);
+    if (pending.empty()) return;
+  }
 
   // Re-attach: the same spec already on disk with a result, or with a task still in squeue.
   std::vector<Pending> to_submit;

@@ -227,17 +227,23 @@ TEST(SlurmExecutorOffline, OneArrayPerBatchAndPerJobSettings) {
   o.partition = "debug";
   o.max_parallel = 3;
   o.extra_sbatch_args = {"--qos=normal"};
-  // Campaign 8 asks for its own partition, memory and an extra option.
+  // Campaign 8 asks for its own partition, memory and an extra option; campaign 9's are wrong.
   o.settings_for = [](const PointJob& j) {
+    if (j.campaign_id == 9) return slurm_job_settings_from_json({{"cpus_per_task", "many"}});
     return j.campaign_id == 8 ? slurm_job_settings_from_json({{"partition", "big"}, {"mem", "8G"}, {"sbatch_args", {"--exclusive"}}})
                               : SlurmJobSettings{};
   };
   SlurmExecutor e(o);
   for (int i = 1; i <= 3; ++i) e.submit(quick_job(i, 100 + i, 7));
   e.submit(quick_job(4, 104, 8));
+  e.submit(quick_job(5, 105, 9));
   e.poll();
   const auto calls = fake.calls();
   ASSERT_EQ(calls.size(), 2u);
+  const auto failed = e.take_results();
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_EQ(failed[0].run_id, 5);
+  EXPECT_EQ(failed[0].error, "slurm settings: slurm.cpus_per_task: must be an integer in [1, 1024]");
   EXPECT_NE(calls[0].find("--array=0-2%3"), std::string::npos) << calls[0];
   EXPECT_NE(calls[0].find("--partition=debug"), std::string::npos) << calls[0];
   EXPECT_NE(calls[0].find("--mem=500M"), std::string::npos) << calls[0];
