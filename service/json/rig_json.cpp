@@ -62,4 +62,23 @@ json to_json(const core::AorResult& r, bool heap_points) {
   return j;
 }
 
+json to_json(const core::ShearSeriesResult& r) {
+  json points = json::array();
+  for (const auto& p : r.points)
+    points.push_back({{"normal_stress_kPa", p.normal_stress_target_Pa / 1e3}, {"normal_stress_measured_kPa", p.normal_stress_mean_Pa / 1e3},
+                      {"peak_shear_kPa", p.peak_shear_Pa / 1e3}, {"residual_shear_kPa", p.residual_shear_Pa / 1e3},
+                      {"peak_displacement_mm", 1e3 * p.peak_displacement_m}, {"inertial_number", p.inertial_number},
+                      {"warnings", p.warnings}, {"particles", p.particles}, {"ok", p.ok}, {"error", p.error}});
+  json j{{"ok", r.ok},
+         {"points", points},
+         {"cohesion_kPa", r.peak_fit.cohesion_Pa / 1e3},
+         {"friction_angle_deg", r.peak_fit.friction_angle_deg},
+         {"r2", r.peak_fit.r2},
+         {"residual", {{"cohesion_kPa", r.residual_fit.cohesion_Pa / 1e3}, {"friction_angle_deg", r.residual_fit.friction_angle_deg},
+                       {"r2", r.residual_fit.r2}}},
+         {"wall_s", r.wall_s}};
+  if (!r.ok) j["error"] = r.error;
+  return j;
+}
+
 }  // namespace soilcal::service

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/rigs/aor_rig.hpp"
+#include "core/rigs/shear_rig.hpp"
 
 namespace soilcal::service {
 
@@ -15,5 +16,9 @@ nlohmann::json to_json(const core::SoilParameters& p);
 /// The AoR result: aor_deg, aor_sd_deg, sectors_deg, silhouette, heap size, particles, times;
 /// with `heap_points` the final particle centres and radii (mm, rounded) for pictures.
 nlohmann::json to_json(const core::AorResult& r, bool heap_points = true);
+
+/// The direct shear series in kPa: points [{normal_stress_kPa, peak_shear_kPa, residual_shear_kPa,
+/// inertial_number, warnings}], cohesion_kPa, friction_angle_deg, r2 (peak envelope), residual fit.
+nlohmann::json to_json(const core::ShearSeriesResult& r);
 
 }  // namespace soilcal::service

@@ -15,3 +15,9 @@ target_link_libraries(restart_tests PRIVATE GTest::gtest_main PkgConfig::HTTPLIB
 target_compile_definitions(restart_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
 add_dependencies(restart_tests soilcal)
 gtest_discover_tests(restart_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 1500)
+
+# One quick AoR run and one two-point shear series through the binary (~20 s).
+soilcal_test(run_cli_tests run_cli_test.cpp)
+target_link_libraries(run_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(run_cli_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
+add_dependencies(run_cli_tests soilcal)
