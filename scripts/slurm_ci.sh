@@ -26,7 +26,14 @@ munge_marker=$run_dir/munged.started-by-us
 say() { echo "slurm_ci.sh: $*"; }
 die() { echo "slurm_ci.sh: error: $*" >&2; exit 1; }
 
-alive() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+# alive PIDFILE NAME: the pid file names a live process of that name (a stale pid file left by a
+# killed daemon may name a pid that was reused since).
+alive() {
+  local pid
+  [ -f "$1" ] || return 1
+  pid=$(cat "$1" 2>/dev/null) || return 1
+  [ -n "$pid" ] && [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$2" ]
+}
 
 install_packages() {
   local missing=()
@@ -138,20 +145,20 @@ start() {
   install_packages
   install -d -m 0755 $run_dir
   start_munge
-  if alive $ctld_pid && alive $d_pid && cluster_answers; then
+  if alive $ctld_pid slurmctld && alive $d_pid slurmd && cluster_answers; then
     say "already running"
     wait_idle
     return 0
   fi
   write_conf
-  if ! alive $ctld_pid; then
+  if ! alive $ctld_pid slurmctld; then
     say "starting slurmctld"
     # -i: ignore state files that do not match this configuration (a machine handed on as it was).
     /usr/sbin/slurmctld -i
   fi
   for _ in $(seq 60); do cluster_answers && break; sleep 0.5; done
   cluster_answers || { tail -n 30 $log_dir/slurmctld.log >&2 || true; die "slurmctld does not answer"; }
-  if ! alive $d_pid; then
+  if ! alive $d_pid slurmd; then
     say "starting slurmd"
     /usr/sbin/slurmd
   fi
@@ -160,7 +167,7 @@ start() {
 
 stop_one() {  # name pidfile
   local pid
-  alive "$2" || { rm -f "$2"; return 0; }
+  alive "$2" "$1" || { rm -f "$2"; return 0; }
   pid=$(cat "$2")
   say "stopping $1 (pid $pid)"
   kill -TERM "$pid" 2>/dev/null || true
