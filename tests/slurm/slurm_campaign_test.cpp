@@ -55,6 +55,12 @@ TEST(SlurmCampaign, QuickCampaignRunsEntirelyOnSlurmAndSurvivesAScancel) {
   const fs::path root = fs::temp_directory_path() / ("soilcal-slurm-campaign-" + std::to_string(getpid()));
   fs::remove_all(root);
   fs::create_directories(root);
+  struct CleanUp {  // kept for a look when the test failed
+    fs::path dir;
+    ~CleanUp() {
+      if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+    }
+  } const cleanup{root};
   const std::string db = (root / "soilcal.sqlite").string();
   const std::string name = "soilcal-test-campaign";
 

@@ -33,6 +33,14 @@ std::string fresh_dir(const std::string& name) {
   return d.string();
 }
 
+/// Removes a test's work dir when the test passed (kept for a look when it failed).
+struct CleanUp {
+  std::string dir;
+  ~CleanUp() {
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+  }
+};
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   std::ostringstream s;
@@ -139,7 +147,9 @@ TEST(SlurmCommand, CapturesOutputAndExitStatus) {
 }
 
 TEST(SlurmOptionsTest, RejectsIncompleteOptions) {
-  SlurmOptions o = options_for(fresh_dir("options"), "soilcal-test-options");
+  const std::string dir = fresh_dir("options");
+  const CleanUp cleanup{dir};
+  SlurmOptions o = options_for(dir, "soilcal-test-options");
   o.background = false;
   SlurmOptions no_dir = o;
   no_dir.work_dir.clear();
@@ -154,6 +164,7 @@ TEST(SlurmOptionsTest, RejectsIncompleteOptions) {
 
 TEST(SlurmExecutorOffline, ResultFileOfTheSameSpecIsTakenWithoutSubmitting) {
   const std::string dir = fresh_dir("offline-result");
+  const CleanUp cleanup{dir};
   SlurmOptions o = options_for(dir, "soilcal-test-offline");
   o.background = false;
   SlurmExecutor e(o);
@@ -179,7 +190,9 @@ TEST(SlurmExecutorOffline, ResultFileOfTheSameSpecIsTakenWithoutSubmitting) {
 }
 
 TEST(SlurmExecutorOffline, CancelBeforeSubmissionNeedsNoSlurm) {
-  SlurmOptions o = options_for(fresh_dir("offline-cancel"), "soilcal-test-offline");
+  const std::string dir = fresh_dir("offline-cancel");
+  const CleanUp cleanup{dir};
+  SlurmOptions o = options_for(dir, "soilcal-test-offline");
   o.background = false;
   SlurmExecutor e(o);
   e.submit(quick_job(1, 1));
@@ -221,6 +234,7 @@ class FakeSlurm {
 
 TEST(SlurmExecutorOffline, OneArrayPerBatchAndPerJobSettings) {
   const std::string dir = fresh_dir("offline-settings");
+  const CleanUp cleanup{dir};
   FakeSlurm fake(dir);
   SlurmOptions o = options_for(dir, "soilcal-test-settings");
   o.background = false;
@@ -265,6 +279,7 @@ TEST(SlurmExecutorOffline, OneArrayPerBatchAndPerJobSettings) {
 
 TEST(SlurmExecutorOffline, TimeLimitFollowsTheJobsWhenNotSet) {
   const std::string dir = fresh_dir("offline-time");
+  const CleanUp cleanup{dir};
   FakeSlurm fake(dir);
   SlurmOptions o = options_for(dir, "soilcal-test-time");
   o.background = false;
@@ -289,6 +304,7 @@ TEST(SlurmExecutorOffline, JobIdFileOfAVanishedTaskIsSubmittedAgain) {
   // squeue no longer knows it, or the id now belongs to another job (a controller whose state was
   // cleared counts from 1 again). That job is submitted again, not waited for.
   const std::string dir = fresh_dir("offline-vanished");
+  const CleanUp cleanup{dir};
   FakeSlurm fake(dir, "echo '4242;cluster'", "echo '17_0|RUNNING|someone-elses-job'");
   SlurmOptions o = options_for(dir, "soilcal-test-vanished");
   o.background = false;
@@ -307,6 +323,7 @@ TEST(SlurmExecutorOffline, JobIdFileOfAVanishedTaskIsSubmittedAgain) {
 
 TEST(SlurmExecutorOffline, ClusterThatRefusesSbatchFailsTheJobsAfterThreeTries) {
   const std::string dir = fresh_dir("offline-refused");
+  const CleanUp cleanup{dir};
   FakeSlurm fake(dir, "echo 'sbatch: error: invalid partition specified: nope' >&2; exit 1");
   SlurmOptions o = options_for(dir, "soilcal-test-refused");
   o.background = false;
@@ -327,6 +344,7 @@ TEST(SlurmExecutorOffline, ClusterThatRefusesSbatchFailsTheJobsAfterThreeTries) 
 TEST(SlurmExecutorCluster, ArrayOfThreeGivesTheInProcessResultsBitForBit) {
   REQUIRE_CLUSTER();
   const std::string dir = fresh_dir("same");
+  const CleanUp cleanup{dir};
   const auto t0 = Clock::now();
   SlurmExecutor slurm(options_for(dir, "soilcal-test-same"));
   const std::vector<PointJob> jobs = {quick_job(1, 11), quick_job(2, 12), quick_job(3, 13)};
@@ -374,6 +392,7 @@ TEST(SlurmExecutorCluster, ArrayOfThreeGivesTheInProcessResultsBitForBit) {
 TEST(SlurmExecutorCluster, ScancelledTaskIsResubmittedAndItsResultArrives) {
   REQUIRE_CLUSTER();
   const std::string dir = fresh_dir("scancel");
+  const CleanUp cleanup{dir};
   const auto t0 = Clock::now();
   SlurmExecutor slurm(options_for(dir, "soilcal-test-scancel"));
   slurm.submit(quick_job(1, 21));
@@ -409,6 +428,7 @@ TEST(SlurmExecutorCluster, LostTaskFailsAfterItsResubmitsWithTheSlurmState) {
   REQUIRE_CLUSTER();
   // A binary that exits without writing a result, like a task killed on its node.
   const std::string dir = fresh_dir("lost");
+  const CleanUp cleanup{dir};
   const fs::path fake = fs::path(dir) / "fake-soilcal";
   std::ofstream(fake) << "#!/bin/sh\necho 'fake soilcal: exits without a result' >&2\nexit 1\n";
   fs::permissions(fake, fs::perms::owner_all);
@@ -428,6 +448,7 @@ TEST(SlurmExecutorCluster, LostTaskFailsAfterItsResubmitsWithTheSlurmState) {
 TEST(SlurmExecutorCluster, CancelScancelsTheArrayTask) {
   REQUIRE_CLUSTER();
   const std::string dir = fresh_dir("cancel");
+  const CleanUp cleanup{dir};
   SlurmExecutor slurm(options_for(dir, "soilcal-test-cancel"));
   slurm.submit(quick_job(1, 41));
   slurm.take_progress();
@@ -457,6 +478,7 @@ TEST(SlurmExecutorCluster, CancelScancelsTheArrayTask) {
 TEST(SlurmExecutorCluster, SecondExecutorReattachesInsteadOfSubmittingAgain) {
   REQUIRE_CLUSTER();
   const std::string dir = fresh_dir("reattach");
+  const CleanUp cleanup{dir};
   const std::string name = "soilcal-test-reattach";
   const auto t0 = Clock::now();
   // Seeds whose quick simulation succeeds (the bit-for-bit test runs them too).
