@@ -294,10 +294,10 @@ std::string CampaignStore::fail_run(std::int64_t run_id, const std::string& erro
   const std::int64_t campaign_id = q.column_int(1);
   const bool retry = attempts <= max_retries;
   if (retry)
-    db_.prepare("UPDATE runs SET status = 'queued', seed = :seed, error = :e, progress = 0 WHERE id = :id")
+    db_.prepare("UPDATE runs SET status = 'queued', seed = :seed, error = :e, progress = 0, phase = NULL WHERE id = :id")
         .bind(":seed", new_seed).bind(":e", error).bind(":id", run_id).run();
   else
-    db_.prepare("UPDATE runs SET status = 'failed', error = :e, finished_at = :now WHERE id = :id")
+    db_.prepare("UPDATE runs SET status = 'failed', error = :e, finished_at = :now, phase = NULL WHERE id = :id")
         .bind(":e", error).bind(":now", now_s()).bind(":id", run_id).run();
   db_.prepare("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, 'run_failed', :m)")
       .bind(":c", campaign_id).bind(":now", now_s())
