@@ -2,7 +2,8 @@
 # Set up, build and run every test (the README's test command; .ci/run calls it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SOILCAL_EXTRA="browser ${SOILCAL_EXTRA:-}" scripts/setup.sh
+# browser: chromium for the page test; peers: LAMMPS and LIGGGHTS for the live engine comparisons
+SOILCAL_EXTRA="browser peers ${SOILCAL_EXTRA:-}" scripts/setup.sh
 scripts/vendor_web.sh
 scripts/build.sh -DSOILCAL_WERROR=ON
 # The seed data sits beside the project (../shared/seed); tests find it through this variable.

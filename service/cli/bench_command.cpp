@@ -16,13 +16,14 @@ int run_bench_command(const std::vector<std::string>& argv, std::ostream& out) {
   opt.jkr = args.has("jkr");
   opt.dense = args.has("dense");
   opt.threads = static_cast<int>(args.integer("threads", 1, 1, 256));
-  opt.particles = static_cast<std::uint64_t>(args.integer("particles", 29791, 8, 100000000));
+  opt.particles = static_cast<std::uint64_t>(args.integer("particles", 29791, 1, 50000000));
   opt.steps = static_cast<std::uint64_t>(args.integer("steps", 20000, 1, 100000000));
   opt.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, 1L << 62));
   const core::SettleResult r = core::run_settle(opt);
   nlohmann::json j{{"benchmark", "settle"}, {"jkr", opt.jkr}, {"dense", opt.dense}, {"threads", opt.threads},
                    {"particles", r.particles}, {"steps", r.steps}, {"wall_s", r.wall_s},
-                   {"particle_steps_per_s", r.particle_steps_per_s}, {"contacts", r.contacts},
+                   {"cpu_s", r.cpu_s}, {"particle_steps_per_s", r.particle_steps_per_s}, {"contacts", r.contacts},
+                   {"pair_contacts", r.pair_contacts}, {"wall_contacts", r.wall_contacts},
                    {"neighbor_rebuilds", r.neighbor_rebuilds}, {"ok", r.ok}};
   if (!r.ok) j["error"] = r.error;
   out << j.dump() << '\n';
