@@ -3,7 +3,10 @@
 // before the kill are never run again, runs in flight are run again.
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,11 +20,21 @@ namespace {
 using nlohmann::json;
 using namespace std::chrono_literals;
 
+// A free loopback port: bind a plain socket to port 0, read the port, close it. (An httplib
+// server bound and then stopped keeps its socket listening, with SO_REUSEPORT, and the kernel
+// then hands some connections to that socket, which nobody accepts.)
 int free_port() {
-  httplib::Server probe;
-  const int port = probe.bind_to_any_port("127.0.0.1");
-  probe.stop();
-  return port;
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  socklen_t len = sizeof addr;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0)
+    throw std::runtime_error("no free port");
+  ::close(fd);
+  return ntohs(addr.sin_port);
 }
 
 pid_t start_server(const std::string& db, int port) {
