@@ -1,6 +1,7 @@
 #include "service/pipeline/orchestrator.hpp"
 
 #include <chrono>
+#include <set>
 
 #include "service/pipeline/stage_plan.hpp"
 #include "store/schema.hpp"
@@ -61,7 +62,9 @@ void Orchestrator::dispatch() {
   for (const auto& [name, e] : executors_) slots += e->free_slots();
   if (slots <= 0) return;
   std::map<std::int64_t, CampaignSpec> specs;
+  std::set<std::int64_t> refused;  // campaigns failed in this pass: skip their other runs
   for (const auto& run : store_.queued_runs(slots)) {
+    if (refused.count(run.campaign_id)) continue;
     if (!specs.count(run.campaign_id)) {
       const auto c = store_.campaign(run.campaign_id);
       specs.emplace(run.campaign_id, std::get<CampaignSpec>(parse_campaign_spec(json::parse(c->spec_json))));
@@ -71,6 +74,7 @@ void Orchestrator::dispatch() {
     if (e == executors_.end()) {
       const auto c = store_.campaign(run.campaign_id);
       finish(*c, "failed", nullptr, "this service has no '" + spec.execution.executor + "' executor");
+      refused.insert(run.campaign_id);
       continue;
     }
     if (e->second->free_slots() <= 0 || !store_.start_run(run.id)) continue;
