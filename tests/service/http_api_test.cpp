@@ -185,6 +185,22 @@ TEST(HttpApi, EveryDocumentedRouteAnswers) {
   }
 }
 
+TEST(HttpApi, ACampaignForAMissingExecutorFailsSayingWhich) {
+  Server server;  // local executor only
+  auto c = server.client();
+  json spec = json::parse(kSmall);
+  spec["execution"] = {{"executor", "slurm"}};
+  const auto id = json::parse(c.Post("/api/campaigns", spec.dump(), "application/json")->body)["id"].get<std::int64_t>();
+  json got;
+  for (int i = 0; i < 100; ++i) {
+    got = json::parse(c.Get(("/api/campaigns/" + std::to_string(id)).c_str())->body);
+    if (got["state"] == "failed") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(got["state"], "failed");
+  EXPECT_NE(got["error"].get<std::string>().find("no 'slurm' executor"), std::string::npos) << got["error"];
+}
+
 TEST(HttpApi, BearerTokenGuardsChangesNotReads) {
   Server server("s3cret");
   auto c = server.client();
