@@ -1,5 +1,7 @@
 #include "core/rigs/aor_rig.hpp"
 
+#include "core/rigs/range_error.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,15 +14,8 @@
 namespace soilcal::core {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
 [[noreturn]] void fail(const std::string& field, double v, const std::string& range) {
-  throw std::invalid_argument("aor." + field + " = " + num(v) + " is outside the allowed range " + range);
+  throw_out_of_range("aor." + field, v, range);
 }
 
 double highest_top_m(const World& w, const std::vector<ParticleId>& ids) {
@@ -225,7 +220,7 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   const HeapMeasurement& m = res.measurement;
   res.sim_time_s = world.time_s();
   res.steps = world.steps();
-  if (m.valid_sectors == 0) return finish("no sector of the heap has a flank to fit (heap height " + num(m.heap_height_m) + " m)");
+  if (m.valid_sectors == 0) return finish("no sector of the heap has a flank to fit (heap height " + format_number(m.heap_height_m) + " m)");
   res.ok = true;
   res.aor_deg = m.aor_deg;
   res.aor_sd_deg = m.aor_sd_deg;

@@ -1,5 +1,7 @@
 #include "core/rigs/heap_measure.hpp"
 
+#include "core/rigs/range_error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -11,15 +13,8 @@
 namespace soilcal::core {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
 [[noreturn]] void fail(const std::string& field, double v, const std::string& range) {
-  throw std::invalid_argument("measure." + field + " = " + num(v) + " is outside the allowed range " + range);
+  throw_out_of_range("measure." + field, v, range);
 }
 
 // Topmost surface per bin: bin index -> point.

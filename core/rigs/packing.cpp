@@ -1,5 +1,7 @@
 #include "core/rigs/packing.hpp"
 
+#include "core/rigs/range_error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -10,15 +12,8 @@
 namespace soilcal::core {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
 [[noreturn]] void fail(const std::string& field, double v, const std::string& range) {
-  throw std::invalid_argument(field + " = " + num(v) + " is outside the allowed range " + range);
+  throw_out_of_range(field, v, range);
 }
 
 // Number fractions, cumulative, from the distribution's weights.
@@ -88,7 +83,7 @@ RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
   bool disk = false;
   if (const auto* c = std::get_if<CylinderRegion>(&s.region)) {
     if (!(c->radius_m > 2.0 * r_max + s.wall_clearance_m))
-      fail("rain.region.radius_m", c->radius_m, "(2 r_max + clearance, inf) = (" + num(2 * r_max + s.wall_clearance_m) + ", inf)");
+      fail("rain.region.radius_m", c->radius_m, "(2 r_max + clearance, inf) = (" + format_number(2 * r_max + s.wall_clearance_m) + ", inf)");
     disk = true;
     cx = c->center_x_m; cy = c->center_y_m; hx = hy = c->radius_m; z0 = c->z_bottom_m;
     area = std::numbers::pi * c->radius_m * c->radius_m;
@@ -149,8 +144,8 @@ RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
   for (std::size_t layer = 0; !done(); ++layer) {
     const double z = z0 + s.wall_clearance_m + r_max + gap + static_cast<double>(layer) * pitch;
     if (z + r_max > s.max_height_m)
-      throw std::invalid_argument("rain: the column would reach z = " + num(z + r_max) + " m, above rain.max_height_m = " +
-                                  num(s.max_height_m) + " (raise layer_area_fraction or the height, or lower the target)");
+      throw std::invalid_argument("rain: the column would reach z = " + format_number(z + r_max) + " m, above rain.max_height_m = " +
+                                  format_number(s.max_height_m) + " (raise layer_area_fraction or the height, or lower the target)");
     for (auto& g : grid) g.clear();
     const std::size_t first = out.positions_m.size();
     std::size_t in_layer = 0;
@@ -185,7 +180,7 @@ RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
       radius = draw_radius(s.sizes, cum, rng);
     }
     if (out.positions_m.size() == first)
-      throw std::invalid_argument("rain: no particle of radius " + num(radius) + " m fits the region's cross-section");
+      throw std::invalid_argument("rain: no particle of radius " + format_number(radius) + " m fits the region's cross-section");
     out.layers = layer + 1;
     out.column_top_m = z + r_max;
   }

@@ -1,5 +1,7 @@
 #include "core/rigs/shear_rig.hpp"
 
+#include "core/rigs/range_error.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,15 +14,8 @@
 namespace soilcal::core {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
 [[noreturn]] void fail(const std::string& field, double v, const std::string& range) {
-  throw std::invalid_argument("shear." + field + " = " + num(v) + " is outside the allowed range " + range);
+  throw_out_of_range("shear." + field, v, range);
 }
 
 double mean_radius_m(const SizeDistribution& d) {
@@ -122,9 +117,9 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   const double band = std::min(spec.specimen_height_m, 20.0 * r_mean);
   const double inertial = spec.shear_speed_m_s / band * 2.0 * r_mean * std::sqrt(params.density_kg_m3 / sigma);
   if (spec.refuse_inertial_number_above && inertial > spec.max_inertial_number)
-    throw std::invalid_argument("shear.shear_speed_m_s = " + num(spec.shear_speed_m_s) + " gives an inertial number " +
-                                num(inertial) + " at " + num(sigma) + " Pa, above max_inertial_number = " +
-                                num(spec.max_inertial_number) + " (not quasi-static); lower the speed");
+    throw std::invalid_argument("shear.shear_speed_m_s = " + format_number(spec.shear_speed_m_s) + " gives an inertial number " +
+                                format_number(inertial) + " at " + format_number(sigma) + " Pa, above max_inertial_number = " +
+                                format_number(spec.max_inertial_number) + " (not quasi-static); lower the speed");
   const auto t0 = std::chrono::steady_clock::now();
   ShearResult res;
   res.preset = spec.preset;
@@ -133,7 +128,7 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   res.inertial_number = inertial;
   res.area_m2 = area;
   if (inertial > spec.max_inertial_number)
-    res.warnings.push_back("inertial number " + num(inertial) + " > " + num(spec.max_inertial_number) +
+    res.warnings.push_back("inertial number " + format_number(inertial) + " > " + format_number(spec.max_inertial_number) +
                            ": the shear is not quasi-static at this speed");
 
   // ---- scene ----
@@ -238,8 +233,8 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   res.specimen_height_m = plate_z();
   control.phase_done("consolidating", world);
   if (!res.consolidated)
-    res.warnings.push_back("normal stress not within " + num(100 * spec.consolidation_tolerance) + " % of the target after " +
-                           num(spec.consolidation_max_time_s) + " s of consolidation");
+    res.warnings.push_back("normal stress not within " + format_number(100 * spec.consolidation_tolerance) + " % of the target after " +
+                           format_number(spec.consolidation_max_time_s) + " s of consolidation");
 
   // ---- shearing: the lower half moves along +x, the upper half is held ----
   for (WallId w : lower) world.set_wall_velocity(w, {spec.shear_speed_m_s, 0, 0});
@@ -317,7 +312,7 @@ ShearSeriesResult run_shear_series(const ShearSpec& spec, const SoilParameters& 
     const ShearResult& r = out.points.back();
     if (!r.ok) {
       out.cancelled = r.cancelled;
-      out.error = "at " + num(stresses[i]) + " Pa: " + r.error;
+      out.error = "at " + format_number(stresses[i]) + " Pa: " + r.error;
       out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return out;
     }
