@@ -1,0 +1,217 @@
+#include "doe/effect_attribution.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+
+#include "doe/least_squares.hpp"
+
+namespace soilcal::doe {
+namespace {
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw std::invalid_argument(where + ": " + what);
+}
+
+double axis(double v, bool log_scale) { return log_scale ? std::log(v) : v; }
+double from_axis(double x, bool log_scale) { return log_scale ? std::exp(x) : x; }
+
+/// Piecewise-linear interpolation of ys over ascending xs (clamped to the ends).
+double interpolate(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
+  if (x <= xs.front()) return ys.front();
+  if (x >= xs.back()) return ys.back();
+  const auto hi = static_cast<std::size_t>(std::upper_bound(xs.begin(), xs.end(), x) - xs.begin());
+  const std::size_t lo = hi - 1;
+  const double w = (x - xs[lo]) / (xs[hi] - xs[lo]);
+  return ys[lo] + w * (ys[hi] - ys[lo]);
+}
+
+/// Minimises f over [lo, hi] subject to g(x) <= 0: a grid for the global picture (the
+/// interpolated curves are only piecewise smooth), then NLopt COBYLA from the best feasible
+/// grid point. Returns the best x; `feasible` says whether g <= 0 could be met at all.
+double minimise_1d(const std::function<double(double)>& f, const std::function<double(double)>& g, double lo, double hi,
+                   bool& feasible) {
+  constexpr int grid = 400;
+  double best_x = lo, best_f = std::numeric_limits<double>::infinity();
+  double least_g_x = lo, least_g = std::numeric_limits<double>::infinity();
+  feasible = false;
+  for (int i = 0; i <= grid; ++i) {
+    const double x = lo + (hi - lo) * i / grid;
+    const double gx = g(x);
+    if (gx < least_g) least_g = gx, least_g_x = x;
+    if (gx <= 0 && f(x) < best_f) best_f = f(x), best_x = x, feasible = true;
+  }
+  if (!feasible) return least_g_x;  // the constraint cannot be met: closest to meeting it
+  if (hi <= lo) return best_x;
+  struct Data {
+    const std::function<double(double)>* f;
+    const std::function<double(double)>* g;
+  } data{&f, &g};
+  nlopt::opt opt(nlopt::LN_COBYLA, 1);
+  const double step = (hi - lo) / grid;
+  opt.set_lower_bounds(std::max(lo, best_x - step));
+  opt.set_upper_bounds(std::min(hi, best_x + step));
+  opt.set_min_objective(
+      [](const std::vector<double>& x, std::vector<double>&, void* d) { return (*static_cast<Data*>(d)->f)(x[0]); },
+      &data);
+  opt.add_inequality_constraint(
+      [](const std::vector<double>& x, std::vector<double>&, void* d) { return (*static_cast<Data*>(d)->g)(x[0]); },
+      &data, 1e-9);
+  opt.set_xtol_abs(1e-9 * std::max(1.0, std::abs(hi - lo)));
+  opt.set_maxeval(200);
+  std::vector<double> x{best_x};
+  double fx = best_f;
+  try {
+    opt.optimize(x, fx);
+  } catch (const std::exception&) {
+    return best_x;  // a failed polish keeps the grid optimum
+  }
+  return (g(x[0]) <= 1e-9 && fx <= best_f) ? x[0] : best_x;
+}
+
+void check_signature(const EffectSignature& s, std::size_t levels) {
+  const std::string where = "signature '" + s.name + "'";
+  if (s.values.size() < 2) fail(where, "values needs >= 2 entries");
+  if (s.shear_kPa.size() != s.values.size() || s.aor_deg.size() != s.values.size())
+    fail(where, "shear_kPa and aor_deg need one entry per value");
+  if (s.base_index >= s.values.size()) fail(where, "base_index must be < " + std::to_string(s.values.size()));
+  for (std::size_t i = 0; i < s.values.size(); ++i) {
+    if (s.shear_kPa[i].size() != levels) fail(where, "shear_kPa[" + std::to_string(i) + "] needs one value per level");
+    if (i > 0 && !(s.values[i] > s.values[i - 1])) fail(where, "values must be strictly ascending");
+    if (s.log_scale && !(s.values[i] > 0)) fail(where, "log-scale values must be > 0");
+  }
+}
+
+}  // namespace
+
+Attribution attribute_residual(const ResidualTarget& t, const std::vector<EffectSignature>& signatures,
+                               double min_explained_fraction) {
+  const std::size_t L = t.normal_stress_kPa.size();
+  if (L == 0 || t.residual_kPa.size() != L || t.standard_error_kPa.size() != L)
+    fail("residual", "normal_stress_kPa, residual_kPa and standard_error_kPa need one entry per level (>= 1)");
+  for (double se : t.standard_error_kPa)
+    if (!(se > 0)) fail("residual", "standard_error_kPa must be > 0");
+  if (!(t.aor_sd_deg > 0)) fail("residual", "aor_sd_deg must be > 0");
+
+  double ss_before = 0, raw_before = 0;
+  for (std::size_t j = 0; j < L; ++j) {
+    ss_before += std::pow(t.residual_kPa[j] / t.standard_error_kPa[j], 2);
+    raw_before += t.residual_kPa[j] * t.residual_kPa[j];
+  }
+  // The AoR may not leave the measured band; a base already outside it may not move further out.
+  const double aor_limit = std::max(t.aor_sd_deg, std::abs(t.aor_base_deg - t.aor_target_deg));
+
+  Attribution out;
+  for (const auto& s : signatures) {
+    check_signature(s, L);
+    std::vector<double> xs;
+    for (double v : s.values) xs.push_back(axis(v, s.log_scale));
+    std::vector<std::vector<double>> delta(L);  // delta[j][value]
+    std::vector<double> daor;
+    for (std::size_t i = 0; i < s.values.size(); ++i) {
+      for (std::size_t j = 0; j < L; ++j) delta[j].push_back(s.shear_kPa[i][j] - s.shear_kPa[s.base_index][j]);
+      daor.push_back(s.aor_deg[i] - s.aor_deg[s.base_index]);
+    }
+    auto misfit = [&](double x) {
+      double ss = 0;
+      for (std::size_t j = 0; j < L; ++j) ss += std::pow((t.residual_kPa[j] - interpolate(xs, delta[j], x)) / t.standard_error_kPa[j], 2);
+      return ss;
+    };
+    auto aor_excess = [&](double x) {
+      return std::abs(t.aor_base_deg + interpolate(xs, daor, x) - t.aor_target_deg) - aor_limit;
+    };
+    bool feasible = false;
+    const double x = minimise_1d(misfit, aor_excess, xs.front(), xs.back(), feasible);
+    CandidateExplanation c;
+    c.name = s.name;
+    c.parameter = s.parameter;
+    c.value = from_axis(x, s.log_scale);
+    c.base_value = s.values[s.base_index];
+    c.aor_predicted_deg = t.aor_base_deg + interpolate(xs, daor, x);
+    c.aor_within_sd = feasible;
+    double raw_after = 0;
+    for (std::size_t j = 0; j < L; ++j) {
+      c.residual_after_kPa.push_back(t.residual_kPa[j] - interpolate(xs, delta[j], x));
+      raw_after += c.residual_after_kPa.back() * c.residual_after_kPa.back();
+    }
+    c.explained_fraction = ss_before > 0 ? 1.0 - misfit(x) / ss_before : 0.0;
+    c.rmse_before_kPa = std::sqrt(raw_before / static_cast<double>(L));
+    c.rmse_after_kPa = std::sqrt(raw_after / static_cast<double>(L));
+    if (!feasible) c.explained_fraction = std::min(c.explained_fraction, 0.0);  // inadmissible
+    out.candidates.push_back(std::move(c));
+  }
+  std::stable_sort(out.candidates.begin(), out.candidates.end(),
+                   [](const auto& a, const auto& b) { return a.explained_fraction > b.explained_fraction; });
+  if (!out.candidates.empty() && out.candidates.front().explained_fraction >= min_explained_fraction) {
+    out.chosen = 0;
+    const auto& c = out.candidates.front();
+    out.reason = c.name + " explains " + std::to_string(static_cast<int>(std::round(100 * c.explained_fraction))) +
+                 "% of the residual (" + c.parameter + " = " + std::to_string(c.value) + ")";
+    if (out.candidates.size() > 1)
+      out.reason += "; next: " + out.candidates[1].name + " " +
+                    std::to_string(static_cast<int>(std::round(100 * out.candidates[1].explained_fraction))) + "%";
+  } else {
+    out.reason = "no candidate explains at least " +
+                 std::to_string(static_cast<int>(std::round(100 * min_explained_fraction))) + "% of the residual";
+  }
+  return out;
+}
+
+EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m) {
+  const std::string where = "effect design '" + d.parameter + "'";
+  const std::size_t n = d.values.size(), L = m.shear_mean_kPa.size();
+  if (n < 3) fail(where, "values needs >= 3 entries");
+  if (d.shear_kPa.size() != n || d.aor_deg.size() != n) fail(where, "shear_kPa and aor_deg need one entry per value");
+  if (L == 0 || m.shear_se_kPa.size() != L) fail(where, "shear_mean_kPa and shear_se_kPa need one entry per level");
+  for (double se : m.shear_se_kPa)
+    if (!(se > 0)) fail(where, "shear_se_kPa must be > 0");
+  if (!(m.aor_sd_deg > 0)) fail(where, "aor_sd_deg must be > 0");
+  std::vector<double> xs;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (d.shear_kPa[i].size() != L) fail(where, "shear_kPa[" + std::to_string(i) + "] needs one value per level");
+    if (d.log_scale && !(d.values[i] > 0)) fail(where, "log-scale values must be > 0");
+    xs.push_back(axis(d.values[i], d.log_scale));
+  }
+  const double lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());
+  if (!(hi > lo)) fail(where, "values must not all be equal");
+  // Coded axis [-1, 1] keeps the normal equations well conditioned.
+  auto code = [&](double x) { return 2.0 * (x - lo) / (hi - lo) - 1.0; };
+  Dataset data;
+  data.factor_names = {"v"};
+  data.x.resize(static_cast<Eigen::Index>(n), 1);
+  for (std::size_t i = 0; i < n; ++i) data.x(static_cast<Eigen::Index>(i), 0) = code(xs[i]);
+  // Quadratic while a residual degree of freedom remains, else a straight line.
+  const std::string shear_model = n >= 4 ? "quadratic" : "linear";
+  std::vector<Fit> shear_fits;
+  for (std::size_t j = 0; j < L; ++j) {
+    data.y.resize(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) data.y(static_cast<Eigen::Index>(i)) = d.shear_kPa[i][j];
+    shear_fits.push_back(fit_least_squares(data, model_terms(shear_model, data.factor_names)));
+  }
+  for (std::size_t i = 0; i < n; ++i) data.y(static_cast<Eigen::Index>(i)) = d.aor_deg[i];
+  const Fit aor_fit = fit_least_squares(data, model_terms("linear", data.factor_names));  // AoR is noisy: a line
+
+  auto at = [](const Fit& f, double c) { return f.predict(Eigen::VectorXd::Constant(1, c)); };
+  auto misfit = [&](double c) {
+    double ss = 0;
+    for (std::size_t j = 0; j < L; ++j) ss += std::pow((m.shear_mean_kPa[j] - at(shear_fits[j], c)) / m.shear_se_kPa[j], 2);
+    return ss + std::pow((m.aor_mean_deg - at(aor_fit, c)) / m.aor_sd_deg, 2);
+  };
+  auto aor_excess = [&](double c) { return std::abs(at(aor_fit, c) - m.aor_mean_deg) - m.aor_sd_deg; };
+  bool feasible = false;
+  const double c = minimise_1d(misfit, aor_excess, -1.0, 1.0, feasible);
+  EffectSolution s;
+  s.value = from_axis(lo + (c + 1.0) * 0.5 * (hi - lo), d.log_scale);
+  for (std::size_t j = 0; j < L; ++j) s.predicted_shear_kPa.push_back(at(shear_fits[j], c));
+  s.predicted_aor_deg = at(aor_fit, c);
+  s.misfit = misfit(c);
+  s.aor_within_sd = feasible;
+  s.at_bound = std::abs(c) > 0.98;
+  return s;
+}
+
+}  // namespace soilcal::doe

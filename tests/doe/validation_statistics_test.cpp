@@ -1,0 +1,208 @@
+// The statistics of the validation loop (issue 6): envelope comparison and effect attribution,
+// on data whose answer is known by construction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <random>
+
+#include "doe/effect_attribution.hpp"
+#include "doe/shear_envelope.hpp"
+
+namespace soilcal::doe {
+namespace {
+
+const std::vector<double> kStress{50, 100, 200, 300};
+
+std::vector<StrengthObservation> specimens(double c, double tan_phi, double noise_sd, int per_level, std::mt19937_64& rng,
+                                           double curvature = 0.0) {
+  std::normal_distribution<double> noise(0.0, noise_sd);
+  std::vector<StrengthObservation> out;
+  for (double s : kStress)
+    for (int r = 0; r < per_level; ++r) out.push_back({s, c + tan_phi * s + curvature * s * s + noise(rng)});
+  return out;
+}
+
+TEST(ShearEnvelope, RecoversAnExactLine) {
+  std::mt19937_64 rng(1);
+  const MohrCoulombEstimate m = fit_envelope(specimens(12.0, 0.5, 0.0, 1, rng));
+  EXPECT_NEAR(m.cohesion_kPa, 12.0, 1e-9);
+  EXPECT_NEAR(m.friction_angle_deg, std::atan(0.5) * 180 / std::numbers::pi, 1e-9);
+  EXPECT_NEAR(m.r2, 1.0, 1e-12);
+  EXPECT_THROW(fit_envelope({{50, 1}, {50, 2}, {50, 3}}), std::invalid_argument);
+}
+
+TEST(ShearEnvelope, IndicatorRegressionEqualsSeparateFits) {
+  // With the full interaction the pooled model is two separate lines: b2 = c_meas - c_sim and
+  // b3 = tan_meas - tan_sim exactly, whatever the noise.
+  std::mt19937_64 rng(2);
+  const auto meas = specimens(20.0, 0.55, 3.0, 3, rng);
+  const auto sim = specimens(5.0, 0.50, 2.0, 2, rng);
+  const EnvelopeComparison c = compare_envelopes(meas, sim);
+  EXPECT_NEAR(c.cohesion_offset_kPa, c.measured.cohesion_kPa - c.simulated.cohesion_kPa, 1e-9);
+  EXPECT_NEAR(c.slope_offset, c.measured.tan_phi - c.simulated.tan_phi, 1e-12);
+  EXPECT_EQ(c.df_residual, 12 + 8 - 4);
+  ASSERT_EQ(c.levels.size(), 4u);
+  EXPECT_GT(c.levels[0].residual_kPa, 5.0);
+}
+
+TEST(ShearEnvelope, SeparatesACohesionOffsetFromAFrictionChange) {
+  std::mt19937_64 rng(3);
+  const auto sim = specimens(2.0, 0.5, 2.0, 2, rng);
+  const EnvelopeComparison offset = compare_envelopes(specimens(22.0, 0.5, 2.0, 3, rng), sim);
+  EXPECT_LT(offset.cohesion_offset_p, 1e-4);
+  EXPECT_GT(offset.slope_offset_p, 0.01);
+  EXPECT_NEAR(offset.cohesion_offset_kPa, 20.0, 4.0);
+  EXPECT_TRUE(offset.significant);
+  const EnvelopeComparison slope = compare_envelopes(specimens(2.0, 0.65, 2.0, 3, rng), sim);
+  EXPECT_LT(slope.slope_offset_p, 1e-4);
+  EXPECT_NEAR(slope.slope_offset, 0.15, 0.03);
+  EXPECT_TRUE(slope.significant);
+}
+
+TEST(ShearEnvelope, FalseAlarmRateIsNearAlpha) {
+  // Same envelope, measurement and simulation scatter alike: the joint test may fire in about
+  // alpha of the draws (plus the Bonferroni level tests), not more.
+  std::mt19937_64 rng(4);
+  int alarms = 0;
+  const int draws = 400;
+  for (int i = 0; i < draws; ++i)
+    alarms += compare_envelopes(specimens(5.0, 0.5, 3.0, 3, rng), specimens(5.0, 0.5, 3.0, 2, rng)).significant;
+  EXPECT_LE(alarms, draws * 0.10);
+  EXPECT_GE(alarms, 1);
+}
+
+TEST(ShearEnvelope, MissingMeasuredLevelIsNamed) {
+  std::mt19937_64 rng(5);
+  auto meas = specimens(5, 0.5, 1, 3, rng);
+  auto sim = specimens(5, 0.5, 1, 1, rng);
+  sim.push_back({400, 205});
+  sim.push_back({400, 206});
+  EXPECT_THROW(compare_envelopes(meas, sim), std::invalid_argument);
+}
+
+// Signatures by construction: bonds add a cohesion that saturates with strength; sliding
+// friction turns the slope; surface energy adds a little cohesion and raises the AoR a lot.
+EffectSignature bonds_signature() {
+  EffectSignature s{"bonds", "bond_critical_normal_stress_Pa", false, {0, 1e4, 4e4}, 0, {}, {}};
+  for (double v : s.values) {
+    std::vector<double> tau;
+    for (double sg : kStress) tau.push_back(2 + 0.5 * sg + 30.0 * v / (v + 2e4));
+    s.shear_kPa.push_back(tau);
+    s.aor_deg.push_back(40.0 + 3.0 * v / 4e4);
+  }
+  return s;
+}
+EffectSignature friction_signature() {
+  EffectSignature s{"sliding_friction", "soil_soil_static_friction", false, {0.3, 0.734, 0.9}, 1, {}, {}};
+  for (double mu : s.values) {
+    std::vector<double> tau;
+    for (double sg : kStress) tau.push_back(2 + (0.5 + 0.4 * (mu - 0.734)) * sg);
+    s.shear_kPa.push_back(tau);
+    s.aor_deg.push_back(40.0 + 2.0 * (mu - 0.734));
+  }
+  return s;
+}
+EffectSignature surface_energy_signature() {
+  EffectSignature s{"surface_energy", "jkr_surface_energy_J_m2", true, {0.1, 0.33, 1.0}, 1, {}, {}};
+  for (double g : s.values) {
+    std::vector<double> tau;
+    for (double sg : kStress) tau.push_back(2 + 0.5 * sg + 20.0 * (g - 0.33));
+    s.shear_kPa.push_back(tau);
+    s.aor_deg.push_back(40.0 + 30.0 * (g - 0.33));  // +20 deg at the top: far outside the AoR band
+  }
+  return s;
+}
+
+ResidualTarget residual_of(const std::function<double(double)>& dtau) {
+  ResidualTarget t;
+  t.normal_stress_kPa = kStress;
+  for (double s : kStress) {
+    t.residual_kPa.push_back(dtau(s));
+    t.standard_error_kPa.push_back(1.5);
+  }
+  t.aor_base_deg = 40.0;
+  t.aor_target_deg = 41.0;
+  t.aor_sd_deg = 2.0;
+  return t;
+}
+
+TEST(EffectAttribution, AnOffsetIsBondsAndRecoversTheStrength) {
+  const double truth = 1.5e4;
+  const double c = 30.0 * truth / (truth + 2e4);
+  const auto a = attribute_residual(residual_of([&](double) { return c; }),
+                                    {friction_signature(), bonds_signature(), surface_energy_signature()});
+  ASSERT_EQ(a.chosen, 0);
+  EXPECT_EQ(a.candidates[0].name, "bonds");
+  EXPECT_GT(a.candidates[0].explained_fraction, 0.9);
+  EXPECT_NEAR(a.candidates[0].value, truth, 0.25 * truth);  // piecewise-linear signature: coarse
+  // surface energy could explain the offset but only by leaving the AoR band
+  for (const auto& k : a.candidates)
+    if (k.name == "surface_energy") {
+      EXPECT_LT(k.explained_fraction, 0.5);
+    }
+}
+
+TEST(EffectAttribution, ASlopeIsFriction) {
+  const auto a = attribute_residual(residual_of([](double s) { return 0.4 * (0.6 - 0.734) * s; }),
+                                    {bonds_signature(), friction_signature(), surface_energy_signature()});
+  ASSERT_EQ(a.chosen, 0);
+  EXPECT_EQ(a.candidates[0].name, "sliding_friction");
+  EXPECT_NEAR(a.candidates[0].value, 0.6, 0.01);
+  EXPECT_GT(a.candidates[0].explained_fraction, 0.95);
+}
+
+TEST(EffectAttribution, NoiseAloneChoosesNothing) {
+  const std::vector<double> noise{1.0, -1.5, 0.8, -0.4};
+  int j = 0;
+  const auto a = attribute_residual(residual_of([&](double) { return noise[static_cast<std::size_t>(j++)]; }),
+                                    {bonds_signature(), friction_signature()});
+  EXPECT_EQ(a.chosen, -1);
+  EXPECT_NE(a.reason.find("no candidate"), std::string::npos);
+}
+
+TEST(EffectAttribution, BadSignaturesAreNamed) {
+  auto s = bonds_signature();
+  s.values = {0, 4e4, 1e4};
+  try {
+    attribute_residual(residual_of([](double) { return 1.0; }), {s});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bonds"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("ascending"), std::string::npos);
+  }
+}
+
+TEST(EffectAttribution, SolveEffectFindsTheQuadraticOptimumUnderTheAorLimit) {
+  // tau_j(v) = 0.5 sigma + 0.002 v - 1e-8 v^2 ... measured at v = 3e4; AoR rises 1 deg per 1e4.
+  EffectDesign d{"bond_critical_normal_stress_Pa", false, {1e4, 2e4, 3e4, 4e4, 5e4}, {}, {}};
+  auto tau = [](double s, double v) { return 0.5 * s + 1e-3 * v - 1e-8 * v * v; };
+  for (double v : d.values) {
+    std::vector<double> row;
+    for (double s : kStress) row.push_back(tau(s, v));
+    d.shear_kPa.push_back(row);
+    d.aor_deg.push_back(40.0 + v / 1e4);
+  }
+  EffectMeasurement m;
+  for (double s : kStress) {
+    m.shear_mean_kPa.push_back(tau(s, 3e4));
+    m.shear_se_kPa.push_back(1.0);
+  }
+  m.aor_mean_deg = 43.0;
+  m.aor_sd_deg = 2.0;
+  const EffectSolution sol = solve_effect(d, m);
+  EXPECT_NEAR(sol.value, 3e4, 300.0);
+  EXPECT_TRUE(sol.aor_within_sd);
+  EXPECT_FALSE(sol.at_bound);
+  EXPECT_NEAR(sol.predicted_aor_deg, 43.0, 0.1);
+  // the same shear data, an AoR band that ends at v = 2e4: the constraint binds
+  m.aor_mean_deg = 40.0;
+  m.aor_sd_deg = 2.0;
+  const EffectSolution bound = solve_effect(d, m);
+  EXPECT_LE(bound.predicted_aor_deg, 42.0 + 1e-6);
+  EXPECT_NEAR(bound.value, 2e4, 500.0);
+}
+
+}  // namespace
+}  // namespace soilcal::doe
