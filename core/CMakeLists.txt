@@ -1,6 +1,7 @@
 # soilcal_core: the DEM engine. Depends on Eigen only (never on JSON, SQLite or HTTP).
 add_library(soilcal_core
   material.cpp
+  contact/bond.cpp
   shape.cpp
   time_step.cpp
   neighbors/cell_grid.cpp

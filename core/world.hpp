@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "core/bond_list.hpp"
+#include "core/contact/bond.hpp"
 #include "core/contact/contact_law.hpp"
 #include "core/material.hpp"
 #include "core/neighbors/cell_grid.hpp"
@@ -89,9 +91,37 @@ struct EnergyReport {
   double rotational_J = 0.0;
   double gravitational_J = 0.0;  ///< -sum m g.x
   double elastic_J = 0.0;
+  double bond_J = 0.0;           ///< the intact bonds' four springs (bond_elastic_energy_J)
   [[nodiscard]] double total_J() const {
-    return translational_J + rotational_J + gravitational_J + elastic_J;
+    return translational_J + rotational_J + gravitational_J + elastic_J + bond_J;
   }
+};
+
+/// Which sphere pairs `World::form_bonds` glues together.
+struct BondSelection {
+  /// EDEM's contact radius: bond where centre distance < factor (r_i + r_j); in (0, 2]
+  double contact_radius_factor = 1.1;
+  /// only pairs whose two spheres are of these materials (empty: any material)
+  std::vector<MaterialId> materials{};
+  /// also bond two fixed spheres (prescribed-motion tests; a bond cannot move them)
+  bool include_fixed_pairs = false;
+};
+
+/// One intact bond as of the last force evaluation, for tests and output.
+struct BondInfo {
+  ParticleId a = 0, b = 0;        ///< stable ids, a < b; vectors are a's view
+  Vec3 force_N{};                 ///< bond force on a (b receives the negative)
+  Vec3 moment_Nm{};               ///< twisting + bending moment on a (b receives the negative)
+  double normal_force_N = 0.0;    ///< > 0 tension, < 0 compression
+  double normal_stress_Pa = 0.0;  ///< sigma of paper Eq. 12
+  double shear_stress_Pa = 0.0;   ///< tau of paper Eq. 13
+};
+
+/// Bonds broken since formation, by the criterion that failed (paper Eqs. 12-13).
+struct BondBreakage {
+  std::size_t normal = 0;  ///< sigma (tension + bending) exceeded sigma_max
+  std::size_t shear = 0;   ///< tau (shear + twist) exceeded tau_max
+  [[nodiscard]] std::size_t total() const { return normal + shear; }
 };
 
 class World {
@@ -130,6 +160,14 @@ class World {
   void set_wall_servo(WallId wall, std::optional<ServoControl> servo);
   /// Forces a neighbour rebuild and particle re-sort before the next force evaluation.
   void request_rebuild() { rebuild_requested_ = true; }
+  /// Hertz-Mindlin with Bonding (contact/bond.hpp): glues every selected pair within the
+  /// contact radius, not of one clump, not already bonded, with unstressed bonds of `bond`.
+  /// After initialize(), between steps (bonds form at a chosen time); may be called again (a
+  /// second bond set, other properties). Returns the number of bonds formed. Throws
+  /// std::invalid_argument (nothing formed) for invalid properties or selection, or if a bond
+  /// would be too stiff for the time step: every bonded pair needs 1/omega >= 5 dt, omega its
+  /// stiffest bond mode (normal, shear with rotation, twist, bending).
+  std::size_t form_bonds(const BondProperties& bond, const BondSelection& selection = {});
 
   // ---- read ----
   [[nodiscard]] double time_s() const { return time_s_; }
@@ -173,6 +211,14 @@ class World {
   /// Particle-wall contacts only.
   [[nodiscard]] std::size_t wall_contact_count() const { return wall_contacts_; }
   [[nodiscard]] std::uint64_t neighbor_rebuilds() const { return rebuilds_; }
+  /// Bonds intact after the last force evaluation.
+  [[nodiscard]] std::size_t intact_bond_count() const { return bonds_.a.size(); }
+  /// Bonds broken since formation (cumulative over all form_bonds calls).
+  [[nodiscard]] std::size_t broken_bond_count() const { return broken_.total(); }
+  /// The broken bonds by cause.
+  [[nodiscard]] const BondBreakage& bond_breakage() const { return broken_; }
+  /// The intact bonds, sorted by (a, b).
+  [[nodiscard]] std::vector<BondInfo> bonds() const;
   [[nodiscard]] const std::optional<SimulationError>& error() const { return error_; }
   [[nodiscard]] EnergyReport energy() const;
   /// The pair law of two materials (after initialize()).
@@ -231,6 +277,7 @@ class World {
   void partition_rows();
   template <NormalModel N, RollingModel R, bool Threaded> std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
   void compute_forces();
+  void bond_forces();
   template <NormalModel N, RollingModel R> void pair_forces();
   template <NormalModel N, RollingModel R> void wall_forces();
   Vec3 rolling_torque(std::size_t slot) const;
@@ -251,6 +298,8 @@ class World {
   std::vector<Clump> clumps_;
   std::vector<Load> clump_loads_;  // scratch of step()
   PairList pairs_;
+  BondList bonds_;
+  BondBreakage broken_;
   std::vector<Chunk> chunks_;
   std::vector<Scratch> scratch_;
   CellGrid grid_;
