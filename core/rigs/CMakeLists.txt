@@ -2,6 +2,7 @@
 # World API only.
 target_sources(soilcal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/soil_parameters.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/soil_shapes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/packing.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/heap_measure.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/aor_rig.cpp

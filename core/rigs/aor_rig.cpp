@@ -3,6 +3,7 @@
 #include "core/rigs/range_error.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -78,11 +79,13 @@ void AorSpec::validate() const {
   if (!(solid_fraction_estimate > 0.05 && solid_fraction_estimate <= 0.74)) fail("solid_fraction_estimate", solid_fraction_estimate, "(0.05, 0.74]");
   if (!(time_step_fraction > 0.0 && time_step_fraction <= 1.0)) fail("time_step_fraction", time_step_fraction, "(0, 1]");
   if (threads < 1 || threads > 256) fail("threads", threads, "[1, 256]");
+  if (skin_fraction && !(*skin_fraction > 0.0 && *skin_fraction <= 2.0)) fail("skin_fraction", *skin_fraction, "(0, 2]");
   if (!(max_speed_m_s > 0.0)) fail("max_speed_m_s", max_speed_m_s, "(0, inf)");
   if (!(rolling_damping_ratio >= 0.0 && rolling_damping_ratio <= 1.0)) fail("rolling_damping_ratio", rolling_damping_ratio, "[0, 1]");
   if (!(max_lift_time_s > 0.0 && max_lift_time_s <= 1e3)) fail("max_lift_time_s", max_lift_time_s, "(0, 1e3]");
-  if (!(2.0 * sizes.max_radius_m() * 4.0 < cylinder_diameter_m))
-    fail("sizes.radii_m (largest)", sizes.max_radius_m(), "(0, cylinder_diameter_m / 8]");
+  shapes.validate("aor.shapes");
+  if (!(2.0 * largest_bounding_radius_m(sizes, shapes) * 4.0 < cylinder_diameter_m))
+    fail("sizes.radii_m (largest bounding radius)", largest_bounding_radius_m(sizes, shapes), "(0, cylinder_diameter_m / 8]");
   fill_settle.validate("aor.fill_settle");
   final_settle.validate("aor.final_settle");
   measure.validate();
@@ -98,25 +101,34 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
 
   // ---- scene ----
   const double rc = 0.5 * spec.cylinder_diameter_m;
-  const double r_max = spec.sizes.max_radius_m();
+  // largest bounding radius (r_max for spheres) and smallest sphere (sets step and skin)
+  const double r_max = largest_bounding_radius_m(spec.sizes, spec.shapes);
+  const double r_min = smallest_sphere_radius_m(spec.sizes, spec.shapes);
   RainSpec rain;
   rain.region = CylinderRegion{0.0, 0.0, rc, 0.0};
   rain.sizes = spec.sizes;
+  rain.shapes = spec.shapes;
   rain.fill_height_m = spec.fill_height_m;
   rain.density_kg_m3 = params.density_kg_m3;
   rain.solid_fraction_estimate = spec.solid_fraction_estimate;
   rain.wall_clearance_m = 0.05 * r_max;
   // the open tube can be filled from above its rim: the top layers of the rain may start above it
-  rain.max_height_m = 2.0 * spec.cylinder_height_m;
+  // (clumps rain as bounding spheres, fewer per layer and layers further apart: the column
+  // grows about as the squared bounding factor, 2.5x for cones)
+  const double bounding = spec.shapes.max_bounding_factor();
+  rain.max_height_m = 2.0 * spec.cylinder_height_m * std::max(1.0, bounding * bounding);
   const RainPacking pack = rain_pack(rain, seed);
 
   RigContactSetup contacts = rig_contacts(params, spec.surface_energy_scale, spec.rolling);
   contacts.soil_soil.rolling_damping_ratio = contacts.soil_steel.rolling_damping_ratio = spec.rolling_damping_ratio;
   WorldSettings ws;
   ws.models = contacts.models;
-  ws.time_step_s = rig_time_step_s(soil_material(params), contacts.soil_soil, spec.sizes.min_radius_m(),
-                                   spec.time_step_fraction);
+  // the smallest sphere, also inside a clump: the engine refuses a step above its Rayleigh
+  // step, and the JKR limit of a clump's smallest sphere is no looser (its contact sees the
+  // clump's reduced mass at that lever arm, of the order of that sphere's own mass)
+  ws.time_step_s = rig_time_step_s(soil_material(params), contacts.soil_soil, r_min, spec.time_step_fraction);
   ws.threads = spec.threads;
+  if (spec.skin_fraction) ws.skin_m = *spec.skin_fraction * r_min;
   ws.max_speed_m_s = spec.max_speed_m_s;
   World world(ws);
   const MaterialId soil = world.add_material(soil_material(params));
@@ -137,17 +149,40 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
                                   RectangleWall{rc * radial + Vec3{0, 0, half_h}, -radial, {0, 0, 1}, half_h, half_width},
                                   steel));
   }
-  std::vector<ParticleId> ids;
+  // bodies: spheres, and clumps of the unit templates scaled by their equivalent radius
+  std::array<std::optional<TemplateId>, 3> templates;
+  for (SoilShape sh : all_soil_shapes)
+    if (sh != SoilShape::sphere && spec.shapes.fraction(sh) > 0.0)
+      templates[static_cast<std::size_t>(sh)] = world.add_clump_template(soil_shape_info(sh).unit);
+  std::vector<ParticleId> ids;  // every sphere, clump members included (tops, measurement)
+  BodySet bodies;
   ids.reserve(pack.positions_m.size());
+  double body_radius_sum = 0.0;
   for (std::size_t i = 0; i < pack.positions_m.size(); ++i) {
-    SphereSpec sp;
-    sp.position_m = pack.positions_m[i];
-    sp.radius_m = pack.radii_m[i];
-    sp.material = soil;
-    ids.push_back(world.add_sphere(sp));
+    body_radius_sum += pack.radii_m[i];
+    if (pack.shapes[i] == SoilShape::sphere) {
+      SphereSpec sp;
+      sp.position_m = pack.positions_m[i];
+      sp.radius_m = pack.radii_m[i];
+      sp.material = soil;
+      ids.push_back(world.add_sphere(sp));
+      bodies.spheres.push_back(ids.back());
+      continue;
+    }
+    ClumpSpec cs;
+    cs.shape = *templates[static_cast<std::size_t>(pack.shapes[i])];
+    cs.position_m = pack.positions_m[i];
+    cs.orientation = pack.orientations[i];
+    cs.material = soil;
+    cs.scale = pack.radii_m[i];
+    const ClumpId c = world.add_clump(cs);
+    bodies.clumps.push_back(c);
+    for (ParticleId m : world.clump_spheres(c)) ids.push_back(m);
   }
   world.initialize();
-  res.particles = ids.size();
+  res.particles = bodies.size();
+  res.sphere_count = ids.size();
+  res.clump_count = bodies.clumps.size();
   res.mass_kg = pack.mass_kg;
   res.time_step_s = world.time_step_s();
   res.rayleigh_time_step_s = world.rayleigh_time_step_s();
@@ -170,7 +205,7 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   SettleCriterion fill = spec.fill_settle;
   fill.min_time_s = std::max(fill.min_time_s, std::sqrt(2.0 * pack.column_top_m / 9.81));
   fill.max_time_s = std::max(fill.max_time_s, fill.min_time_s);
-  const SettleOutcome o1 = settle(world, ids, fill, control, "filling", 0.0, 0.3);
+  const SettleOutcome o1 = settle(world, bodies, fill, control, "filling", 0.0, 0.3);
   if (auto why = stopped(o1)) return finish(*why);
   res.fill_settled = o1.settled;
   res.fill_time_s = o1.time_s;
@@ -200,13 +235,13 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   control.phase_done("lifting", world);
 
   // ---- settling ----
-  const SettleOutcome o2 = settle(world, ids, spec.final_settle, control, "settling", 0.7, 0.95);
+  const SettleOutcome o2 = settle(world, bodies, spec.final_settle, control, "settling", 0.7, 0.95);
   if (auto why = stopped(o2)) return finish(*why);
   res.final_settled = o2.settled;
   res.settle_time_s = o2.time_s;
   control.phase_done("settling", world);
   res.final_ke_per_particle_J = o2.ke_per_particle_J;
-  res.final_rotational_ke_per_particle_J = rotational_energy_per_particle_J(world, ids);
+  res.final_rotational_ke_per_particle_J = rotational_energy_per_particle_J(world, bodies);
 
   // ---- measuring ----
   control.report("measuring", 0.95);
@@ -216,7 +251,12 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
     res.positions_m.push_back(world.position_m(id));
     res.radii_m.push_back(world.radius_m(id));
   }
-  res.measurement = measure_heap(res.positions_m, res.radii_m, spec.measure);
+  // clump spheres are measured as spheres; the bins stay one body radius wide (for spheres
+  // this is measure_heap's own default, left to it so sphere runs stay bit for bit)
+  HeapMeasureSpec measure = spec.measure;
+  if (measure.bin_width_m == 0.0 && !bodies.clumps.empty())
+    measure.bin_width_m = body_radius_sum / static_cast<double>(bodies.size());
+  res.measurement = measure_heap(res.positions_m, res.radii_m, measure);
   const HeapMeasurement& m = res.measurement;
   res.sim_time_s = world.time_s();
   res.steps = world.steps();

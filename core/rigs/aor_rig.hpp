@@ -62,7 +62,10 @@ struct AorSpec {
   double fill_height_m = 0.100;        ///< settled fill aimed at (sets the particle count)
   double lift_speed_m_s = 0.1;         ///< paper: 0.1 m/s
   double lift_clearance_m = 0.0;       ///< lifted until its rim is this far above the heap top; 0 = 2 r_max
-  SizeDistribution sizes = SizeDistribution::single(1.5e-3);
+  SizeDistribution sizes = SizeDistribution::single(1.5e-3);  ///< equivalent-volume radii
+  /// Sphere / ellipsoid / cone clump fractions (soil_shapes.hpp); default spheres only. The
+  /// time step and skin follow the smallest sphere, clump members included.
+  ShapeMix shapes;
   /// Multiplies both surface energies (the coarse preset's Bond-number scaling, (R/R_paper)^2).
   double surface_energy_scale = 1.0;
   double solid_fraction_estimate = 0.58;  ///< for the particle count from fill_height_m
@@ -70,6 +73,8 @@ struct AorSpec {
   RollingChoice rolling = RollingChoice::epsd;
   double rolling_damping_ratio = 0.3;  ///< EPSD viscous rolling damping eta_r, [0, 1]
   int threads = 1;                     ///< engine threads
+  /// Verlet skin of the neighbour list / smallest sphere radius; none = the engine's 0.2.
+  std::optional<double> skin_fraction;
   double max_speed_m_s = 50.0;         ///< divergence bound on any particle speed (engine)
   SettleCriterion fill_settle;         ///< after rain insertion
   SettleCriterion final_settle;        ///< after lifting
@@ -94,7 +99,9 @@ struct AorResult {
   std::vector<std::optional<double>> silhouette_flanks_deg;  ///< -x, +x, -y, +y
   double heap_height_m = 0.0;
   double base_radius_m = 0.0;
-  std::size_t particles = 0;
+  std::size_t particles = 0;                     ///< bodies (free spheres + clumps)
+  std::size_t sphere_count = 0;                  ///< spheres, clump members included
+  std::size_t clump_count = 0;
   double mass_kg = 0.0;
   double fill_height_m = 0.0;                    ///< settled fill before lifting (top of the column)
   double sim_time_s = 0.0;
@@ -110,8 +117,8 @@ struct AorResult {
   double final_ke_per_particle_J = 0.0;          ///< translational, at the end
   double final_rotational_ke_per_particle_J = 0.0;
   HeapMeasurement measurement;                   ///< profiles and fits (for the picture)
-  std::vector<Vec3> positions_m;                 ///< final particle centres (for VTK, pictures)
-  std::vector<double> radii_m;
+  std::vector<Vec3> positions_m;                 ///< final sphere centres, clump members included
+  std::vector<double> radii_m;                   ///< their radii
 };
 
 /// Runs the rig. Throws std::invalid_argument before simulating if `spec` or `params` is

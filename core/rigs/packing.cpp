@@ -3,6 +3,7 @@
 #include "core/rigs/range_error.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -36,6 +37,48 @@ double draw_radius(const SizeDistribution& d, const std::vector<double>& cum, st
   return d.radii_m.back();
 }
 
+// Uniformly random rotation (Shoemake 1992, "Uniform random rotations", Graphics Gems III).
+Quaternion random_rotation(std::mt19937_64& rng) {
+  const double u1 = uniform01(rng), u2 = 2.0 * std::numbers::pi * uniform01(rng), u3 = 2.0 * std::numbers::pi * uniform01(rng);
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  return normalized(Quaternion{b * std::cos(u3), a * std::sin(u2), a * std::cos(u2), b * std::sin(u3)});
+}
+
+// Quota rule: the shape whose share after adding a body of weight w falls furthest below its
+// target fraction (ties: the first in sphere, ellipsoid, cone order).
+SoilShape choose_shape(const ShapeMix& mix, const std::array<double, 3>& placed, double w) {
+  if (mix.spheres_only()) return SoilShape::sphere;
+  const double total = placed[0] + placed[1] + placed[2] + w;
+  SoilShape best = SoilShape::sphere;
+  double best_deficit = -1e300;
+  for (SoilShape s : all_soil_shapes) {
+    const double f = mix.fraction(s);
+    if (!(f > 0.0)) continue;
+    const double deficit = f * total - placed[static_cast<std::size_t>(s)];
+    if (deficit > best_deficit) { best_deficit = deficit; best = s; }
+  }
+  return best;
+}
+
+// Mean squared bounding factor of the mix (number fractions; equal for both bases in
+// expectation, since a shape's volume does not depend on it).
+double mean_squared_bounding_factor(const ShapeMix& mix) {
+  if (mix.spheres_only()) return 1.0;
+  double m = 0.0;
+  for (SoilShape s : all_soil_shapes) {
+    const double b = soil_shape_info(s).bounding_radius_m;
+    m += mix.fraction(s) * b * b;
+  }
+  return m;
+}
+
+// Volume of a body of size r: exact for a sphere, the template's union volume for a clump (the
+// engine's own mass).
+double body_volume_m3(SoilShape s, double r) {
+  if (s == SoilShape::sphere) return 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return soil_shape_info(s).volume_m3 * r * r * r;
+}
+
 }  // namespace
 
 void SizeDistribution::validate() const {
@@ -66,8 +109,17 @@ double SizeDistribution::mean_cubed_radius_m3() const {
   return m;
 }
 
+double smallest_sphere_radius_m(const SizeDistribution& sizes, const ShapeMix& shapes) {
+  return sizes.min_radius_m() * shapes.min_sphere_factor();
+}
+
+double largest_bounding_radius_m(const SizeDistribution& sizes, const ShapeMix& shapes) {
+  return sizes.max_radius_m() * shapes.max_bounding_factor();
+}
+
 RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
   s.sizes.validate();
+  s.shapes.validate("rain.shapes");
   if (!(s.layer_area_fraction > 0.0 && s.layer_area_fraction <= 0.54))
     fail("rain.layer_area_fraction", s.layer_area_fraction, "(0, 0.54]");
   if (!(s.solid_fraction_estimate > 0.05 && s.solid_fraction_estimate <= 0.74))
@@ -77,7 +129,8 @@ RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
     fail("rain.layer_gap_fraction", s.layer_gap_fraction, "[0, 10]");
   if (!(s.density_kg_m3 > 0.0)) fail("rain.density_kg_m3", s.density_kg_m3, "(0, inf)");
 
-  const double r_max = s.sizes.max_radius_m();
+  // the rain works with bounding spheres: b_max is r_max for spheres
+  const double r_max = largest_bounding_radius_m(s.sizes, s.shapes);
   // cross-section: centre, half extents and area
   double cx = 0, cy = 0, hx = 0, hy = 0, z0 = 0, area = 0;
   bool disk = false;
@@ -133,14 +186,25 @@ RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
     for (std::size_t i = 0; i < cum.size(); ++i) { m += (cum[i] - prev) * s.sizes.radii_m[i] * s.sizes.radii_m[i]; prev = cum[i]; }
     return m;
   }();
-  const auto per_layer = static_cast<std::size_t>(std::max(1.0, s.layer_area_fraction * area / (std::numbers::pi * mean_r2)));
+  const double mean_b2 = mean_r2 * mean_squared_bounding_factor(s.shapes);  // bounding circles
+  const auto per_layer = static_cast<std::size_t>(std::max(1.0, s.layer_area_fraction * area / (std::numbers::pi * mean_b2)));
   constexpr int tries_per_particle = 300;
   const double gap = 1e-3 * r_max;  // keeps neighbours strictly apart
 
   auto done = [&] {
     return target_count ? out.positions_m.size() >= target_count : out.mass_kg >= target_mass;
   };
-  double radius = draw_radius(s.sizes, cum, rng);
+  std::array<double, 3> placed{};  // count or mass per shape, for the quota rule
+  double radius = 0.0, bound = 0.0;
+  SoilShape shape = SoilShape::sphere;
+  Quaternion orientation{};
+  auto draw_body = [&] {
+    radius = draw_radius(s.sizes, cum, rng);
+    shape = choose_shape(s.shapes, placed, s.shapes.by_mass ? radius * radius * radius : 1.0);
+    bound = shape == SoilShape::sphere ? radius : radius * soil_shape_info(shape).bounding_radius_m;
+    orientation = shape == SoilShape::sphere ? Quaternion{} : random_rotation(rng);
+  };
+  draw_body();
   for (std::size_t layer = 0; !done(); ++layer) {
     const double z = z0 + s.wall_clearance_m + r_max + gap + static_cast<double>(layer) * pitch;
     if (z + r_max > s.max_height_m)
@@ -150,13 +214,13 @@ RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
     const std::size_t first = out.positions_m.size();
     std::size_t in_layer = 0;
     while (in_layer < per_layer && !done()) {
-      bool placed = false;
-      for (int t = 0; t < tries_per_particle && !placed; ++t) {
-        const double lim_x = hx - radius - s.wall_clearance_m, lim_y = hy - radius - s.wall_clearance_m;
+      bool ok = false;
+      for (int t = 0; t < tries_per_particle && !ok; ++t) {
+        const double lim_x = hx - bound - s.wall_clearance_m, lim_y = hy - bound - s.wall_clearance_m;
         const double x = cx + (2.0 * uniform01(rng) - 1.0) * lim_x;
         const double y = cy + (2.0 * uniform01(rng) - 1.0) * lim_y;
         if (disk) {
-          const double lim = hx - radius - s.wall_clearance_m;
+          const double lim = hx - bound - s.wall_clearance_m;
           if ((x - cx) * (x - cx) + (y - cy) * (y - cy) > lim * lim) continue;
         }
         const auto [ix, iy] = cell_of(x, y);
@@ -165,22 +229,28 @@ RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
           for (int jx = std::max(0, ix - 1); jx <= std::min(nx - 1, ix + 1) && free; ++jx)
             for (std::uint32_t k : grid[static_cast<std::size_t>(jy) * nx + jx]) {
               const Vec3& q = out.positions_m[k];
-              const double rr = radius + out.radii_m[k] + gap;
+              const double rr = bound + out.bounding_radii_m[k] + gap;
               if ((q.x - x) * (q.x - x) + (q.y - y) * (q.y - y) < rr * rr) { free = false; break; }
             }
         if (!free) continue;
         grid[static_cast<std::size_t>(iy) * nx + ix].push_back(static_cast<std::uint32_t>(out.positions_m.size()));
         out.positions_m.push_back({x, y, z});
         out.radii_m.push_back(radius);
-        out.mass_kg += s.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
-        placed = true;
+        out.shapes.push_back(shape);
+        out.orientations.push_back(orientation);
+        out.bounding_radii_m.push_back(bound);
+        out.mass_kg += s.density_kg_m3 * body_volume_m3(shape, radius);
+        placed[static_cast<std::size_t>(shape)] += s.shapes.by_mass ? radius * radius * radius : 1.0;
+        ok = true;
       }
-      if (!placed) break;  // layer full for this radius: keep it for the next layer
+      if (!ok) break;  // layer full for this body: keep it for the next layer
       ++in_layer;
-      radius = draw_radius(s.sizes, cum, rng);
+      draw_body();
     }
     if (out.positions_m.size() == first)
-      throw std::invalid_argument("rain: no particle of radius " + format_number(radius) + " m fits the region's cross-section");
+      throw std::invalid_argument("rain: no particle of radius " + format_number(radius) + " m (" +
+                                  std::string(soil_shape_name(shape)) + ", bounding radius " + format_number(bound) +
+                                  " m) fits the region's cross-section");
     out.layers = layer + 1;
     out.column_top_m = z + r_max;
   }
@@ -213,7 +283,31 @@ double rotational_energy_per_particle_J(const World& w, const std::vector<Partic
   return e / static_cast<double>(ids.size());
 }
 
+double kinetic_energy_per_particle_J(const World& w, const BodySet& b) {
+  if (b.size() == 0) return 0.0;
+  double e = 0.0;
+  for (ParticleId id : b.spheres) e += 0.5 * w.mass_kg(id) * norm_squared(w.velocity_m_s(id));
+  for (ClumpId c : b.clumps) e += 0.5 * w.clump_mass_kg(c) * norm_squared(w.clump_velocity_m_s(c));
+  return e / static_cast<double>(b.size());
+}
+
+double rotational_energy_per_particle_J(const World& w, const BodySet& b) {
+  if (b.size() == 0) return 0.0;
+  double e = 0.0;
+  for (ParticleId id : b.spheres) {
+    const double r = w.radius_m(id);
+    e += 0.2 * w.mass_kg(id) * r * r * norm_squared(w.angular_velocity_rad_s(id));  // I = 2/5 m r^2
+  }
+  for (ClumpId c : b.clumps) e += 0.5 * dot(w.clump_angular_momentum(c), w.clump_angular_velocity_rad_s(c));
+  return e / static_cast<double>(b.size());
+}
+
 SettleOutcome settle(World& w, const std::vector<ParticleId>& ids, const SettleCriterion& c, const RunControl& control,
+                     std::string_view phase, double f0, double f1) {
+  return settle(w, BodySet{ids, {}}, c, control, phase, f0, f1);
+}
+
+SettleOutcome settle(World& w, const BodySet& ids, const SettleCriterion& c, const RunControl& control,
                      std::string_view phase, double f0, double f1) {
   SettleOutcome o;
   const double dt = w.time_step_s();

@@ -1,8 +1,9 @@
 #pragma once
-/// Particle packing for the rigs: layered rain insertion of non-overlapping spheres into a
-/// cylinder or box from a size distribution, and settling under gravity until the kinetic energy
-/// per particle falls below a threshold (or a time cap). Seeded: the same seed gives the same
-/// packing bit for bit, different seeds give distinct, statistically equivalent packings.
+/// Particle packing for the rigs: layered rain insertion of non-overlapping particles (spheres,
+/// or a mix of sphere / ellipsoid / cone clumps, soil_shapes.hpp) into a cylinder or box from a
+/// size distribution, and settling under gravity until the kinetic energy per particle falls
+/// below a threshold (or a time cap). Seeded: the same seed gives the same packing bit for bit,
+/// different seeds give distinct, statistically equivalent packings.
 
 #include <cstdint>
 #include <optional>
@@ -11,11 +12,12 @@
 #include <vector>
 
 #include "core/rigs/run_control.hpp"
+#include "core/rigs/soil_shapes.hpp"
 #include "core/world.hpp"
 
 namespace soilcal::core {
 
-/// Radii with weights. Weights are number fractions, or mass fractions (sieve fractions) when
+/// Radii with weights (for clumps: equivalent-volume radii, see soil_shapes.hpp). Weights are number fractions, or mass fractions (sieve fractions) when
 /// `mass_weights` is set; they need not sum to 1.
 struct SizeDistribution {
   std::vector<double> radii_m;
@@ -50,6 +52,9 @@ using FillRegion = std::variant<CylinderRegion, BoxRegion>;
 struct RainSpec {
   FillRegion region = CylinderRegion{};
   SizeDistribution sizes;
+  /// Shape fractions (default: spheres only). Sizes are equivalent-volume radii; the rain
+  /// check uses each clump's bounding sphere, so clumps never overlap at insertion.
+  ShapeMix shapes;
   /// Settled fill height to aim at; the particle count follows from the region's cross-section
   /// and `solid_fraction_estimate` (ignored when `particle_count` or `mass_kg` is set).
   double fill_height_m = 0.0;
@@ -64,19 +69,41 @@ struct RainSpec {
   double max_height_m = 1.0;                  ///< refuse packings whose column would exceed this
 };
 
-/// The particles of a rain packing (not yet in a world).
+/// The particles of a rain packing (not yet in a world), one entry per body.
 struct RainPacking {
-  std::vector<Vec3> positions_m;
-  std::vector<double> radii_m;
+  std::vector<Vec3> positions_m;            ///< sphere centre / clump centre of mass
+  std::vector<double> radii_m;              ///< sphere radius / clump equivalent-volume radius
+  std::vector<SoilShape> shapes;            ///< shape of each body
+  std::vector<Quaternion> orientations;     ///< template frame -> world (identity for spheres)
+  std::vector<double> bounding_radii_m;     ///< radius of the bounding sphere (= radius for spheres)
   double column_top_m = 0.0;  ///< top of the inserted column
   double mass_kg = 0.0;
   std::size_t layers = 0;
 };
 
-/// Places non-overlapping spheres in horizontal layers (random sequential addition per layer,
-/// stacked 2 r_max apart) until the count or mass target is met. Throws std::invalid_argument
-/// for a bad spec (naming the field) or when the column would exceed `max_height_m`.
+/// Places non-overlapping particles in horizontal layers (random sequential addition of bounding
+/// circles per layer, stacked 2 b_max apart, b_max the largest bounding radius) until the count
+/// or mass target is met. Each body's size is drawn from `sizes`, its shape by a quota rule: the
+/// shape whose share (of the count, or of the mass when `shapes.by_mass`) after this body would
+/// fall furthest below its fraction, so the realised shares stay within one body of the target
+/// at every point of the fill; clump orientations are uniformly random (Shoemake) from the
+/// seed. A spheres-only mix draws nothing extra: the same packings as before shapes existed.
+/// Throws std::invalid_argument for a bad spec (naming the field) or when the column would
+/// exceed `max_height_m`.
 RainPacking rain_pack(const RainSpec& spec, std::uint64_t seed);
+
+/// Smallest sphere radius of a packing drawn from `sizes` and `shapes` (sets the time step).
+double smallest_sphere_radius_m(const SizeDistribution& sizes, const ShapeMix& shapes);
+/// Largest bounding radius of a body drawn from `sizes` and `shapes`.
+double largest_bounding_radius_m(const SizeDistribution& sizes, const ShapeMix& shapes);
+
+/// The bodies of a world a rig settles and measures: free spheres and clumps. Energies count a
+/// clump once, with its own mass and inertia (its member spheres each carry the clump's mass).
+struct BodySet {
+  std::vector<ParticleId> spheres;
+  std::vector<ClumpId> clumps;
+  [[nodiscard]] std::size_t size() const { return spheres.size() + clumps.size(); }
+};
 
 /// When a granular assembly counts as settled: its translational kinetic energy per particle
 /// stays below a threshold. Rotation is left out on purpose: a sphere can keep spinning about a
@@ -99,14 +126,21 @@ struct SettleOutcome {
   double ke_per_particle_J = 0.0;  ///< at the end
 };
 
-/// Translational kinetic energy per particle of `ids` (the settling measure).
+/// Translational kinetic energy per particle of `ids` (the settling measure); free spheres only.
 double kinetic_energy_per_particle_J(const World& world, const std::vector<ParticleId>& ids);
 /// Rotational kinetic energy per particle of `ids` (reported, not used to decide).
 double rotational_energy_per_particle_J(const World& world, const std::vector<ParticleId>& ids);
+/// The same per body (spheres, then clumps: 1/2 m v^2 and 1/2 L.omega of the clump).
+double kinetic_energy_per_particle_J(const World& world, const BodySet& bodies);
+double rotational_energy_per_particle_J(const World& world, const BodySet& bodies);
 
 /// Steps `world` until `ids` settle (criterion) or the cap; reports progress as
 /// `fraction_from + elapsed / max_time * (fraction_to - fraction_from)` under `phase`.
 SettleOutcome settle(World& world, const std::vector<ParticleId>& ids, const SettleCriterion& c,
+                     const RunControl& control, std::string_view phase, double fraction_from,
+                     double fraction_to);
+/// The same for free spheres and clumps (energy per body).
+SettleOutcome settle(World& world, const BodySet& bodies, const SettleCriterion& c,
                      const RunControl& control, std::string_view phase, double fraction_from,
                      double fraction_to);
 

@@ -36,9 +36,19 @@ double radius_from_rayleigh_step_m(double t, double rho, double g, double nu) {
   return t * (0.1631 * nu + 0.8766) / (std::numbers::pi * std::sqrt(rho / g));
 }
 
-AorSpec aor_preset(Preset p) {
+ShapeMix shape_mix_from_name(std::string_view name) {
+  if (name == "spheres") return ShapeMix::spheres();
+  if (name == "mix") return ShapeMix::equal_thirds();
+  if (name == "ellipsoids") return {0.0, 1.0, 0.0, false};
+  if (name == "cones") return {0.0, 0.0, 1.0, false};
+  throw std::invalid_argument("shapes = '" + std::string(name) +
+                              "' is not one of the allowed values: spheres, mix, ellipsoids, cones");
+}
+
+AorSpec aor_preset(Preset p, const ShapeMix& shapes) {
   AorSpec s;
   s.preset = std::string(preset_name(p));
+  s.shapes = shapes;
   s.cylinder_diameter_m = 0.080;
   s.cylinder_height_m = 0.250;
   s.fill_height_m = 0.140;
@@ -91,10 +101,10 @@ PresetReport describe_aor(const AorSpec& s, const SoilParameters& params) {
   r.particles = static_cast<std::size_t>(std::llround(area * s.fill_height_m * s.solid_fraction_estimate / vol));
   r.mean_radius_m = std::cbrt(s.sizes.mean_cubed_radius_m3());
   const Material soil = soil_material(params);
-  r.rayleigh_time_step_s = rayleigh_time_step_s(s.sizes.min_radius_m(), soil.density_kg_m3,
-                                                shear_modulus_Pa(soil), soil.poisson_ratio);
+  const double r_min = smallest_sphere_radius_m(s.sizes, s.shapes);  // clump spheres included
+  r.rayleigh_time_step_s = rayleigh_time_step_s(r_min, soil.density_kg_m3, shear_modulus_Pa(soil), soil.poisson_ratio);
   const RigContactSetup contacts = rig_contacts(params, s.surface_energy_scale, s.rolling);
-  r.time_step_s = rig_time_step_s(soil, contacts.soil_soil, s.sizes.min_radius_m(), s.time_step_fraction);
+  r.time_step_s = rig_time_step_s(soil, contacts.soil_soil, r_min, s.time_step_fraction);
   // typical phases: fall of a column ~2.4x the fill + settling, lift to ~90 % of the fill,
   // final settling
   const double fill = std::sqrt(2.0 * 2.4 * s.fill_height_m / 9.81) + 0.15;
@@ -109,6 +119,9 @@ PresetReport describe_aor(const AorSpec& s, const SoilParameters& params) {
   o << "preset " << r.preset << ": ~" << r.particles << " particles (mean radius " << r.mean_radius_m * 1e3
     << " mm), step " << r.time_step_s << " s (Rayleigh " << r.rayleigh_time_step_s << " s), ~" << r.steps_estimate << " steps, expected ~" << r.expected_wall_s << " s on " << s.threads
     << " thread(s); surface energy x " << r.surface_energy_scale << " (Bond number of the paper preset)";
+  if (!s.shapes.spheres_only())
+    o << "; shapes sphere/ellipsoid/cone " << s.shapes.sphere << "/" << s.shapes.ellipsoid << "/" << s.shapes.cone
+      << (s.shapes.by_mass ? " by mass" : " by number") << " (equivalent-volume radii; step from the smallest clump sphere)";
   r.notes = o.str();
   return r;
 }

@@ -52,8 +52,18 @@ inline constexpr double quick_particle_radius_m = 4.0e-3;
 /// -march=native): 1.0-1.2e7.
 inline constexpr double estimated_particle_steps_per_s = 1.1e7;
 
-/// The AoR rig of a preset.
-AorSpec aor_preset(Preset p);
+/// The AoR rig of a preset. `shapes` is the particle shape mix (soil_shapes.hpp): both presets
+/// default to spheres (the calibrated numbers above are for spheres); pass
+/// `shape_mix_from_name("mix")` for the paper's three agglomerate shapes (Sec. 2.4, Fig. 4).
+/// The mix keeps the size distribution as equivalent-volume radii, so particle count and mass
+/// stay those of the sphere preset; the step follows the smallest clump sphere (cones: ~2.7x
+/// the steps).
+AorSpec aor_preset(Preset p, const ShapeMix& shapes = ShapeMix::spheres());
+
+/// Named shape mixes: "spheres" (default), "mix" (sphere / ellipsoid / cone a third each by
+/// number, ShapeMix::equal_thirds), "ellipsoids", "cones" (one shape only). Throws
+/// std::invalid_argument naming the allowed values otherwise.
+ShapeMix shape_mix_from_name(std::string_view name);
 
 /// Mean particle radius of the quick direct-shear preset: the 20 mm specimen stays 5 diameters
 /// high (4 mm spheres would leave 2.5).

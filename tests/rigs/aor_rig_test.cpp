@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -89,6 +93,72 @@ TEST(AorRig, BadInputIsRefusedBeforeRunning) {
   SoilParameters p;
   p.soil_soil_rolling_friction = -0.1;
   EXPECT_THROW(run_aor(aor_preset(Preset::quick), p, 1), std::invalid_argument);
+}
+
+
+// heap_measure takes clump spheres as spheres: a synthetic 35-degree cone whose surface is
+// covered with randomly turned ellipsoid and cone clumps measures ~35 degrees.
+TEST(HeapMeasureClumps, ConeOfClumpsMeasuresItsAngle) {
+  const double angle = 35.0 * std::numbers::pi / 180.0, base = 0.06, r = 2e-3;
+  std::mt19937_64 rng(5);
+  World w;
+  const MaterialId soil = w.add_material(soil_material(pb_center()));
+  const TemplateId ell = w.add_clump_template(soil_shape_info(SoilShape::ellipsoid).unit);
+  const TemplateId cone = w.add_clump_template(soil_shape_info(SoilShape::cone).unit);
+  std::vector<Vec3> x;
+  std::vector<double> rad;
+  int k = 0;
+  for (double rr = 0.0; rr < base; rr += 1.5 * r)
+    for (int j = 0, n = std::max(1, static_cast<int>(2 * std::numbers::pi * rr / (1.5 * r))); j < n; ++j, ++k) {
+      const double phi = 2 * std::numbers::pi * (j + 0.5 * (k % 2)) / n;
+      const Vec3 c{rr * std::cos(phi), rr * std::sin(phi), (base - rr) * std::tan(angle)};
+      const Quaternion q = normalized({uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5});
+      const ClumpId id = w.add_clump({.shape = k % 2 ? ell : cone, .position_m = c, .orientation = q, .material = soil, .scale = r});
+      for (ParticleId m : w.clump_spheres(id)) {
+        x.push_back(w.position_m(m));
+        rad.push_back(w.radius_m(m));
+      }
+    }
+  HeapMeasureSpec spec;
+  spec.bin_width_m = r;  // one body radius, as the rig sets it for clumps
+  const HeapMeasurement m = measure_heap(x, rad, spec);
+  std::printf("cone of %d clumps (%zu spheres): %.2f +- %.2f deg (silhouette %.2f), sectors %d\n", k, x.size(), m.aor_deg,
+              m.aor_sd_deg, m.silhouette_deg, m.valid_sectors);
+  EXPECT_EQ(m.valid_sectors, 8);
+  EXPECT_NEAR(m.aor_deg, 35.0, 2.0);
+  EXPECT_NEAR(m.silhouette_deg, 35.0, 2.5);
+}
+
+// The quick preset with the paper's three shapes (a third each): runs, settles, measures.
+TEST(AorRigShapes, QuickPresetWithAClumpMixGivesAFiniteAngle) {
+  const AorSpec spec = aor_preset(Preset::quick, shape_mix_from_name("mix"));
+  const AorResult r = run_aor(spec, pb_center(), 1);
+  std::printf("quick preset, shape mix, PB centre, seed 1: ok %d, AoR %.2f +- %.2f deg (silhouette %.2f), %zu bodies "
+              "(%zu clumps, %zu spheres), %llu steps of %.3g s, %.1f s wall, settled %d/%d\n",
+              r.ok, r.aor_deg, r.aor_sd_deg, r.silhouette_deg, r.particles, r.clump_count, r.sphere_count,
+              static_cast<unsigned long long>(r.steps), r.time_step_s, r.wall_s, r.fill_settled, r.final_settled);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_TRUE(std::isfinite(r.aor_deg));
+  EXPECT_GT(r.aor_deg, 15.0);
+  EXPECT_LT(r.aor_deg, 80.0);
+  EXPECT_NEAR(static_cast<double>(r.clump_count), 2.0 / 3.0 * static_cast<double>(r.particles), 1.0);
+  EXPECT_GT(r.sphere_count, r.particles + r.clump_count);  // clumps have 3-4 spheres
+  EXPECT_EQ(r.positions_m.size(), r.sphere_count);
+  // the same particle count and mass as the sphere preset (sizes are equivalent-volume radii)
+  EXPECT_NEAR(static_cast<double>(r.particles), static_cast<double>(describe_aor(spec, pb_center()).particles), 1.0);
+  EXPECT_NEAR(r.time_step_s, describe_aor(spec, pb_center()).time_step_s, 1e-15);
+}
+
+TEST(AorRigShapes, BadShapeMixIsRefused) {
+  AorSpec spec = aor_preset(Preset::quick);
+  spec.shapes = {0.5, 0.6, 0.0, false};
+  try {
+    run_aor(spec, pb_center(), 1);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("aor.shapes fractions sum to 1.1"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(shape_mix_from_name("blobs"), std::invalid_argument);
 }
 
 }  // namespace
