@@ -112,6 +112,28 @@ TEST(Bond, AxialAndShearStiffnessAreSnAbAndStAb) {
   }
 }
 
+// Both spheres spin at W about the x axis while b slides along y at v. The glued points sit on
+// each sphere's own spin axis, so the bond's shear is b's translation, k_t v t along -y on a,
+// fixed in the world. The engine gets this only if two terms cancel: the stored force turned
+// with the mean spin about n (contact/bond.hpp) and the bond-point velocity d (W x n) from the
+// slight tilt of n; either one alone leaves a z component of order k_t v W t^2 / 2, 1.5 times
+// the shear here.
+TEST(Bond, ShearOfSpinningSpheresFollowsTheGluedPoints) {
+  const BondProperties bond{1e5, 4e4, inf, inf, 5e-3};
+  const double r = 5e-3, v = 1e-4, spin = 10.0, dt = 1e-5;
+  Pair p{World(settings(dt)), 0, 0};
+  make_pair(p, r, 1e-4, {0, v, 0}, {spin, 0, 0}, {spin, 0, 0}, bond);
+  const auto steps = static_cast<int>(std::lround(pi / spin / dt));
+  for (int k = 0; k < steps; ++k) ASSERT_TRUE(p.w.step());
+  const Vec3 f = p.w.force_N(p.a);
+  const double t = p.w.time_s();
+  const double k_t = bond.shear_stiffness_N_m3 * area(bond.disk_radius_m);
+  std::printf("spinning pair: F_t on a = (%.6e, %.6e) N, k_t v t = %.6e N, one term alone: |F_z| ~ %.1e N\n",
+              f.y, f.z, k_t * v * t, 0.5 * k_t * v * spin * t * t);
+  EXPECT_NEAR(f.y / (k_t * v * t), 1.0, 0.01);
+  EXPECT_LT(std::abs(f.z), 1e-3 * f.y);
+}
+
 // An overlapping bonded pair feels the Hertz contact and the bond side by side (EDEM):
 // pushed together by delta, F = 4/3 E* sqrt(R*) delta^1.5 + S_n A_b delta (kinematic spheres:
 // m* = 0, so no contact damping).
@@ -417,6 +439,34 @@ TEST(Bond, InvalidPropertiesAndTooStiffBondsAreRefusedNamingTheField) {
   EXPECT_NE(e.find("bond.normal_stiffness_N_m3 = 1e+10 is too stiff for the time step"), std::string::npos);
   EXPECT_EQ(w.intact_bond_count(), 0u);
   EXPECT_EQ(w.form_bonds(table6()), 1u);
+}
+
+}  // namespace
+}  // namespace soilcal::core
+
+namespace soilcal::core {
+namespace {
+
+// The bond walk-through of core/README.md, compiled and run so it cannot rot.
+TEST(Bond, ReadmeWalkThrough) {
+  World world(settings(1e-5, {0, 0, -9.81}));
+  const MaterialId soil = add_soil(world);
+  for (int k = 0; k < 4; ++k)
+    world.add_sphere({.position_m = {0.0102 * k, 0, 0.1}, .radius_m = 5e-3, .material = soil});
+  world.initialize();
+  const BondProperties table6{.normal_stiffness_N_m3 = 1e5, .shear_stiffness_N_m3 = 1e5,
+                              .critical_normal_stress_Pa = 8e3, .critical_shear_stress_Pa = 8e3,
+                              .disk_radius_m = 5e-3};
+  const std::size_t formed = world.form_bonds(table6, {.contact_radius_factor = 1.1, .materials = {soil}});
+  EXPECT_EQ(formed, 3u);
+  ASSERT_TRUE(world.advance(0.01));  // a free fall: the bonds stay unstressed
+  EXPECT_EQ(world.intact_bond_count(), 3u);
+  EXPECT_EQ(world.broken_bond_count(), 0u);
+  EXPECT_EQ(world.bond_breakage().normal + world.bond_breakage().shear, 0u);
+  for (const BondInfo& b : world.bonds()) {
+    EXPECT_LT(b.a, b.b);
+    EXPECT_LT(norm(b.force_N), 1e-9);
+  }
 }
 
 }  // namespace
