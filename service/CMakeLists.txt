@@ -5,11 +5,13 @@ add_library(soilcal_service
   cli/doe_command.cpp
   cli/serve_command.cpp
   cli/run_command.cpp
+  cli/synth_command.cpp
   cli/bench_command.cpp
   json/doe_json.cpp
   json/rig_json.cpp
   campaign/campaign_spec.cpp
   campaign/measurements.cpp
+  campaign/synthetic_measurements.cpp
   exec/thread_pool_executor.cpp
   exec/slurm_executor.cpp
   exec/point_job.cpp
@@ -18,6 +20,9 @@ add_library(soilcal_service
   pipeline/path_stage.cpp
   pipeline/surface_stage.cpp
   pipeline/verify_stage.cpp
+  pipeline/effect_catalogue.cpp
+  pipeline/validation_stage.cpp
+  pipeline/campaign_result.cpp
   pipeline/orchestrator.cpp
   pipeline/progress.cpp
   http/campaign_api.cpp

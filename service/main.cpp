@@ -6,6 +6,7 @@
 
 #include "service/cli/bench_command.hpp"
 #include "service/cli/doe_command.hpp"
+#include "service/cli/synth_command.hpp"
 #include "service/cli/run_command.hpp"
 #include "service/cli/serve_command.hpp"
 
@@ -21,6 +22,9 @@ const char* kUsage =
     "  run aor|shear --preset quick|paper [--params p.json] [--seed S] [--svg F] [--describe]\n"
     "        [--points] [--normal-stress 50,100,200,300]\n"
     "                            one angle-of-repose run or direct shear series, JSON on stdout\n"
+    "  synth [--params p.json] [--hidden bonds=2.5e4,...] [--normal-stress 50,100,200,300]\n"
+    "        [--specimens 3] [--noise-kPa 2] [--aor-replicates 3] [--seed S] [--threads N] [--out F]\n"
+    "                            synthetic measurements from the engine with hidden effects\n"
     "  run-point --spec IN.json --out OUT.json\n"
     "                            one campaign point (what a worker or a Slurm task runs)\n"
     "  bench settle [--jkr] [--dense] [--threads N] [--particles N] [--steps N]\n"
@@ -40,6 +44,7 @@ int main(int argc, char** argv) {
     if (args[0] == "doe") return soilcal::service::run_doe_command(rest, std::cout);
     if (args[0] == "serve") return soilcal::service::run_serve_command(rest);
     if (args[0] == "run") return soilcal::service::run_rig_command(rest, std::cout);
+    if (args[0] == "synth") return soilcal::service::run_synth_command(rest, std::cout);
     if (args[0] == "run-point") return soilcal::service::run_point_command(rest);
     if (args[0] == "bench") return soilcal::service::run_bench_command(rest, std::cout);
     throw std::invalid_argument("unknown command '" + args[0] + "'\n" + kUsage);

@@ -38,7 +38,7 @@ StageRecord read_stage(const Statement& s) {
 const char* kRunColumns =
     "SELECT r.id, r.campaign_id, r.point_id, p.stage_id, p.idx, r.replicate, r.seed, r.status, r.attempts, "
     "r.response, r.wall_s, r.started_at, r.finished_at, r.result_json, r.error, r.phase, r.progress, "
-    "p.coded_json, p.params_json, s.name "
+    "p.coded_json, p.params_json, s.name, p.test_json "
     "FROM runs r JOIN points p ON p.id = r.point_id JOIN stages s ON s.id = p.stage_id ";
 
 RunRecord read_run(const Statement& s) {
@@ -63,6 +63,7 @@ RunRecord read_run(const Statement& s) {
   r.coded_json = s.column_text(17);
   r.params_json = s.column_text(18);
   r.stage_name = s.column_text(19);
+  r.test_json = s.column_text(20);
   return r;
 }
 
@@ -167,13 +168,14 @@ std::int64_t CampaignStore::create_stage(std::int64_t campaign_id, const std::st
       .bind(":c", campaign_id).bind(":name", name).bind(":ord", ordinal).bind(":design", design_json)
       .bind(":now", now_s()).run();
   const std::int64_t stage_id = db_.last_insert_id();
-  auto point = db_.prepare("INSERT INTO points (campaign_id, stage_id, idx, coded_json, params_json) "
-                           "VALUES (:c, :s, :i, :coded, :params)");
+  auto point = db_.prepare("INSERT INTO points (campaign_id, stage_id, idx, coded_json, params_json, test_json) "
+                           "VALUES (:c, :s, :i, :coded, :params, :test)");
   auto run = db_.prepare("INSERT INTO runs (campaign_id, point_id, replicate, seed, status) "
                          "VALUES (:c, :p, :r, :seed, 'queued')");
   for (std::size_t i = 0; i < points.size(); ++i) {
     point.bind(":c", campaign_id).bind(":s", stage_id).bind(":i", static_cast<std::int64_t>(i))
-        .bind(":coded", points[i].coded_json).bind(":params", points[i].params_json).run();
+        .bind(":coded", points[i].coded_json).bind(":params", points[i].params_json)
+        .bind(":test", points[i].test_json).run();
     const std::int64_t point_id = db_.last_insert_id();
     for (std::size_t r = 0; r < points[i].replicate_seeds.size(); ++r)
       run.bind(":c", campaign_id).bind(":p", point_id).bind(":r", static_cast<std::int64_t>(r))
@@ -275,6 +277,16 @@ bool CampaignStore::start_run(std::int64_t run_id) {
               "phase = 'starting' WHERE id = :id AND status = 'queued'")
       .bind(":now", now_s()).bind(":id", run_id).run();
   return db_.changes() == 1;
+}
+
+std::optional<RunRecord> CampaignStore::identical_run(const RunRecord& run) {
+  if (run.test_json == "{}") return std::nullopt;
+  auto q = db_.prepare(std::string(kRunColumns) +
+                       "WHERE p.params_json = :params AND p.test_json = :test AND r.seed = :seed AND r.id != :id "
+                       "AND r.status IN ('done','running') ORDER BY r.status = 'done' DESC, r.id LIMIT 1");
+  q.bind(":params", run.params_json).bind(":test", run.test_json).bind(":seed", run.seed).bind(":id", run.id);
+  if (!q.step()) return std::nullopt;
+  return read_run(q);
 }
 
 bool CampaignStore::finish_run(std::int64_t run_id, double response, const std::string& result_json, double wall_s) {

@@ -40,12 +40,14 @@ struct RunRecord {
   double progress = 0;
   std::string coded_json, params_json;  ///< of the run's design point
   std::string stage_name;
+  std::string test_json = "{}";         ///< the point's test (rig, preset, conditions); {} = the campaign's
 };
 
 /// A design point to create with its replicate runs.
 struct NewPoint {
   std::string coded_json, params_json;
   std::vector<std::int64_t> replicate_seeds;
+  std::string test_json = "{}";  ///< rig, preset and conditions when not the campaign's own test
 };
 
 struct EventRecord {
@@ -106,6 +108,9 @@ class CampaignStore {
   /// running -> queued with `new_seed` while attempts <= max_retries, else -> failed.
   /// Returns the new status.
   std::string fail_run(std::int64_t run_id, const std::string& error, std::int64_t new_seed, int max_retries);
+  /// A run of any campaign with the same parameters, test and seed as `run` (whose test_json is
+  /// not '{}'): the finished one if there is one, else a running one; nullopt if neither.
+  std::optional<RunRecord> identical_run(const RunRecord& run);
   void set_progress(std::int64_t run_id, double fraction, const std::string& phase);
   /// After a restart: runs that were in flight are queued again. Returns how many.
   int requeue_in_flight();

@@ -78,6 +78,14 @@ CREATE TABLE solutions (
   UNIQUE (campaign_id, rank)
 );
 )sql"},
+      // 2: a point may run another test than the campaign's rig (the direct shear validation of an
+      // AoR campaign): its rig, preset and test conditions (normal stress), '{}' = the campaign's.
+      // The identical-run index serves the result cache: a rig is deterministic in (parameters,
+      // test, seed), so a finished twin's result is reused instead of simulated again.
+      {2, R"sql(
+ALTER TABLE points ADD COLUMN test_json TEXT NOT NULL DEFAULT '{}';
+CREATE INDEX points_identity ON points (params_json, test_json);
+)sql"},
   };
   return m;
 }

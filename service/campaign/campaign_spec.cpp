@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "core/rigs/soil_parameters.hpp"
+#include "service/campaign/measurements.hpp"
+#include "service/pipeline/effect_catalogue.hpp"
 
 namespace soilcal::service {
 namespace {
@@ -113,7 +115,8 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
   Reader r(errors);
   CampaignSpec spec;
   if (!body.is_object()) return std::vector<FieldError>{{"", "the body must be a JSON object"}};
-  r.only(body, "", {"name", "rig", "preset", "seed", "factors", "fixed", "target", "plan", "execution"});
+  r.only(body, "", {"name", "rig", "preset", "seed", "factors", "fixed", "target", "plan", "execution", "calibrated_parameters",
+                   "measurements"});
 
   if (body.contains("name")) {
     if (!body["name"].is_string() || body["name"].get<std::string>().empty() || body["name"].get<std::string>().size() > 200)
@@ -201,7 +204,7 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
   }
 
   if (const json* plan = r.object(body, "plan", "plan")) {
-    r.only(*plan, "plan", {"pb", "sa", "bb", "solve", "verify"});
+    r.only(*plan, "plan", {"pb", "sa", "bb", "solve", "verify", "validate"});
     if (const json* pb = r.object(*plan, "pb", "plan.pb")) {
       r.only(*pb, "plan.pb", {"runs", "center_points", "replicates", "max_factors", "alpha"});
       r.integer(pb, "runs", "plan.pb.runs", spec.pb.runs, 8, 24);
@@ -235,6 +238,62 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
       r.number(v, "alpha", "plan.verify.alpha", spec.verify.alpha, 1e-4, 0.5);
     }
   }
+  if (const json* plan = r.object(body, "plan", "plan")) {
+    if (const json* v = r.object(*plan, "validate", "plan.validate")) {
+      r.only(*v, "plan.validate", {"enabled", "replicates", "aor_replicates", "alpha", "min_explained_fraction", "candidates",
+                                   "confirm_replicates"});
+      if (v->contains("enabled")) {
+        if (!(*v)["enabled"].is_boolean()) r.error("plan.validate.enabled", "must be true or false");
+        else spec.validate.enabled = (*v)["enabled"].get<bool>();
+      }
+      r.integer(v, "replicates", "plan.validate.replicates", spec.validate.replicates, 1, 10);
+      r.integer(v, "aor_replicates", "plan.validate.aor_replicates", spec.validate.aor_replicates, 2, 20);
+      r.integer(v, "confirm_replicates", "plan.validate.confirm_replicates", spec.validate.confirm_replicates, 1, 10);
+      r.number(v, "alpha", "plan.validate.alpha", spec.validate.alpha, 1e-4, 0.5);
+      r.number(v, "min_explained_fraction", "plan.validate.min_explained_fraction", spec.validate.min_explained_fraction, 0.05, 1.0);
+      if (v->contains("candidates")) {
+        const json& c = (*v)["candidates"];
+        const auto known = effect_candidate_names();
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        std::vector<std::string> names;
+        bool ok = c.is_array() && !c.empty();
+        if (ok)
+          for (const auto& n : c) {
+            if (!n.is_string() || std::find(known.begin(), known.end(), n.get<std::string>()) == known.end() ||
+                std::find(names.begin(), names.end(), n.get<std::string>()) != names.end()) {
+              ok = false;
+              break;
+            }
+            names.push_back(n.get<std::string>());
+          }
+        if (!ok) r.error("plan.validate.candidates", "must be a non-empty list of distinct names from: " + list);
+        else spec.validate.candidates = names;
+      }
+    }
+  }
+  if (const json* cal = r.object(body, "calibrated_parameters", "calibrated_parameters")) {
+    for (const auto& [k, v] : cal->items()) {
+      const auto info = parameter_named(k);
+      if (!info) {
+        r.error("calibrated_parameters." + k, "unknown parameter (known: " + known_names() + ")");
+        continue;
+      }
+      double value = core::SoilParameters{}.*(info->field);
+      r.number(cal, k, "calibrated_parameters." + k, value, info->min, info->max, info->min_open);
+      spec.calibrated[k] = value;
+    }
+    if (cal->empty()) r.error("calibrated_parameters", "must name at least one parameter");
+  }
+  if (body.contains("measurements")) {
+    if (!body["measurements"].is_object()) r.error("measurements", "must be an object (as POST .../measurements)");
+    else {
+      const auto m = parse_measurements(body["measurements"]);
+      if (const auto* errs = std::get_if<std::vector<FieldError>>(&m))
+        for (const auto& e : *errs) r.error("measurements." + e.field, e.problem);
+      else spec.measurements = body["measurements"];
+    }
+  }
   if (const json* e = r.object(body, "execution", "execution")) {
     r.only(*e, "execution", {"executor", "time_limit_s", "retries"});
     r.choice(e, "executor", "execution.executor", spec.execution.executor, {"local", "slurm"});
@@ -252,11 +311,12 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
 }
 
 json to_json(const CampaignSpec& s) {
+  json out;
   json factors = json::array();
   for (const auto& f : s.factors)
     factors.push_back({{"parameter", f.parameter}, {"symbol", f.symbol}, {"low", f.low}, {"high", f.high},
                        {"log_scale", f.log_scale}});
-  return {{"name", s.name},
+  out = {{"name", s.name},
           {"rig", s.rig},
           {"preset", s.preset},
           {"seed", s.seed},
@@ -271,6 +331,13 @@ json to_json(const CampaignSpec& s) {
             {"solve", {{"preference", s.solve.preference}, {"starts", s.solve.starts}}},
             {"verify", {{"replicates", s.verify.replicates}, {"max_attempts", s.verify.max_attempts}, {"alpha", s.verify.alpha}}}}},
           {"execution", {{"executor", s.execution.executor}, {"time_limit_s", s.execution.time_limit_s}, {"retries", s.execution.retries}}}};
+  out["plan"]["validate"] = {{"enabled", s.validate.enabled}, {"replicates", s.validate.replicates},
+                             {"aor_replicates", s.validate.aor_replicates}, {"alpha", s.validate.alpha},
+                             {"min_explained_fraction", s.validate.min_explained_fraction},
+                             {"candidates", s.validate.candidates}, {"confirm_replicates", s.validate.confirm_replicates}};
+  if (!s.calibrated.empty()) out["calibrated_parameters"] = s.calibrated;
+  if (!s.measurements.is_null()) out["measurements"] = s.measurements;
+  return out;
 }
 
 json parameter_set(const CampaignSpec& spec, const std::map<std::string, double>& factor_values) {

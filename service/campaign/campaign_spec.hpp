@@ -49,6 +49,21 @@ struct CampaignSpec {
     int replicates = 5, max_attempts = 2;
     double alpha = 0.05;
   } verify;
+  /// Validation on the direct shear test and the trace of its residual (issue 6, paper Sec. 3.4-3.5).
+  struct Validate {
+    bool enabled = true;      ///< runs when direct shear measurements exist
+    int replicates = 2;       ///< simulated specimens (seeds) per normal stress
+    int aor_replicates = 3;   ///< AoR runs of the calibrated set when no verification measured it
+    double alpha = 0.05;      ///< significance of the residual
+    double min_explained_fraction = 0.5;  ///< of the residual, for a candidate to be chosen
+    std::vector<std::string> candidates{"bonds", "surface_energy", "sliding_friction", "rolling_friction",
+                                        "shear_modulus"};
+    int confirm_replicates = 2;  ///< per normal stress (and AoR: aor_replicates) after recalibration
+  } validate;
+  /// A calibrated parameter set to validate directly (the AoR stages are skipped); empty: calibrate.
+  std::map<std::string, double> calibrated;
+  /// Measurements given with the spec (same document as POST .../measurements); null: none.
+  nlohmann::json measurements;
   struct Execution {
     std::string executor = "local";
     double time_limit_s = 900;  ///< per run

@@ -94,4 +94,16 @@ json to_json(const Measurements& m) {
   return j;
 }
 
+Measurements measurements_from_documents(const std::vector<std::pair<std::string, std::string>>& documents) {
+  Measurements m;
+  for (const auto& [test, text] : documents) {
+    const json d = json::parse(text);
+    if (test == "angle_of_repose") m.aor_deg = d.at("replicates_deg").get<std::vector<double>>();
+    if (test == "direct_shear")
+      for (const auto& l : d)
+        m.direct_shear.push_back({l.at("normal_stress_kPa").get<double>(), l.at("shear_strength_kPa").get<std::vector<double>>()});
+  }
+  return m;
+}
+
 }  // namespace soilcal::service

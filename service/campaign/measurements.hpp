@@ -27,4 +27,8 @@ std::variant<Measurements, std::vector<FieldError>> parse_measurements(const nlo
 /// The normalised document with summaries (mean, sd, n per test and level).
 nlohmann::json to_json(const Measurements& m);
 
+/// Measurements from stored normalised documents (test name -> to_json part), as the store's
+/// measurements() returns them.
+Measurements measurements_from_documents(const std::vector<std::pair<std::string, std::string>>& documents);
+
 }  // namespace soilcal::service

@@ -11,7 +11,8 @@ using nlohmann::json;
 
 json to_json(const PointJob& j) {
   return {{"run_id", j.run_id}, {"campaign_id", j.campaign_id}, {"rig", j.rig}, {"preset", j.preset},
-          {"parameters", j.parameters}, {"seed", j.seed}, {"time_limit_s", j.time_limit_s}};
+          {"parameters", j.parameters}, {"seed", j.seed}, {"time_limit_s", j.time_limit_s},
+          {"normal_stress_kPa", j.normal_stress_kPa}};
 }
 
 PointJob point_job_from_json(const json& j) {
@@ -24,6 +25,7 @@ PointJob point_job_from_json(const json& j) {
     p.parameters = j.value("parameters", json::object());
     p.seed = j.value("seed", std::uint64_t{1});
     p.time_limit_s = j.value("time_limit_s", 900.0);
+    p.normal_stress_kPa = j.value("normal_stress_kPa", 0.0);
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("point spec: ") + e.what());
   }
@@ -51,17 +53,29 @@ PointResult run_point(const PointJob& job, const ProgressSink& progress, const s
   out.run_id = job.run_id;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    if (job.rig != "aor") throw std::invalid_argument("rig '" + job.rig + "' is not available (allowed: aor)");
+    if (job.rig != "aor" && job.rig != "shear")
+      throw std::invalid_argument("rig '" + job.rig + "' is not available (allowed: aor, shear)");
     const core::SoilParameters params = soil_parameters_from_json(job.parameters);
-    const core::AorSpec spec = core::aor_preset(core::preset_from_name(job.preset));
+    const core::Preset preset = core::preset_from_name(job.preset);
     core::RunControl control;
     control.cancel = &cancel;
     if (progress) control.progress = [&](std::string_view phase, double f) { progress(f, std::string(phase)); };
-    const core::AorResult r = core::run_aor(spec, params, job.seed, control);
-    out.result = to_json(r);
-    out.ok = r.ok;
-    out.response = r.aor_deg;
-    if (!r.ok) out.error = r.cancelled ? "cancelled" : r.error;
+    if (job.rig == "aor") {
+      const core::AorResult r = core::run_aor(core::aor_preset(preset), params, job.seed, control);
+      out.result = to_json(r);
+      out.ok = r.ok;
+      out.response = r.aor_deg;
+      if (!r.ok) out.error = r.cancelled ? "cancelled" : r.error;
+    } else {
+      if (!(job.normal_stress_kPa > 0.0 && job.normal_stress_kPa <= 10000.0))
+        throw std::invalid_argument("normal_stress_kPa must be in (0, 10000] for the shear rig");
+      const core::ShearResult r =
+          core::run_shear(core::shear_preset(preset), params, 1e3 * job.normal_stress_kPa, job.seed, control);
+      out.result = to_json(r);
+      out.ok = r.ok;
+      out.response = r.peak_shear_Pa / 1e3;
+      if (!r.ok) out.error = r.cancelled ? "cancelled" : r.error;
+    }
   } catch (const std::exception& e) {
     out.ok = false;
     out.error = e.what();

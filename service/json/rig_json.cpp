@@ -62,6 +62,25 @@ json to_json(const core::AorResult& r, bool heap_points) {
   return j;
 }
 
+json to_json(const core::ShearResult& r, bool curve) {
+  json j{{"ok", r.ok}, {"normal_stress_kPa", r.normal_stress_target_Pa / 1e3},
+         {"normal_stress_measured_kPa", r.normal_stress_mean_Pa / 1e3}, {"peak_shear_kPa", r.peak_shear_Pa / 1e3},
+         {"residual_shear_kPa", r.residual_shear_Pa / 1e3}, {"peak_displacement_mm", 1e3 * r.peak_displacement_m},
+         {"inertial_number", r.inertial_number}, {"warnings", r.warnings}, {"particles", r.particles},
+         {"consolidated", r.consolidated}, {"specimen_height_mm", 1e3 * r.specimen_height_m},
+         {"sim_time_s", r.sim_time_s}, {"wall_s", r.wall_s}, {"steps", r.steps}, {"seed", r.seed}};
+  if (!r.ok) j["error"] = r.error;
+  if (curve) {
+    json d = json::array(), tau = json::array();
+    for (const auto& c : r.curve) {
+      d.push_back(std::round(1e4 * c.displacement_m) / 10.0);       // mm, 0.1 mm
+      tau.push_back(std::round(10.0 * c.shear_stress_Pa / 1e3) / 10.0);  // kPa, 0.1 kPa
+    }
+    j["curve"] = {{"displacement_mm", d}, {"shear_kPa", tau}};
+  }
+  return j;
+}
+
 json to_json(const core::ShearSeriesResult& r) {
   json points = json::array();
   for (const auto& p : r.points)

@@ -20,5 +20,8 @@ nlohmann::json to_json(const core::AorResult& r, bool heap_points = true);
 /// The direct shear series in kPa: points [{normal_stress_kPa, peak_shear_kPa, residual_shear_kPa,
 /// inertial_number, warnings}], cohesion_kPa, friction_angle_deg, r2 (peak envelope), residual fit.
 nlohmann::json to_json(const core::ShearSeriesResult& r);
+/// One direct shear test in kPa and mm: normal_stress_kPa, peak_shear_kPa, residual_shear_kPa,
+/// inertial_number, warnings, particles, times; with `curve` the stress-displacement curve.
+nlohmann::json to_json(const core::ShearResult& r, bool curve = true);
 
 }  // namespace soilcal::service

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "service/pipeline/stage_plan.hpp"
+#include "service/pipeline/validation_stage.hpp"
 #include "store/schema.hpp"
 
 namespace soilcal::service {
@@ -63,7 +64,8 @@ void Orchestrator::dispatch() {
   if (slots <= 0) return;
   std::map<std::int64_t, CampaignSpec> specs;
   std::set<std::int64_t> refused;  // campaigns failed in this pass: skip their other runs
-  for (const auto& run : store_.queued_runs(slots)) {
+  // Look past the first `slots` runs: some may be waiting for a running twin (below).
+  for (const auto& run : store_.queued_runs(4 * slots + 8)) {
     if (refused.count(run.campaign_id)) continue;
     if (!specs.count(run.campaign_id)) {
       const auto c = store_.campaign(run.campaign_id);
@@ -77,12 +79,25 @@ void Orchestrator::dispatch() {
       refused.insert(run.campaign_id);
       continue;
     }
+    // A rig is deterministic in (parameters, test, seed): reuse a finished twin's result, and
+    // wait for a running twin rather than simulate the same thing twice.
+    if (const auto twin = store_.identical_run(run)) {
+      if (twin->status == "running") continue;
+      if (store_.start_run(run.id)) {
+        store_.finish_run(run.id, *twin->response, twin->result_json.value_or("{}"), 0.0);
+        store_.add_event(run.campaign_id, "cached", "run " + std::to_string(run.id) + " reused the result of run " +
+                                                        std::to_string(twin->id) + " (same parameters, test and seed)");
+      }
+      continue;
+    }
     if (e->second->free_slots() <= 0 || !store_.start_run(run.id)) continue;
+    const json test = json::parse(run.test_json);
     PointJob job;
     job.run_id = run.id;
     job.campaign_id = run.campaign_id;
-    job.rig = spec.rig;
-    job.preset = spec.preset;
+    job.rig = test.value("rig", spec.rig);
+    job.preset = test.value("preset", spec.preset);
+    job.normal_stress_kPa = test.value("normal_stress_kPa", 0.0);
     job.parameters = json::parse(run.params_json);
     job.seed = static_cast<std::uint64_t>(run.seed);
     job.time_limit_s = spec.execution.time_limit_s;
@@ -110,6 +125,16 @@ void Orchestrator::collect() {
   }
 }
 
+Measurements Orchestrator::campaign_measurements(std::int64_t campaign_id, const CampaignSpec& spec) {
+  // Posted measurements win over those given with the spec.
+  Measurements m = measurements_from_documents(store_.measurements(campaign_id));
+  if (m.direct_shear.empty() && m.aor_deg.empty() && !spec.measurements.is_null()) {
+    const auto parsed = parse_measurements(spec.measurements);
+    if (const auto* ok = std::get_if<Measurements>(&parsed)) m = *ok;
+  }
+  return m;
+}
+
 void Orchestrator::finish(const store::CampaignRecord& c, const std::string& state, const json& result,
                           const std::optional<std::string>& error) {
   if (!result.is_null()) store_.set_campaign_result(c.id, result.dump());
@@ -121,6 +146,16 @@ void Orchestrator::advance(const store::CampaignRecord& c) {
   try {
     auto stages = store_.stages(c.id);
     if (stages.empty()) {
+      if (!spec.calibrated.empty()) {  // validate a given parameter set: no AoR calibration
+        const Measurements m = campaign_measurements(c.id, spec);
+        if (!can_validate(spec, m)) {
+          finish(c, "failed", nullptr, "calibrated_parameters given but no direct shear measurements (>= 2 normal stresses) to validate them on");
+          return;
+        }
+        const StagePlan plan = plan_ds(spec, {parameter_set(spec, spec.calibrated), m, std::nullopt});
+        store_.create_stage(c.id, plan.name, plan.design.dump(), plan.points);
+        return;
+      }
       const StagePlan plan = plan_screening(spec);
       store_.create_stage(c.id, plan.name, plan.design.dump(), plan.points);
       return;
@@ -136,6 +171,11 @@ void Orchestrator::advance(const store::CampaignRecord& c) {
       if (last.name == "pb") a = analyze_screening(spec, runs);
       else if (last.name == "sa") a = analyze_path(spec, runs, json::parse(last.design_json));
       else if (last.name == "bb") a = analyze_surface(spec, runs, json::parse(last.design_json));
+      else if (last.name == "ds") a = analyze_ds(spec, runs, json::parse(last.design_json));
+      else if (last.name == "effects") a = analyze_effects(spec, runs, analysis_named(stages, "ds"));
+      else if (last.name == "recal")
+        a = analyze_recal(spec, runs, json::parse(last.design_json), analysis_named(stages, "ds"), analysis_named(stages, "effects"));
+      else if (last.name == "confirm") a = analyze_confirm(spec, runs, json::parse(last.design_json), analysis_named(stages, "ds"));
       else a = analyze_verify(spec, runs);
       if (counts.failed > 0) {
         json errors = json::array();
@@ -175,7 +215,24 @@ void Orchestrator::advance(const store::CampaignRecord& c) {
       for (const auto& s : analysis.at("solutions")) sols.push_back(s.dump());
       store_.save_solutions(c.id, sols);
       next = plan_verify(spec, analysis, 1);
-    } else {  // verify, verify_2, ...
+    } else if (last.name == "ds") {
+      if (!analysis.at("significant").get<bool>()) {
+        finish(c, "done", campaign_result(c, spec, store_.stages(c.id)), std::nullopt);
+        return;
+      }
+      next = plan_effects(spec, analysis);
+    } else if (last.name == "effects") {
+      if (analysis.at("chosen").is_null()) {
+        finish(c, "done", campaign_result(c, spec, store_.stages(c.id)), std::nullopt);
+        return;
+      }
+      next = plan_recal(spec, analysis_named(stages, "ds"), analysis);
+    } else if (last.name == "recal") {
+      next = plan_confirm(spec, analysis_named(stages, "ds"), analysis);
+    } else if (last.name == "confirm") {
+      finish(c, "done", campaign_result(c, spec, store_.stages(c.id)), std::nullopt);
+      return;
+    } else if (last.name.rfind("verify", 0) == 0) {  // verify, verify_2, ...
       const int attempt = design_of(last.name).at("solution_rank").get<int>();
       const json surface = analysis_of("bb");
       const json solution = design_of(last.name).at("solution");
@@ -186,20 +243,14 @@ void Orchestrator::advance(const store::CampaignRecord& c) {
                                                    std::to_string(attempt + 1));
         next = plan_verify(spec, surface, attempt + 1);
       } else {
-        json result = {{"parameters", solution.at("parameters")},
-                       {"calibrated", solution.at("values")},
-                       {"verified", passed},
-                       {"verification", analysis},
-                       {"solution_rank", attempt},
-                       {"predicted", solution.at("predicted")},
-                       {"prediction_interval", {solution.at("pi_low"), solution.at("pi_high")}},
-                       {"provenance",
-                        {{"campaign_id", c.id}, {"campaign", spec.name}, {"rig", spec.rig}, {"preset", spec.preset},
-                         {"seed", spec.seed}, {"screened_factors", analysis_of("pb").at("selected")},
-                         {"surface_r2", surface.at("r2")}, {"target_aor_deg", spec.target.mean_deg},
-                         {"method", "Plackett-Burman -> steepest path -> Box-Behnken -> NLopt solve -> verification"}}}};
-        if (!passed) result["note"] = "no solution passed verification; this is the last one tried";
-        finish(c, "done", result, std::nullopt);
+        const Measurements m = campaign_measurements(c.id, spec);
+        if (can_validate(spec, m)) {  // on to the second test with the verified solution
+          const json aor = {{"mean", analysis.at("mean")}, {"sd", analysis.at("sd")}, {"n", analysis.at("n")}, {"values", analysis.at("values")}};
+          next = plan_ds(spec, {solution.at("parameters"), m, aor});
+          store_.create_stage(c.id, next.name, next.design.dump(), next.points);
+          return;
+        }
+        finish(c, "done", campaign_result(c, spec, store_.stages(c.id)), std::nullopt);
         return;
       }
     }

@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "service/campaign/measurements.hpp"
 #include "service/exec/executor.hpp"
 #include "store/campaign_store.hpp"
 
@@ -36,6 +37,7 @@ class Orchestrator {
   void dispatch();
   void collect();
   void advance(const store::CampaignRecord& campaign);
+  Measurements campaign_measurements(std::int64_t campaign_id, const CampaignSpec& spec);
   void finish(const store::CampaignRecord& campaign, const std::string& state, const nlohmann::json& result,
               const std::optional<std::string>& error);
 

@@ -73,4 +73,13 @@ StageAnalysis analyze_surface(const CampaignSpec& spec, const std::vector<store:
 StagePlan plan_verify(const CampaignSpec& spec, const nlohmann::json& surface_analysis, int attempt);
 StageAnalysis analyze_verify(const CampaignSpec& spec, const std::vector<store::RunRecord>& runs);
 
+/// The analysis of the stage called `name` (null if it did not run).
+nlohmann::json analysis_named(const std::vector<store::StageRecord>& stages, const std::string& name);
+
+/// The campaign's result document: the parameter set to use (the recalibrated one if the
+/// validation added an effect, else the verified or given one), the AoR verification, the
+/// validation report, and the provenance.
+nlohmann::json campaign_result(const store::CampaignRecord& campaign, const CampaignSpec& spec,
+                               const std::vector<store::StageRecord>& stages);
+
 }  // namespace soilcal::service
