@@ -129,7 +129,9 @@ TEST(HeapMeasureClumps, ConeOfClumpsMeasuresItsAngle) {
   EXPECT_NEAR(m.silhouette_deg, 35.0, 2.5);
 }
 
-// The quick preset with the paper's three shapes (a third each): runs, settles, measures.
+// The quick preset with the paper's three shapes (a third each): runs, settles, measures. The
+// slowest rig test (~75 s CPU): the cones' small spheres need a ~3x shorter step and there are
+// ~2.7 spheres per body. (A lower fill, 0.08 m, left a heap with no fittable sector.)
 TEST(AorRigShapes, QuickPresetWithAClumpMixGivesAFiniteAngle) {
   const AorSpec spec = aor_preset(Preset::quick, shape_mix_from_name("mix"));
   const AorResult r = run_aor(spec, pb_center(), 1);
