@@ -8,5 +8,6 @@ target_sources(soilcal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/aor_rig.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/presets.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/shear_rig.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/bonding.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/svg.cpp
 )

@@ -83,6 +83,8 @@ void ShearSpec::validate() const {
   if (!(record_interval_m > 0.0 && record_interval_m <= shear_displacement_m)) fail("record_interval_m", record_interval_m, "(0, shear_displacement_m]");
   if (!(residual_fraction > 0.0 && residual_fraction < 1.0)) fail("residual_fraction", residual_fraction, "(0, 1)");
   if (!(max_inertial_number > 0.0)) fail("max_inertial_number", max_inertial_number, "(0, inf)");
+  if (!(bond_length_scale < 0.0 || (bond_length_scale > 0.0 && bond_length_scale <= 100.0)))
+    fail("bond_length_scale", bond_length_scale, "(0, 100], or < 0 for mean radius / 1.5 mm");
 }
 
 MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma, const std::vector<double>& tau) {
@@ -151,6 +153,18 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
                             stressed_time_step_s(soil_material(params), contacts.soil_soil, spec.sizes.min_radius_m(), r_mean, sigma));
   ws.threads = spec.threads;
   ws.max_speed_m_s = spec.max_speed_m_s;
+  const double bond_scale = spec.bond_length_scale > 0.0 ? spec.bond_length_scale : bond_length_scale(r_mean);
+  res.bonds_enabled = params.bonds();
+  if (res.bonds_enabled) {
+    res.bond_disk_radius_m = soil_bond_properties(params, bond_scale).disk_radius_m;
+    // the engine's time-step check, before simulating (the smallest spheres are the critical pair)
+    if (auto why = check_soil_bonds(params, bond_scale, spec.sizes.min_radius_m(), *ws.time_step_s)) {
+      res.error = *why + " [at the shear step of " + format_number(sigma) + " Pa]";
+      res.time_step_s = *ws.time_step_s;
+      res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return res;
+    }
+  }
   World world(ws);
   const MaterialId soil = world.add_material(soil_material(params));
   const MaterialId steel = world.add_material(steel_65mn());
@@ -177,8 +191,14 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   res.time_step_s = world.time_step_s();
   const double dt = world.time_step_s();
 
+  auto count_broken = [&] {
+    res.bonds_broken = world.broken_bond_count();
+    res.bonds_broken_normal = world.bond_breakage().normal;
+    res.bonds_broken_shear = world.bond_breakage().shear;
+  };
   auto finish = [&](const std::string& why) -> ShearResult& {
     res.ok = false;
+    count_broken();
     res.error = why;
     res.sim_time_s = world.time_s();
     res.steps = world.steps();
@@ -236,6 +256,13 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
     res.warnings.push_back("normal stress not within " + format_number(100 * spec.consolidation_tolerance) + " % of the target after " +
                            format_number(spec.consolidation_max_time_s) + " s of consolidation");
 
+  // ---- bonding: once consolidated, just before shearing (header) ----
+  if (res.bonds_enabled) {
+    const BondingReport b = form_soil_bonds(world, params, soil, bond_scale);
+    if (!b.ok()) return finish(b.error);
+    res.bonds_formed = b.formed;
+  }
+
   // ---- shearing: the lower half moves along +x, the upper half is held ----
   for (WallId w : lower) world.set_wall_velocity(w, {spec.shear_speed_m_s, 0, 0});
   const auto shear_steps = static_cast<std::uint64_t>(std::llround(spec.shear_displacement_m / spec.shear_speed_m_s / dt));
@@ -264,6 +291,7 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
       p.lower_shear_stress_Pa = fxl_acc / static_cast<double>(acc_n) / area;
       p.normal_stress_Pa = fn_acc / static_cast<double>(acc_n) / area;
       p.plate_z_m = plate_z();
+      if (res.bonds_enabled) res.intact_bonds.push_back(world.intact_bond_count());
       fx_acc = fxl_acc = fn_acc = 0.0;
       acc_n = 0;
       sigma_sum += p.normal_stress_Pa;
@@ -286,6 +314,7 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   }
   res.residual_shear_Pa = n_resid ? resid / n_resid : 0.0;
   res.normal_stress_mean_Pa = res.curve.empty() ? 0.0 : sigma_sum / static_cast<double>(res.curve.size());
+  count_broken();
   res.ok = true;
   res.sim_time_s = world.time_s();
   res.steps = world.steps();

@@ -11,6 +11,18 @@
 /// I = gamma_dot d sqrt(rho / sigma) (GDR MiDi 2004), gamma_dot = v / h_band with the shear band
 /// h_band = min(specimen height, 10 mean diameters). I <= 1e-3 is the quasi-static regime; above
 /// it the result carries a warning (or, with `refuse_inertial_number_above`, the run is refused).
+///
+/// Bonds (SoilParameters::bonds_enabled = 1, core/rigs/bonding.hpp): formed once, when the
+/// consolidation is reached, just before shearing, between soil spheres only. Then they measure
+/// the shear, not the compaction: bonds formed in the loose fill would be stretched, sheared and
+/// partly broken by the consolidation (the plate moves by millimetres, more than the stretch at
+/// break of stiff bonds), so the strength would depend on the consolidation path, and the
+/// specimen's density under the servo would depend on the bonds. The paper's EDEM run formed them
+/// at 1.5 s, when the particles were generated and before the plate loaded (Sec. 3.4); with
+/// its soft Table 6 bonds (8 cm stretch at break) the loading hardly strained them, so forming
+/// them after consolidation is the same specimen for those bonds and the clean one for stiff
+/// bonds. A bond set the time step cannot carry is refused before simulating: the result has
+/// ok = false and the error names the stiffness (no clamping).
 
 #include <cstdint>
 #include <optional>
@@ -18,6 +30,7 @@
 #include <vector>
 
 #include "core/rigs/aor_rig.hpp"
+#include "core/rigs/bonding.hpp"
 #include "core/rigs/packing.hpp"
 #include "core/rigs/run_control.hpp"
 #include "core/rigs/soil_parameters.hpp"
@@ -53,6 +66,8 @@ struct ShearSpec {
   double residual_fraction = 0.25;     ///< residual = mean tau over the last part of the curve, (0, 1)
   double max_inertial_number = 1e-3;   ///< warn above
   bool refuse_inertial_number_above = false;  ///< refuse (throw) instead of warning
+  /// Bond disk radius scale (bonding.hpp); < 0: mean particle radius / 1.5 mm (the paper's R).
+  double bond_length_scale = -1.0;
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
@@ -79,6 +94,8 @@ struct ShearResult {
   double inertial_number = 0.0;
   std::vector<std::string> warnings;
   std::vector<ShearCurvePoint> curve;
+  /// Intact bonds at the end of each curve interval, one per curve point; empty without bonds.
+  std::vector<std::size_t> intact_bonds;
   double specimen_height_m = 0.0;      ///< after consolidation (plate height)
   double area_m2 = 0.0;                ///< nominal area used for the stresses
   std::size_t particles = 0;
@@ -87,6 +104,13 @@ struct ShearResult {
   std::uint64_t steps = 0;
   double time_step_s = 0.0;
   bool consolidated = false;           ///< stress within tolerance before the cap
+  // bonds (zero without): formed after consolidation, broken during shearing
+  bool bonds_enabled = false;          ///< params.bonds_enabled
+  std::size_t bonds_formed = 0;
+  std::size_t bonds_broken = 0;        ///< total = normal + shear
+  std::size_t bonds_broken_normal = 0; ///< sigma_max exceeded (tension + bending, paper Eq. 12)
+  std::size_t bonds_broken_shear = 0;  ///< tau_max exceeded (shear + twist, paper Eq. 13)
+  double bond_disk_radius_m = 0.0;     ///< as applied (scaled, bonding.hpp)
 };
 
 /// One direct shear test at `normal_stress_Pa`. Throws std::invalid_argument for bad input

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace soilcal::core {
 namespace {
@@ -16,11 +17,13 @@ std::string num(double v) {
 }
 
 std::string range_text(const ParameterInfo& i) {
+  if (i.is_switch) return "{" + num(i.min) + ", " + num(i.max) + "}";
   return std::string(i.min_open ? "(" : "[") + num(i.min) + ", " + num(i.max) + "]";
 }
 
 bool in_range(const ParameterInfo& i, double v) {
   if (!std::isfinite(v)) return false;
+  if (i.is_switch) return v == i.min || v == i.max;
   return (i.min_open ? v > i.min : v >= i.min) && v <= i.max;
 }
 
@@ -41,6 +44,7 @@ const std::vector<ParameterInfo>& parameter_table() {
       {"soil_steel_rolling_friction", "H", 0.0, 1.0, false, 0.1, 0.3, &P::soil_steel_rolling_friction},
       {"jkr_surface_energy_J_m2", "I", 0.0, 100.0, false, 0.1, 1.0, &P::jkr_surface_energy_J_m2},
       {"soil_steel_surface_energy_J_m2", "", 0.0, 100.0, false, 0, 0, &P::soil_steel_surface_energy_J_m2},
+      {"bonds_enabled", "", 0.0, 1.0, false, 0, 0, &P::bonds_enabled, true},
       {"bond_normal_stiffness_N_m3", "", 0.0, 1e15, false, 0, 0, &P::bond_normal_stiffness_N_m3},
       {"bond_shear_stiffness_N_m3", "", 0.0, 1e15, false, 0, 0, &P::bond_shear_stiffness_N_m3},
       {"bond_critical_normal_stress_Pa", "", 0.0, 1e12, false, 0, 0, &P::bond_critical_normal_stress_Pa},
@@ -64,6 +68,18 @@ void SoilParameters::validate() const {
       throw std::invalid_argument("parameter " + std::string(i.name) + " = " + num(v) +
                                   " is outside the allowed range " + range_text(i));
   }
+  if (!bonds()) return;
+  // the bond law divides by these (contact/bond.hpp); 0 is allowed only while bonds are off
+  const std::pair<const char*, double> positive[] = {
+      {"bond_normal_stiffness_N_m3", bond_normal_stiffness_N_m3},
+      {"bond_shear_stiffness_N_m3", bond_shear_stiffness_N_m3},
+      {"bond_critical_normal_stress_Pa", bond_critical_normal_stress_Pa},
+      {"bond_critical_shear_stress_Pa", bond_critical_shear_stress_Pa},
+      {"bond_disk_radius_m", bond_disk_radius_m}};
+  for (const auto& [name, v] : positive)
+    if (!(v > 0.0))
+      throw std::invalid_argument("parameter " + std::string(name) + " = " + num(v) +
+                                  " must be > 0 with bonds_enabled = 1 (0 is allowed only with bonds_enabled = 0)");
 }
 
 void set_parameter(SoilParameters& p, std::string_view name, double value) {

@@ -28,7 +28,13 @@ struct SoilParameters {
   double jkr_surface_energy_J_m2 = 0.33;      ///< I: soil-soil JKR surface energy gamma (paper Eq. 1)
   /// Soil-steel JKR surface energy; not a factor of the paper (EDEM default: none), 0 = no adhesion.
   double soil_steel_surface_energy_J_m2 = 0.0;
-  // Bonds (paper Eq. 11-13, Table 6): carried for the bonded model, not used by the rigs yet.
+  /// Contact model switch (a number so that it sits in the parameter table): 0 = Hertz-Mindlin
+  /// with JKR only (the paper's AoR calibration, default); 1 = Hertz-Mindlin with Bonding on top
+  /// of JKR (paper Sec. 3.5: the corrected DS model). Only 0 and 1 are allowed. The bond fields
+  /// below are used only when it is 1 (core/rigs/bonding.hpp; the direct shear rig bonds).
+  double bonds_enabled = 0.0;
+  // Bonds (paper Eq. 11-13, Table 6 values), paper-preset (R = 1.5 mm) units; a coarse preset
+  // scales R_b (bonding.hpp).
   double bond_normal_stiffness_N_m3 = 1e5;        ///< S_n per unit area
   double bond_shear_stiffness_N_m3 = 1e5;         ///< S_tau per unit area
   double bond_critical_normal_stress_Pa = 8e3;    ///< sigma_max
@@ -36,7 +42,10 @@ struct SoilParameters {
   double bond_disk_radius_m = 0.005;              ///< R_b
   double bond_contact_radius_factor = 1.1;        ///< bonding reach / particle radius
 
-  /// Throws std::invalid_argument naming the first field outside its allowed range.
+  /// True when `bonds_enabled` is 1.
+  [[nodiscard]] bool bonds() const { return bonds_enabled == 1.0; }
+  /// Throws std::invalid_argument naming the first field outside its allowed range; with bonds
+  /// enabled also a bond stiffness, critical stress or disk radius that is not > 0.
   void validate() const;
 };
 
@@ -51,6 +60,7 @@ struct ParameterInfo {
   double pb_low = 0.0;            ///< PB -1 level (factors only)
   double pb_high = 0.0;           ///< PB +1 level (factors only)
   double SoilParameters::*field = nullptr;
+  bool is_switch = false;         ///< only min and max themselves are allowed (bonds_enabled)
 };
 
 /// All parameters, in the order of SoilParameters.

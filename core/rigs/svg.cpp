@@ -146,7 +146,18 @@ std::string shear_svg(const ShearSeriesResult& r) {
     o << "<polyline fill='none' stroke='" << kColors[k % 8] << "' stroke-width='1.5' points='";
     for (const ShearCurvePoint& c : p.curve) o << f1(curve.px(c.displacement_m * 1e3)) << "," << f1(curve.py(c.shear_stress_Pa / 1e3)) << " ";
     o << "'/>\n<text x='" << curve.x0 + 8 << "' y='" << curve.y0 + 14 + 13 * static_cast<double>(k) << "' font-size='11' fill='"
-      << kColors[k % 8] << "'>" << f1(p.normal_stress_target_Pa / 1e3) << " kPa</text>\n";
+      << kColors[k % 8] << "'>" << f1(p.normal_stress_target_Pa / 1e3) << " kPa";
+    if (p.bonds_formed > 0) o << " (bonds: " << p.bonds_formed << " formed, " << p.bonds_broken << " broken)";
+    o << "</text>\n";
+    // broken bonds over displacement: dashed, scaled so that all bonds broken = the top of the axis
+    if (p.bonds_formed > 0) {
+      o << "<polyline fill='none' stroke='" << kColors[k % 8] << "' stroke-width='1' stroke-dasharray='4,3' points='";
+      for (std::size_t i = 0; i < p.curve.size() && i < p.intact_bonds.size(); ++i) {
+        const double broken = static_cast<double>(p.bonds_formed - std::min(p.bonds_formed, p.intact_bonds[i]));
+        o << f1(curve.px(p.curve[i].displacement_m * 1e3)) << "," << f1(curve.py(tmax * broken / static_cast<double>(p.bonds_formed))) << " ";
+      }
+      o << "'/>\n";
+    }
   }
   const double top = std::max(tmax, smax * 0.8);
   const Panel ts{500, 40, 360, 280, 0, smax * 1.1, 0, top};
@@ -167,6 +178,10 @@ std::string shear_svg(const ShearSeriesResult& r) {
     line(r.peak_fit, "#d62728");
     line(r.residual_fit, "#1f77b4");
   }
+  bool bonded = false;
+  for (const ShearResult& p : r.points) bonded = bonded || p.bonds_formed > 0;
+  if (bonded)
+    o << "<text x='70' y='" << curve.y0 + curve.h + 48 << "' font-size='11'>dashed: broken bonds, fraction of those formed (top = all)</text>\n";
   o << "<text x='510' y='58' font-size='11' fill='#d62728'>peak (circles)</text>\n<text x='510' y='72' font-size='11' fill='#1f77b4'>residual (squares)</text>\n";
   o << "</svg>\n";
   return o.str();

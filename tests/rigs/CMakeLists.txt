@@ -8,5 +8,6 @@ soilcal_test(rigs_tests
   aor_effects_test.cpp
   svg_test.cpp
   shear_rig_test.cpp
+  bonding_test.cpp
 )
 target_link_libraries(rigs_tests PRIVATE soilcal_core nlohmann_json::nlohmann_json)

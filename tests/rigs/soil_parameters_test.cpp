@@ -86,6 +86,43 @@ TEST(SoilParameters, ErrorsNameTheFieldAndTheRange) {
   EXPECT_DOUBLE_EQ(p.soil_soil_static_friction, 0.45);
 }
 
+// bonds_enabled: a 0/1 switch in the parameter table (the service fills parameter sets from it)
+TEST(SoilParameters, BondsSwitch) {
+  SoilParameters p;
+  EXPECT_EQ(p.bonds_enabled, 0.0);  // JKR only, as the paper's AoR calibration
+  EXPECT_FALSE(p.bonds());
+  const auto info = find_parameter("bonds_enabled");
+  ASSERT_TRUE(info);
+  EXPECT_TRUE(info->is_switch);
+  EXPECT_EQ(info->min, 0.0);
+  EXPECT_EQ(info->max, 1.0);
+  bool listed = false;
+  for (const ParameterInfo& i : parameter_table()) listed = listed || i.name == "bonds_enabled";
+  EXPECT_TRUE(listed);
+  set_parameter(p, "bonds_enabled", 1.0);
+  EXPECT_TRUE(p.bonds());
+  EXPECT_NO_THROW(p.validate());  // Table 6 bond values are all > 0
+  const std::string m1 = message_of([&] { set_parameter(p, "bonds_enabled", 0.5); });
+  EXPECT_NE(m1.find("bonds_enabled = 0.5"), std::string::npos) << m1;
+  EXPECT_NE(m1.find("{0, 1}"), std::string::npos) << m1;
+  EXPECT_EQ(p.bonds_enabled, 1.0);  // unchanged by the refused set
+  p.bonds_enabled = 2.0;
+  const std::string m2 = message_of([&] { p.validate(); });
+  EXPECT_NE(m2.find("bonds_enabled = 2"), std::string::npos) << m2;
+  // a zero bond stiffness is fine while bonds are off, an error naming the field once they are on
+  p = SoilParameters{};
+  p.bond_shear_stiffness_N_m3 = 0.0;
+  EXPECT_NO_THROW(p.validate());
+  p.bonds_enabled = 1.0;
+  const std::string m3 = message_of([&] { p.validate(); });
+  EXPECT_NE(m3.find("bond_shear_stiffness_N_m3 = 0"), std::string::npos) << m3;
+  EXPECT_NE(m3.find("bonds_enabled = 1"), std::string::npos) << m3;
+  p = SoilParameters{};
+  p.bonds_enabled = 1.0;
+  p.bond_critical_normal_stress_Pa = 0.0;
+  EXPECT_NE(message_of([&] { p.validate(); }).find("bond_critical_normal_stress_Pa"), std::string::npos);
+}
+
 TEST(SoilParameters, EngineMaterials) {
   SoilParameters p;
   const Material soil = soil_material(p);
