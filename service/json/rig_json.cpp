@@ -30,6 +30,12 @@ json optional_list(const std::vector<std::optional<double>>& v) {
   return a;
 }
 double round_to(double v, double unit) { return std::round(v / unit) * unit; }
+// bonds of one direct shear test (core/rigs/bonding.hpp): formed after consolidation, broken while shearing
+json bond_json(const core::ShearResult& r) {
+  return {{"enabled", r.bonds_enabled},           {"formed", r.bonds_formed},
+          {"broken", r.bonds_broken},             {"broken_normal", r.bonds_broken_normal},
+          {"broken_shear", r.bonds_broken_shear}, {"disk_radius_mm", 1e3 * r.bond_disk_radius_m}};
+}
 }  // namespace
 
 json to_json(const core::AorResult& r, bool heap_points) {
@@ -68,7 +74,8 @@ json to_json(const core::ShearResult& r, bool curve) {
          {"residual_shear_kPa", r.residual_shear_Pa / 1e3}, {"peak_displacement_mm", 1e3 * r.peak_displacement_m},
          {"inertial_number", r.inertial_number}, {"warnings", r.warnings}, {"particles", r.particles},
          {"consolidated", r.consolidated}, {"specimen_height_mm", 1e3 * r.specimen_height_m},
-         {"sim_time_s", r.sim_time_s}, {"wall_s", r.wall_s}, {"steps", r.steps}, {"seed", r.seed}};
+         {"sim_time_s", r.sim_time_s}, {"wall_s", r.wall_s}, {"steps", r.steps}, {"seed", r.seed},
+         {"bonds", bond_json(r)}};
   if (!r.ok) j["error"] = r.error;
   if (curve) {
     json d = json::array(), tau = json::array();
@@ -77,6 +84,7 @@ json to_json(const core::ShearResult& r, bool curve) {
       tau.push_back(std::round(10.0 * c.shear_stress_Pa / 1e3) / 10.0);  // kPa, 0.1 kPa
     }
     j["curve"] = {{"displacement_mm", d}, {"shear_kPa", tau}};
+    if (r.bonds_enabled) j["curve"]["intact_bonds"] = r.intact_bonds;  // one per curve point
   }
   return j;
 }
@@ -87,7 +95,8 @@ json to_json(const core::ShearSeriesResult& r) {
     points.push_back({{"normal_stress_kPa", p.normal_stress_target_Pa / 1e3}, {"normal_stress_measured_kPa", p.normal_stress_mean_Pa / 1e3},
                       {"peak_shear_kPa", p.peak_shear_Pa / 1e3}, {"residual_shear_kPa", p.residual_shear_Pa / 1e3},
                       {"peak_displacement_mm", 1e3 * p.peak_displacement_m}, {"inertial_number", p.inertial_number},
-                      {"warnings", p.warnings}, {"particles", p.particles}, {"ok", p.ok}, {"error", p.error}});
+                      {"warnings", p.warnings}, {"particles", p.particles}, {"ok", p.ok}, {"error", p.error},
+                      {"bonds", bond_json(p)}});
   json j{{"ok", r.ok},
          {"points", points},
          {"cohesion_kPa", r.peak_fit.cohesion_Pa / 1e3},
