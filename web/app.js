@@ -112,14 +112,28 @@ async function refreshDetail() {
   const heapRun = state.pinnedRun || lastDone?.run_id;
   if (heapRun && heapRun !== state.heapRun) {
     state.heapRun = heapRun;
-    drawHeap(await api(`/api/campaigns/${id}/runs/${heapRun}`));
+    const run = await api(`/api/campaigns/${id}/runs/${heapRun}`);
+    if (run.result?.curve) drawShearCurve(run); else drawHeap(run);
+  }
+  const validating = c.stages.some((s) => s.name === "ds" && s.state !== "planned" && s.state !== "running");
+  $("#validation").hidden = !validating;
+  if (validating) {
+    const key = c.stages.map((s) => `${s.name}:${s.state}`).join(",");
+    if (state.drawn.report !== key) {
+      drawValidation(await api(`/api/campaigns/${id}/report`));
+      state.drawn.report = key;
+    }
   }
   if (c.state === "done") {
     const p = await api(`/api/campaigns/${id}/parameters`);
     const v = p.verification;
-    $("#result").innerHTML = `<p class="${p.verified ? "ok" : "bad"}">Verification ${p.verified ? "passed" : "failed"}:
+    const verification = v ? `<p class="${p.verified ? "ok" : "bad"}">Verification ${p.verified ? "passed" : "failed"}:
       ${v.mean.toFixed(2)} &plusmn; ${v.sd.toFixed(2)} deg against ${v.target_mean} &plusmn; ${v.target_sd}
-      (Welch p = ${v.p.toFixed(3)}). <a href="/api/campaigns/${id}/parameters">parameters JSON</a></p>
+      (Welch p = ${v.p.toFixed(3)}).</p>` : "<p>Given parameter set (no AoR calibration).</p>";
+    const added = p.added_effect ? `<p class="ok">Added effect: <b>${escape(p.added_effect.name)}</b>,
+      ${escape(p.added_effect.parameter)} = ${Number(p.added_effect.value).toPrecision(4)}</p>` : "";
+    $("#result").innerHTML = `${verification}${added}<p><a href="/api/campaigns/${id}/parameters">parameters JSON</a>
+      ${p.validation ? ` · <a href="/api/campaigns/${id}/report">validation report JSON</a>` : ""}</p>
       <pre>${escape(JSON.stringify(p.calibrated, null, 2))}</pre>`;
   } else if (c.state === "failed") {
     $("#result").innerHTML = `<p class="bad">${escape(c.error || "failed")}</p>`;
@@ -198,6 +212,56 @@ function drawHeap(run) {
   plot("plot-heap", [{ x: pts.map((p) => p[0]), y: pts.map((p) => p[2]), mode: "markers",
     marker: { size: pts.map((p) => Math.max(2, p[3] * 1.6)), color: pts.map((p) => p[1]), colorscale: "Earth", line: { width: 0 } } }],
     layout(`${pts.length} particles`, "x (mm)", "z (mm)", { yaxis: { title: { text: "z (mm)" }, scaleanchor: "x" } }));
+}
+
+// ---- direct shear validation ----
+function drawValidation(r) {
+  const b = r.before.direct_shear, a = r.after?.direct_shear;
+  const fmt = (x, d = 2) => Number(x).toFixed(d);
+  $("#validation-summary").innerHTML = `<table class="summary"><thead><tr><th></th><th>DS RMSE (kPa)</th><th>max rel. error</th>
+      <th>c (kPa) sim / meas</th><th>&phi; (deg) sim / meas</th><th>AoR (deg)</th></tr></thead><tbody>
+    <tr><td>before</td><td>${fmt(b.rmse_kPa)}</td><td>${fmt(100 * b.max_relative_error, 1)}%</td>
+      <td>${fmt(b.cohesion_kPa, 1)} / ${fmt(b.measured_cohesion_kPa, 1)}</td><td>${fmt(b.friction_angle_deg, 1)} / ${fmt(b.measured_friction_angle_deg, 1)}</td>
+      <td>${fmt(r.before.angle_of_repose.mean_deg)}</td></tr>
+    ${a ? `<tr><td>after</td><td>${fmt(a.rmse_kPa)}</td><td>${fmt(100 * a.max_relative_error, 1)}%</td>
+      <td>${fmt(a.cohesion_kPa, 1)} / ${fmt(a.measured_cohesion_kPa, 1)}</td><td>${fmt(a.friction_angle_deg, 1)} / ${fmt(a.measured_friction_angle_deg, 1)}</td>
+      <td>${fmt(r.after.angle_of_repose.mean_deg)} ${r.after.angle_of_repose.within_measured_sd ? "(within sd)" : "(outside sd)"}</td></tr>` : ""}
+    </tbody></table>
+    <p class="${r.residual_significant ? "bad" : "ok"}">${r.residual_significant ? "Significant residual" : "No significant residual"}
+      (joint p = ${Number(b.joint_p).toPrecision(3)})${r.attribution ? ": " + escape(r.attribution.reason) : ""}.</p>`;
+  const m = r.measured.direct_shear_points;
+  const line = (env, name, color) => {
+    const xs = [0, Math.max(...r.measured.levels_kPa) * 1.05];
+    return { x: xs, y: xs.map((x) => env.cohesion_kPa + env.tan_phi * x), mode: "lines", line: { color, dash: "dot" }, name: `${name} Mohr-Coulomb` };
+  };
+  const traces = [
+    { x: m.map((p) => p[0]), y: m.map((p) => p[1]), mode: "markers", marker: { color: "#000", symbol: "x", size: 9 }, name: "measured" },
+    line(r.before.envelope_comparison.measured_envelope, "measured", "#000"),
+    { x: r.before.simulated_points.map((p) => p[0]), y: r.before.simulated_points.map((p) => p[1]), mode: "markers", marker: { color: "#b00020", size: 8 }, name: "simulated before" },
+    line(r.before.envelope_comparison.simulated_envelope, "before", "#b00020")];
+  if (r.after) traces.push(
+    { x: r.after.simulated_points.map((p) => p[0]), y: r.after.simulated_points.map((p) => p[1]), mode: "markers", marker: { color: "#2d7d46", size: 8 }, name: "simulated after" },
+    line(r.after.envelope_comparison.simulated_envelope, "after", "#2d7d46"));
+  plot("plot-envelope", traces, layout("τ against σ", "normal stress (kPa)", "shear strength (kPa)", { showlegend: true, legend: { orientation: "h", y: -0.3 } }));
+  const bars = (cmp, name, color) => ({ type: "bar", name, marker: { color }, x: cmp.levels.map((l) => `${l.normal_stress_kPa} kPa`),
+    y: cmp.levels.map((l) => l.residual_kPa), error_y: { array: cmp.levels.map((l) => l.standard_error_kPa) } });
+  plot("plot-residual", [bars(b, "before", "#b00020"), ...(a ? [bars(a, "after", "#2d7d46")] : [])],
+    layout(`RMSE ${fmt(b.rmse_kPa)}${a ? " → " + fmt(a.rmse_kPa) : ""} kPa`, "", "measured − simulated (kPa)", { showlegend: true, barmode: "group" }));
+  if (r.attribution) {
+    const cs = r.attribution.candidates;
+    plot("plot-evidence", [{ type: "bar", x: cs.map((k) => k.name), y: cs.map((k) => Math.max(0, k.explained_fraction)),
+      marker: { color: cs.map((k) => (k.name === r.attribution.chosen ? "#2d7d46" : "#9aa5b1")) },
+      hovertext: cs.map((k) => `${k.parameter} = ${Number(k.value).toPrecision(3)}, AoR ${fmt(k.aor_predicted_deg)}°${k.aor_within_sd ? "" : " (AoR limit!)"}`) }],
+      layout(`chosen: ${r.attribution.chosen ?? "none"}`, "", "fraction of residual explained", { yaxis: { range: [0, 1], title: { text: "fraction explained" } } }));
+  }
+}
+
+function drawShearCurve(run) {
+  const c = run.result.curve;
+  $("#shear-caption").textContent = `Direct shear run ${run.run_id} (${run.stage}) at ${run.result.normal_stress_kPa} kPa: peak ${run.result.peak_shear_kPa.toFixed(1)} kPa` +
+    (run.result.bonds_formed ? `, bonds ${run.result.bonds_formed} formed / ${run.result.bonds_broken} broken` : "");
+  plot("plot-shear-curve", [{ x: c.displacement_mm, y: c.shear_kPa, mode: "lines", line: { color: "#2a5d9f" } }],
+    layout(`peak ${run.result.peak_shear_kPa.toFixed(1)} kPa`, "displacement (mm)", "shear stress (kPa)"));
 }
 
 function escape(s) {

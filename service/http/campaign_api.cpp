@@ -2,6 +2,8 @@
 
 #include "service/campaign/campaign_spec.hpp"
 #include "service/campaign/measurements.hpp"
+#include "service/pipeline/stage_plan.hpp"
+#include "service/pipeline/validation_stage.hpp"
 #include "service/pipeline/progress.hpp"
 #include "store/schema.hpp"
 
@@ -158,6 +160,22 @@ ApiResponse CampaignApi::get_parameters(const ApiRequest& req) {
   return {200, json::parse(*c.result_json), {}};
 }
 
+ApiResponse CampaignApi::get_report(const ApiRequest& req) {
+  std::lock_guard lock(mutex_);
+  const auto c = campaign_or_404(req);
+  const auto stages = store_.stages(c.id);
+  const json report = validation_report(analysis_named(stages, "ds"), analysis_named(stages, "effects"),
+                                        analysis_named(stages, "recal"), analysis_named(stages, "confirm"));
+  if (report.is_null())
+    throw ApiError(409, "not_ready", "campaign " + std::to_string(c.id) + " has no direct shear validation yet (state: " +
+                                         c.state + (c.current_stage ? ", stage: " + *c.current_stage : std::string()) + ")");
+  json out = report;
+  out["campaign_id"] = c.id;
+  out["state"] = c.state;
+  out["complete"] = c.state == "done";
+  return {200, out, {}};
+}
+
 ApiResponse CampaignApi::get_run(const ApiRequest& req) {
   std::lock_guard lock(mutex_);
   const auto c = campaign_or_404(req);
@@ -184,7 +202,18 @@ ApiResponse CampaignApi::post_measurements(const ApiRequest& req) {
   std::lock_guard lock(mutex_);
   const auto c = campaign_or_404(req);
   for (const auto& [test, data] : normalised.items()) store_.add_measurement(c.id, test, data.dump());
-  ApiResponse r{201, {{"campaign_id", c.id}, {"measurements", normalised}}, {}};
+  // A finished campaign that had nothing to validate against goes on to the validation now.
+  bool validating = false;
+  if (c.state == "done" && !store_.stage(c.id, "ds")) {
+    const auto spec = std::get<CampaignSpec>(parse_campaign_spec(json::parse(c.spec_json)));
+    if (can_validate(spec, measurements_from_documents(store_.measurements(c.id)))) {
+      store_.set_campaign_state(c.id, "running", c.current_stage);
+      store_.add_event(c.id, "validation", "direct shear measurements arrived: validating the parameters on them");
+      validating = true;
+    }
+  }
+  if (validating) wake_();
+  ApiResponse r{201, {{"campaign_id", c.id}, {"measurements", normalised}, {"validation_started", validating}}, {}};
   r.headers["Location"] = "/api/campaigns/" + std::to_string(c.id) + "/measurements";
   return r;
 }

@@ -22,6 +22,7 @@ class CampaignApi {
   ApiResponse get_stage(const ApiRequest&);
   ApiResponse get_parameters(const ApiRequest&);
   ApiResponse get_run(const ApiRequest&);
+  ApiResponse get_report(const ApiRequest&);
   ApiResponse post_measurements(const ApiRequest&);
   ApiResponse get_measurements(const ApiRequest&);
   ApiResponse cancel_campaign(const ApiRequest&);

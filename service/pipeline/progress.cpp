@@ -12,6 +12,15 @@ int estimated_runs(const CampaignSpec& spec, const std::string& stage) {
     const int edges = k == 2 ? 8 : k == 3 ? 12 : k == 4 ? 24 : k == 5 ? 40 : k == 6 ? 48 : 56;
     return (edges + spec.bb.center_points) * spec.bb.replicates;
   }
+  // Validation stages: the measured normal stresses are counted when the spec carries them (4 otherwise).
+  int levels = 4;
+  if (spec.measurements.is_object() && spec.measurements.contains("direct_shear"))
+    levels = static_cast<int>(spec.measurements["direct_shear"].size());
+  const int candidates = static_cast<int>(spec.validate.candidates.size());
+  if (stage == "ds") return levels * spec.validate.replicates + (spec.calibrated.empty() ? 0 : spec.validate.aor_replicates);
+  if (stage == "effects") return (1 + 2 * candidates) * (levels + 1);
+  if (stage == "recal") return 3 * (levels + 1);
+  if (stage == "confirm") return levels * spec.validate.confirm_replicates + spec.validate.aor_replicates;
   return spec.verify.replicates;  // verify
 }
 
@@ -29,7 +38,12 @@ CampaignProgress campaign_progress(const CampaignSpec& spec, const store::Campai
                         {"fraction", n.total() ? static_cast<double>(done) / n.total() : 1.0}});
   }
   int to_come = 0;
-  const std::vector<std::string> plan{"pb", "sa", "bb", "verify"};
+  // The stages still to come as far as they are known: effects, recal and confirm run only when
+  // the residual is significant and explained, so they appear once the ds stage says so.
+  std::vector<std::string> plan;
+  if (spec.calibrated.empty()) plan = {"pb", "sa", "bb", "verify"};
+  const bool shear_given = spec.measurements.is_object() && spec.measurements.contains("direct_shear");
+  if (spec.validate.enabled && (shear_given || !spec.calibrated.empty())) plan.push_back("ds");
   const bool terminal = c.state == "done" || c.state == "failed" || c.state == "cancelled";
   if (!terminal)
     for (const auto& name : plan)

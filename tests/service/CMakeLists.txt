@@ -21,3 +21,10 @@ soilcal_test(run_cli_tests run_cli_test.cpp)
 target_link_libraries(run_cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(run_cli_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
 add_dependencies(run_cli_tests soilcal)
+
+# Long: the validation loop through the service on synthetic data with a hidden effect (issue 6).
+add_executable(hidden_effect_tests hidden_effect_test.cpp)
+target_link_libraries(hidden_effect_tests PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(hidden_effect_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
+add_dependencies(hidden_effect_tests soilcal)
+gtest_discover_tests(hidden_effect_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 2400)

@@ -70,5 +70,31 @@ TEST(CampaignSpec, EveryProblemIsReportedWithItsFieldAndRange) {
   EXPECT_TRUE(has_error(errors_of({{"fixed", {{"soil_soil_static_friction", 0.5}}}}), "fixed.soil_soil_static_friction", "also a factor"));
 }
 
+TEST(CampaignSpec, ValidationFieldsAreCheckedAndNamed) {
+  const auto e = errors_of(json::parse(R"({
+    "calibrated_parameters": {"soil_soil_static_friction": -1.0, "warp": 1},
+    "measurements": {"direct_shear": [{"normal_stress_kPa": -5, "shear_strength_kPa": [10]}]},
+    "plan": {"validate": {"candidates": ["bonds", "magic"], "replicates": 0, "alpha": 0.9, "colour": 1}}
+  })"));
+  EXPECT_TRUE(has_error(e, "calibrated_parameters.soil_soil_static_friction", "[0, ")) << e.size();
+  EXPECT_TRUE(has_error(e, "calibrated_parameters.warp", "unknown parameter"));
+  EXPECT_TRUE(has_error(e, "measurements.direct_shear[0].normal_stress_kPa", ""));
+  EXPECT_TRUE(has_error(e, "plan.validate.candidates", "bonds, surface_energy, sliding_friction"));
+  EXPECT_TRUE(has_error(e, "plan.validate.replicates", "[1, 10]"));
+  EXPECT_TRUE(has_error(e, "plan.validate.alpha", "[0.0001, 0.5]"));
+  EXPECT_TRUE(has_error(e, "plan.validate.colour", "unknown field"));
+
+  const auto ok = parse_campaign_spec(json::parse(R"({
+    "calibrated_parameters": {"soil_soil_static_friction": 0.6},
+    "measurements": {"direct_shear": [{"normal_stress_kPa": 50, "shear_strength_kPa": [30, 32]},
+                                      {"normal_stress_kPa": 100, "shear_strength_kPa": [55, 57]}]},
+    "plan": {"validate": {"candidates": ["sliding_friction", "bonds"]}}})"));
+  ASSERT_TRUE(std::holds_alternative<CampaignSpec>(ok));
+  const CampaignSpec& spec = std::get<CampaignSpec>(ok);
+  EXPECT_EQ(spec.calibrated.at("soil_soil_static_friction"), 0.6);
+  EXPECT_EQ(spec.validate.candidates, (std::vector<std::string>{"sliding_friction", "bonds"}));
+  EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(spec)))), to_json(spec));
+}
+
 }  // namespace
 }  // namespace soilcal::service

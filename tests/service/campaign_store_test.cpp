@@ -56,5 +56,30 @@ TEST(CampaignStore, RunLifecycleRecordsEachResultOnce) {
   EXPECT_TRUE(s.runs_of_campaign(id).empty());  // cascaded
 }
 
+TEST(CampaignStore, IdenticalRunIsFoundAcrossCampaignsOnlyForTheSameParametersTestAndSeed) {
+  Database db = open_store(fresh("twin"));
+  CampaignStore s(db);
+  const std::string test = R"({"normal_stress_kPa":100.0,"preset":"quick","rig":"shear"})";
+  const auto a = s.create_campaign("a", "{}"), b = s.create_campaign("b", "{}");
+  s.set_campaign_state(a, "running", std::nullopt);
+  s.set_campaign_state(b, "running", std::nullopt);
+  s.create_stage(a, "ds", "{}", {{"{}", R"({"mu":0.5})", {7}, test}});
+  s.create_stage(b, "ds", "{}", {{"{}", R"({"mu":0.5})", {7, 8}, test}, {"{}", R"({"mu":0.6})", {7}, test},
+                                 {"{}", R"({"mu":0.5})", {7}, "{}"}});
+  const auto runs_a = s.runs_of_campaign(a), runs_b = s.runs_of_campaign(b);
+  ASSERT_EQ(runs_b.size(), 4u);
+  EXPECT_FALSE(s.identical_run(runs_b[0]));  // the twin in campaign a is still queued
+  ASSERT_TRUE(s.start_run(runs_a[0].id));
+  ASSERT_EQ(s.identical_run(runs_b[0])->status, "running");
+  ASSERT_TRUE(s.finish_run(runs_a[0].id, 51.5, R"({"peak_shear_kPa":51.5})", 9.0));
+  const auto twin = s.identical_run(runs_b[0]);
+  ASSERT_TRUE(twin);
+  EXPECT_EQ(twin->id, runs_a[0].id);
+  EXPECT_EQ(*twin->response, 51.5);
+  EXPECT_FALSE(s.identical_run(runs_b[1]));  // another seed
+  EXPECT_FALSE(s.identical_run(runs_b[2]));  // other parameters
+  EXPECT_FALSE(s.identical_run(runs_b[3]));  // the campaign's own test ('{}'): never cached
+}
+
 }  // namespace
 }  // namespace soilcal::store

@@ -2,59 +2,18 @@
 // same database, and check the campaign finishes with every run recorded once: runs finished
 // before the kill are never run again, runs in flight are run again.
 #include <gtest/gtest.h>
-#include <httplib.h>
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <signal.h>
-#include <sys/socket.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <map>
-#include <nlohmann/json.hpp>
-#include <thread>
+
+#include "service_process.hpp"
 
 namespace {
 using nlohmann::json;
 using namespace std::chrono_literals;
-
-// A free loopback port: bind a plain socket to port 0, read the port, close it. (An httplib
-// server bound and then stopped keeps its socket listening, with SO_REUSEPORT, and the kernel
-// then hands some connections to that socket, which nobody accepts.)
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  socklen_t len = sizeof addr;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0)
-    throw std::runtime_error("no free port");
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
-pid_t start_server(const std::string& db, int port) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string p = std::to_string(port);
-    execl(SOILCAL_BINARY, SOILCAL_BINARY, "serve", "--port", p.c_str(), "--db", db.c_str(), "--workers", "2",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
-}
-
-json get(httplib::Client& c, const std::string& path) {
-  for (int i = 0; i < 200; ++i) {  // the server may still be starting
-    if (auto r = c.Get(path.c_str()); r && r->status == 200) return json::parse(r->body);
-    std::this_thread::sleep_for(50ms);
-  }
-  throw std::runtime_error("GET " + path + " failed");
-}
+using soilcal::testing::free_port;
+using soilcal::testing::get;
+using soilcal::testing::start_server;
 
 // Three factors, the smallest designs: 8 + 3 + (9 or 13) + 2 runs.
 const char* kCampaign = R"({"name": "restart", "seed": 5,
