@@ -58,8 +58,13 @@ struct ShearSpec {
   double consolidation_min_time_s = 0.05;
   double consolidation_max_time_s = 0.6;
   double consolidation_tolerance = 0.03;  ///< |sigma - target| / target to accept, (0, 1)
-  double servo_max_speed_m_s = 0.05;   ///< top plate speed limit under servo control
-  double approach_speed_m_s = 0.2;     ///< plate speed down to the settled fill before the servo
+  /// Top plate speed limit under servo control. Most of the consolidation is the plate crossing
+  /// the loose fill (~30 % of the height) at this speed; 0.1 m/s (was 0.05) halves that part and
+  /// leaves the consolidated height within 0.5 % (quick preset, 100 kPa: 22.88 vs 22.95 mm).
+  double servo_max_speed_m_s = 0.1;
+  /// Plate speed down to the settled fill before the servo; it stops 0.2 r_max above the highest
+  /// particle, so this touches nothing (2 m/s, was 0.2: saves ~0.075 s of simulated time).
+  double approach_speed_m_s = 2.0;
   double shear_speed_m_s = 0.01;       ///< lower half speed (physical: 0.002)
   double shear_displacement_m = 0.006; ///< total displacement (~10 % of the diameter)
   double record_interval_m = 1e-4;     ///< curve sampling in displacement (each point: mean over it)

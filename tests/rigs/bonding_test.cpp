@@ -114,3 +114,44 @@ TEST(Bonding, FormsSoilBondsOnlyWithinTheContactRadius) {
 
 }  // namespace
 }  // namespace soilcal::core
+
+namespace soilcal::core {
+namespace {
+
+// The DS rig with bonds on the quick preset (100 kPa, 3 mm of shear, seed 1). Bonds off gives
+// exactly the unbonded run whatever the bond fields say; bonds at sigma_max = tau_max = 2e4 Pa,
+// S_n = S_t = 5e6 N/m^3 (5e7 is refused by the time step on this preset) form after
+// consolidation, some break while shearing, and the peak rises by far more than the seed scatter
+// (quick preset, Table 6, 100 kPa, seeds 1 / 2: see shear_rig_test.cpp, |d tau_peak| < 6 kPa).
+TEST(ShearRigBonds, BondsFormBreakAndRaiseThePeak) {
+  ShearSpec spec = shear_preset(Preset::quick);
+  spec.shear_displacement_m = 0.003;
+  const ShearResult plain = run_shear(spec, SoilParameters{}, 100e3, 1);
+  ASSERT_TRUE(plain.ok) << plain.error;
+  SoilParameters off = bonded(2e4, 5e6);
+  off.bonds_enabled = 0.0;
+  const ShearResult off_r = run_shear(spec, off, 100e3, 1);
+  ASSERT_TRUE(off_r.ok) << off_r.error;
+  EXPECT_EQ(off_r.peak_shear_Pa, plain.peak_shear_Pa);  // bitwise: the bond fields are not used
+  EXPECT_EQ(off_r.steps, plain.steps);
+  EXPECT_EQ(off_r.bonds_formed, 0u);
+  EXPECT_FALSE(off_r.bonds_enabled);
+  EXPECT_TRUE(off_r.intact_bonds.empty());
+
+  const ShearResult b = run_shear(spec, bonded(2e4, 5e6), 100e3, 1);
+  ASSERT_TRUE(b.ok) << b.error;
+  EXPECT_TRUE(b.bonds_enabled);
+  EXPECT_GT(b.bonds_formed, 2 * b.particles);  // ~2.4 bonds per sphere (coordination ~5)
+  EXPECT_GT(b.bonds_broken, 0u);               // the DS rig shows bonds breaking
+  EXPECT_EQ(b.bonds_broken, b.bonds_broken_normal + b.bonds_broken_shear);
+  EXPECT_LT(b.bonds_broken, b.bonds_formed);
+  EXPECT_NEAR(b.bond_disk_radius_m, 5e-3 * 2.0 / 1.5, 1e-12);
+  ASSERT_EQ(b.intact_bonds.size(), b.curve.size());
+  for (std::size_t i = 1; i < b.intact_bonds.size(); ++i) EXPECT_LE(b.intact_bonds[i], b.intact_bonds[i - 1]);
+  EXPECT_EQ(b.intact_bonds.back(), b.bonds_formed - b.bonds_broken);
+  EXPECT_GT(b.peak_shear_Pa, plain.peak_shear_Pa + 20e3) << plain.peak_shear_Pa << " -> " << b.peak_shear_Pa;
+  EXPECT_NEAR(b.specimen_height_m, plain.specimen_height_m, 1e-12);  // same consolidation: bonds form after it
+}
+
+}  // namespace
+}  // namespace soilcal::core

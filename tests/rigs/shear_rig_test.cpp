@@ -1,14 +1,21 @@
-// The direct shear rig on the quick preset. Measured (3 mm of shear, 0.02 m/s, seed 1):
-//   cohesionless (gamma = 0):      tau_peak 28.0 / 57.7 / 94.1 kPa at 50 / 100 / 200 kPa:
-//                                  c = 9.8 kPa, phi = 23.3 deg, R^2 = 0.983
-//   Table 6 (JKR gamma 0.33 J/m^2, Bond-scaled):
-//                                  16.8 / 35.6 / 71.0 kPa: c = -0.9 kPa, phi = 19.8 deg, R^2 = 1.000
-// The cohesionless peak envelope is curved (dense, dilatant specimen: the 50 kPa point lies
-// above the line), which gives an apparent c; the JKR specimen packs looser and comes out
-// weaker, so this rig version does NOT show "JKR raises c" (see the report). What is checked
-// here: the strength rises with the normal stress, the friction angle is that of frictional
-// spheres, the servo holds the stress, and the quasi-static guard works.
+// The direct shear rig on the quick preset (6 mm of shear at 0.02 m/s, issue 4's checks).
+// Measured (peak strength in kPa at 50 / 100 / 200 / 300 kPa; fits on the peaks):
+//   Table 6, seed 1:  23.9 / 47.8 / 94.4 / 133.5   c =  3.4 kPa, phi = 23.7 deg (R^2 0.998)
+//   Table 6, seed 2:  24.6 / 47.3 / 95.9 / 131.8   c =  4.4 kPa, phi = 23.5 deg (previous
+//                     consolidation speeds; seed 1 then 23.7 / 51.7 / 89.7 / 153.0, c = -2.0, 26.6 deg)
+//   gamma = 0, 100 / 300 kPa: seed 1 70.3 / 163.7 (c = 23.6 kPa), seed 2 74.6 / 189.8 (c = 17.0)
+//   gamma = 20 J/m^2, seed 1:  52.8 / 129.9   c = 14.2 kPa, phi = 21.1 deg
+// Seed scatter is large (up to 21 kPa at 300 kPa: ~900 spheres, a 5-diameter specimen).
+// Cohesionless spheres do NOT give c ~ 0 here: without adhesion the fill packs densely and the
+// peak envelope of a dense, dilatant specimen is curved (apparent c = 9-14 % of tau at 300 kPa).
+// JKR cohesion: pull-off 3 pi gamma R* per contact over d^2 is, with gamma = 20 J/m^2 x (2/1.5)^2
+// (Bond scaling) and R* = 1 mm, d = 4 mm: 0.34 N / 16 mm^2 = 21 kPa, the order of the rise of c
+// over Table 6 (+9 kPa at 100 / 300 kPa); but any adhesion also loosens the fill, which costs
+// friction, so JKR specimens lie below the cohesionless ones and "JKR raises c" holds against
+// the weakly adhesive Table 6 specimen, not against gamma = 0.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/rigs/presets.hpp"
 #include "core/rigs/shear_rig.hpp"
@@ -16,28 +23,49 @@
 namespace soilcal::core {
 namespace {
 
-TEST(ShearRig, FrictionalSpheresStrengthRisesWithNormalStress) {
-  ShearSpec spec = shear_preset(Preset::quick);
-  spec.shear_displacement_m = 0.002;
+ShearSeriesResult quick_series(const SoilParameters& p, std::uint64_t seed) {
+  return run_shear_series(shear_preset(Preset::quick), p, {100e3, 300e3}, seed);
+}
+
+// Cohesionless frictional spheres: tau rises with sigma, the apparent cohesion stays below 20 %
+// of tau(300 kPa) (measured 14 % / 9 %, the curvature of a dense envelope), over 2 seeds.
+TEST(ShearRig, CohesionlessSpheresStrengthRisesWithNormalStress) {
   SoilParameters p;
   p.jkr_surface_energy_J_m2 = 0.0;
-  const ShearSeriesResult r = run_shear_series(spec, p, {50e3, 150e3}, 1);
-  ASSERT_TRUE(r.ok) << r.error;
-  ASSERT_EQ(r.points.size(), 2u);
-  const ShearResult& lo = r.points[0];
-  const ShearResult& hi = r.points[1];
-  EXPECT_TRUE(lo.consolidated);
-  EXPECT_TRUE(hi.consolidated);
-  EXPECT_NEAR(lo.normal_stress_mean_Pa, 50e3, 5e3);   // the servo holds the normal stress
-  EXPECT_NEAR(hi.normal_stress_mean_Pa, 150e3, 15e3);
-  EXPECT_GT(hi.peak_shear_Pa, 2.0 * lo.peak_shear_Pa);
-  EXPECT_GT(r.peak_fit.friction_angle_deg, 15.0);
-  EXPECT_LT(r.peak_fit.friction_angle_deg, 35.0);
-  EXPECT_LT(lo.inertial_number, 1e-3);
-  EXPECT_TRUE(lo.warnings.empty()) << lo.warnings.front();
-  EXPECT_GT(lo.curve.size(), 10u);
-  EXPECT_GT(lo.specimen_height_m, 0.015);
-  EXPECT_LT(lo.specimen_height_m, 0.03);
+  for (const std::uint64_t seed : {1u, 2u}) {
+    const ShearSeriesResult r = quick_series(p, seed);
+    ASSERT_TRUE(r.ok) << r.error;
+    const ShearResult& lo = r.points[0];
+    const ShearResult& hi = r.points[1];
+    EXPECT_TRUE(lo.consolidated);
+    EXPECT_TRUE(hi.consolidated);
+    EXPECT_NEAR(lo.normal_stress_mean_Pa, 100e3, 5e3) << seed;  // the servo holds the normal stress
+    EXPECT_NEAR(hi.normal_stress_mean_Pa, 300e3, 15e3) << seed;
+    EXPECT_GT(hi.peak_shear_Pa, 2.0 * lo.peak_shear_Pa) << seed;
+    EXPECT_LT(std::abs(r.peak_fit.cohesion_Pa), 0.2 * hi.peak_shear_Pa) << seed << ": c = " << r.peak_fit.cohesion_Pa;
+    EXPECT_GT(r.peak_fit.friction_angle_deg, 18.0) << seed;
+    EXPECT_LT(r.peak_fit.friction_angle_deg, 35.0) << seed;
+    EXPECT_LT(lo.inertial_number, 1e-3);
+    EXPECT_TRUE(lo.warnings.empty()) << lo.warnings.front();
+    EXPECT_GT(lo.curve.size(), 50u);
+    EXPECT_GT(lo.specimen_height_m, 0.015);
+    EXPECT_LT(lo.specimen_height_m, 0.03);
+  }
+}
+
+// JKR cohesion raises c: gamma = 20 J/m^2 against Table 6's 0.33 (seed 1) by more than 5 kPa
+// (measured +9.3 kPa; Table 6 c at 100 / 300 kPa is 4.9 / 5.0 kPa for seeds 1 / 2; expected
+// order: 3 pi gamma R* / d^2 = 21 kPa, see above).
+TEST(ShearRig, JkrSurfaceEnergyRaisesCohesion) {
+  SoilParameters sticky;
+  sticky.jkr_surface_energy_J_m2 = 20.0;
+  const ShearSeriesResult base = quick_series(SoilParameters{}, 1);
+  const ShearSeriesResult jkr = quick_series(sticky, 1);
+  ASSERT_TRUE(base.ok) << base.error;
+  ASSERT_TRUE(jkr.ok) << jkr.error;
+  EXPECT_GT(jkr.peak_fit.cohesion_Pa, base.peak_fit.cohesion_Pa + 5e3)
+      << base.peak_fit.cohesion_Pa << " -> " << jkr.peak_fit.cohesion_Pa;
+  EXPECT_LT(jkr.peak_fit.cohesion_Pa, 60e3);  // the pull-off bound's order, not more
 }
 
 TEST(ShearRig, QuasiStaticGuard) {
