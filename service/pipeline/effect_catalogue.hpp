@@ -16,6 +16,8 @@ struct EffectCandidate {
   std::string description;
   bool log_scale = false;  ///< interpolate and design in log(value)
   double lower = 0, upper = 0;  ///< physical bounds of the parameter
+  /// Values simulated besides the base value; empty: base / 3 and 3 x base (log scale).
+  std::vector<double> probes;
   /// The signature's parameter values for a base parameter set: ascending, the base value
   /// (for bonds: 0 = no bonds) among them.
   std::vector<double> signature_values(const nlohmann::json& base) const;
@@ -31,10 +33,16 @@ std::vector<std::string> effect_candidate_names();
 /// Throws std::invalid_argument for an unknown name.
 const EffectCandidate& effect_candidate(const std::string& name);
 
-/// Bond normal and shear stiffness per unit area used by the bonds candidate. The paper's 1e5
-/// N/m^3 (Table 6) gives bonds ~1e-4 as stiff as the Hertz contacts, so they stretch centimetres
-/// before breaking and add no strength to a 6 mm shear; 5e7 N/m^3 lets a bond of the quick preset
-/// break at ~0.1 mm (a few % of a diameter) and keeps sqrt(m/k_bond) above 5 time steps.
-inline constexpr double bond_candidate_stiffness_N_m3 = 5e7;
+/// The bonds candidate's fixed bond geometry and stiffness; its parameter is the critical stress.
+/// The paper's Table 6 bonds (S = 1e5 N/m^3, R_b = 5 mm on 1.5 mm particles) are ~1e-4 as stiff
+/// as the Hertz contacts: they stretch centimetres before breaking, so in a 6 mm shear their
+/// strength never matters (measured: critical stresses 1.5e4 and 6e4 Pa give the same envelope).
+/// A disk of 1 mm (2/3 of the paper's particle radius, scaled with the preset's particles) with
+/// S = 4e8 N/m^3 breaks at sigma_max / S ~ 0.5 mm of stretch for 2e5 Pa, and keeps sqrt(m/k) above
+/// the engine's 5 time steps at every normal stress of the quick preset (1e9 is refused).
+/// Measured on the quick preset (seed 1, peak at 100 / 300 kPa): no bonds 47.8 / 133.5 kPa;
+/// 5e4 Pa 52.1 / 134.8 (98 % of 2,100-2,400 bonds break); 2e5 Pa 59.0 / 156.3 (42-56 % break).
+inline constexpr double bond_candidate_stiffness_N_m3 = 4e8;
+inline constexpr double bond_candidate_disk_radius_m = 1e-3;
 
 }  // namespace soilcal::service

@@ -285,13 +285,16 @@ StagePlan plan_recal(const CampaignSpec& spec, const json& ds, const json& effec
   const json base = ds.at("parameters");
   const auto levels = levels_of(ds);
   std::vector<double> values;
+  // Three values around the attributed one; at a bound the design moves inside rather than
+  // collapse onto it.
   if (c.log_scale || c.name == "bonds") {
     const double floor = c.name == "bonds" ? c.upper / 100 : c.lower;
-    const double centre = std::clamp(v, floor, c.upper);
-    for (double f : {0.7, 1.0, 1.4}) values.push_back(std::clamp(centre * f, floor, c.upper));
+    const double centre = std::clamp(v, floor / 0.7, c.upper / 1.4);
+    for (double f : {0.7, 1.0, 1.4}) values.push_back(centre * f);
   } else {
     const double step = 0.1 * (c.upper - c.lower);
-    for (double f : {-1.0, 0.0, 1.0}) values.push_back(std::clamp(v + f * step, c.lower, c.upper));
+    const double centre = std::clamp(v, c.lower + step, c.upper - step);
+    for (double f : {-1.0, 0.0, 1.0}) values.push_back(centre + f * step);
   }
   std::sort(values.begin(), values.end());
   values.erase(std::unique(values.begin(), values.end()), values.end());
