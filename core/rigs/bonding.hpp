@@ -15,6 +15,10 @@
 ///   not depend on R. What is not kept: the stretch at break sigma_max / S_n is the same length at
 ///   any R, i.e. a smaller fraction of a coarse particle (coarse bonds are relatively more
 ///   brittle), and the bond's stiffness relative to the Hertz contacts changes as R^2 / R.
+/// Where bonds form: in the direct shear specimen (compacted, consolidated: the hardened soil the
+/// paper bonded), once consolidated. The AoR heap is loose poured soil, not cemented, so the AoR
+/// rig forms none; bonds therefore leave the AoR calibration untouched, as in the paper, whose
+/// bonded model keeps the AoR (44.2 deg against 44.32).
 /// Nothing is clamped: a bond set the time step cannot carry is refused with the engine's
 /// message (World::form_bonds: every bond mode needs 1/omega >= 5 dt). With R_b > R the twist
 /// and bending modes (S_t J, S_n J/2 against the sphere's small moment of inertia) are the

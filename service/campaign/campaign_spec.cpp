@@ -108,6 +108,20 @@ std::optional<core::ParameterInfo> parameter_named(const std::string& name) {
   return std::nullopt;
 }
 
+// {"parameter name": value, ...}: known names, values in their allowed ranges.
+void read_parameter_values(Reader& r, const json& obj, const std::string& where, std::map<std::string, double>& out) {
+  for (const auto& [k, v] : obj.items()) {
+    const auto info = parameter_named(k);
+    if (!info) {
+      r.error(where + "." + k, "unknown parameter (known: " + known_names() + ")");
+      continue;
+    }
+    double value = core::SoilParameters{}.*(info->field);
+    r.number(&obj, k, where + "." + k, value, info->min, info->max, info->min_open);
+    out[k] = value;
+  }
+}
+
 }  // namespace
 
 std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const json& body) {
@@ -183,18 +197,7 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
     spec.factors = default_factors();
   }
 
-  if (const json* fixed = r.object(body, "fixed", "fixed")) {
-    for (const auto& [k, v] : fixed->items()) {
-      const auto info = parameter_named(k);
-      if (!info) {
-        r.error("fixed." + k, "unknown parameter (known: " + known_names() + ")");
-        continue;
-      }
-      double value = core::SoilParameters{}.*(info->field);
-      r.number(fixed, k, "fixed." + k, value, info->min, info->max, info->min_open);
-      spec.fixed[k] = value;
-    }
-  }
+  if (const json* fixed = r.object(body, "fixed", "fixed")) read_parameter_values(r, *fixed, "fixed", spec.fixed);
 
   if (const json* t = r.object(body, "target", "target")) {
     r.only(*t, "target", {"aor_mean_deg", "aor_sd_deg", "replicates"});
@@ -273,16 +276,7 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
     }
   }
   if (const json* cal = r.object(body, "calibrated_parameters", "calibrated_parameters")) {
-    for (const auto& [k, v] : cal->items()) {
-      const auto info = parameter_named(k);
-      if (!info) {
-        r.error("calibrated_parameters." + k, "unknown parameter (known: " + known_names() + ")");
-        continue;
-      }
-      double value = core::SoilParameters{}.*(info->field);
-      r.number(cal, k, "calibrated_parameters." + k, value, info->min, info->max, info->min_open);
-      spec.calibrated[k] = value;
-    }
+    read_parameter_values(r, *cal, "calibrated_parameters", spec.calibrated);
     if (cal->empty()) r.error("calibrated_parameters", "must name at least one parameter");
   }
   if (body.contains("measurements")) {

@@ -90,6 +90,21 @@ try {
   check(Math.abs(v.mean - 44.32) <= 2.001, "the verified AoR is within the measured sd of 44.32");
   check(typeof params.parameters.soil_soil_static_friction === "number" && typeof params.parameters.jkr_surface_energy_J_m2 === "number",
         "the parameter set is complete (Table 6 names)");
+
+  // Direct shear measurements arrive after the AoR calibration: the campaign goes on to validate
+  // the parameters on them, and the page shows the envelope and the residual per normal stress.
+  const ds = { direct_shear: [50, 100, 200, 300].map((s) => ({ normal_stress_kPa: s, shear_strength_kPa: [8 + 0.5 * s, 10 + 0.5 * s, 9 + 0.5 * s] })) };
+  const posted = await (await fetch(`${url}api/campaigns/${id}/measurements`, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(ds) })).json();
+  check(posted.validation_started === true, "posting direct shear data to the finished campaign starts its validation");
+  await page.waitForFunction(() => !document.querySelector("#validation").hidden &&
+    document.querySelector("#plot-envelope .main-svg") && document.querySelector("#plot-residual .main-svg"), null, { timeout: timeoutMs });
+  const report = await (await fetch(`${url}api/campaigns/${id}/report`)).json();
+  check(report.before.direct_shear.levels.length === 4, "the report compares the 4 measured normal stresses");
+  const envelopePoints = await page.$$eval("#plot-envelope .scatterlayer .point", (e) => e.length);
+  check(envelopePoints >= 12 + 8, `the envelope plot shows measured and simulated points (${envelopePoints})`);
+  check(/RMSE/.test(await page.$eval("#plot-residual", (e) => e.textContent)), "the residual plot names the RMSE");
+  await page.screenshot({ path: path.join(artifacts, "validation_page.png"), fullPage: true });
+  await fetch(`${url}api/campaigns/${id}/cancel`, { method: "POST" });
 } catch (e) {
   failures.push(`exception: ${e.stack || e}`);
 } finally {
