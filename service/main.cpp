@@ -20,6 +20,7 @@ const char* kUsage =
     "         [--slurm-mem 1G] [--slurm-parallel K] [--slurm-sbatch-arg ARG]]\n"
     "                            the REST API, campaign pipeline, worker pool and web page\n"
     "  run aor|shear --preset quick|paper [--params p.json] [--seed S] [--svg F] [--describe]\n"
+    "        [--shapes spheres|mix|ellipsoids|cones] (aor) [--normal-stress 50,100,200,300] (shear, kPa)\n"
     "        [--points] [--normal-stress 50,100,200,300]\n"
     "                            one angle-of-repose run or direct shear series, JSON on stdout\n"
     "  synth [--params p.json] [--hidden bonds=2.5e4,...] [--normal-stress 50,100,200,300]\n"

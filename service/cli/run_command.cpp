@@ -40,7 +40,7 @@ void write_atomically(const std::string& path, const std::string& text) {
 }  // namespace
 
 int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"preset", "params", "seed", "svg", "normal-stress"}, {"points", "describe"});
+  const Arguments args(argv, {"preset", "params", "seed", "svg", "normal-stress", "shapes"}, {"points", "describe"});
   const std::string rig = args.positionals().size() == 1 ? args.positionals()[0] : "";
   if (rig != "aor" && rig != "shear") throw std::invalid_argument("run: which rig? (available: aor, shear)");
   const core::SoilParameters params =
@@ -70,7 +70,7 @@ int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
   };
 
   if (rig == "aor") {
-    const core::AorSpec spec = core::aor_preset(preset);
+    const core::AorSpec spec = core::aor_preset(preset, core::shape_mix_from_name(args.value_or("shapes", "spheres")));
     if (describe(core::describe_aor(spec, params))) return 0;
     const core::AorResult r = core::run_aor(spec, params, seed, control);
     std::cerr << '\n';
