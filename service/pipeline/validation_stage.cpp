@@ -159,7 +159,21 @@ StagePlan plan_ds(const CampaignSpec& spec, const ValidationStart& start) {
 
 StageAnalysis analyze_ds(const CampaignSpec& spec, const std::vector<store::RunRecord>& runs, const json& design) {
   const Responses r = responses(runs, [](const json&) { return true; });
-  if (r.shear.size() < 2) return failed("direct shear validation: fewer than 2 normal stresses simulated");
+  if (r.shear.size() < 2) {
+    // Say which stresses failed and why; overlapping spheres mean the set is too soft for them.
+    std::string failed_levels, why;
+    for (const auto& run : runs)
+      if (run.status == "failed") {
+        const json coded = json::parse(run.coded_json);
+        const std::string level = coded.contains("normal_stress_kPa") ? std::to_string(static_cast<int>(coded["normal_stress_kPa"].get<double>())) : "AoR";
+        if (failed_levels.find(level) == std::string::npos) failed_levels += (failed_levels.empty() ? "" : ", ") + level;
+        if (run.error && run.error->find("overlap") != std::string::npos)
+          why = "; the spheres overlap beyond the engine's limit: the calibrated shear modulus is too soft for these "
+                "stresses (the paper raised it to 3e7 Pa for its DS test: give it in calibrated_parameters or fixed)";
+      }
+    return failed("direct shear validation: fewer than 2 normal stresses simulated (failed at " +
+                  (failed_levels.empty() ? std::string("none") : failed_levels) + " kPa" + why + ")");
+  }
   StageAnalysis out;
   json simulated_points;
   out.analysis = design;

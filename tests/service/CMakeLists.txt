@@ -3,6 +3,7 @@ soilcal_test(service_tests
   campaign_spec_test.cpp
   campaign_store_test.cpp
   http_api_test.cpp
+  validation_stage_test.cpp
   ../doe/paper_tables.cpp
 )
 target_link_libraries(service_tests PRIVATE soilcal_service PkgConfig::HTTPLIB)

@@ -93,11 +93,17 @@ try {
 
   // Direct shear measurements arrive after the AoR calibration: the campaign goes on to validate
   // the parameters on them, and the page shows the envelope and the residual per normal stress.
-  const ds = { direct_shear: [50, 100, 200, 300].map((s) => ({ normal_stress_kPa: s, shear_strength_kPa: [8 + 0.5 * s, 10 + 0.5 * s, 9 + 0.5 * s] })) };
+  // Up to 100 kPa: the AoR calibration leaves the shear modulus in the PB range (1e6-5e6 Pa),
+  // and such soft spheres overlap beyond half a radius at 200-300 kPa (the paper raised it to
+  // 3e7 Pa for its DS test; the hidden-effect test covers 50-300 kPa with Table 6).
+  const ds = { direct_shear: [25, 50, 75, 100].map((s) => ({ normal_stress_kPa: s, shear_strength_kPa: [8 + 0.5 * s, 10 + 0.5 * s, 9 + 0.5 * s] })) };
   const posted = await (await fetch(`${url}api/campaigns/${id}/measurements`, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(ds) })).json();
   check(posted.validation_started === true, "posting direct shear data to the finished campaign starts its validation");
-  await page.waitForFunction(() => !document.querySelector("#validation").hidden &&
-    document.querySelector("#plot-envelope .main-svg") && document.querySelector("#plot-residual .main-svg"), null, { timeout: timeoutMs });
+  await page.waitForFunction(() => (!document.querySelector("#validation").hidden &&
+    document.querySelector("#plot-envelope .main-svg") && document.querySelector("#plot-residual .main-svg")) ||
+    document.querySelector("#campaign-table tbody tr.selected .state")?.textContent === "failed", null, { timeout: timeoutMs });
+  const after = await (await fetch(`${url}api/campaigns/${id}`)).json();
+  check(after.state !== "failed", `the validation runs (state ${after.state}${after.error ? ": " + after.error : ""})`);
   const report = await (await fetch(`${url}api/campaigns/${id}/report`)).json();
   check(report.before.direct_shear.levels.length === 4, "the report compares the 4 measured normal stresses");
   const envelopePoints = await page.$$eval("#plot-envelope .scatterlayer .point", (e) => e.length);
