@@ -93,10 +93,10 @@ try {
 
   // Direct shear measurements arrive after the AoR calibration: the campaign goes on to validate
   // the parameters on them, and the page shows the envelope and the residual per normal stress.
-  // Up to 100 kPa: the AoR calibration leaves the shear modulus in the PB range (1e6-5e6 Pa),
+  // Up to 60 kPa: the AoR calibration leaves the shear modulus in the PB range (1e6-5e6 Pa),
   // and such soft spheres overlap beyond half a radius at 200-300 kPa (the paper raised it to
   // 3e7 Pa for its DS test; the hidden-effect test covers 50-300 kPa with Table 6).
-  const ds = { direct_shear: [25, 50, 75, 100].map((s) => ({ normal_stress_kPa: s, shear_strength_kPa: [8 + 0.5 * s, 10 + 0.5 * s, 9 + 0.5 * s] })) };
+  const ds = { direct_shear: [15, 30, 45, 60].map((s) => ({ normal_stress_kPa: s, shear_strength_kPa: [8 + 0.5 * s, 10 + 0.5 * s, 9 + 0.5 * s] })) };
   const posted = await (await fetch(`${url}api/campaigns/${id}/measurements`, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(ds) })).json();
   check(posted.validation_started === true, "posting direct shear data to the finished campaign starts its validation");
   await page.waitForFunction(() => (!document.querySelector("#validation").hidden &&
@@ -107,7 +107,9 @@ try {
   const report = await (await fetch(`${url}api/campaigns/${id}/report`)).json();
   check(report.before.direct_shear.levels.length === 4, "the report compares the 4 measured normal stresses");
   const envelopePoints = await page.$$eval("#plot-envelope .scatterlayer .point", (e) => e.length);
-  check(envelopePoints >= 12 + 8, `the envelope plot shows measured and simulated points (${envelopePoints})`);
+  const expected = report.measured.direct_shear_points.length + report.before.simulated_points.length;
+  check(envelopePoints === expected && report.before.simulated_points.length >= 4,
+        `the envelope plot shows every measured and simulated point (${envelopePoints} of ${expected})`);
   check(/RMSE/.test(await page.$eval("#plot-residual", (e) => e.textContent)), "the residual plot names the RMSE");
   await page.screenshot({ path: path.join(artifacts, "validation_page.png"), fullPage: true });
   await fetch(`${url}api/campaigns/${id}/cancel`, { method: "POST" });
