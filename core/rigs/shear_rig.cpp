@@ -157,8 +157,19 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   res.bonds_enabled = params.bonds();
   if (res.bonds_enabled) {
     res.bond_disk_radius_m = soil_bond_properties(params, bond_scale).disk_radius_m;
-    // the engine's time-step check, before simulating (the smallest spheres are the critical pair)
-    if (auto why = check_soil_bonds(params, bond_scale, spec.sizes.min_radius_m(), *ws.time_step_s)) {
+    // The engine's time-step check, before simulating (the smallest spheres are the critical
+    // pair). The bonds are part of the material, so a stiff bond set shortens the step (as an
+    // EDEM user would) rather than being refused: up to 10 reductions by 0.8 (to 0.11 x).
+    std::optional<std::string> why = check_soil_bonds(params, bond_scale, spec.sizes.min_radius_m(), *ws.time_step_s);
+    const double contact_step_s = *ws.time_step_s;
+    for (int i = 0; i < 10 && why; ++i) {
+      ws.time_step_s = 0.8 * *ws.time_step_s;
+      why = check_soil_bonds(params, bond_scale, spec.sizes.min_radius_m(), *ws.time_step_s);
+    }
+    if (!why && *ws.time_step_s < contact_step_s)
+      res.warnings.push_back("time step " + format_number(*ws.time_step_s) + " s (contacts alone: " + format_number(contact_step_s) +
+                             " s) for the bond stiffness");
+    if (why) {
       res.error = *why + " [at the shear step of " + format_number(sigma) + " Pa]";
       res.time_step_s = *ws.time_step_s;
       res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -153,5 +153,22 @@ TEST(ShearRigBonds, BondsFormBreakAndRaiseThePeak) {
   EXPECT_NEAR(b.specimen_height_m, plain.specimen_height_m, 1e-12);  // same consolidation: bonds form after it
 }
 
+// A bond set stiffer than the contact step allows is run with a shorter step, said in a warning
+// (S = 5e7 N/m^3 with the 5 mm disk needs ~3x the quick preset's step; see the refusal above).
+TEST(ShearRigBonds, StiffBondsShortenTheStepInsteadOfFailing) {
+  ShearSpec spec = shear_preset(Preset::quick);
+  spec.shear_displacement_m = 0.0005;
+  const ShearResult r = run_shear(spec, bonded(2e4, 5e7), 100e3, 1);
+  ASSERT_TRUE(r.ok) << r.error;
+  const ShearResult plain = run_shear(spec, SoilParameters{}, 100e3, 1);
+  ASSERT_TRUE(plain.ok) << plain.error;
+  EXPECT_LT(r.time_step_s, 0.5 * plain.time_step_s);
+  EXPECT_GT(r.time_step_s, 0.1 * plain.time_step_s);
+  bool said = false;
+  for (const auto& w : r.warnings) said |= w.find("for the bond stiffness") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_GT(r.bonds_formed, 0u);
+}
+
 }  // namespace
 }  // namespace soilcal::core
