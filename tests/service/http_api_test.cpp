@@ -171,7 +171,7 @@ TEST(HttpApi, EveryDocumentedRouteAnswers) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 14);
+  EXPECT_EQ(checked, 15);
   // And the page is served; scripts and JSON go out uncompressed even to a browser that offers
   // brotli (Debian's httplib compresses at quality 11: ~20 s for the plotly bundle).
   auto page = c.Get("/");
