@@ -54,8 +54,10 @@ TEST(Bonding, TimeStepCheckRefusesStiffBondsBeforeSimulating) {
   bad.bond_disk_radius_m = 0.0;
   EXPECT_THROW(check_soil_bonds(bad, s, spec.sizes.min_radius_m(), 8.5e-6), std::invalid_argument);
 
-  // the rig returns the refusal in its result, at once (no filling), naming the field
-  const ShearResult r = run_shear(shear_preset(Preset::quick), bonded(2e4, 5e7), 100e3, 1);
+  // the rig shortens its step for a stiff set (StiffBondsShortenTheStepInsteadOfFailing), up to
+  // 0.8^10 = 0.11 x; beyond that it returns the refusal in its result, at once (no filling),
+  // naming the field
+  const ShearResult r = run_shear(shear_preset(Preset::quick), bonded(2e4, 1e12), 100e3, 1);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("bond.shear_stiffness_N_m3"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("100000 Pa"), std::string::npos) << r.error;

@@ -31,7 +31,7 @@ std::string run_command(const std::string& cmd) {
 // The calibrated set under test: Table 6 (the paper's AoR calibration), JKR only.
 const json kCalibrated = {{"soil_soil_static_friction", 0.734}, {"soil_soil_rolling_friction", 0.151},
                           {"jkr_surface_energy_J_m2", 0.33}};
-constexpr double kHiddenBondStress_Pa = 3e5;
+constexpr double kHiddenBondStress_Pa = 2.5e5;
 constexpr double kHiddenFriction = 0.1;  // the strength is flat in friction above ~0.2
 
 json synthesize(const std::string& hidden, int seed) {
