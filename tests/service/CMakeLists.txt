@@ -10,12 +10,17 @@ target_link_libraries(service_tests PRIVATE soilcal_service PkgConfig::HTTPLIB)
 target_compile_definitions(service_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
 add_dependencies(service_tests soilcal)
 
-# Long: a whole (small) campaign with a kill -9 in the middle. Runs alone.
-add_executable(restart_tests restart_test.cpp)
-target_link_libraries(restart_tests PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(restart_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
-add_dependencies(restart_tests soilcal)
-gtest_discover_tests(restart_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 1500)
+# A long test of the real `soilcal serve` over HTTP (tests/service/service_process.hpp): runs alone.
+function(soilcal_server_test name source timeout_s)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+  target_compile_definitions(${name} PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
+  add_dependencies(${name} soilcal)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT ${timeout_s})
+endfunction()
+
+# A whole (small) campaign with a kill -9 in the middle.
+soilcal_server_test(restart_tests restart_test.cpp 1500)
 
 # One quick AoR run and one two-point shear series through the binary (~20 s).
 soilcal_test(run_cli_tests run_cli_test.cpp)
@@ -23,9 +28,5 @@ target_link_libraries(run_cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(run_cli_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
 add_dependencies(run_cli_tests soilcal)
 
-# Long: the validation loop through the service on synthetic data with a hidden effect (issue 6).
-add_executable(hidden_effect_tests hidden_effect_test.cpp)
-target_link_libraries(hidden_effect_tests PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(hidden_effect_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
-add_dependencies(hidden_effect_tests soilcal)
-gtest_discover_tests(hidden_effect_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 2400)
+# The validation loop through the service on synthetic data with a hidden effect (issue 6).
+soilcal_server_test(hidden_effect_tests hidden_effect_test.cpp 2400)
