@@ -4,7 +4,9 @@
 //
 // Usage: soilcal_bench_rig aor|shear [--preset quick|paper] [--seed S] [--threads N]
 //          [--settle-ke-scale F] [--dt-fraction F] [--skin-fraction F] [--normal-stress kPa]
-//          [--shapes spheres|mix] [--params table6|pb-center]
+//          [--shapes spheres|mix] [--params table6|pb-center] [--short]
+// --short caps lifting at 0.1 s and the final settling at 0.05 s (for callgrind; the AoR of such
+// a run is meaningless). aor_deg is printed with 17 digits: equal digits mean the same trajectory.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +17,7 @@
 #include <vector>
 
 #include "core/rigs/presets.hpp"
+#include "core/scenes/aor_bench.hpp"
 
 namespace {
 
@@ -49,6 +52,7 @@ int main(int argc, char** argv) {
   int threads = 1;
   double ke_scale = 1.0, sigma_kPa = 100.0;
   std::optional<double> dt_fraction, skin_fraction;
+  bool short_run = false;  // filling, then 0.1 s of lifting and 0.05 s of settling (profilers)
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -67,6 +71,7 @@ int main(int argc, char** argv) {
     else if (a == "--normal-stress") sigma_kPa = std::atof(next());
     else if (a == "--shapes") shapes = next();
     else if (a == "--params") params_name = next();
+    else if (a == "--short") short_run = true;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -84,20 +89,36 @@ int main(int argc, char** argv) {
       spec.final_settle.ke_per_particle_J *= ke_scale;
       if (dt_fraction) spec.time_step_fraction = *dt_fraction;
       if (skin_fraction) spec.skin_fraction = *skin_fraction;
-      const AorResult r = run_aor(spec, params, seed);
+      if (short_run) {
+        spec.max_lift_time_s = 0.1;
+        spec.final_settle.max_time_s = spec.final_settle.min_time_s = 0.05;
+      }
+      const AorBenchResult b = run_aor_bench(spec, params, seed);
+      const AorResult& r = b.run;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::string phases;
+      for (const AorPhaseCost& ph : b.phases) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "%s\"%s\": {\"steps\": %llu, \"cpu_s\": %.3f, \"ns_per_particle_step\": %.1f, "
+                      "\"contacts_per_particle\": %.3f, \"wall_contacts_per_particle\": %.3f, \"neighbor_rebuilds\": %llu}",
+                      phases.empty() ? "" : ", ", ph.name, static_cast<unsigned long long>(ph.steps), ph.cpu_s,
+                      ph.ns_per_particle_step(r.sphere_count), ph.contacts_per_particle, ph.wall_contacts_per_particle,
+                      static_cast<unsigned long long>(ph.neighbor_rebuilds));
+        phases += buf;
+      }
       std::printf("{\"rig\": \"aor\", \"preset\": \"%s\", \"shapes\": \"%s\", \"seed\": %llu, \"threads\": %d, "
                   "\"ke_scale\": %g, \"dt_fraction\": %g, \"skin_fraction\": %g, \"ok\": %s, \"particles\": %zu, "
                   "\"spheres\": %zu, \"steps\": %llu, \"time_step_s\": %.4g, \"sim_time_s\": %.4f, \"fill_time_s\": %.4f, "
                   "\"lift_time_s\": %.4f, \"settle_time_s\": %.4f, \"fill_settled\": %s, \"final_settled\": %s, "
-                  "\"wall_s\": %.2f, \"cpu_s\": %.2f, \"aor_deg\": %.3f, \"aor_sd_deg\": %.3f, \"silhouette_deg\": %.3f, "
-                  "\"sectors_deg\": [%s], \"silhouette_flanks_deg\": [%s], \"clumps\": %zu, \"error\": \"%s\"}\n",
+                  "\"wall_s\": %.2f, \"cpu_s\": %.2f, \"aor_deg\": %.17g, \"aor_sd_deg\": %.3f, \"silhouette_deg\": %.3f, "
+                  "\"sectors_deg\": [%s], \"silhouette_flanks_deg\": [%s], \"clumps\": %zu, \"phases\": {%s}, \"error\": \"%s\"}\n",
                   preset.c_str(), shapes.c_str(), static_cast<unsigned long long>(seed), threads, ke_scale,
                   spec.time_step_fraction, spec.skin_fraction.value_or(0.2), r.ok ? "true" : "false", r.particles,
                   r.sphere_count, static_cast<unsigned long long>(r.steps), r.time_step_s, r.sim_time_s, r.fill_time_s,
                   r.lift_time_s, r.settle_time_s, r.fill_settled ? "true" : "false", r.final_settled ? "true" : "false", wall,
                   cpu_s() - c0, r.aor_deg, r.aor_sd_deg, r.silhouette_deg, list(r.sectors_deg).c_str(),
-                  list(r.silhouette_flanks_deg).c_str(), r.clump_count, r.error.c_str());
+                  list(r.silhouette_flanks_deg).c_str(), r.clump_count, phases.c_str(), r.error.c_str());
       return r.ok ? 0 : 3;
     }
     if (rig == "shear") {

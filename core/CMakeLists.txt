@@ -8,6 +8,7 @@ add_library(soilcal_core
   world.cpp
   vtk_writer.cpp
   scenes/settle_scene.cpp
+  scenes/aor_bench.cpp
 )
 target_include_directories(soilcal_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soilcal_core PUBLIC Eigen3::Eigen)

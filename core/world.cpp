@@ -389,6 +389,8 @@ void World::rebuild_neighbors() {
   pairs_.other.clear();
   pairs_.history.clear();
   pairs_.active.clear();
+  pairs_.constants.clear();
+  const bool jkr = settings_.models.normal == NormalModel::jkr;
   for (std::size_t i = 0; i < n; ++i) {
     pairs_.first[i] = static_cast<std::uint32_t>(pairs_.other.size());
     const std::uint32_t c = grid_.cell_of[i];
@@ -414,6 +416,7 @@ void World::rebuild_neighbors() {
               pairs_.other.push_back(j);
               pairs_.history.push_back(saved.load(p_.id[i], p_.id[j]));
               pairs_.active.push_back(pairs_.history.back().active || pairs_.history.back().touched ? 1 : 0);
+              pairs_.constants.push_back(pair_constants(i, j, jkr));
             }
           }
         }
@@ -422,20 +425,31 @@ void World::rebuild_neighbors() {
   }
   pairs_.first[n] = static_cast<std::uint32_t>(pairs_.other.size());
 
-  // 4. wall candidates
+  // 4. wall candidates: only the cells that overlap the wall's box grown by the farthest reach
+  // (cells in index order, so the candidates stay in slot order)
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     Wall& wall = walls_[w];
     wall.candidates.clear();
     wall.history.clear();
+    double grow = 0.0;
+    for (std::size_t a = 0; a < nm; ++a) grow = std::max(grow, reach_[a * nm + wall.material]);
+    grow += r_max;
     std::visit([&](const auto& shape) {
-      for (std::size_t i = 0; i < n; ++i) {
-        const WallPoint wp = closest_point(shape, p_.position_m[i]);
-        if (!wp.valid) continue;
-        if (wp.distance_m < p_.radius_m[i] + reach_[p_.material[i] * nm + wall.material]) {
-          wall.candidates.push_back(static_cast<std::uint32_t>(i));
-          wall.history.push_back(saved_wall[w].load_key(p_.id[i]));
-        }
-      }
+      const WallBounds b = bounds(shape);
+      const CellRange cells = cells_overlapping(grid_, b.lo_m - Vec3{grow, grow, grow}, b.hi_m + Vec3{grow, grow, grow});
+      for (int z = cells.lo[2]; z <= cells.hi[2]; ++z)
+        for (int y = cells.lo[1]; y <= cells.hi[1]; ++y)
+          for (int x = cells.lo[0]; x <= cells.hi[0]; ++x) {
+            const int cell = grid_.cell_index(x, y, z);
+            for (std::uint32_t i = grid_.cell_start[cell]; i < grid_.cell_start[cell + 1]; ++i) {
+              const WallPoint wp = closest_point(shape, p_.position_m[i]);
+              if (!wp.valid) continue;
+              if (wp.distance_m < p_.radius_m[i] + reach_[p_.material[i] * nm + wall.material]) {
+                wall.candidates.push_back(i);
+                wall.history.push_back(saved_wall[w].load_key(p_.id[i]));
+              }
+            }
+          }
     }, wall.shape);
   }
   partition_rows();
@@ -445,28 +459,45 @@ void World::rebuild_neighbors() {
   ++rebuilds_;
 }
 
-// Splits the pair rows into one contiguous chunk per thread with about equal work (rows plus
-// list entries). A thread writes reactions on slots inside its chunk directly, and on slots past
-// its end (the next cells, rows are cell-sorted) into its own halo buffer, added afterwards in
-// thread order: no atomics, and a fixed summation order for a given thread count.
+PairConstants World::pair_constants(std::size_t i, std::size_t j, bool jkr) const {
+  PairConstants c;
+  const double ri = p_.radius_m[i], rj = p_.radius_m[j];
+  c.effective_radius_m = ri * rj / (ri + rj);
+  const double inv_m = p_.inv_mass[i] + p_.inv_mass[j];
+  c.effective_mass_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
+  const double ii = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
+  const double ij = p_.inertia_kg_m2[j] + p_.mass_kg[j] * rj * rj;
+  c.rolling_inertia_kg_m2 = ii * ij / (ii + ij);
+  if (jkr) c.jkr_repulsion_factor = jkr_repulsion_factor(laws_[p_.material[i] * materials_.size() + p_.material[j]].jkr, c.effective_radius_m);
+  return c;
+}
+
+// Splits the pair rows into contiguous chunks of about equal work (rows plus list entries): one
+// chunk on one thread, else kChunksPerThread per thread, handed out dynamically so that a thread
+// whose core is shared with other work takes fewer of them. A chunk writes reactions on slots
+// inside it directly, and on slots past its end (the next cells, rows are cell-sorted) into its
+// own halo buffer, added afterwards in chunk order: no atomics, and a fixed summation order for
+// a given thread count (the chunks do not depend on which thread runs them).
 void World::partition_rows() {
+  constexpr std::size_t kChunksPerThread = 8;
   const auto t_count = static_cast<std::size_t>(settings_.threads);
+  const std::size_t k_count = t_count == 1 ? 1 : kChunksPerThread * t_count;
   const std::size_t n = p_.size();
-  chunks_.assign(t_count, {});
+  chunks_.assign(k_count, {});
   const double total = static_cast<double>(n + pairs_.other.size());
   std::size_t row = 0;
-  for (std::size_t t = 0; t < t_count; ++t) {
+  for (std::size_t t = 0; t < k_count; ++t) {
     Chunk& c = chunks_[t];
     c.begin = static_cast<std::uint32_t>(row);
-    const double target = total * static_cast<double>(t + 1) / static_cast<double>(t_count);
-    while (row < n && (t + 1 == t_count || static_cast<double>(row + pairs_.first[row]) < target)) ++row;
+    const double target = total * static_cast<double>(t + 1) / static_cast<double>(k_count);
+    while (row < n && (t + 1 == k_count || static_cast<double>(row + pairs_.first[row]) < target)) ++row;
     c.end = static_cast<std::uint32_t>(row);
     c.halo_end = c.end;
     for (std::uint32_t e = pairs_.first[c.begin]; e < pairs_.first[c.end]; ++e)
       c.halo_end = std::max(c.halo_end, pairs_.other[e] + 1);
   }
-  scratch_.resize(t_count);
-  for (std::size_t t = 0; t < t_count; ++t) {
+  scratch_.resize(k_count);
+  for (std::size_t t = 0; t < k_count; ++t) {
     const std::size_t h = chunks_[t].halo_end - chunks_[t].end;
     scratch_[t].force_N.assign(h, {});
     scratch_[t].torque_Nm.assign(h, {});
@@ -486,17 +517,14 @@ template <NormalModel N, RollingModel R>
 void World::pair_forces() {
   const int t_count = settings_.threads;
   std::size_t contacts_total = 0;
-  SOILCAL_OMP(omp parallel num_threads(t_count) if (t_count > 1) reduction(+ : contacts_total))
-  {
-#ifdef _OPENMP
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-#else
-    const std::size_t t = 0;
-#endif
-    contacts_total += t_count > 1 ? pair_rows<N, R, true>(chunks_[t], scratch_[t])
-                                  : pair_rows<N, R, false>(chunks_[t], scratch_[t]);
+  if (t_count == 1) {
+    contacts_total = pair_rows<N, R, false>(chunks_[0], scratch_[0]);
+  } else {
+    const auto k_count = static_cast<std::ptrdiff_t>(chunks_.size());
+    SOILCAL_OMP(omp parallel for num_threads(t_count) schedule(dynamic, 1) reduction(+ : contacts_total))
+    for (std::ptrdiff_t k = 0; k < k_count; ++k) contacts_total += pair_rows<N, R, true>(chunks_[k], scratch_[k]);
   }
-  // halo reactions, in thread order
+  // halo reactions, in chunk order
   for (std::size_t t = 0; t < chunks_.size(); ++t) {
     const Chunk& c = chunks_[t];
     Scratch& h = scratch_[t];
@@ -522,13 +550,13 @@ std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
   const Vec3* const vel = p_.velocity_m_s.data();
   const Vec3* const omega = p_.omega_rad_s.data();
   const double* const rad = p_.radius_m.data();
-  const double* const inv_mass = p_.inv_mass.data();
   const std::uint32_t* const mat = p_.material.data();
   const PairLaw* const laws = laws_.data();
   const std::uint32_t* const first = pairs_.first.data();
   const std::uint32_t* const other = pairs_.other.data();
   ContactHistory* const history = pairs_.history.data();
   std::uint8_t* const active = pairs_.active.data();
+  const PairConstants* const constants = pairs_.constants.data();
   const std::uint32_t end = chunk.end;
   Vec3* const halo_force = halo.force_N.data();
   Vec3* const halo_torque = halo.torque_Nm.data();
@@ -563,16 +591,15 @@ std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
       ContactInput in;
       in.normal = d * (1.0 / r);
       in.overlap_m = ri + rj - r;
-      in.effective_radius_m = ri * rj / (ri + rj);
-      const double inv_m = inv_mass[i] + inv_mass[j];
-      in.effective_mass_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
+      const PairConstants& pc = constants[e];
+      in.effective_radius_m = pc.effective_radius_m;
+      in.effective_mass_kg = pc.effective_mass_kg;
+      in.jkr_repulsion_factor = pc.jkr_repulsion_factor;
       const double li = ri - 0.5 * in.overlap_m, lj = rj - 0.5 * in.overlap_m;  // lever arms
       in.velocity_m_s = vel[i] - vel[j] + cross(li * omega[i] + lj * omega[j], in.normal);
       if constexpr (R == RollingModel::epsd) {
         in.omega_rel_rad_s = omega[i] - omega[j];
-        const double ii = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
-        const double ij = p_.inertia_kg_m2[j] + p_.mass_kg[j] * rj * rj;
-        in.rolling_inertia_kg_m2 = ii * ij / (ii + ij);
+        in.rolling_inertia_kg_m2 = pc.rolling_inertia_kg_m2;
       }
       in.radius_i_m = ri;
       in.radius_j_m = rj;
@@ -907,7 +934,8 @@ bool World::step() {
   Vec3* const torque = p_.torque_Nm.data();
   double* const roll = p_.rolling_magnitude_Nm.data();
   const int t_count = settings_.threads;
-  SOILCAL_OMP(omp parallel for num_threads(t_count) if (t_count > 1) schedule(static) reduction(max : max_v2))
+  // dynamic blocks: a thread on a shared core takes fewer (each particle's update is independent)
+  SOILCAL_OMP(omp parallel for num_threads(t_count) if (t_count > 1) schedule(dynamic, 2048) reduction(max : max_v2))
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 tau = torque[i];
     if (constant_torque && roll[i] > 0.0)

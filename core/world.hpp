@@ -260,10 +260,10 @@ class World {
     double value = 0.0;
   };
 
-  struct Chunk {  // rows [begin, end) of one thread; reactions on [end, halo_end) go to its halo
+  struct Chunk {  // rows [begin, end) of one work unit; reactions on [end, halo_end) go to its halo
     std::uint32_t begin = 0, end = 0, halo_end = 0;
   };
-  struct Scratch {  // one thread's halo buffers
+  struct Scratch {  // one chunk's halo buffers
     std::vector<Vec3> force_N, torque_Nm;
     std::vector<double> rolling_Nm;
   };
@@ -275,6 +275,7 @@ class World {
   void validate_servo(const Wall& w) const;
   void rebuild_neighbors();
   void partition_rows();
+  PairConstants pair_constants(std::size_t i, std::size_t j, bool jkr) const;
   template <NormalModel N, RollingModel R, bool Threaded> std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
   void compute_forces();
   void bond_forces();

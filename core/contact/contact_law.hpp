@@ -75,6 +75,7 @@ struct ContactInput {
   double radius_j_m = 0.0;        ///< 0 for a wall
   double rolling_inertia_kg_m2 = 0.0;  ///< EPSD damper
   double dt_s = 0.0;
+  double jkr_repulsion_factor = 0.0;   ///< 4 E*/(3 R*) if the caller has it (pair lists), else 0
 };
 
 /// What the law returns: forces and torques on body i (j receives the opposite force).
@@ -97,7 +98,9 @@ template <NormalModel Normal, RollingModel Rolling>
   if constexpr (Normal == NormalModel::hertz) {
     nr = hertz_normal(law.hertz, g);
   } else {
-    nr = jkr_normal(law.jkr, g, h);
+    nr = jkr_normal(law.jkr, g, h,
+                    in.jkr_repulsion_factor > 0.0 ? in.jkr_repulsion_factor
+                                                  : jkr_repulsion_factor(law.jkr, in.effective_radius_m));
   }
   if (!nr.in_contact) {
     if (h.active) h = ContactHistory{};

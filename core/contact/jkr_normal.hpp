@@ -78,9 +78,15 @@ inline JkrNormalParams make_jkr_params(double effective_youngs_modulus_Pa,
   return s;
 }
 
-/// JKR normal force (paper Eqs. 1-2). `previous` carries the warm start and the hysteretic state.
+/// 4 E* / (3 R*): the repulsive term of paper Eq. 1 is this times a^3.
+inline double jkr_repulsion_factor(const JkrNormalParams& p, double effective_radius_m) {
+  return 4.0 * p.effective_youngs_modulus_Pa / (3.0 * effective_radius_m);
+}
+
+/// JKR normal force (paper Eqs. 1-2). `previous` carries the warm start and the hysteretic state;
+/// `four_e_3r` is jkr_repulsion_factor(p, R*) (a pair loop computes it once per rebuild).
 [[gnu::always_inline]] inline NormalResult jkr_normal(const JkrNormalParams& p, const ContactGeometry& g,
-                               const ContactHistory& previous) {
+                               const ContactHistory& previous, double four_e_3r) {
   NormalResult r;
   const double delta = g.overlap_m, rs = g.effective_radius_m;
   if (delta < 0.0) {
@@ -95,7 +101,6 @@ inline JkrNormalParams make_jkr_params(double effective_youngs_modulus_Pa,
   const double s3 = s * s * s;
   const double a = s * s;
   // paper Eq. 1 with a^3 = s^6 and sqrt(a^3) = s^3
-  const double four_e_3r = 4.0 * p.effective_youngs_modulus_Pa / (3.0 * rs);
   r.in_contact = true;
   r.repulsive_N = four_e_3r * s3 * s3;
   r.force_N = r.repulsive_N - p.adhesion * s3;
@@ -104,6 +109,11 @@ inline JkrNormalParams make_jkr_params(double effective_youngs_modulus_Pa,
   r.sqrt_contact_radius = s;
   r.touched = true;
   return r;
+}
+
+[[gnu::always_inline]] inline NormalResult jkr_normal(const JkrNormalParams& p, const ContactGeometry& g,
+                                                      const ContactHistory& previous) {
+  return jkr_normal(p, g, previous, jkr_repulsion_factor(p, g.effective_radius_m));
 }
 
 /// Pull-off force of Eq. 1 (its minimum over a): 3 pi gamma R*.

@@ -53,4 +53,20 @@ std::vector<std::uint32_t> sort_into_cells(const std::vector<Vec3>& positions,
   return order;
 }
 
+CellRange cells_overlapping(const CellGrid& grid, const Vec3& lo_m, const Vec3& hi_m) {
+  CellRange r;
+  if (grid.nx == 0) return r;
+  const double inv_h = 1.0 / grid.cell_size_m;  // as sort_into_cells: a particle's cell is trunc((x - origin) inv_h)
+  const double lo[3] = {lo_m.x - grid.origin_m.x, lo_m.y - grid.origin_m.y, lo_m.z - grid.origin_m.z};
+  const double hi[3] = {hi_m.x - grid.origin_m.x, hi_m.y - grid.origin_m.y, hi_m.z - grid.origin_m.z};
+  const int count[3] = {grid.nx, grid.ny, grid.nz};
+  for (int k = 0; k < 3; ++k) {
+    // (x - origin) inv_h is monotone in x, so lo <= x <= hi brackets the cell of x
+    const double a = std::floor(lo[k] * inv_h), b = std::floor(hi[k] * inv_h);
+    r.lo[k] = a <= 0.0 ? 0 : (a >= count[k] - 1 ? count[k] - 1 : static_cast<int>(a));
+    r.hi[k] = b < 0.0 ? -1 : (b >= count[k] - 1 ? count[k] - 1 : static_cast<int>(b));
+  }
+  return r;
+}
+
 }  // namespace soilcal::core

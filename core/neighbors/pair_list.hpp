@@ -17,11 +17,22 @@ inline std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
   return (static_cast<std::uint64_t>(lo) << 32) | hi;
 }
 
+/// Constants of a listed pair that only change with the radii and masses, i.e. never between
+/// rebuilds: computed once per rebuild instead of once per contact and step (same expressions,
+/// so the same bits).
+struct PairConstants {
+  double effective_radius_m = 0.0;     ///< R* = r_i r_j / (r_i + r_j) (paper Eq. 7)
+  double effective_mass_kg = 0.0;      ///< m* = 1 / (1/m_i + 1/m_j), 0 for two fixed spheres
+  double rolling_inertia_kg_m2 = 0.0;  ///< I_r of the EPSD damper: I_i' I_j' / (I_i' + I_j'), I' = I + m r^2
+  double jkr_repulsion_factor = 0.0;   ///< 4 E* / (3 R*) of paper Eq. 1 (JKR only)
+};
+
 struct PairList {
   std::vector<std::uint32_t> first;   ///< row i spans entries [first[i], first[i+1])
   std::vector<std::uint32_t> other;   ///< slot j of each entry
   std::vector<ContactHistory> history;  ///< in the view of row slot i
   std::vector<std::uint8_t> active;     ///< 1 if history[e] is in use: rejected neighbours touch only this
+  std::vector<PairConstants> constants; ///< parallel to other
 };
 
 /// Active histories saved across a rebuild, in the canonical view (smaller stable id), sorted.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <variant>
 
 #include "core/vec3.hpp"
@@ -76,6 +77,40 @@ inline WallPoint closest_point(const CylinderWall& w, const Vec3& x) {
   const double dist = norm(to_wall);
   if (!(dist > 0.0)) return {};
   return {dist, to_wall * (1.0 / dist), true};
+}
+
+/// Axis-aligned box holding every point of a wall (infinite where a plane is).
+struct WallBounds {
+  Vec3 lo_m{}, hi_m{};
+};
+
+inline WallBounds bounds(const PlaneWall& w) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  WallBounds b{{-inf, -inf, -inf}, {inf, inf, inf}};
+  // an axis-aligned plane bounds that coordinate on the particles' side only: points behind it
+  // are at a negative distance, i.e. always within reach
+  const double n[3] = {w.normal.x, w.normal.y, w.normal.z};
+  const double p[3] = {w.point_m.x, w.point_m.y, w.point_m.z};
+  double* lo[3] = {&b.lo_m.x, &b.lo_m.y, &b.lo_m.z};
+  double* hi[3] = {&b.hi_m.x, &b.hi_m.y, &b.hi_m.z};
+  for (int k = 0; k < 3; ++k) {
+    if (n[(k + 1) % 3] != 0.0 || n[(k + 2) % 3] != 0.0) continue;
+    if (n[k] > 0.0) *hi[k] = p[k];
+    else if (n[k] < 0.0) *lo[k] = p[k];
+  }
+  return b;
+}
+
+inline WallBounds bounds(const RectangleWall& w) {
+  const Vec3 u = w.half_length_u_m * w.axis_u, v = w.half_length_v_m * cross(w.normal, w.axis_u);
+  const Vec3 e{std::abs(u.x) + std::abs(v.x), std::abs(u.y) + std::abs(v.y), std::abs(u.z) + std::abs(v.z)};
+  return {w.center_m - e, w.center_m + e};
+}
+
+inline WallBounds bounds(const CylinderWall& w) {
+  const Vec3 a = w.half_length_m * w.axis;
+  const Vec3 e{std::abs(a.x) + w.radius_m, std::abs(a.y) + w.radius_m, std::abs(a.z) + w.radius_m};
+  return {w.center_m - e, w.center_m + e};
 }
 
 /// Moves a wall shape by `dx`.

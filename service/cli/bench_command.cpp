@@ -3,15 +3,32 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "core/rigs/presets.hpp"
+#include "core/scenes/aor_bench.hpp"
 #include "core/scenes/settle_scene.hpp"
 #include "service/cli/arguments.hpp"
 
 namespace soilcal::service {
+namespace {
 
-int run_bench_command(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"threads", "particles", "steps", "seed"}, {"jkr", "dense"});
-  if (args.positionals().size() != 1 || args.positionals()[0] != "settle")
-    throw std::invalid_argument("bench: which benchmark? (available: settle)");
+const char* kBenchUsage =
+    "usage: soilcal bench settle|aor [options]     one JSON line on stdout\n"
+    "  settle [--jkr] [--dense] [--threads N] [--particles N] [--steps N] [--seed S]\n"
+    "      the settle problem of issue 3 (29,791 spheres fall into a box, 20,000 steps), the\n"
+    "      one bench/run_settle.sh runs against LIGGGHTS and LAMMPS\n"
+    "  aor [--preset quick|paper] [--threads N] [--seed S] [--shapes spheres|mix]\n"
+    "      one angle-of-repose run of the preset (Table 6 parameters): CPU and wall time, steps,\n"
+    "      ns per particle-step and contacts per particle for the filling, lifting and settling\n"
+    "      phases, and the angle\n";
+
+void no_positionals(const Arguments& args, const std::string& verb) {
+  if (!args.positionals().empty())
+    throw std::invalid_argument("bench " + verb + ": unexpected argument '" + args.positionals()[0] + "'\n" + kBenchUsage);
+}
+
+int bench_settle(const std::vector<std::string>& argv, std::ostream& out) {
+  const Arguments args(argv, {"threads", "particles", "steps", "seed"}, {"jkr", "dense"}, kBenchUsage);
+  no_positionals(args, "settle");
   core::SettleOptions opt;
   opt.jkr = args.has("jkr");
   opt.dense = args.has("dense");
@@ -28,6 +45,52 @@ int run_bench_command(const std::vector<std::string>& argv, std::ostream& out) {
   if (!r.ok) j["error"] = r.error;
   out << j.dump() << '\n';
   return r.ok ? 0 : 3;
+}
+
+int bench_aor(const std::vector<std::string>& argv, std::ostream& out) {
+  const Arguments args(argv, {"threads", "seed", "preset", "shapes"}, {}, kBenchUsage);
+  no_positionals(args, "aor");
+  const std::string preset = args.value_or("preset", "quick");
+  const std::string shapes = args.value_or("shapes", "spheres");
+  core::AorSpec spec = core::aor_preset(core::preset_from_name(preset), core::shape_mix_from_name(shapes));
+  spec.threads = static_cast<int>(args.integer("threads", 1, 1, 256));
+  const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, 1L << 62));
+  const core::AorBenchResult b = core::run_aor_bench(spec, core::SoilParameters{}, seed);
+  const core::AorResult& r = b.run;
+  nlohmann::json phases = nlohmann::json::object();
+  std::uint64_t phase_steps = 0;
+  double phase_cpu = 0.0;
+  for (const core::AorPhaseCost& p : b.phases) {
+    phases[p.name] = {{"steps", p.steps}, {"cpu_s", p.cpu_s}, {"wall_s", p.wall_s},
+                      {"ns_per_particle_step", p.ns_per_particle_step(r.sphere_count)},
+                      {"contacts_per_particle", p.contacts_per_particle},
+                      {"wall_contacts_per_particle", p.wall_contacts_per_particle},
+                      {"neighbor_rebuilds", p.neighbor_rebuilds}};
+    phase_steps += p.steps;
+    phase_cpu += p.cpu_s;
+  }
+  const double ns = phase_steps > 0 && r.sphere_count > 0
+                        ? 1e9 * phase_cpu / (static_cast<double>(phase_steps) * static_cast<double>(r.sphere_count))
+                        : 0.0;
+  nlohmann::json j{{"benchmark", "aor"}, {"preset", preset}, {"shapes", shapes}, {"seed", seed},
+                   {"threads", spec.threads}, {"ok", r.ok}, {"particles", r.sphere_count},
+                   {"bodies", r.particles}, {"steps", r.steps}, {"time_step_s", r.time_step_s},
+                   {"cpu_s", b.cpu_s}, {"wall_s", b.wall_s}, {"ns_per_particle_step", ns},
+                   {"phases", phases}, {"aor_deg", r.aor_deg}, {"aor_sd_deg", r.aor_sd_deg}};
+  if (!r.ok) j["error"] = r.error;
+  out << j.dump() << '\n';
+  return r.ok ? 0 : 3;
+}
+
+}  // namespace
+
+int run_bench_command(const std::vector<std::string>& argv, std::ostream& out) {
+  help_if_asked(argv, kBenchUsage);
+  const std::string which = argv.empty() ? "" : argv[0];
+  const std::vector<std::string> rest(argv.begin() + (argv.empty() ? 0 : 1), argv.end());
+  if (which == "settle") return bench_settle(rest, out);
+  if (which == "aor") return bench_aor(rest, out);
+  throw std::invalid_argument(std::string("bench: which benchmark? (available: settle, aor)\n") + kBenchUsage);
 }
 
 }  // namespace soilcal::service

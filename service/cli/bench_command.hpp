@@ -5,8 +5,9 @@
 
 namespace soilcal::service {
 
-/// `soilcal bench settle [--jkr] [--dense] [--threads N] [--particles N] [--steps N]`: the settle
-/// benchmark of the engine; prints one JSON line (particles, steps, wall_s, particle_steps_per_s).
+/// `soilcal bench settle|aor [options]` (usage: `soilcal bench --help`): the engine's settle
+/// benchmark (core/scenes/settle_scene.hpp) or one timed angle-of-repose run of a preset
+/// (core/scenes/aor_bench.hpp); prints one JSON line.
 int run_bench_command(const std::vector<std::string>& args, std::ostream& out);
 
 }  // namespace soilcal::service
