@@ -4,10 +4,12 @@
 #     a quick campaign (13 runs), and the speed-up;
 #  2. API latency (p50, p99) of GET /api/campaigns/{id} under 50 concurrent clients (wrk, bounded
 #     to 15 s) while 2 simulations run.
-# usage: scripts/bench_service.sh [BUILD_DIR]   (prints a Markdown table)
+# usage: scripts/bench_service.sh [BUILD_DIR] [latency]   (prints a Markdown table; with
+#        "latency" only part 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
+only=${2:-all}
 bin=$build/service/soilcal
 command -v wrk >/dev/null || { echo "installing wrk" >&2; DEBIAN_FRONTEND=noninteractive apt-get install -y -qq wrk >/dev/null; }
 tmp=$(mktemp -d)
@@ -22,6 +24,7 @@ start_server() {  # workers port
 submit() { curl -sf -XPOST "localhost:$1/api/campaigns" -H 'Content-Type: application/json' -d '{"name": "bench", "seed": 3}' >/dev/null; }
 pb_done() { curl -sf "localhost:$1/api/campaigns/1/stages/pb" | python3 -c 'import json,sys; print(json.load(sys.stdin)["state"])' 2>/dev/null || echo none; }
 
+[ "$only" = latency ] || {
 echo "| workers | screening runs | wall (s) | points / min | speed-up |"
 echo "|---|---|---|---|---|"
 base=""
@@ -38,6 +41,7 @@ for w in 1 2; do
   [ -z "$base" ] && base=$ppm
   echo "| $w | 13 | $wall | $ppm | $(python3 -c "print(round($ppm / $base, 2))") |"
 done
+}
 
 port=18090
 start_server 2 "$port"

@@ -26,6 +26,7 @@ add_library(soilcal_service
   pipeline/orchestrator.cpp
   pipeline/progress.cpp
   http/campaign_api.cpp
+  http/json_body.cpp
   http/http_server.cpp
 )
 target_include_directories(soilcal_service PUBLIC ${PROJECT_SOURCE_DIR})

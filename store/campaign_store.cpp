@@ -113,21 +113,42 @@ std::vector<CampaignRecord> CampaignStore::campaigns_in(const std::string& state
   return out;
 }
 
-void CampaignStore::set_campaign_state(std::int64_t id, const std::string& state,
-                                       const std::optional<std::string>& current_stage,
-                                       const std::optional<std::string>& error) {
+CampaignStore::Transition CampaignStore::transition_campaign(std::int64_t id, CampaignState to,
+                                                            const std::optional<std::string>& current_stage,
+                                                            const std::optional<std::string>& error,
+                                                            const std::optional<std::string>& result_json) {
   Transaction tx(db_);
+  auto q = db_.prepare("SELECT state FROM campaigns WHERE id = :id");
+  q.bind(":id", id);
+  Transition t;
+  if (!q.step()) return t;
+  t.from = state_named<CampaignState>(q.column_text(0));
+  q.reset();
+  if (!t.from || !allowed(*t.from, to)) return t;
+  const std::string state = to_string(to);
   auto s = db_.prepare("UPDATE campaigns SET state = :state, current_stage = :stage, error = :error, "
-                       "updated_at = :now WHERE id = :id");
+                       "result_json = coalesce(:result, result_json), updated_at = :now WHERE id = :id");
   s.bind(":state", state).bind(":now", now_s()).bind(":id", id);
   bind_optional(s, ":stage", current_stage);
   bind_optional(s, ":error", error);
+  bind_optional(s, ":result", result_json);
   s.run();
+  if (is_terminal(to)) t.runs_ended = cancel_runs(id);
   db_.prepare("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, 'state', :m)")
       .bind(":c", id).bind(":now", now_s())
       .bind(":m", state + (current_stage ? " (" + *current_stage + ")" : std::string()) + (error ? ": " + *error : std::string()))
       .run();
   tx.commit();
+  t.applied = true;
+  return t;
+}
+
+bool CampaignStore::set_campaign_state(std::int64_t id, const std::string& state,
+                                       const std::optional<std::string>& current_stage,
+                                       const std::optional<std::string>& error) {
+  const auto to = state_named<CampaignState>(state);
+  if (!to) throw DatabaseError("no campaign state '" + state + "'");
+  return transition_campaign(id, *to, current_stage, error).applied;
 }
 
 void CampaignStore::set_campaign_result(std::int64_t id, const std::string& result_json) {
@@ -144,7 +165,8 @@ bool CampaignStore::delete_campaign(std::int64_t id) {
 }
 
 void CampaignStore::add_event(std::int64_t campaign_id, const std::string& kind, const std::string& message) {
-  db_.prepare("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, :k, :m)")
+  db_.prepare("INSERT INTO events (campaign_id, at, kind, message) SELECT :c, :now, :k, :m "
+              "WHERE EXISTS (SELECT 1 FROM campaigns WHERE id = :c)")
       .bind(":c", campaign_id).bind(":now", now_s()).bind(":k", kind).bind(":m", message).run();
 }
 
@@ -156,9 +178,13 @@ std::vector<EventRecord> CampaignStore::events(std::int64_t campaign_id, int lim
   return out;
 }
 
-std::int64_t CampaignStore::create_stage(std::int64_t campaign_id, const std::string& name,
-                                         const std::string& design_json, const std::vector<NewPoint>& points) {
+std::optional<std::int64_t> CampaignStore::create_stage(std::int64_t campaign_id, const std::string& name,
+                                                        const std::string& design_json, const std::vector<NewPoint>& points) {
   Transaction tx(db_);
+  auto state = db_.prepare("SELECT state FROM campaigns WHERE id = :c");
+  state.bind(":c", campaign_id);
+  if (!state.step() || state_named<CampaignState>(state.column_text(0)) != CampaignState::running) return std::nullopt;
+  state.reset();
   auto ord = db_.prepare("SELECT count(*) FROM stages WHERE campaign_id = :c");
   ord.bind(":c", campaign_id);
   ord.step();

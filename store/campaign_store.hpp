@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "store/database.hpp"
+#include "store/states.hpp"
 
 namespace soilcal::store {
 
@@ -70,17 +71,33 @@ class CampaignStore {
   std::vector<CampaignRecord> campaigns();
   /// Campaigns in a state, oldest first.
   std::vector<CampaignRecord> campaigns_in(const std::string& state);
-  void set_campaign_state(std::int64_t id, const std::string& state, const std::optional<std::string>& current_stage,
+  /// What a state change did: applied, or refused because the campaign is gone (from = nullopt)
+  /// or the state machine (states.hpp) does not allow it from `from`.
+  struct Transition {
+    bool applied = false;
+    std::optional<CampaignState> from;
+    int runs_ended = 0;  ///< queued and running runs cancelled because the campaign ended
+  };
+  /// Reads the state and changes it in one transaction, or refuses (see states.hpp). Entering a
+  /// terminal state ends every queued and running run of the campaign; `result_json` is stored
+  /// with the change when given.
+  Transition transition_campaign(std::int64_t id, CampaignState to, const std::optional<std::string>& current_stage,
+                                 const std::optional<std::string>& error = std::nullopt,
+                                 const std::optional<std::string>& result_json = std::nullopt);
+  /// transition_campaign by state name; true if applied.
+  bool set_campaign_state(std::int64_t id, const std::string& state, const std::optional<std::string>& current_stage,
                           const std::optional<std::string>& error = std::nullopt);
   void set_campaign_result(std::int64_t id, const std::string& result_json);
   /// Removes the campaign and everything that belongs to it; false if there was none.
   bool delete_campaign(std::int64_t id);
 
+  /// Records an event; nothing if the campaign was deleted meanwhile.
   void add_event(std::int64_t campaign_id, const std::string& kind, const std::string& message);
   std::vector<EventRecord> events(std::int64_t campaign_id, int limit = 100);
 
-  /// Creates a stage with its points and queued runs in one transaction; returns the stage id.
-  std::int64_t create_stage(std::int64_t campaign_id, const std::string& name, const std::string& design_json,
+  /// Creates a stage with its points and queued runs in one transaction; returns the stage id,
+  /// or nullopt (and nothing created) if the campaign is not running (cancelled meanwhile).
+  std::optional<std::int64_t> create_stage(std::int64_t campaign_id, const std::string& name, const std::string& design_json,
                             const std::vector<NewPoint>& points);
   std::vector<StageRecord> stages(std::int64_t campaign_id);
   std::optional<StageRecord> stage(std::int64_t campaign_id, const std::string& name);

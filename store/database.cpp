@@ -6,7 +6,7 @@ namespace soilcal::store {
 namespace {
 
 [[noreturn]] void fail(sqlite3* db, const std::string& what) {
-  throw DatabaseError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+  throw DatabaseError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"), db ? sqlite3_extended_errcode(db) : SQLITE_NOMEM);
 }
 
 }  // namespace
@@ -89,12 +89,13 @@ void Database::exec(const std::string& sql) {
   if (sqlite3_exec(db_.get(), sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string msg = err ? err : "unknown error";
     sqlite3_free(err);
-    throw DatabaseError("exec '" + sql.substr(0, 80) + "': " + msg);
+    throw DatabaseError("exec '" + sql.substr(0, 80) + "': " + msg, sqlite3_extended_errcode(db_.get()));
   }
 }
 
 std::int64_t Database::last_insert_id() const { return sqlite3_last_insert_rowid(db_.get()); }
 int Database::changes() const { return sqlite3_changes(db_.get()); }
+int Database::error_code() const { return sqlite3_extended_errcode(db_.get()); }
 
 int Database::user_version() {
   Statement s = prepare("PRAGMA user_version");
@@ -112,13 +113,42 @@ int Database::migrate(const std::vector<Migration>& migrations) {
   int applied = 0;
   for (const Migration& m : migrations) {
     if (m.version <= user_version()) continue;
-    Transaction tx(*this);
-    exec(m.sql);
-    exec("PRAGMA user_version=" + std::to_string(m.version));
-    tx.commit();
+    if (m.rebuilds_tables) exec("PRAGMA foreign_keys=OFF");  // a no-op inside a transaction
+    try {
+      Transaction tx(*this);
+      exec(m.sql);
+      if (m.rebuilds_tables) {
+        Statement check = prepare("PRAGMA foreign_key_check");
+        if (check.step()) throw DatabaseError("migration " + std::to_string(m.version) + " broke a foreign key in " + check.column_text(0));
+      }
+      exec("PRAGMA user_version=" + std::to_string(m.version));
+      tx.commit();
+    } catch (...) {
+      if (m.rebuilds_tables) exec("PRAGMA foreign_keys=ON");
+      throw;
+    }
+    if (m.rebuilds_tables) exec("PRAGMA foreign_keys=ON");
     ++applied;
   }
   return applied;
+}
+
+ConnectionPool::Lease::~Lease() {
+  if (!db_) return;
+  std::lock_guard lock(pool_->mutex_);
+  if (pool_->idle_.size() < pool_->max_idle_) pool_->idle_.push_back(std::move(db_));
+}
+
+ConnectionPool::Lease ConnectionPool::acquire() {
+  {
+    std::lock_guard lock(mutex_);
+    if (!idle_.empty()) {
+      auto db = std::move(idle_.back());
+      idle_.pop_back();
+      return Lease(*this, std::move(db));
+    }
+  }
+  return Lease(*this, std::make_unique<Database>(path_));
 }
 
 Transaction::Transaction(Database& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }

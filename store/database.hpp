@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -17,7 +18,10 @@ namespace soilcal::store {
 
 /// An SQLite error with the statement or operation that failed.
 struct DatabaseError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit DatabaseError(const std::string& what, int code = 0) : std::runtime_error(what), code(code) {}
+  int code;  ///< SQLite's extended result code (SQLITE_CONSTRAINT_FOREIGNKEY, ...), 0 if none
+  /// SQLITE_BUSY or SQLITE_LOCKED: another connection held the lock past the busy timeout.
+  bool busy() const { return (code & 0xff) == 5 || (code & 0xff) == 6; }
 };
 
 class Statement {
@@ -56,6 +60,9 @@ class Statement {
 struct Migration {
   int version;
   std::string sql;
+  /// Rebuilds a table that others reference (SQLite's 12-step ALTER): foreign keys are switched
+  /// off around the transaction, and checked with PRAGMA foreign_key_check before the commit.
+  bool rebuilds_tables = false;
 };
 
 class Database {
@@ -74,12 +81,43 @@ class Database {
   std::string journal_mode();
 
   sqlite3* handle() const { return db_.get(); }
+  /// SQLite's extended result code of the last failed call on this connection.
+  int error_code() const;
 
  private:
   struct Closer {
     void operator()(sqlite3* db) const;
   };
   std::unique_ptr<sqlite3, Closer> db_;
+};
+
+/// Connections to one database file for threads that each need their own (the HTTP workers):
+/// acquire() hands out an idle one or opens a new one; the lease gives it back. SQLite in WAL mode
+/// lets these readers run while a writer commits, instead of queueing behind one mutex.
+class ConnectionPool {
+ public:
+  explicit ConnectionPool(std::string path, std::size_t max_idle = 64) : path_(std::move(path)), max_idle_(max_idle) {}
+
+  class Lease {
+   public:
+    Lease(ConnectionPool& pool, std::unique_ptr<Database> db) : pool_(&pool), db_(std::move(db)) {}
+    Lease(Lease&&) noexcept = default;
+    Lease& operator=(Lease&&) noexcept = delete;
+    ~Lease();
+    Database& operator*() const { return *db_; }
+    Database* operator->() const { return db_.get(); }
+
+   private:
+    ConnectionPool* pool_;
+    std::unique_ptr<Database> db_;
+  };
+  Lease acquire();
+
+ private:
+  std::string path_;
+  std::size_t max_idle_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Database>> idle_;
 };
 
 /// BEGIN IMMEDIATE on construction; rolls back on destruction unless commit() was called, so

@@ -86,6 +86,49 @@ CREATE TABLE solutions (
 ALTER TABLE points ADD COLUMN test_json TEXT NOT NULL DEFAULT '{}';
 CREATE INDEX points_identity ON points (params_json, test_json);
 )sql"},
+      // 3: ids are never reused (issue 13): a client holding the id of a deleted campaign or run
+      // must get a 404, not another campaign. AUTOINCREMENT needs a rebuild of the two tables;
+      // the data are copied and the foreign keys of the other tables still point to them.
+      {3, R"sql(
+CREATE TABLE campaigns_v3 (
+  id            INTEGER PRIMARY KEY AUTOINCREMENT,
+  name          TEXT NOT NULL,
+  spec_json     TEXT NOT NULL,
+  state         TEXT NOT NULL CHECK (state IN ('queued','running','done','failed','cancelled')),
+  current_stage TEXT,
+  result_json   TEXT,
+  error         TEXT,
+  created_at    REAL NOT NULL,
+  updated_at    REAL NOT NULL
+);
+INSERT INTO campaigns_v3 SELECT id, name, spec_json, state, current_stage, result_json, error, created_at, updated_at
+  FROM campaigns;
+DROP TABLE campaigns;
+ALTER TABLE campaigns_v3 RENAME TO campaigns;
+CREATE TABLE runs_v3 (
+  id            INTEGER PRIMARY KEY AUTOINCREMENT,
+  campaign_id   INTEGER NOT NULL REFERENCES campaigns(id) ON DELETE CASCADE,
+  point_id      INTEGER NOT NULL REFERENCES points(id) ON DELETE CASCADE,
+  replicate     INTEGER NOT NULL,
+  seed          INTEGER NOT NULL,
+  status        TEXT NOT NULL CHECK (status IN ('queued','running','done','failed','cancelled')),
+  attempts      INTEGER NOT NULL DEFAULT 0,
+  response      REAL,
+  result_json   TEXT,
+  error         TEXT,
+  progress      REAL NOT NULL DEFAULT 0,
+  phase         TEXT,
+  wall_s        REAL,
+  started_at    REAL,
+  finished_at   REAL,
+  UNIQUE (point_id, replicate)
+);
+INSERT INTO runs_v3 SELECT id, campaign_id, point_id, replicate, seed, status, attempts, response, result_json, error,
+  progress, phase, wall_s, started_at, finished_at FROM runs;
+DROP TABLE runs;
+ALTER TABLE runs_v3 RENAME TO runs;
+CREATE INDEX runs_by_status ON runs (status, campaign_id);
+)sql", true},
   };
   return m;
 }

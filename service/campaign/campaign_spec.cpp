@@ -118,6 +118,9 @@ void read_parameter_values(Reader& r, const json& obj, const std::string& where,
     }
     double value = core::SoilParameters{}.*(info->field);
     r.number(&obj, k, where + "." + k, value, info->min, info->max, info->min_open);
+    // An on/off switch (bonds_enabled): 0.5 would be neither, and the rig tests == 1.
+    if (info->is_switch && v.is_number() && v.get<double>() != info->min && v.get<double>() != info->max)
+      r.error(where + "." + k, "is an on/off switch: " + Reader::fmt(info->min) + " or " + Reader::fmt(info->max));
     out[k] = value;
   }
 }

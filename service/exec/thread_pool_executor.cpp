@@ -82,7 +82,17 @@ void ThreadPoolExecutor::work() {
       std::lock_guard lock(mutex_);
       progress_[job.run_id] = {job.run_id, fraction, phase};
     };
-    PointResult r = runner_(job, sink, *cancel);
+    // The outermost guard of a worker: a runner that throws fails its run, never the thread.
+    PointResult r;
+    try {
+      r = runner_(job, sink, *cancel);
+    } catch (const std::exception& e) {
+      r.ok = false;
+      r.error = std::string("simulation error: ") + e.what();
+    } catch (...) {
+      r.ok = false;
+      r.error = "simulation error: unknown exception";
+    }
     r.run_id = job.run_id;
     if (timed_out && !r.ok) r.error = "time limit of " + std::to_string(job.time_limit_s) + " s exceeded";
     std::lock_guard lock(mutex_);

@@ -7,6 +7,10 @@
 #include "service/pipeline/progress.hpp"
 #include "store/schema.hpp"
 
+#include <charconv>
+
+#include "service/http/json_body.hpp"
+
 namespace soilcal::service {
 using nlohmann::json;
 
@@ -20,29 +24,25 @@ json error_body(const std::string& code, const std::string& message, const std::
 
 namespace {
 
-std::int64_t id_param(const ApiRequest& req) {
-  const std::string& s = req.path_params.at("id");
-  std::size_t used = 0;
-  long long id = 0;
-  try {
-    id = std::stoll(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size() || id <= 0)
-    throw ApiError(400, "bad_request", "campaign id must be a positive integer", "id");
+// The one id parser of every route: decimal digits only ("+1", "1abc", "1%00", " 1" are not ids).
+std::int64_t id_param(const ApiRequest& req, const std::string& name) {
+  const std::string& s = req.path_params.at(name);
+  std::int64_t id = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), id);
+  if (s.empty() || s[0] == '+' || s[0] == '-' || ec != std::errc() || end != s.data() + s.size() || id <= 0)
+    throw ApiError(400, "bad_request", name + " must be a positive integer", name);
   return id;
 }
 
 json parse_or_null(const std::optional<std::string>& s) { return s ? json::parse(*s) : json(nullptr); }
 
-json parse_body(const ApiRequest& req) {
-  try {
-    return req.body.empty() ? json::object() : json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    throw ApiError(400, "bad_json", std::string("the body is not valid JSON: ") + e.what());
-  }
+// Applies the schema migrations once, before the pool opens its connections.
+std::string migrated(const std::string& db_path) {
+  store::open_store(db_path);
+  return db_path;
 }
+
+json parse_body(const ApiRequest& req) { return parse_json_body(req.body); }
 
 // 422 with every problem as {field, problem}.
 [[noreturn]] void reject(const std::string& code, const std::string& what, const std::vector<FieldError>& errors) {
@@ -54,19 +54,28 @@ json parse_body(const ApiRequest& req) {
 }  // namespace
 
 CampaignApi::CampaignApi(const std::string& db_path, std::function<void()> wake, int workers)
-    : db_(store::open_store(db_path)), store_(db_), wake_(std::move(wake)), workers_(workers), started_at_(store::now_s()) {}
+    : pool_(migrated(db_path)), wake_(std::move(wake)), workers_(workers), started_at_(store::now_s()) {}
 
-store::CampaignRecord CampaignApi::campaign_or_404(const ApiRequest& req) {
-  const std::int64_t id = id_param(req);
-  auto c = store_.campaign(id);
+store::CampaignRecord CampaignApi::campaign_or_404(store::CampaignStore& store, const ApiRequest& req) {
+  const std::int64_t id = id_param(req, "id");
+  auto c = store.campaign(id);
   if (!c) throw ApiError(404, "not_found", "no campaign " + std::to_string(id), "id");
   return *c;
 }
 
-json CampaignApi::summary(const store::CampaignRecord& c) {
-  const auto parsed = parse_campaign_spec(json::parse(c.spec_json));
-  const CampaignSpec& spec = std::get<CampaignSpec>(parsed);
-  const CampaignProgress p = campaign_progress(spec, c, store_, workers_);
+std::shared_ptr<const CampaignApi::ParsedSpec> CampaignApi::spec_of(const store::CampaignRecord& c) {
+  {
+    std::lock_guard lock(specs_mutex_);
+    if (const auto it = specs_.find(c.id); it != specs_.end()) return it->second;
+  }
+  json document = json::parse(c.spec_json);
+  auto spec = std::make_shared<const ParsedSpec>(ParsedSpec{std::get<CampaignSpec>(parse_campaign_spec(document)), document});
+  std::lock_guard lock(specs_mutex_);
+  return specs_.emplace(c.id, std::move(spec)).first->second;
+}
+
+json CampaignApi::summary(store::CampaignStore& store, const store::CampaignRecord& c) {
+  const CampaignProgress p = campaign_progress(spec_of(c)->spec, c, store, workers_);
   return {{"id", c.id},
           {"name", c.name},
           {"state", c.state},
@@ -85,11 +94,7 @@ ApiResponse CampaignApi::create_campaign(const ApiRequest& req) {
   const auto parsed = parse_campaign_spec(parse_body(req));
   if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) reject("invalid_spec", "campaign spec", *errors);
   const CampaignSpec& spec = std::get<CampaignSpec>(parsed);
-  std::int64_t id;
-  {
-    std::lock_guard lock(mutex_);
-    id = store_.create_campaign(spec.name, to_json(spec).dump());
-  }
+  const std::int64_t id = session().store.create_campaign(spec.name, to_json(spec).dump());
   wake_();
   ApiResponse r{201, {{"id", id}, {"state", "queued"}, {"spec", to_json(spec)}}, {}};
   r.headers["Location"] = "/api/campaigns/" + std::to_string(id);
@@ -97,28 +102,28 @@ ApiResponse CampaignApi::create_campaign(const ApiRequest& req) {
 }
 
 ApiResponse CampaignApi::list_campaigns(const ApiRequest&) {
-  std::lock_guard lock(mutex_);
+  Session db = session();
   json list = json::array();
-  for (const auto& c : store_.campaigns()) list.push_back(summary(c));
+  for (const auto& c : db.store.campaigns()) list.push_back(summary(db.store, c));
   return {200, {{"campaigns", list}}, {}};
 }
 
 ApiResponse CampaignApi::get_campaign(const ApiRequest& req) {
-  std::lock_guard lock(mutex_);
-  const auto c = campaign_or_404(req);
-  json j = summary(c);
-  j["spec"] = json::parse(c.spec_json);
+  Session db = session();
+  const auto c = campaign_or_404(db.store, req);
+  json j = summary(db.store, c);
+  j["spec"] = spec_of(c)->document;
   json events = json::array();
-  for (const auto& e : store_.events(c.id, 50)) events.push_back({{"at", e.at}, {"kind", e.kind}, {"message", e.message}});
+  for (const auto& e : db.store.events(c.id, 50)) events.push_back({{"at", e.at}, {"kind", e.kind}, {"message", e.message}});
   j["events"] = events;
   return {200, j, {}};
 }
 
 ApiResponse CampaignApi::get_points(const ApiRequest& req) {
-  std::lock_guard lock(mutex_);
-  const auto c = campaign_or_404(req);
+  Session db = session();
+  const auto c = campaign_or_404(db.store, req);
   json runs = json::array();
-  for (const auto& r : store_.runs_of_campaign(c.id))
+  for (const auto& r : db.store.runs_of_campaign(c.id))
     runs.push_back({{"run_id", r.id}, {"stage", r.stage_name}, {"point", r.point_index}, {"replicate", r.replicate},
                     {"seed", r.seed}, {"status", r.status}, {"attempts", r.attempts}, {"progress", r.progress},
                     {"phase", r.phase ? json(*r.phase) : json(nullptr)},
@@ -130,18 +135,18 @@ ApiResponse CampaignApi::get_points(const ApiRequest& req) {
 }
 
 ApiResponse CampaignApi::get_stage(const ApiRequest& req) {
-  std::lock_guard lock(mutex_);
-  const auto c = campaign_or_404(req);
+  Session db = session();
+  const auto c = campaign_or_404(db.store, req);
   const std::string& name = req.path_params.at("stage");
-  const auto s = store_.stage(c.id, name);
+  const auto s = db.store.stage(c.id, name);
   if (!s) {
     std::string have;
-    for (const auto& st : store_.stages(c.id)) have += (have.empty() ? "" : ", ") + st.name;
+    for (const auto& st : db.store.stages(c.id)) have += (have.empty() ? "" : ", ") + st.name;
     throw ApiError(404, "not_found", "campaign " + std::to_string(c.id) + " has no stage '" + name + "' (has: " +
                                          (have.empty() ? "none yet" : have) + ")", "stage");
   }
   json results = json::array();
-  for (const auto& r : store_.runs_of_stage(s->id))
+  for (const auto& r : db.store.runs_of_stage(s->id))
     results.push_back({{"run_id", r.id}, {"point", r.point_index}, {"replicate", r.replicate}, {"status", r.status},
                        {"response", r.response ? json(*r.response) : json(nullptr)}, {"coded", json::parse(r.coded_json)}});
   return {200,
@@ -152,8 +157,8 @@ ApiResponse CampaignApi::get_stage(const ApiRequest& req) {
 }
 
 ApiResponse CampaignApi::get_parameters(const ApiRequest& req) {
-  std::lock_guard lock(mutex_);
-  const auto c = campaign_or_404(req);
+  Session db = session();
+  const auto c = campaign_or_404(db.store, req);
   if (!c.result_json)
     throw ApiError(409, "not_ready", "campaign " + std::to_string(c.id) + " has no fitted parameter set yet (state: " +
                                          c.state + ")");
@@ -161,9 +166,9 @@ ApiResponse CampaignApi::get_parameters(const ApiRequest& req) {
 }
 
 ApiResponse CampaignApi::get_report(const ApiRequest& req) {
-  std::lock_guard lock(mutex_);
-  const auto c = campaign_or_404(req);
-  const auto stages = store_.stages(c.id);
+  Session db = session();
+  const auto c = campaign_or_404(db.store, req);
+  const auto stages = db.store.stages(c.id);
   const json report = validation_report(analysis_named(stages, "ds"), analysis_named(stages, "effects"),
                                         analysis_named(stages, "recal"), analysis_named(stages, "confirm"));
   if (report.is_null())
@@ -177,17 +182,12 @@ ApiResponse CampaignApi::get_report(const ApiRequest& req) {
 }
 
 ApiResponse CampaignApi::get_run(const ApiRequest& req) {
-  std::lock_guard lock(mutex_);
-  const auto c = campaign_or_404(req);
-  const std::string& s = req.path_params.at("run");
-  std::int64_t run_id = 0;
-  try {
-    run_id = std::stoll(s);
-  } catch (const std::exception&) {
-    throw ApiError(400, "bad_request", "run id must be an integer", "run");
-  }
-  const auto r = store_.run(run_id);
-  if (!r || r->campaign_id != c.id) throw ApiError(404, "not_found", "no run " + s + " in campaign " + std::to_string(c.id), "run");
+  Session db = session();
+  const auto c = campaign_or_404(db.store, req);
+  const std::int64_t run_id = id_param(req, "run");
+  const auto r = db.store.run(run_id);
+  if (!r || r->campaign_id != c.id)
+    throw ApiError(404, "not_found", "no run " + std::to_string(run_id) + " in campaign " + std::to_string(c.id), "run");
   return {200,
           {{"run_id", r->id}, {"stage", r->stage_name}, {"point", r->point_index}, {"status", r->status},
            {"response", r->response ? json(*r->response) : json(nullptr)}, {"result", parse_or_null(r->result_json)},
@@ -199,16 +199,15 @@ ApiResponse CampaignApi::post_measurements(const ApiRequest& req) {
   const auto parsed = parse_measurements(parse_body(req));
   if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) reject("invalid_measurements", "measurements", *errors);
   const json normalised = to_json(std::get<Measurements>(parsed));
-  std::lock_guard lock(mutex_);
-  const auto c = campaign_or_404(req);
-  for (const auto& [test, data] : normalised.items()) store_.add_measurement(c.id, test, data.dump());
+  Session db = session();
+  const auto c = campaign_or_404(db.store, req);
+  for (const auto& [test, data] : normalised.items()) db.store.add_measurement(c.id, test, data.dump());
   // A finished campaign that had nothing to validate against goes on to the validation now.
   bool validating = false;
-  if (c.state == "done" && !store_.stage(c.id, "ds")) {
-    const auto spec = std::get<CampaignSpec>(parse_campaign_spec(json::parse(c.spec_json)));
-    if (can_validate(spec, measurements_from_documents(store_.measurements(c.id)))) {
-      store_.set_campaign_state(c.id, "running", c.current_stage);
-      store_.add_event(c.id, "validation", "direct shear measurements arrived: validating the parameters on them");
+  if (c.state == store::to_string(store::CampaignState::done) && !db.store.stage(c.id, "ds")) {
+    if (can_validate(spec_of(c)->spec, measurements_from_documents(db.store.measurements(c.id))) &&
+        db.store.transition_campaign(c.id, store::CampaignState::running, c.current_stage).applied) {
+      db.store.add_event(c.id, "validation", "direct shear measurements arrived: validating the parameters on them");
       validating = true;
     }
   }
@@ -219,37 +218,38 @@ ApiResponse CampaignApi::post_measurements(const ApiRequest& req) {
 }
 
 ApiResponse CampaignApi::get_measurements(const ApiRequest& req) {
-  std::lock_guard lock(mutex_);
-  const auto c = campaign_or_404(req);
+  Session db = session();
+  const auto c = campaign_or_404(db.store, req);
   json m = json::object();
-  for (const auto& [test, data] : store_.measurements(c.id)) m[test] = json::parse(data);
+  for (const auto& [test, data] : db.store.measurements(c.id)) m[test] = json::parse(data);
   return {200, {{"campaign_id", c.id}, {"measurements", m}}, {}};
 }
 
 ApiResponse CampaignApi::cancel_campaign(const ApiRequest& req) {
-  std::lock_guard lock(mutex_);
-  const auto c = campaign_or_404(req);
-  if (c.state == "done" || c.state == "failed" || c.state == "cancelled")
-    throw ApiError(409, "finished", "campaign " + std::to_string(c.id) + " is already " + c.state);
-  store_.set_campaign_state(c.id, "cancelled", c.current_stage);
-  const int runs = store_.cancel_runs(c.id);
+  const std::int64_t id = id_param(req, "id");
+  // Read and change in one transaction: a cancel acknowledged here is never undone.
+  const auto t = session().store.transition_campaign(id, store::CampaignState::cancelled, std::nullopt);
+  if (!t.from) throw ApiError(404, "not_found", "no campaign " + std::to_string(id), "id");
+  if (!t.applied)
+    throw ApiError(409, "finished", "campaign " + std::to_string(id) + " is already " + store::to_string(*t.from));
   wake_();
-  return {200, {{"id", c.id}, {"state", "cancelled"}, {"runs_cancelled", runs}}, {}};
+  return {200, {{"id", id}, {"state", "cancelled"}, {"runs_cancelled", t.runs_ended}}, {}};
 }
 
 ApiResponse CampaignApi::delete_campaign(const ApiRequest& req) {
-  std::lock_guard lock(mutex_);
-  const auto c = campaign_or_404(req);
-  if (c.state == "running" || c.state == "queued") store_.cancel_runs(c.id);
-  store_.delete_campaign(c.id);
+  const std::int64_t id = id_param(req, "id");
+  if (!session().store.delete_campaign(id)) throw ApiError(404, "not_found", "no campaign " + std::to_string(id), "id");
+  {
+    std::lock_guard lock(specs_mutex_);
+    specs_.erase(id);
+  }
   wake_();
   return {204, nullptr, {}};
 }
 
 ApiResponse CampaignApi::health(const ApiRequest&) {
-  std::lock_guard lock(mutex_);
   return {200, {{"status", "ok"}, {"workers", workers_}, {"uptime_s", store::now_s() - started_at_},
-                {"campaigns", store_.campaigns().size()}}, {}};
+                {"campaigns", session().store.campaigns().size()}}, {}};
 }
 
 ApiResponse CampaignApi::defaults(const ApiRequest&) {

@@ -3,8 +3,11 @@
 /// a campaign is persisted and the orchestrator is woken.
 
 #include <functional>
+#include <map>
+#include <memory>
 #include <mutex>
 
+#include "service/campaign/campaign_spec.hpp"
 #include "service/http/api_types.hpp"
 #include "store/campaign_store.hpp"
 
@@ -31,12 +34,26 @@ class CampaignApi {
   ApiResponse defaults(const ApiRequest&);
 
  private:
-  store::CampaignRecord campaign_or_404(const ApiRequest& req);
-  nlohmann::json summary(const store::CampaignRecord& c);
+  /// A connection of the pool and the store on it, for one request.
+  struct Session {
+    store::ConnectionPool::Lease db;
+    store::CampaignStore store;
+    explicit Session(store::ConnectionPool::Lease lease) : db(std::move(lease)), store(*db) {}
+  };
+  Session session() { return Session(pool_.acquire()); }
+  store::CampaignRecord campaign_or_404(store::CampaignStore& store, const ApiRequest& req);
+  /// A campaign's spec, parsed and as the document shown (a spec never changes and ids are
+  /// never reused: parsed once per campaign).
+  struct ParsedSpec {
+    CampaignSpec spec;
+    nlohmann::json document;
+  };
+  std::shared_ptr<const ParsedSpec> spec_of(const store::CampaignRecord& c);
+  nlohmann::json summary(store::CampaignStore& store, const store::CampaignRecord& c);
 
-  std::mutex mutex_;  // one connection, shared by the server's threads
-  store::Database db_;
-  store::CampaignStore store_;
+  store::ConnectionPool pool_;  // one connection per concurrent request: reads never queue
+  std::mutex specs_mutex_;
+  std::map<std::int64_t, std::shared_ptr<const ParsedSpec>> specs_;
   std::function<void()> wake_;
   int workers_;
   double started_at_;

@@ -15,7 +15,12 @@ struct ServerOptions {
   int port = 8080;
   std::optional<std::string> token;  ///< bearer token required for POST/DELETE when set
   std::string web_dir;               ///< static files served at /
-  std::size_t max_body_bytes = 256 * 1024;
+  std::size_t max_body_bytes = 256 * 1024;  ///< on the wire and after gzip inflation
+  /// Threads serving connections, started on demand: an idle or slow client holds one until its
+  /// keep-alive or read timeout, so this many can wait without starving the others.
+  std::size_t max_connection_threads = 512;
+  int keep_alive_timeout_s = 2;  ///< an idle keep-alive connection is closed after this
+  int read_timeout_s = 5;        ///< a client that sends nothing for this long is dropped
 };
 
 class HttpServer {

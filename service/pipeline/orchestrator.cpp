@@ -1,6 +1,7 @@
 #include "service/pipeline/orchestrator.hpp"
 
 #include <chrono>
+#include <iostream>
 #include <set>
 
 #include "service/pipeline/stage_plan.hpp"
@@ -9,6 +10,23 @@
 
 namespace soilcal::service {
 using nlohmann::json;
+
+namespace {
+
+// The outermost guard of the background thread: one campaign's error (a deleted campaign, a
+// full disk, a bug) is logged and the loop goes on with the others.
+template <class F>
+void guarded(const std::string& what, F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    std::cerr << "soilcal: orchestrator: " << what << ": " << e.what() << std::endl;
+  } catch (...) {
+    std::cerr << "soilcal: orchestrator: " << what << ": unknown exception" << std::endl;
+  }
+}
+
+}  // namespace
 
 Orchestrator::Orchestrator(const std::string& db_path, std::map<std::string, Executor*> executors)
     : db_(store::open_store(db_path)), store_(db_), executors_(std::move(executors)) {
@@ -20,7 +38,7 @@ Orchestrator::~Orchestrator() { stop(); }
 void Orchestrator::start() {
   thread_ = std::thread([this] {
     while (!stopping_) {
-      tick();
+      guarded("tick", [&] { tick(); });
       std::unique_lock lock(mutex_);
       wake_.wait_for(lock, std::chrono::milliseconds(100), [&] { return woken_ || stopping_.load(); });
       woken_ = false;
@@ -43,21 +61,24 @@ void Orchestrator::wake() {
 }
 
 void Orchestrator::tick() {
-  start_queued_campaigns();
-  collect();
-  for (const auto& c : store_.campaigns_in("running")) advance(c);
-  dispatch();
+  guarded("starting queued campaigns", [&] { start_queued_campaigns(); });
+  guarded("collecting results", [&] { collect(); });
+  for (const auto& c : store_.campaigns_in(store::to_string(store::CampaignState::running)))
+    guarded("campaign " + std::to_string(c.id), [&] { advance(c); });
+  guarded("dispatching runs", [&] { dispatch(); });
 }
 
 void Orchestrator::start_queued_campaigns() {
-  for (const auto& c : store_.campaigns_in("queued")) store_.set_campaign_state(c.id, "running", std::nullopt);
+  // Refused (and skipped) by the store for a campaign cancelled since it was listed.
+  for (const auto& c : store_.campaigns_in(store::to_string(store::CampaignState::queued)))
+    store_.transition_campaign(c.id, store::CampaignState::running, std::nullopt);
 }
 
 void Orchestrator::dispatch() {
   // Cancelled or deleted campaigns: stop their jobs.
   for (const auto& [run_id, f] : in_flight_) {
     const auto c = store_.campaign(f.campaign_id);
-    if (!c || c->state != "running") f.executor->cancel(run_id);
+    if (!c || c->state != store::to_string(store::CampaignState::running)) f.executor->cancel(run_id);
   }
   int slots = 0;
   for (const auto& [name, e] : executors_) slots += e->free_slots();
@@ -69,13 +90,14 @@ void Orchestrator::dispatch() {
     if (refused.count(run.campaign_id)) continue;
     if (!specs.count(run.campaign_id)) {
       const auto c = store_.campaign(run.campaign_id);
+      if (!c) continue;  // deleted since the runs were listed
       specs.emplace(run.campaign_id, std::get<CampaignSpec>(parse_campaign_spec(json::parse(c->spec_json))));
     }
     const CampaignSpec& spec = specs.at(run.campaign_id);
     const auto e = executors_.find(spec.execution.executor);
     if (e == executors_.end()) {
       const auto c = store_.campaign(run.campaign_id);
-      finish(*c, "failed", nullptr, "this service has no '" + spec.execution.executor + "' executor");
+      if (c) finish(*c, "failed", nullptr, "this service has no '" + spec.execution.executor + "' executor");
       refused.insert(run.campaign_id);
       continue;
     }
@@ -101,6 +123,7 @@ void Orchestrator::dispatch() {
     job.parameters = json::parse(run.params_json);
     job.seed = static_cast<std::uint64_t>(run.seed);
     job.time_limit_s = spec.execution.time_limit_s;
+    job.attempt = run.attempts + 1;  // start_run counts this attempt in the store
     in_flight_[run.id] = {run.campaign_id, e->second};
     e->second->submit(std::move(job));
   }
@@ -118,6 +141,7 @@ void Orchestrator::collect() {
       const auto run = store_.run(r.run_id);
       if (!run || run->status != "running") continue;  // cancelled meanwhile: nothing to record
       const auto c = store_.campaign(run->campaign_id);
+      if (!c) continue;
       const int retries = std::get<CampaignSpec>(parse_campaign_spec(json::parse(c->spec_json))).execution.retries;
       store_.fail_run(r.run_id, r.error,
                       static_cast<std::int64_t>(retry_seed(static_cast<std::uint64_t>(run->seed), run->attempts)), retries);
@@ -137,8 +161,11 @@ Measurements Orchestrator::campaign_measurements(std::int64_t campaign_id, const
 
 void Orchestrator::finish(const store::CampaignRecord& c, const std::string& state, const json& result,
                           const std::optional<std::string>& error) {
-  if (!result.is_null()) store_.set_campaign_result(c.id, result.dump());
-  store_.set_campaign_state(c.id, state, c.current_stage, error);
+  // One transaction; refused if the campaign was cancelled or deleted meanwhile (a cancel stays).
+  const auto to = store::state_named<store::CampaignState>(state);
+  if (!to) throw std::logic_error("no campaign state " + state);
+  store_.transition_campaign(c.id, *to, c.current_stage, error,
+                             result.is_null() ? std::nullopt : std::optional<std::string>(result.dump()));
 }
 
 void Orchestrator::advance(const store::CampaignRecord& c) {
@@ -164,6 +191,8 @@ void Orchestrator::advance(const store::CampaignRecord& c) {
     if (last.state == "running") {
       const store::RunCounts counts = store_.run_counts(c.id, last.id);
       if (counts.queued + counts.running > 0) return;
+      // Cancelled since it was listed: its runs ended unfinished, there is nothing to analyse.
+      if (const auto now = store_.campaign(c.id); !now || now->state != store::to_string(store::CampaignState::running)) return;
       const auto runs = store_.runs_of_stage(last.id);
       // Points that failed after their retries are reported with the analysis; the stage goes
       // on with the points that ran, and fails only if its analysis cannot be made without them.

@@ -19,6 +19,12 @@ function(soilcal_server_test name source timeout_s)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT ${timeout_s})
 endfunction()
 
+# Hostile clients (issue 13): a 20 s fuzz with concurrent create/cancel/delete, 200 idle
+# sockets, a gzip bomb (docs/SECURITY.md). About 30 s in all.
+find_package(ZLIB REQUIRED)
+soilcal_server_test(hostile_tests hostile_test.cpp 180)
+target_link_libraries(hostile_tests PRIVATE ZLIB::ZLIB)
+
 # A whole (small) campaign with a kill -9 in the middle.
 soilcal_server_test(restart_tests restart_test.cpp 1500)
 

@@ -81,5 +81,107 @@ TEST(CampaignStore, IdenticalRunIsFoundAcrossCampaignsOnlyForTheSameParametersTe
   EXPECT_FALSE(s.identical_run(runs_b[3]));  // the campaign's own test ('{}'): never cached
 }
 
+namespace states {
+
+// The state machine of states.hpp is the one the SQL CHECK constraints enforce.
+TEST(CampaignStates, TheNamesAreExactlyTheOnesTheSchemaAccepts) {
+  Database db = open_store(fresh("names"));
+  CampaignStore s(db);
+  const auto id = s.create_campaign("c", "{}");
+  for (const auto name : kStateNames)
+    EXPECT_NO_THROW(db.prepare("UPDATE campaigns SET state = :s WHERE id = :id").bind(":s", std::string(name)).bind(":id", id).run());
+  EXPECT_THROW(db.prepare("UPDATE campaigns SET state = 'paused' WHERE id = :id").bind(":id", id).run(), DatabaseError);
+  for (std::size_t i = 0; i < kStateNames.size(); ++i) {
+    EXPECT_EQ(to_string(static_cast<CampaignState>(i)), kStateNames[i]);
+    EXPECT_EQ(state_named<RunState>(kStateNames[i]), static_cast<RunState>(i));
+  }
+  EXPECT_FALSE(state_named<CampaignState>("paused"));
+}
+
+TEST(CampaignStates, ATerminalStateIsNeverLeftExceptDoneForValidation) {
+  Database db = open_store(fresh("terminal"));
+  CampaignStore s(db);
+  const auto id = s.create_campaign("c", "{}");
+  EXPECT_TRUE(s.transition_campaign(id, CampaignState::running, std::nullopt).applied);
+  const auto stage = s.create_stage(id, "pb", "{}", {{"{}", "{}", {1, 2, 3}}});
+  ASSERT_TRUE(stage);
+  ASSERT_TRUE(s.start_run(s.queued_runs(1).at(0).id));
+  const auto cancel = s.transition_campaign(id, CampaignState::cancelled, std::string("pb"));
+  EXPECT_TRUE(cancel.applied);
+  EXPECT_EQ(cancel.runs_ended, 3);  // the running one and both queued ones
+  EXPECT_EQ(s.run_counts(id).cancelled, 3);
+  for (const auto to : {CampaignState::running, CampaignState::failed, CampaignState::done, CampaignState::queued}) {
+    const auto t = s.transition_campaign(id, to, std::nullopt, std::string("late"), std::string("{\"x\":1}"));
+    EXPECT_FALSE(t.applied) << to_string(to);
+    EXPECT_EQ(t.from, CampaignState::cancelled);
+  }
+  EXPECT_EQ(s.campaign(id)->state, "cancelled");
+  EXPECT_FALSE(s.campaign(id)->result_json);
+  EXPECT_FALSE(s.create_stage(id, "sa", "{}", {{"{}", "{}", {4}}}));  // a cancelled campaign gets no new runs
+  EXPECT_EQ(s.run_counts(id).queued, 0);
+
+  const auto other = s.create_campaign("d", "{}");
+  s.set_campaign_state(other, "running", std::nullopt);
+  EXPECT_TRUE(s.transition_campaign(other, CampaignState::done, std::nullopt, std::nullopt, std::string("{}")).applied);
+  EXPECT_TRUE(s.transition_campaign(other, CampaignState::running, std::nullopt).applied);  // measurements arrived
+  EXPECT_FALSE(s.transition_campaign(other, CampaignState::queued, std::nullopt).applied);
+  EXPECT_FALSE(s.transition_campaign(9999, CampaignState::cancelled, std::nullopt).from);  // no such campaign
+}
+
+TEST(CampaignStates, WritesForADeletedCampaignAreNoOpsNotForeignKeyErrors) {
+  Database db = open_store(fresh("deleted"));
+  CampaignStore s(db);
+  const auto id = s.create_campaign("c", "{}");
+  EXPECT_TRUE(s.delete_campaign(id));
+  EXPECT_NO_THROW(s.add_event(id, "state", "late"));
+  EXPECT_FALSE(s.set_campaign_state(id, "running", std::nullopt));
+  EXPECT_FALSE(s.create_stage(id, "pb", "{}", {{"{}", "{}", {1}}}));
+}
+
+// A database written before migration 3 (ids without AUTOINCREMENT) keeps its data, and after
+// it no id is given twice, not even the highest one after its row is deleted.
+TEST(CampaignStates, IdsAreNeverReusedAfterTheMigrationOfAnOldDatabase) {
+  const std::string path = fresh("old_schema");
+  std::int64_t old_campaign = 0, old_run = 0;
+  {
+    Database db(path);
+    const auto& all = schema_migrations();
+    db.migrate({all[0], all[1]});  // the schema as version 2 left it
+    ASSERT_EQ(db.user_version(), 2);
+    CampaignStore s(db);
+    old_campaign = s.create_campaign("old", "{\"seed\": 1}");
+    s.set_campaign_state(old_campaign, "running", std::nullopt);
+    s.create_stage(old_campaign, "pb", "{}", {{"{}", "{}", {7, 8}}});
+    old_run = s.runs_of_campaign(old_campaign).back().id;
+    s.add_event(old_campaign, "note", "before the migration");
+  }
+  Database db = open_store(path);
+  EXPECT_EQ(db.user_version(), static_cast<int>(schema_migrations().size()));
+  CampaignStore s(db);
+  ASSERT_TRUE(s.campaign(old_campaign));
+  EXPECT_EQ(s.campaign(old_campaign)->spec_json, "{\"seed\": 1}");
+  EXPECT_EQ(s.runs_of_campaign(old_campaign).size(), 2u);
+  EXPECT_EQ(s.run(old_run)->seed, 8);
+  EXPECT_EQ(s.events(old_campaign).front().message, "before the migration");
+  EXPECT_EQ(s.stages(old_campaign).size(), 1u);
+  // Foreign keys still hold after the rebuild: deleting cascades.
+  const auto newer = s.create_campaign("new", "{}");
+  EXPECT_GT(newer, old_campaign);
+  s.set_campaign_state(newer, "running", std::nullopt);
+  s.create_stage(newer, "pb", "{}", {{"{}", "{}", {9}}});
+  const auto newest_run = s.runs_of_campaign(newer).back().id;
+  EXPECT_GT(newest_run, old_run);
+  EXPECT_TRUE(s.delete_campaign(newer));
+  EXPECT_TRUE(s.runs_of_campaign(newer).empty());
+  const auto again = s.create_campaign("again", "{}");
+  EXPECT_GT(again, newer);  // the deleted id is not given again
+  s.set_campaign_state(again, "running", std::nullopt);
+  s.create_stage(again, "pb", "{}", {{"{}", "{}", {10}}});
+  EXPECT_GT(s.runs_of_campaign(again).back().id, newest_run);
+  EXPECT_THROW(db.prepare("INSERT INTO runs (campaign_id, point_id, replicate, seed, status) VALUES (424242, 1, 5, 1, 'queued')").run(),
+               DatabaseError);  // foreign keys are on again
+}
+
+}  // namespace states
 }  // namespace
 }  // namespace soilcal::store

@@ -10,6 +10,7 @@
 #include "service/exec/thread_pool_executor.hpp"
 #include "service/http/http_server.hpp"
 #include "service/pipeline/orchestrator.hpp"
+#include "service_process.hpp"
 
 namespace soilcal::service {
 namespace {
@@ -30,6 +31,7 @@ class Server {
     orchestrator_.stop();
   }
   httplib::Client client() const { return httplib::Client("127.0.0.1", port_); }
+  int port() const { return port_; }
 
  private:
   static std::string fresh() {
@@ -215,5 +217,148 @@ TEST(HttpApi, BearerTokenGuardsChangesNotReads) {
   EXPECT_EQ(c.Post(("/api/campaigns/" + std::to_string(id) + "/cancel").c_str(), auth, "", "application/json")->status, 200);
 }
 
+// ---- hostile input (issue 13): each class answered with a 4xx in the error shape ----
+namespace hostile {
+
+bool error_shape(const httplib::Result& r) { return r && soilcal::testing::is_error_shape(r->body); }
+
+TEST(HttpApiHostile, BytesThatAreNotUtf8AreA4xxNotACrash) {
+  Server server;
+  auto c = server.client();
+  for (const char* path : {"/api/%FF", "/api/campaigns/%FF", "/api/campaigns/1/stages/%C3%28", "/%FF%FE"}) {
+    const std::string raw = soilcal::testing::raw_exchange(server.port(), std::string("GET ") + path + " HTTP/1.1\r\nHost: x\r\n\r\n");
+    const int status = soilcal::testing::raw_status(raw);
+    EXPECT_GE(status, 400) << path;
+    EXPECT_LT(status, 500) << path << raw;
+    EXPECT_TRUE(soilcal::testing::is_error_shape(soilcal::testing::raw_body(raw))) << raw;
+  }
+  auto bad_utf8 = c.Post("/api/campaigns", std::string("{\"name\": \"\xff\xfe\"}"), "application/json");
+  ASSERT_TRUE(bad_utf8);
+  EXPECT_EQ(bad_utf8->status, 400);
+  EXPECT_EQ(json::parse(bad_utf8->body)["error"]["field"], "name") << bad_utf8->body;
+  EXPECT_FALSE(bad_utf8->has_header("EXCEPTION_WHAT"));
+  EXPECT_EQ(c.Get("/api/health")->status, 200);  // still up
+}
+
+TEST(HttpApiHostile, NumbersOutsideDoubleRangeDuplicateKeysAndSwitchesNameTheField) {
+  Server server;
+  auto c = server.client();
+  auto huge = c.Post("/api/campaigns", R"({"seed": 1e400})", "application/json");
+  ASSERT_EQ(huge->status, 400) << huge->body;
+  EXPECT_EQ(json::parse(huge->body)["error"]["field"], "seed");
+  EXPECT_FALSE(huge->has_header("EXCEPTION_WHAT"));
+  auto nested = c.Post("/api/campaigns", R"({"factors": [{"parameter": "soil_soil_rolling_friction", "low": -1e999, "high": 1}]})",
+                       "application/json");
+  ASSERT_EQ(nested->status, 400) << nested->body;
+  EXPECT_EQ(json::parse(nested->body)["error"]["field"], "factors[0].low");
+  auto twice = c.Post("/api/campaigns", R"({"name": "a", "plan": {"pb": {"runs": 8, "runs": 12}}})", "application/json");
+  ASSERT_EQ(twice->status, 400) << twice->body;
+  EXPECT_EQ(json::parse(twice->body)["error"]["field"], "plan.pb.runs");
+  auto half = c.Post("/api/campaigns", R"({"fixed": {"bonds_enabled": 0.5}})", "application/json");
+  ASSERT_EQ(half->status, 422) << half->body;
+  EXPECT_EQ(json::parse(half->body)["error"]["field"], "fixed.bonds_enabled");
+  const auto id = json::parse(c.Post("/api/campaigns", kSmall, "application/json")->body)["id"].get<std::int64_t>();
+  auto m = c.Post(("/api/campaigns/" + std::to_string(id) + "/measurements").c_str(),
+                  R"({"angle_of_repose": {"replicates_deg": [44, 1e400]}})", "application/json");
+  ASSERT_EQ(m->status, 400) << m->body;
+  EXPECT_EQ(json::parse(m->body)["error"]["field"], "angle_of_repose.replicates_deg[1]");
+}
+
+TEST(HttpApiHostile, EmptyMultipartAndUnknownEncodingBodiesAreRefused) {
+  Server server;
+  auto c = server.client();
+  for (const char* body : {"", "  \n", "null", "[1]", "{} {}"}) {
+    auto r = c.Post("/api/campaigns", body, "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_TRUE(r->status == 400 || r->status == 422) << "'" << body << "' -> " << r->status;
+    EXPECT_TRUE(error_shape(r)) << r->body;
+  }
+  auto multipart = c.Post("/api/campaigns", "--x\r\nContent-Disposition: form-data; name=\"a\"\r\n\r\n{}\r\n--x--\r\n",
+                          "multipart/form-data; boundary=x");
+  EXPECT_EQ(multipart->status, 400);
+  EXPECT_TRUE(error_shape(multipart));
+  for (const char* encoding : {"br", "deflate", "compress", "gzip, br", "x-whatever"}) {
+    auto r = c.Post("/api/campaigns", httplib::Headers{{"Content-Encoding", encoding}}, "{}", "application/json");
+    EXPECT_EQ(r->status, 415) << encoding;
+    EXPECT_TRUE(error_shape(r));
+  }
+  EXPECT_EQ(json::parse(c.Get("/api/campaigns")->body)["campaigns"].size(), 0u);  // none created
+  EXPECT_EQ(c.Post("/api/campaigns", "{}", "application/json")->status, 201);      // {} = every default
+}
+
+TEST(HttpApiHostile, OneIdParserAnd405WithAllow) {
+  Server server;
+  auto c = server.client();
+  const auto id = json::parse(c.Post("/api/campaigns", kSmall, "application/json")->body)["id"].get<std::int64_t>();
+  const std::string base = "/api/campaigns/" + std::to_string(id);
+  c.Post((base + "/cancel").c_str(), "", "application/json");
+  for (const std::string& path : std::vector<std::string>{"/api/campaigns/+1", "/api/campaigns/1abc", "/api/campaigns/1%00", "/api/campaigns/-1",
+                                 "/api/campaigns/%201", "/api/campaigns/99999999999999999999", base + "/runs/1abc",
+                                 base + "/runs/1%00", base + "/runs/+1", base + "/runs/0"}) {
+    auto r = c.Get(path.c_str());
+    ASSERT_TRUE(r) << path;
+    EXPECT_TRUE(r->status == 400 || r->status == 404) << path << " -> " << r->status;
+    EXPECT_TRUE(error_shape(r)) << path;
+  }
+  for (const char* method : {"PUT", "PATCH", "OPTIONS"}) {
+    httplib::Request req;
+    req.method = method;
+    req.path = base;
+    auto r = c.send(req);
+    ASSERT_TRUE(r) << method;
+    EXPECT_EQ(r->status, 405) << method;
+    EXPECT_EQ(r->get_header_value("Allow"), "GET, HEAD, DELETE") << method;
+    EXPECT_TRUE(error_shape(r));
+  }
+  EXPECT_EQ(c.Delete("/api/health")->status, 405);
+  EXPECT_EQ(c.Get("/api/nothing")->status, 404);
+}
+
+TEST(HttpApiHostile, TheWebRootServesOnlyThePageAndOpenApiAttachesTheBearerScheme) {
+  Server server;
+  auto c = server.client();
+  for (const char* path : {"/", "/index.html", "/app.js", "/style.css"}) EXPECT_EQ(c.Get(path)->status, 200) << path;
+  for (const char* path : {"/package.json", "/package-lock.json", "/node_modules/plotly.js-dist-min/package.json",
+                           "/node_modules/", "/../CMakeLists.txt", "/vendor/", "/.git/config"}) {
+    auto r = c.Get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 404) << path;
+  }
+  const json doc = json::parse(c.Get("/api/openapi.json")->body);
+  int secured = 0;
+  for (const auto& [path, methods] : doc["paths"].items())
+    for (const auto& [method, op] : methods.items()) {
+      EXPECT_EQ(op.contains("security"), method != "get") << method << " " << path;
+      if (op.contains("security")) secured += op["security"][0].contains("bearer");
+    }
+  EXPECT_EQ(secured, 4);
+}
+
+TEST(HttpApiHostile, CancelEndsEveryQueuedRunAndDeleteJustAfterCreateKeepsTheServerUp) {
+  Server server;
+  auto c = server.client();
+  for (int i = 0; i < 20; ++i) {
+    const auto id = json::parse(c.Post("/api/campaigns", kSmall, "application/json")->body)["id"].get<std::int64_t>();
+    EXPECT_EQ(c.Delete(("/api/campaigns/" + std::to_string(id)).c_str())->status, 204);
+  }
+  std::set<std::int64_t> ids;
+  for (int i = 0; i < 3; ++i) {
+    const auto id = json::parse(c.Post("/api/campaigns", kSmall, "application/json")->body)["id"].get<std::int64_t>();
+    EXPECT_TRUE(ids.insert(id).second);
+    EXPECT_GT(id, 20);  // ids of deleted campaigns are not given again
+    std::this_thread::sleep_for(std::chrono::milliseconds(150 * i));
+    ASSERT_EQ(c.Post(("/api/campaigns/" + std::to_string(id) + "/cancel").c_str(), "", "application/json")->status, 200);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));  // a few orchestrator passes
+  for (const auto id : ids) {
+    const json got = json::parse(c.Get(("/api/campaigns/" + std::to_string(id)).c_str())->body);
+    EXPECT_EQ(got["state"], "cancelled");
+    for (const auto& p : json::parse(c.Get(("/api/campaigns/" + std::to_string(id) + "/points").c_str())->body)["points"])
+      EXPECT_TRUE(p["status"] != "queued" && p["status"] != "running") << p.dump();
+  }
+  EXPECT_EQ(c.Get("/api/health")->status, 200);
+}
+
+}  // namespace hostile
 }  // namespace
 }  // namespace soilcal::service

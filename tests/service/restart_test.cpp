@@ -3,6 +3,7 @@
 // before the kill are never run again, runs in flight are run again.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <map>
 
@@ -22,6 +23,11 @@ const char* kCampaign = R"({"name": "restart", "seed": 5,
               {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}],
   "plan": {"pb": {"runs": 8, "center_points": 0}, "sa": {"steps": 3, "replicates": 1, "step_coded": 1.0},
            "bb": {"center_points": 1}, "verify": {"replicates": 2, "max_attempts": 1}}})";
+
+// The campaign cancelled while the server is killed: as cheap as a campaign gets.
+const char* kOther = R"({"name": "cancelled at the kill", "plan": {"pb": {"runs": 8, "center_points": 0}},
+  "factors": [{"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
+              {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}]})";
 
 TEST(Restart, KillNineMidCampaignLosesAndDuplicatesNothing) {
   const std::string db = (std::filesystem::temp_directory_path() / ("soilcal_restart_" + std::to_string(getpid()) + ".sqlite")).string();
@@ -51,10 +57,37 @@ TEST(Restart, KillNineMidCampaignLosesAndDuplicatesNothing) {
   }
   ASSERT_GE(finished_before.size(), 3u);
   ASSERT_FALSE(in_flight.empty());
+  // A second campaign whose cancel is in flight at the moment of the kill (issue 13): racing
+  // the orchestrator's start of it, and the kill. An acknowledged cancel must survive it.
+  auto other = c.Post("/api/campaigns", kOther, "application/json");
+  ASSERT_EQ(other->status, 201) << other->body;
+  const std::string other_base = "/api/campaigns/" + std::to_string(json::parse(other->body)["id"].get<int>());
+  std::atomic<int> cancel_status{0};
+  std::thread canceller([&] {
+    httplib::Client cc("127.0.0.1", port);
+    auto r = cc.Post((other_base + "/cancel").c_str(), "", "application/json");
+    cancel_status = r ? r->status : -1;
+  });
+  std::this_thread::sleep_for(3ms);
   ::kill(server, SIGKILL);
   waitpid(server, nullptr, 0);
+  canceller.join();
 
   server = start_server(db, port);
+  {
+    const json o = get(c, other_base);
+    if (cancel_status == 200) {
+      EXPECT_EQ(o["state"], "cancelled") << "the acknowledged cancel was undone by the restart";
+    }
+    if (o["state"] != "cancelled") {  // the cancel never reached the store: it can be made now
+      auto again = c.Post((other_base + "/cancel").c_str(), "", "application/json");
+      ASSERT_EQ(again->status, 200) << again->body;
+    }
+    std::this_thread::sleep_for(300ms);  // orchestrator passes after the restart
+    EXPECT_EQ(get(c, other_base)["state"], "cancelled");
+    for (const auto& p : get(c, other_base + "/points")["points"])
+      EXPECT_TRUE(p["status"] != "queued" && p["status"] != "running") << "left in the cancelled campaign: " << p.dump();
+  }
   json campaign;
   for (int i = 0; i < 6000; ++i) {  // up to 20 minutes
     campaign = get(c, base);
