@@ -5,6 +5,7 @@ add_library(soilcal_service
   cli/doe_command.cpp
   cli/serve_command.cpp
   cli/run_command.cpp
+  cli/console_progress.cpp
   cli/synth_command.cpp
   cli/bench_command.cpp
   json/doe_json.cpp
@@ -34,5 +35,16 @@ target_link_libraries(soilcal_service PUBLIC soilcal_doe soilcal_store soilcal_c
   PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 target_compile_definitions(soilcal_service PRIVATE SOILCAL_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
 
-add_executable(soilcal main.cpp)
+# `soilcal --version` names the git commit: a script run on every build rewrites build_info.cpp
+# only when the commit (or its dirty flag) changes, so a new commit recompiles that one file and
+# relinks the binary, nothing else.
+set(SOILCAL_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(soilcal_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${SOILCAL_BUILD_INFO}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
+  BYPRODUCTS ${SOILCAL_BUILD_INFO}
+  VERBATIM)
+
+add_executable(soilcal main.cpp ${SOILCAL_BUILD_INFO})
+add_dependencies(soilcal soilcal_build_info)
 target_link_libraries(soilcal PRIVATE soilcal_service)

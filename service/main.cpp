@@ -1,54 +1,63 @@
-// soilcal: DEM calibration service and tools. Subcommands dispatch to service/cli/*.
+// soilcal: DEM calibration service and tools. Subcommands dispatch to service/cli/*; each answers
+// --help with its own usage (service/cli/arguments.hpp).
 #include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "service/build_info.hpp"
+#include "service/cli/arguments.hpp"
 #include "service/cli/bench_command.hpp"
 #include "service/cli/doe_command.hpp"
-#include "service/cli/synth_command.hpp"
 #include "service/cli/run_command.hpp"
 #include "service/cli/serve_command.hpp"
+#include "service/cli/synth_command.hpp"
 
 namespace {
 
 const char* kUsage =
     "soilcal - calibration of DEM soil models (Plackett-Burman -> steepest path -> Box-Behnken)\n"
-    "usage: soilcal <command> [options]\n"
-    "  serve [--host 127.0.0.1] [--port 8080] [--db soilcal.sqlite] [--workers N] [--token T]\n"
-    "        [--slurm-workdir DIR [--slurm-partition P] [--slurm-time HH:MM:SS] [--slurm-cpus N]\n"
-    "         [--slurm-mem 1G] [--slurm-parallel K] [--slurm-sbatch-arg ARG]]\n"
-    "                            the REST API, campaign pipeline, worker pool and web page\n"
-    "  run aor|shear --preset quick|paper [--params p.json] [--seed S] [--svg F] [--describe]\n"
-    "        [--shapes spheres|mix|ellipsoids|cones] (aor) [--normal-stress 50,100,200,300] (shear, kPa)\n"
-    "        [--points] [--normal-stress 50,100,200,300]\n"
-    "                            one angle-of-repose run or direct shear series, JSON on stdout\n"
-    "  synth [--params p.json] [--hidden bonds=2.5e4,...] [--normal-stress 50,100,200,300]\n"
-    "        [--specimens 3] [--noise-kPa 2] [--aor-replicates 3] [--seed S] [--threads N] [--out F]\n"
-    "                            synthetic measurements from the engine with hidden effects\n"
-    "  run-point --spec IN.json --out OUT.json\n"
-    "                            one campaign point (what a worker or a Slurm task runs)\n"
-    "  bench settle [--jkr] [--dense] [--threads N] [--particles N] [--steps N]\n"
-    "                            the engine's settle benchmark, one JSON line\n"
-    "  doe design|analyze|path   designs of experiments and their analysis (soilcal doe for help)\n";
+    "usage: soilcal <command> [options]     soilcal <command> --help for its options\n"
+    "  serve                     the REST API, campaign pipeline, worker pool and web page\n"
+    "  run aor|shear             one angle-of-repose run or direct shear series, JSON on stdout\n"
+    "                            (--vtk DIR for ParaView)\n"
+    "  synth                     synthetic measurements from the engine with hidden effects\n"
+    "  run-point                 one campaign point (what a worker or a Slurm task runs)\n"
+    "  bench                     the engine's benchmarks, one JSON line\n"
+    "  doe design|analyze|path   designs of experiments and their analysis\n"
+    "  --version                 the version and the git commit this binary was built from\n";
+
+int dispatch(const std::string& command, const std::vector<std::string>& rest) {
+  using namespace soilcal::service;
+  if (command == "doe") return run_doe_command(rest, std::cout);
+  if (command == "serve") return run_serve_command(rest);
+  if (command == "run") return run_rig_command(rest, std::cout);
+  if (command == "synth") return run_synth_command(rest, std::cout);
+  if (command == "run-point") return run_point_command(rest);
+  if (command == "bench") return run_bench_command(rest, std::cout);
+  throw std::invalid_argument("unknown command '" + command + "'\n" + kUsage);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "--help" || args[0] == "help") {
-    std::cout << kUsage;
-    return args.empty() ? 2 : 0;
+  if (args.empty()) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  if (args[0] == "--version" || args[0] == "version") {
+    std::cout << "soilcal " << soilcal::service::kVersion << " (git " << soilcal::service::kGitCommit << ")\n";
+    return 0;
   }
   try {
-    const std::vector<std::string> rest(args.begin() + 1, args.end());
-    if (args[0] == "doe") return soilcal::service::run_doe_command(rest, std::cout);
-    if (args[0] == "serve") return soilcal::service::run_serve_command(rest);
-    if (args[0] == "run") return soilcal::service::run_rig_command(rest, std::cout);
-    if (args[0] == "synth") return soilcal::service::run_synth_command(rest, std::cout);
-    if (args[0] == "run-point") return soilcal::service::run_point_command(rest);
-    if (args[0] == "bench") return soilcal::service::run_bench_command(rest, std::cout);
-    throw std::invalid_argument("unknown command '" + args[0] + "'\n" + kUsage);
+    // `soilcal help run` is `soilcal run --help`
+    if (args[0] == "help" && args.size() > 1) return dispatch(args[1], {"--help"});
+    if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") throw soilcal::service::HelpRequested(kUsage);
+    return dispatch(args[0], std::vector<std::string>(args.begin() + 1, args.end()));
+  } catch (const soilcal::service::HelpRequested& help) {
+    std::cout << (help.usage().empty() ? kUsage : help.usage().c_str());
+    return 0;
   } catch (const std::invalid_argument& e) {
     std::cerr << "soilcal: error: " << e.what() << '\n';
     return 2;

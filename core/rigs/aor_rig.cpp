@@ -224,6 +224,7 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   for (std::uint64_t k = 1; k <= max_lift_steps; ++k) {
     if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
     if (!world.step()) return finish(world.error() ? world.error()->message : "the simulation stopped");
+    control.stepped("lifting", world);
     lifted = static_cast<double>(k) * dt * spec.lift_speed_m_s;
     if (k % check == 0) {
       control.report("lifting", 0.3 + 0.4 * std::min(1.0, static_cast<double>(k) * dt / expected_lift));

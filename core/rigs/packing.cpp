@@ -318,6 +318,7 @@ SettleOutcome settle(World& w, const BodySet& ids, const SettleCriterion& c, con
   for (std::uint64_t k = 1; k <= max_steps; ++k) {
     if (control.cancelled()) { o.cancelled = true; break; }
     if (!w.step()) { o.failed = true; break; }
+    control.stepped(phase, w);
     if (k % check_steps == 0) {
       o.ke_per_particle_J = kinetic_energy_per_particle_J(w, ids);
       control.report(phase, f0 + (f1 - f0) * static_cast<double>(k) / static_cast<double>(std::max<std::uint64_t>(1, max_steps)));

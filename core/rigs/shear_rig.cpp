@@ -236,6 +236,7 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   while (plate_z() > fill_top + 0.2 * r_max && world.wall_force_N(plate).z < 0.05 * sigma * area) {
     if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
     if (!world.step()) return finish(engine_error());
+    control.stepped("consolidating", world);
   }
   ServoWall servo;
   servo.wall = plate;
@@ -253,6 +254,7 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
     if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
     servo.update(world);
     if (!world.step()) return finish(engine_error());
+    control.stepped("consolidating", world);
     window_sum += servo.measured_force_N(world);
     if (k % window == 0) {
       const double err = std::abs(window_sum / static_cast<double>(window) - servo.target_force_N) / servo.target_force_N;
@@ -287,6 +289,7 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
     if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
     servo.update(world);
     if (!world.step()) return finish(engine_error());
+    control.stepped("shearing", world);
     double fx = world.wall_force_N(plate).x;
     for (WallId w : upper) fx += world.wall_force_N(w).x;
     double fx_lower = 0.0;
@@ -346,6 +349,9 @@ ShearSeriesResult run_shear_series(const ShearSpec& spec, const SoilParameters& 
     RunControl sub;
     sub.cancel = control.cancel;
     sub.snapshot = control.snapshot;
+    sub.observer = control.observer;
+    sub.observe_every_s = control.observe_every_s;
+    sub.run_index = i;
     if (control.progress)
       sub.progress = [&, i](std::string_view phase, double f) { control.progress(phase, (static_cast<double>(i) + f) / n); };
     out.points.push_back(run_shear(spec, params, stresses[i], seed, sub));

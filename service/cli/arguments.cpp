@@ -1,12 +1,23 @@
 #include "service/cli/arguments.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace soilcal::service {
 
+namespace {
+bool is_help(const std::string& a) { return a == "--help" || a == "-h"; }
+}  // namespace
+
+void help_if_asked(const std::vector<std::string>& argv, const std::string& usage) {
+  if (!argv.empty() && (is_help(argv[0]) || argv[0] == "help")) throw HelpRequested(usage);
+}
+
 Arguments::Arguments(const std::vector<std::string>& argv, std::set<std::string> value_flags,
-                     std::set<std::string> switches) {
+                     std::set<std::string> switches, const std::string& usage) {
+  // first, so that `--help` wins over a bad flag before it
+  if (std::any_of(argv.begin(), argv.end(), is_help)) throw HelpRequested(usage);
   for (std::size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
     if (a.rfind("--", 0) != 0) {
@@ -32,7 +43,7 @@ Arguments::Arguments(const std::vector<std::string>& argv, std::set<std::string>
       std::string allowed;
       for (const auto& f : value_flags) allowed += " --" + f;
       for (const auto& f : switches) allowed += " --" + f;
-      throw std::invalid_argument("unknown option --" + name + " (allowed:" + allowed + ")");
+      throw std::invalid_argument("unknown option --" + name + " (allowed:" + allowed + "; --help for the usage)");
     }
   }
 }

@@ -1,19 +1,37 @@
 #pragma once
-/// Command-line arguments: positionals and --flags (with or without a value).
+/// Command-line arguments: positionals and --flags (with or without a value), and --help.
 
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace soilcal::service {
 
+/// Thrown when the user asks for help (`--help` or `-h`): main prints `usage()` on stdout and
+/// exits 0. Not a std::invalid_argument: asking for help is not an error.
+class HelpRequested : public std::exception {
+ public:
+  explicit HelpRequested(std::string usage) : usage_(std::move(usage)) {}
+  const char* what() const noexcept override { return usage_.c_str(); }
+  const std::string& usage() const { return usage_; }
+
+ private:
+  std::string usage_;
+};
+
+/// Throws HelpRequested(usage) if the first word of `argv` is `--help`, `-h` or `help` (for a
+/// command that dispatches on its first word, e.g. `soilcal doe --help`).
+void help_if_asked(const std::vector<std::string>& argv, const std::string& usage);
+
 class Arguments {
  public:
-  /// `value_flags` take a value ("--seed 1" or "--seed=1"); `switches` take none. Anything else
-  /// starting with "--" is an error naming the flag and the flags allowed.
-  Arguments(const std::vector<std::string>& argv, std::set<std::string> value_flags,
-            std::set<std::string> switches);
+  /// `value_flags` take a value ("--seed 1" or "--seed=1"); `switches` take none. `--help` or
+  /// `-h` anywhere throws HelpRequested(usage). Anything else starting with "--" is an error
+  /// naming the flag and the flags allowed.
+  Arguments(const std::vector<std::string>& argv, std::set<std::string> value_flags, std::set<std::string> switches,
+            const std::string& usage = "");
 
   const std::vector<std::string>& positionals() const { return positionals_; }
   bool has(const std::string& flag) const;

@@ -26,7 +26,43 @@ const char* kUsage =
     "                     [--factors A,B,C] [--levels N:LOW:HIGH,...] [--reduce ALPHA]\n"
     "                     [--diagnose] [--target Y] [--json]\n"
     "  soilcal doe path FILE.csv --target Y [--moving A,B] [--step S] [--steps N]\n"
-    "                     [--rule proportional|sign] [--levels N:LOW:HIGH,...] [--json]\n";
+    "                     [--rule proportional|sign] [--levels N:LOW:HIGH,...] [--json]\n"
+    "  design: a design in natural units as CSV (or JSON); analyze: the fit and ANOVA of a CSV of\n"
+    "  runs (factor columns and a response column, e.g. a stage's runs); path: the steepest\n"
+    "  ascent/descent path of a first-order fit towards a target\n"
+    "  -h, --help after a command for its options alone\n";
+
+const char* kDesignUsage =
+    "usage: soilcal doe design pb|bb|ccd-face|ccd-rotatable|ff2|ff3 --factors N:LOW:HIGH[,...] [options]\n"
+    "  pb: Plackett-Burman, bb: Box-Behnken, ccd-*: central composite, ff2/ff3: full factorial\n"
+    "  --factors N:LOW:HIGH,...   factor names and natural ranges (required)\n"
+    "  --runs 8|12|16|20|24       runs of a Plackett-Burman design (default 12)\n"
+    "  --center N                 centre points (default: the design's usual number)\n"
+    "  --seed S                   randomize the run order with this seed\n"
+    "  --json                     JSON instead of CSV\n";
+
+const char* kAnalyzeUsage =
+    "usage: soilcal doe analyze FILE.csv [options]\n"
+    "  least-squares fit and ANOVA of the runs in FILE.csv (one column per factor and a response)\n"
+    "  --model linear|2fi|quadratic|cubic|A+B+A*B   model terms (default quadratic)\n"
+    "  --response NAME            response column (default y)\n"
+    "  --factors A,B,C            factor columns (default: every other non-bookkeeping column)\n"
+    "  --levels N:LOW:HIGH,...    natural ranges, to report solutions in natural units\n"
+    "  --reduce ALPHA             backward elimination of terms with p > ALPHA\n"
+    "  --diagnose                 which term the model lacks (partial F of omitted terms)\n"
+    "  --target Y                 factor settings inside the design's region that predict Y\n"
+    "  --json                     JSON instead of the report\n";
+
+const char* kPathUsage =
+    "usage: soilcal doe path FILE.csv --target Y [options]\n"
+    "  the path of steepest ascent/descent of a first-order fit of FILE.csv towards Y\n"
+    "  --moving A,B               factors that move (default all)\n"
+    "  --step S                   step in coded units (default 0.5)\n"
+    "  --steps N                  number of steps (default 5)\n"
+    "  --rule proportional|sign   step each factor by its coefficient or its sign only\n"
+    "  --levels N:LOW:HIGH,...    natural ranges (default: coded -1..1)\n"
+    "  --response NAME, --factors A,B   columns, as for analyze\n"
+    "  --json                     JSON instead of the table\n";
 
 std::vector<std::string> split_names(const std::string& s) {
   std::vector<std::string> out;
@@ -48,7 +84,7 @@ std::vector<std::string> names_of(const std::vector<doe::Factor>& factors) {
 }
 
 int design(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"factors", "runs", "center", "seed"}, {"json"});
+  const Arguments args(argv, {"factors", "runs", "center", "seed"}, {"json"}, kDesignUsage);
   if (args.positionals().size() != 1) throw std::invalid_argument(std::string("doe design: which design?\n") + kUsage);
   const std::string kind = args.positionals()[0];
   if (!args.value("factors")) throw std::invalid_argument("doe design: --factors is required (e.g. D:0.45:0.75,E:0.15:0.25)");
@@ -91,7 +127,8 @@ std::vector<doe::Factor> levels_for(const doe::Dataset& d, const Arguments& args
 }
 
 int analyze(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"model", "response", "factors", "target", "levels", "reduce"}, {"diagnose", "json"});
+  const Arguments args(argv, {"model", "response", "factors", "target", "levels", "reduce"}, {"diagnose", "json"},
+                       kAnalyzeUsage);
   if (args.positionals().size() != 1) throw std::invalid_argument(std::string("doe analyze: one CSV file expected\n") + kUsage);
   const doe::Dataset data = read_dataset(args.positionals()[0], args);
   const auto levels = levels_for(data, args);
@@ -137,7 +174,8 @@ int analyze(const std::vector<std::string>& argv, std::ostream& out) {
 }
 
 int path(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"response", "factors", "target", "levels", "moving", "step", "steps", "rule"}, {"json"});
+  const Arguments args(argv, {"response", "factors", "target", "levels", "moving", "step", "steps", "rule"}, {"json"},
+                       kPathUsage);
   if (args.positionals().size() != 1) throw std::invalid_argument(std::string("doe path: one CSV file expected\n") + kUsage);
   if (!args.value("target")) throw std::invalid_argument("doe path: --target is required");
   const doe::Dataset data = read_dataset(args.positionals()[0], args);
@@ -173,6 +211,7 @@ int path(const std::vector<std::string>& argv, std::ostream& out) {
 }  // namespace
 
 int run_doe_command(const std::vector<std::string>& args, std::ostream& out) {
+  help_if_asked(args, kUsage);
   if (args.empty()) throw std::invalid_argument(std::string("doe: which command?\n") + kUsage);
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "design") return design(rest, out);

@@ -5,8 +5,9 @@
 
 namespace soilcal::service {
 
-/// `soilcal run aor --preset quick|paper [--params p.json] [--seed S] [--svg F] [--points]`:
-/// one rig run, result JSON on stdout.
+/// `soilcal run aor|shear --preset quick|paper [--params p.json] [--seed S] [--threads N]
+/// [--svg F] [--vtk DIR [--vtk-every S]] [--points]`: one rig run, result JSON on stdout,
+/// progress on stderr, ParaView files in DIR (`soilcal run --help` lists them).
 int run_rig_command(const std::vector<std::string>& args, std::ostream& out);
 
 /// `soilcal run-point --spec IN.json --out OUT.json`: one design point as an executor (or a

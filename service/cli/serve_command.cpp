@@ -15,6 +15,20 @@
 namespace soilcal::service {
 namespace {
 
+const char* kUsage =
+    "usage: soilcal serve [options]\n"
+    "  the REST API, the campaign pipeline, a worker pool and the web page; Ctrl-C stops it\n"
+    "  --host 127.0.0.1 --port 8080   where to listen (port 0: any free port)\n"
+    "  --db soilcal.sqlite          the campaign database (created if missing)\n"
+    "  --workers N                  simulations at once (default: the number of cores)\n"
+    "  --token T                    require 'Authorization: Bearer T' for changes\n"
+    "  --web DIR                    the page's files (default: the source tree's web/)\n"
+    "  --slurm-workdir DIR          run campaigns with execution.executor = \"slurm\" as Slurm\n"
+    "                               job arrays in this shared directory (docs/SLURM.md), with\n"
+    "    [--slurm-partition P] [--slurm-time HH:MM:SS] [--slurm-cpus N] [--slurm-mem 1G]\n"
+    "    [--slurm-parallel K] [--slurm-sbatch-arg ARG]\n"
+    "  -h, --help                   this text\n";
+
 HttpServer* g_server = nullptr;
 extern "C" void on_signal(int) {
   if (g_server) g_server->stop();
@@ -25,7 +39,7 @@ extern "C" void on_signal(int) {
 int run_serve_command(const std::vector<std::string>& argv) {
   const Arguments args(argv, {"host", "port", "db", "workers", "token", "web", "slurm-workdir", "slurm-partition",
                               "slurm-time", "slurm-cpus", "slurm-mem", "slurm-parallel", "slurm-sbatch-arg"},
-                       {});
+                       {}, kUsage);
   ServerOptions opt;
   opt.host = args.value_or("host", "127.0.0.1");
   opt.port = static_cast<int>(args.integer("port", 8080, 0, 65535));

@@ -9,11 +9,34 @@
 namespace soilcal::service {
 using nlohmann::json;
 
+namespace {
+
+const char* kUsage =
+    "usage: soilcal synth [options]\n"
+    "  synthetic measurements: direct shear tests (and AoR runs) of the engine on a soil with\n"
+    "  hidden effects, with noise; prints {\"measurements\", \"truth\", \"simulated\"} as JSON\n"
+    "  --preset quick|paper         rig preset (default quick)\n"
+    "  --params p.json              the soil's base parameters (default: the paper's centre)\n"
+    "  --hidden NAME=VALUE,...      effects the campaign is not told about: an effect candidate\n"
+    "                               (bonds=2.5e4 is a bond critical stress in Pa, ...) or any\n"
+    "                               soil parameter name (default none)\n"
+    "  --normal-stress 50,100,200,300   shear normal stresses, kPa\n"
+    "  --specimens N                specimens per normal stress (1..10, default 3)\n"
+    "  --noise-kPa X                measurement noise of the shear strengths (default 2)\n"
+    "  --aor-replicates N           AoR runs (0..20, default 3)\n"
+    "  --aor-noise-deg X            noise of the measured AoR (default 0)\n"
+    "  --seed S                     seed of runs and noise (default 1)\n"
+    "  --threads N                  simulations at once (1..64, default 1)\n"
+    "  --out FILE                   also write the measurements alone to FILE (ready to POST)\n"
+    "  -h, --help                   this text\n";
+
+}  // namespace
+
 int run_synth_command(const std::vector<std::string>& argv, std::ostream& out) {
   const Arguments args(argv,
                        {"preset", "params", "hidden", "normal-stress", "specimens", "noise-kPa", "aor-replicates",
                         "aor-noise-deg", "seed", "threads", "out"},
-                       {});
+                       {}, kUsage);
   if (!args.positionals().empty()) throw std::invalid_argument("synth: no positional arguments expected");
   SynthSpec spec;
   spec.preset = args.value_or("preset", "quick");

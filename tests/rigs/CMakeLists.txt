@@ -9,5 +9,6 @@ soilcal_test(rigs_tests
   svg_test.cpp
   shear_rig_test.cpp
   bonding_test.cpp
+  vtk_output_test.cpp
 )
 target_link_libraries(rigs_tests PRIVATE soilcal_core nlohmann_json::nlohmann_json)

@@ -29,7 +29,7 @@ target_link_libraries(hostile_tests PRIVATE ZLIB::ZLIB)
 soilcal_server_test(restart_tests restart_test.cpp 1500)
 
 # One quick AoR run and one two-point shear series through the binary (~20 s).
-soilcal_test(run_cli_tests run_cli_test.cpp)
+soilcal_test(run_cli_tests run_cli_test.cpp cli_help_test.cpp)
 target_link_libraries(run_cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(run_cli_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>")
 add_dependencies(run_cli_tests soilcal)
