@@ -268,6 +268,7 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   res.sectors_deg = m.sectors_deg;
   res.silhouette_deg = m.silhouette_deg;
   for (const FlankFit& f : m.silhouette_fits) res.silhouette_flanks_deg.push_back(f.angle_deg);
+  res.estimates = heap_estimates(m);
   res.heap_height_m = m.heap_height_m;
   res.base_radius_m = m.base_radius_m;
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

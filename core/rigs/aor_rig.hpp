@@ -97,6 +97,9 @@ struct AorResult {
   std::vector<std::optional<double>> sectors_deg;  ///< per sector (none: too few flank points)
   double silhouette_deg = 0.0;                   ///< mean of the 4 side-view flank angles
   std::vector<std::optional<double>> silhouette_flanks_deg;  ///< -x, +x, -y, +y
+  /// Every heap estimator's reading (heap_measure.hpp: sectors = aor_deg, silhouette, flanks,
+  /// views, envelope, centroid), in the order of all_heap_estimators.
+  std::vector<HeapEstimate> estimates;
   double heap_height_m = 0.0;
   double base_radius_m = 0.0;
   std::size_t particles = 0;                     ///< bodies (free spheres + clumps)

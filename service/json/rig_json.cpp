@@ -57,6 +57,12 @@ json to_json(const core::AorResult& r, bool heap_points) {
          {"time_step_s", r.time_step_s},
          {"rayleigh_time_step_s", r.rayleigh_time_step_s},
          {"settled", r.final_settled}};
+  json est = json::object();
+  for (const core::HeapEstimate& e : r.estimates)
+    est[std::string(core::heap_estimator_name(e.estimator))] = {
+        {"deg", e.deg ? json(*e.deg) : json()}, {"spread_deg", e.spread_deg}, {"count", e.count},
+        {"parts_deg", optional_list(e.parts_deg)}};
+  j["estimators"] = est;
   if (!r.ok) j["error"] = r.error;
   if (heap_points) {
     json pts = json::array();

@@ -13,7 +13,9 @@ namespace soilcal::service {
 core::SoilParameters soil_parameters_from_json(const nlohmann::json& j);
 nlohmann::json to_json(const core::SoilParameters& p);
 
-/// The AoR result: aor_deg, aor_sd_deg, sectors_deg, silhouette, heap size, particles, times;
+/// The AoR result: aor_deg, aor_sd_deg, sectors_deg, silhouette, heap size, particles, times,
+/// and `estimators`: {name: {deg (null: nothing to fit), spread_deg (within the heap), count,
+/// parts_deg}} for every heap estimator (core/rigs/heap_measure.hpp);
 /// with `heap_points` the final particle centres and radii (mm, rounded) for pictures.
 nlohmann::json to_json(const core::AorResult& r, bool heap_points = true);
 

@@ -38,6 +38,16 @@ TEST(AorRig, SameSeedSameResult) {
   EXPECT_LT(a.particles, 3000u);
   EXPECT_GT(a.lift_time_s, 0.5);     // lifted at 0.1 m/s past the heap top
   EXPECT_NEAR(a.sim_time_s, a.fill_time_s + a.lift_time_s + a.settle_time_s, 1e-3);
+  // every heap estimator reads the heap (issue 14), the same for the same seed
+  ASSERT_EQ(a.estimates.size(), all_heap_estimators.size());
+  EXPECT_EQ(a.estimates[0].deg, a.aor_deg);
+  for (std::size_t k = 0; k < a.estimates.size(); ++k) {
+    const std::string name(heap_estimator_name(a.estimates[k].estimator));
+    ASSERT_TRUE(a.estimates[k].deg) << name;
+    EXPECT_GT(*a.estimates[k].deg, 20.0) << name;
+    EXPECT_LT(*a.estimates[k].deg, 75.0) << name;
+    EXPECT_EQ(a.estimates[k].deg, b.estimates[k].deg) << name;
+  }
 }
 
 TEST(AorRig, ProgressPhasesAndCancel) {

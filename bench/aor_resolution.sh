@@ -1,0 +1,160 @@
+#!/usr/bin/env bash
+# Resolution study of issue 14 (docs/RESOLUTION.md): AoR runs of the quick preset rescaled to
+# particle radii (bench/aor_resolution_main.cpp), several seeds, at Table 6 and at the PB low /
+# high surface energy; one CSV row per run with every heap estimator, then a markdown table of
+# mean, seed sd and within-heap spread per estimator between the markers of docs/RESOLUTION.md.
+#
+# Usage: bench/aor_resolution.sh [--radii "4 3 2.5 2 1.5"] [--seeds "1 2 3 4 5 6"]
+#          [--points "table6 gamma-low gamma-high"] [--gamma-exponent 2] [--csv FILE]
+#          [--md FILE] [--heaps DIR] [--no-run]
+#   SOILCAL_BENCH_AOR: the bench binary (default build-h4/, build/ of the repo, first found).
+# Runs are sequential under `nice`. Each run leaves its result line and its settled heap in
+# DIR (default build-h4/aor_heaps, not committed); a run already there is not repeated, so the
+# study can be resumed or extended. The CSV is rebuilt from DIR with every heap re-measured by
+# the current code (--remeasure: a changed estimator needs no new runs); with DIR empty the
+# CSV is kept. --no-run only rebuilds CSV and table. Cost: ~6-20 s CPU per run at 4 mm,
+# ~ R^-4 finer (docs/RESOLUTION.md).
+set -euo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(cd "$here/.." && pwd)
+radii="4"
+seeds="1 2 3 4 5 6"
+points="table6 gamma-low gamma-high"
+exponent=2
+csv="$repo/docs/resolution/aor_resolution.csv"
+md="$repo/docs/RESOLUTION.md"
+heaps="$repo/build-h4/aor_heaps"
+run=1
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --radii) radii=$2; shift 2 ;;
+    --seeds) seeds=$2; shift 2 ;;
+    --points) points=$2; shift 2 ;;
+    --gamma-exponent) exponent=$2; shift 2 ;;
+    --csv) csv=$2; shift 2 ;;
+    --md) md=$2; shift 2 ;;
+    --heaps) heaps=$2; shift 2 ;;
+    --no-run) run=0; shift ;;
+    *) echo "unknown option $1" >&2; exit 2 ;;
+  esac
+done
+
+bin=${SOILCAL_BENCH_AOR:-}
+if [[ -z "$bin" ]]; then
+  for b in "$repo"/build-h4/bench/soilcal_bench_aor_resolution "$repo"/build/bench/soilcal_bench_aor_resolution; do
+    [[ -x "$b" ]] && { bin=$b; break; }
+  done
+fi
+[[ $run -eq 0 || -x "$bin" ]] || { echo "no soilcal_bench_aor_resolution binary (set SOILCAL_BENCH_AOR)" >&2; exit 2; }
+
+# the parameter points: Table 6, and Table 6 with factor I at its PB levels
+# (core/rigs/soil_parameters.cpp: jkr_surface_energy_J_m2 0.1 / 1.0, Table 6: 0.33)
+surface_energy() {
+  case "$1" in
+    table6) echo 0.33 ;;
+    gamma-low) echo 0.1 ;;
+    gamma-high) echo 1.0 ;;
+    *) echo "unknown point $1 (table6, gamma-low, gamma-high)" >&2; exit 2 ;;
+  esac
+}
+
+estimators="sectors silhouette flanks views envelope centroid"
+mkdir -p "$(dirname "$csv")" "$heaps"
+
+if [[ $run -eq 1 ]]; then
+  for r in $radii; do
+    for p in $points; do
+      gamma=$(surface_energy "$p")
+      for s in $seeds; do
+        key="$heaps/r${r}_k${exponent}_${p}_s${s}"
+        [[ -s "$key.json" ]] && continue
+        echo "radius $r mm, gamma exponent $exponent, $p (gamma $gamma J/m^2), seed $s ..." >&2
+        nice -n 10 "$bin" --radius-mm "$r" --gamma-exponent "$exponent" --surface-energy "$gamma" --seed "$s" \
+          --heap-out "$key.heap" >"$key.tmp" || true
+        if [[ -s "$key.tmp" ]]; then
+          jq -c --arg r "$r" --arg k "$exponent" --arg p "$p" '. + {bench_radius: $r, bench_exponent: $k, bench_point: $p}' \
+            "$key.tmp" >"$key.json"
+          jq -r '"  ok \(.ok), \(.cpu_s | round) s CPU, sectors \(.aor_deg | . * 10 | round / 10) deg"' "$key.json" >&2
+        else
+          echo "  run failed to start" >&2
+        fi
+        rm -f "$key.tmp"
+      done
+    done
+  done
+fi
+
+# one CSV row per run in $heaps, estimators re-measured on the saved heap
+runs=("$heaps"/*.json)
+if [[ -e "${runs[0]}" ]]; then
+  header="radius_mm,gamma_exponent,point,surface_energy_J_m2,seed,ok,settled,particles,steps,cpu_s,heap_height_mm"
+  for e in $estimators; do header+=",${e}_deg,${e}_spread_deg"; done
+  {
+    echo "$header"
+    for f in "${runs[@]}"; do
+      heap="${f%.json}.heap"
+      measured=$f
+      if [[ -s "$heap" && -x "$bin" ]]; then
+        measured=$(mktemp)
+        "$bin" --remeasure "$heap" >"$measured"
+      fi
+      jq -r -s --arg est "$estimators" '
+        def f: if . == null then "" else tostring end;
+        .[0] as $run | .[1] as $m |
+        [$run.bench_radius, $run.bench_exponent, $run.bench_point, ($run.surface_energy_J_m2|f), ($run.seed|f),
+         ($run.ok|f), ($run.settled|f), ($run.particles|f), ($run.steps|f), ($run.cpu_s * 100 | round / 100 | f),
+         ($m.heap_height_m * 1000 * 100 | round / 100 | f)]
+        + ([$est | split(" ")[] as $e | $m.estimators[$e] // {} | [(.deg | f), (.spread_deg | f)]] | add)
+        | join(",")' "$f" "$measured"
+      [[ "$measured" == "$f" ]] || rm -f "$measured"
+    done
+  } >"$csv.tmp"
+  mv "$csv.tmp" "$csv"
+fi
+[[ -s "$csv" ]] || { echo "no runs yet ($csv)" >&2; exit 1; }
+
+# the table: per radius, exponent and point, each estimator's mean, seed sd and mean
+# within-heap spread over the runs that succeeded
+table=$(python3 - "$csv" <<'EOF'
+import csv, statistics, sys
+from collections import defaultdict
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["ok"] == "true"]
+est = ["sectors", "silhouette", "flanks", "views", "envelope", "centroid"]
+groups = defaultdict(list)
+for r in rows:
+    groups[(float(r["radius_mm"]), float(r["gamma_exponent"]), r["point"])].append(r)
+order = {"table6": 0, "gamma-low": 1, "gamma-high": 2}
+print("| radius mm | gamma ~ s^K | point | seeds | CPU s/run | " + " | ".join(est) + " |")
+print("|---|---|---|---|---|" + "---|" * len(est))
+for key in sorted(groups, key=lambda k: (-k[0], k[1], order.get(k[2], 9))):
+    g = groups[key]
+    cells = []
+    for e in est:
+        v = [float(r[e + "_deg"]) for r in g if r[e + "_deg"]]
+        sp = [float(r[e + "_spread_deg"]) for r in g if r[e + "_spread_deg"]]
+        if not v:
+            cells.append("-")
+            continue
+        sd = statistics.stdev(v) if len(v) > 1 else float("nan")
+        spread = statistics.mean(sp) if sp and e not in ("envelope", "centroid") else None
+        cells.append(f"{statistics.mean(v):.1f} ± **{sd:.2f}**" + (f" ({spread:.1f})" if spread is not None else ""))
+    cpu = statistics.mean(float(r["cpu_s"]) for r in g)
+    print(f"| {key[0]:g} | {key[1]:g} | {key[2]} | {len(g)} | {cpu:.1f} | " + " | ".join(cells) + " |")
+EOF
+)
+begin="<!-- aor_resolution table: begin (bench/aor_resolution.sh writes it) -->"
+end="<!-- aor_resolution table: end -->"
+if [[ -f "$md" ]] && grep -qF "$begin" "$md"; then
+  python3 - "$md" "$begin" "$end" "$table" <<'EOF'
+import sys
+path, begin, end, table = sys.argv[1:5]
+text = open(path).read()
+head, rest = text.split(begin, 1)
+_, tail = rest.split(end, 1)
+open(path, "w").write(head + begin + "\n" + table + "\n" + end + tail)
+EOF
+  echo "table written into $md" >&2
+else
+  echo "$table"
+fi
