@@ -1,6 +1,7 @@
 #include "service/http/http_server.hpp"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <condition_variable>
@@ -268,6 +269,7 @@ struct HttpServer::Impl {
   CampaignApi& api;
   ServerOptions options;
   httplib::Server server;
+  int listen_fd = -1;  // seen in the socket options, to set the backlog after httplib's listen
 
   // Runs a route's handler: the token, the path parameters, the body (read here, bounded).
   void handle(const Route& route, const std::vector<std::string>& names, const httplib::Request& req,
@@ -352,6 +354,14 @@ HttpServer::HttpServer(CampaignApi& api, ServerOptions options) : impl_(new Impl
   s.set_write_timeout(o.read_timeout_s, 0);
   const std::size_t threads = o.max_connection_threads;
   s.new_task_queue = [threads] { return new ConnectionThreads(threads); };
+  // httplib listens with a backlog of 5: a burst of connections would wait for SYN retries
+  // (1 s, 3 s, ...). The backlog is raised after its listen (bind below). SO_REUSEADDR for a
+  // quick restart; not httplib's SO_REUSEPORT, which lets another process share the port.
+  s.set_socket_options([this](int fd) {
+    const int yes = 1;
+    ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    impl_->listen_fd = fd;
+  });
   impl_->register_routes();
   impl_->register_hooks();
   // Debian's cpp-httplib answers "Accept-Encoding: br" with brotli at quality 11 for the MIME
@@ -365,8 +375,11 @@ HttpServer::~HttpServer() { stop(); }
 bool HttpServer::listen() { return impl_->server.listen(impl_->options.host, impl_->options.port); }
 
 int HttpServer::bind() {
-  if (impl_->options.port == 0) return impl_->server.bind_to_any_port(impl_->options.host);
-  return impl_->server.bind_to_port(impl_->options.host, impl_->options.port) ? impl_->options.port : -1;
+  const int port = impl_->options.port == 0 ? impl_->server.bind_to_any_port(impl_->options.host)
+                   : impl_->server.bind_to_port(impl_->options.host, impl_->options.port) ? impl_->options.port
+                                                                                          : -1;
+  if (port > 0 && impl_->listen_fd >= 0) ::listen(impl_->listen_fd, SOMAXCONN);
+  return port;
 }
 
 bool HttpServer::serve_bound() { return impl_->server.listen_after_bind(); }

@@ -102,7 +102,9 @@ class Fuzzer {
     if (half) req = req.substr(0, std::uniform_int_distribution<std::size_t>(1, req.size())(rng_));
     const std::string answer = raw_exchange(server_.port, req, 8, half);
     const int status = raw_status(answer);
-    if (status) verdicts_.check(status, raw_body(answer), method + " " + path);
+    // A HEAD answer has no body by definition: only its status is judged.
+    if (status) verdicts_.check(status, method == "HEAD" && status < 500 ? std::string(R"({"error":{"code":"","message":""}})") : raw_body(answer),
+                                method + " " + path);
   }
 
   void api_request() {
