@@ -12,17 +12,21 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Build and run happen on the same machine (laptop, CI, or a Slurm node of one cluster), so
-# tuning for the host CPU is on by default: it swung DEM kernels 2x (docs/PERFORMANCE.md).
-option(SOILCAL_NATIVE "Compile for the host CPU (-march=native)" ON)
+# Code generation is fixed, not -march=native: a run is bit-for-bit reproducible only where the
+# same instructions execute, and -march=native on two CPUs of one "kind" (Zen 3 without AVX-512,
+# Zen 4/5 with it) emits different vector code (Eigen's reductions change their summation order
+# with the packet width), so one seed gave two campaigns (issue 11, docs/REPRODUCIBILITY.md).
+# x86-64-v3 (AVX2 + FMA, every x86 server CPU since 2015) keeps the speed; "native" is for
+# benchmarks on one machine only. FMA contraction is stated, not left to the compiler's default.
+set(SOILCAL_ARCH "x86-64-v3" CACHE STRING "Target ISA passed to -march (x86-64-v3, native, or empty for the compiler's default)")
 option(SOILCAL_WERROR "Treat warnings as errors" OFF)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=fast)
 if(SOILCAL_WERROR)
   add_compile_options(-Werror)
 endif()
-if(SOILCAL_NATIVE)
-  add_compile_options(-march=native)
+if(SOILCAL_ARCH)
+  add_compile_options(-march=${SOILCAL_ARCH})
   # GCC 12 reports false -Wmaybe-uninitialized inside its own AVX-512 intrinsics when Eigen
   # inlines them (GCC bug 105593); keep the rest of -Wall and make this one not fatal.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

@@ -14,3 +14,8 @@ target_link_libraries(soilcal_bench_rig PRIVATE soilcal_core)
 add_executable(soilcal_bench_aor_resolution aor_resolution_main.cpp ${PROJECT_SOURCE_DIR}/service/json/rig_json.cpp)
 target_include_directories(soilcal_bench_aor_resolution PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(soilcal_bench_aor_resolution PRIVATE soilcal_core nlohmann_json::nlohmann_json)
+
+# Reproducibility (issue 11): the surface fit and target solve as hex floats, compared between
+# builds for different ISAs by bench/reproducibility.sh.
+add_executable(soilcal_bench_doe_bits doe_bits_main.cpp)
+target_link_libraries(soilcal_bench_doe_bits PRIVATE soilcal_doe)

@@ -18,6 +18,7 @@ add_library(soilcal_doe
   hypothesis_tests.cpp
   shear_envelope.cpp
   effect_attribution.cpp
+  power.cpp
 )
 target_include_directories(soilcal_doe PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soilcal_doe PUBLIC Eigen3::Eigen PRIVATE GSL::gsl NLopt::nlopt_cxx)

@@ -16,6 +16,7 @@ add_library(soilcal_service
   exec/thread_pool_executor.cpp
   exec/slurm_executor.cpp
   exec/point_job.cpp
+  exec/run_provenance.cpp
   pipeline/stage_common.cpp
   pipeline/screening_stage.cpp
   pipeline/path_stage.cpp
@@ -24,6 +25,7 @@ add_library(soilcal_service
   pipeline/effect_catalogue.cpp
   pipeline/validation_stage.cpp
   pipeline/campaign_result.cpp
+  pipeline/verification_diagnosis.cpp
   pipeline/orchestrator.cpp
   pipeline/progress.cpp
   http/campaign_api.cpp
@@ -45,6 +47,11 @@ add_custom_target(soilcal_build_info
   BYPRODUCTS ${SOILCAL_BUILD_INFO}
   VERBATIM)
 
-add_executable(soilcal main.cpp ${SOILCAL_BUILD_INFO})
-add_dependencies(soilcal soilcal_build_info)
+# In the library, not only the binary: every run records the build that computed it
+# (exec/run_provenance.cpp).
+target_sources(soilcal_service PRIVATE ${SOILCAL_BUILD_INFO})
+add_dependencies(soilcal_service soilcal_build_info)
+target_compile_definitions(soilcal_service PRIVATE SOILCAL_MARCH="${SOILCAL_ARCH}")
+
+add_executable(soilcal main.cpp)
 target_link_libraries(soilcal PRIVATE soilcal_service)

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/rigs/presets.hpp"
+#include "service/exec/run_provenance.hpp"
 #include "service/json/rig_json.hpp"
 
 namespace soilcal::service {
@@ -12,7 +13,7 @@ using nlohmann::json;
 json to_json(const PointJob& j) {
   return {{"run_id", j.run_id}, {"campaign_id", j.campaign_id}, {"rig", j.rig}, {"preset", j.preset},
           {"parameters", j.parameters}, {"seed", j.seed}, {"time_limit_s", j.time_limit_s},
-          {"normal_stress_kPa", j.normal_stress_kPa}};
+          {"normal_stress_kPa", j.normal_stress_kPa}, {"attempt", j.attempt}};
 }
 
 PointJob point_job_from_json(const json& j) {
@@ -26,6 +27,7 @@ PointJob point_job_from_json(const json& j) {
     p.seed = j.value("seed", std::uint64_t{1});
     p.time_limit_s = j.value("time_limit_s", 900.0);
     p.normal_stress_kPa = j.value("normal_stress_kPa", 0.0);
+    p.attempt = j.value("attempt", 1);
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("point spec: ") + e.what());
   }
@@ -61,17 +63,20 @@ PointResult run_point(const PointJob& job, const ProgressSink& progress, const s
     control.cancel = &cancel;
     if (progress) control.progress = [&](std::string_view phase, double f) { progress(f, std::string(phase)); };
     if (job.rig == "aor") {
-      const core::AorResult r = core::run_aor(core::aor_preset(preset), params, job.seed, control);
+      const core::AorSpec spec = core::aor_preset(preset);
+      const core::AorResult r = core::run_aor(spec, params, job.seed, control);
       out.result = to_json(r);
+      out.result["provenance"] = run_provenance(spec.threads, job.attempt);
       out.ok = r.ok;
       out.response = r.aor_deg;
       if (!r.ok) out.error = r.cancelled ? "cancelled" : r.error;
     } else {
       if (!(job.normal_stress_kPa > 0.0 && job.normal_stress_kPa <= 10000.0))
         throw std::invalid_argument("normal_stress_kPa must be in (0, 10000] for the shear rig");
-      const core::ShearResult r =
-          core::run_shear(core::shear_preset(preset), params, 1e3 * job.normal_stress_kPa, job.seed, control);
+      const core::ShearSpec spec = core::shear_preset(preset);
+      const core::ShearResult r = core::run_shear(spec, params, 1e3 * job.normal_stress_kPa, job.seed, control);
       out.result = to_json(r);
+      out.result["provenance"] = run_provenance(spec.threads, job.attempt);
       out.ok = r.ok;
       out.response = r.peak_shear_Pa / 1e3;
       if (!r.ok) out.error = r.cancelled ? "cancelled" : r.error;

@@ -16,6 +16,7 @@ struct PointJob {
   nlohmann::json parameters = nlohmann::json::object();  ///< complete parameter set (paper names)
   std::uint64_t seed = 1;
   double time_limit_s = 900;
+  int attempt = 1;  ///< 1 for the first try; a retry runs with a new seed (retry_seed)
 };
 
 struct PointResult {

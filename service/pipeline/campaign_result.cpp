@@ -31,7 +31,10 @@ json campaign_result(const store::CampaignRecord& c, const CampaignSpec& spec, c
               {"solution_rank", design.at("solution_rank")},
               {"predicted", solution.at("predicted")},
               {"prediction_interval", {solution.at("pi_low"), solution.at("pi_high")}}};
-    if (!passed) result["note"] = "no solution passed verification; this is the last one tried";
+    if (!passed) {
+      result["note"] = "no solution passed verification; this is the last one tried";
+      result["diagnosis"] = verification_diagnosis(spec, stages);
+    }
     provenance["screened_factors"] = analysis_named(stages, "pb").at("selected");
     provenance["surface_r2"] = analysis_named(stages, "bb").at("r2");
     method = "Plackett-Burman -> steepest path -> Box-Behnken -> NLopt solve -> verification";

@@ -76,6 +76,11 @@ StageAnalysis analyze_verify(const CampaignSpec& spec, const std::vector<store::
 /// The analysis of the stage called `name` (null if it did not run).
 nlohmann::json analysis_named(const std::vector<store::StageRecord>& stages, const std::string& name);
 
+/// Why no solution passed verification and what to try (null if none was verified): the
+/// verified means against the target band, the seed sd and screening noise seen, and changes to
+/// the plan ({field, value, why}) sized from that noise.
+nlohmann::json verification_diagnosis(const CampaignSpec& spec, const std::vector<store::StageRecord>& stages);
+
 /// The campaign's result document: the parameter set to use (the recalibrated one if the
 /// validation added an effect, else the verified or given one), the AoR verification, the
 /// validation report, and the provenance.

@@ -5,5 +5,6 @@ soilcal_test(doe_tests
   model_test.cpp
   response_surface_test.cpp
   validation_statistics_test.cpp
+  power_test.cpp
 )
 target_link_libraries(doe_tests PRIVATE soilcal_doe nlohmann_json::nlohmann_json)

@@ -36,3 +36,9 @@ add_dependencies(run_cli_tests soilcal)
 
 # The validation loop through the service on synthetic data with a hidden effect (issue 6).
 soilcal_server_test(hidden_effect_tests hidden_effect_test.cpp 2400)
+
+# Which machine changes keep a run's bits (issue 11): two quick AoR points through the binary.
+soilcal_test(reproducibility_tests reproducibility_test.cpp)
+target_link_libraries(reproducibility_tests PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(reproducibility_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>" SOILCAL_ARCH="${SOILCAL_ARCH}")
+add_dependencies(reproducibility_tests soilcal)
