@@ -39,7 +39,7 @@ target_compile_definitions(soilcal_service PRIVATE SOILCAL_WEB_DIR="${PROJECT_SO
 
 # `soilcal --version` names the git commit: a script run on every build rewrites build_info.cpp
 # only when the commit (or its dirty flag) changes, so a new commit recompiles that one file and
-# relinks the binary, nothing else.
+# relinks what links soilcal_service, nothing else.
 set(SOILCAL_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 add_custom_target(soilcal_build_info
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${SOILCAL_BUILD_INFO}
