@@ -362,6 +362,9 @@ HttpServer::HttpServer(CampaignApi& api, ServerOptions options) : impl_(new Impl
     ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     impl_->listen_fd = fd;
   });
+  // Headers and body go out in two writes: without TCP_NODELAY (inherited by accepted sockets)
+  // Nagle holds the body for the client's delayed ACK, 40 ms on Linux, on every keep-alive answer.
+  s.set_tcp_nodelay(true);
   impl_->register_routes();
   impl_->register_hooks();
   // Debian's cpp-httplib answers "Accept-Encoding: br" with brotli at quality 11 for the MIME
