@@ -31,12 +31,14 @@ TEST(Power, EffectStandardErrorOfATwoLevelDesign) {
 
 TEST(Power, ReplicatesShrinkWithTheNoise) {
   // The arithmetic: a 2 deg effect at sigma 7 needs ~384 runs, at sigma 1 ~8 (the
-  // z approximation); with t quantiles on a 12-run PB and 10 model terms slightly more.
+  // z approximation); with t quantiles on a 12-run PB and 10 model terms slightly more, and at
+  // sigma 1 one pass is not enough: 2 residual df put t_{0.975} at 4.30 (MDE 3.1 deg).
   const int noisy = replicates_for_effect(7.0, 12, 10, 2.0);
   const int quiet = replicates_for_effect(1.0, 12, 10, 2.0);
   EXPECT_GE(noisy * 12, 384);
   EXPECT_LE(noisy * 12, 420);
-  EXPECT_EQ(quiet, 1);
+  EXPECT_EQ(quiet, 2);
+  EXPECT_NEAR(minimum_detectable_effect(1.0, 12, 2), (4.302653 + 1.060660) * 2 / std::sqrt(12.0), 1e-5);
   EXPECT_LE(minimum_detectable_effect(7.0, noisy * 12, noisy * 12 - 10), 2.0);
   EXPECT_GT(minimum_detectable_effect(7.0, (noisy - 1) * 12, (noisy - 1) * 12 - 10), 2.0);
 }
