@@ -17,7 +17,7 @@ for isa in "$a" "$b"; do
   cmake --build "$work/build-$isa" -j"$(nproc)" --target soilcal_bench_rig soilcal_bench_doe_bits >/dev/null
 done
 rig() { "$work/build-$1/bench/soilcal_bench_rig" aor --preset quick --seed 1 | python3 -c \
-  'import json,sys; r=json.load(sys.stdin); print(r["steps"], repr(r["aor_deg"]), r["sectors_deg"], f"cpu {r[\"cpu_s\"]} s")'; }
+  'import json,sys; r=json.load(sys.stdin); print(r["steps"], repr(r["aor_deg"]), r["sectors_deg"], "cpu", r["cpu_s"], "s")'; }
 doe() { "$work/build-$1/bench/soilcal_bench_doe_bits" docs/examples/paper_bb_runs.csv 44.32; }
 no_avx512="glibc.cpu.hwcaps=-AVX512F,-AVX512VL,-AVX512DQ,-AVX512BW,-AVX512CD"
 no_fma="glibc.cpu.hwcaps=-FMA,-AVX2"

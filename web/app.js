@@ -47,8 +47,7 @@ $("#campaign-form").addEventListener("submit", async (event) => {
   try {
     const created = await api("/api/campaigns", { method: "POST", headers: { "Content-Type": "application/json" },
                                                   body: JSON.stringify(spec) });
-    select(created.id);
-    refresh();
+    location.hash = campaignPath(created.id);
   } catch (e) {
     const details = e.body?.error?.details;
     errors.textContent = details ? details.map((d) => `${d.field}: ${d.problem}`).join("\n") : e.message;
@@ -73,15 +72,29 @@ $("#campaign-table").addEventListener("click", async (event) => {
     return refresh();
   }
   const row = event.target.closest("tr[data-id]");
-  if (row) select(Number(row.dataset.id));
+  if (row) location.hash = campaignPath(Number(row.dataset.id));
 });
+
+// ---- addresses: #/campaigns/7 opens a campaign, #/campaigns/7/runs/31 one of its runs ----
+const campaignPath = (id) => `#/campaigns/${id}`;
+const runPath = (id, run) => `#/campaigns/${id}/runs/${run}`;
+
+function route() {
+  const m = location.hash.match(/^#\/campaigns\/(\d+)(?:\/runs\/(\d+))?$/);
+  if (!m) return;
+  const id = Number(m[1]), run = m[2] ? Number(m[2]) : null;
+  if (id !== state.selected) select(id);
+  if (run !== (state.pinnedRun ?? null)) { state.pinnedRun = run; state.heapRun = null; }
+  refresh();
+}
+window.addEventListener("hashchange", route);
 
 function select(id) {
   state.selected = id;
   state.drawn = {};
   state.heapRun = null;
+  state.pinnedRun = null;
   $("#detail").hidden = false;
-  refresh();
 }
 
 // ---- one campaign ----
@@ -96,7 +109,7 @@ async function refreshDetail() {
 
   const { points } = await api(`/api/campaigns/${id}/points`);
   $("#points-table tbody").innerHTML = points.map((p) => `
-    <tr data-run="${p.run_id}"><td>${p.run_id}</td><td>${p.stage}</td><td>${p.point}</td><td>${p.replicate}</td>
+    <tr data-run="${p.run_id}" class="${p.run_id === state.pinnedRun ? "selected" : ""}"><td><a class="run-link" href="${runPath(id, p.run_id)}">${p.run_id}</a></td><td>${p.stage}</td><td>${p.point}</td><td>${p.replicate}</td>
       <td>${p.status}${p.error ? " — " + escape(p.error) : ""}</td><td>${p.status === "running" ? bar(p.progress) + " " + (p.phase || "") : ""}</td>
       <td>${p.response == null ? "" : p.response.toFixed(2)}</td><td>${p.wall_s == null ? "" : p.wall_s.toFixed(1)}</td></tr>`).join("");
 
@@ -126,13 +139,10 @@ async function refreshDetail() {
   }
   if (c.state === "done") {
     const p = await api(`/api/campaigns/${id}/parameters`);
-    const v = p.verification;
-    const verification = v ? `<p class="${p.verified ? "ok" : "bad"}">Verification ${p.verified ? "passed" : "failed"}:
-      ${v.mean.toFixed(2)} &plusmn; ${v.sd.toFixed(2)} deg against ${v.target_mean} &plusmn; ${v.target_sd}
-      (Welch p = ${v.p.toFixed(3)}).</p>` : "<p>Given parameter set (no AoR calibration).</p>";
     const added = p.added_effect ? `<p class="ok">Added effect: <b>${escape(p.added_effect.name)}</b>,
       ${escape(p.added_effect.parameter)} = ${Number(p.added_effect.value).toPrecision(4)}</p>` : "";
-    $("#result").innerHTML = `${verification}${added}<p><a href="/api/campaigns/${id}/parameters">parameters JSON</a>
+    $("#result").innerHTML = `${verificationText(p)}${diagnosisText(p.diagnosis)}${added}
+      <p><a id="download-parameters" href="/api/campaigns/${id}/parameters" download="soilcal_campaign_${id}_parameters.json">parameters JSON</a>
       ${p.validation ? ` · <a href="/api/campaigns/${id}/report">validation report JSON</a>` : ""}</p>
       <pre>${escape(JSON.stringify(p.calibrated, null, 2))}</pre>`;
   } else if (c.state === "failed") {
@@ -144,8 +154,27 @@ async function refreshDetail() {
 
 $("#points-table").addEventListener("click", (event) => {
   const row = event.target.closest("tr[data-run]");
-  if (row) { state.pinnedRun = Number(row.dataset.run); state.heapRun = null; refreshDetail(); }
+  if (row && !event.target.closest("a")) location.hash = runPath(state.selected, Number(row.dataset.run));
 });
+
+// The verification outcome, pass or fail, with its numbers and the criterion it was judged by.
+function verificationText(p) {
+  const v = p.verification;
+  if (!v) return `<p id="verification-outcome" data-outcome="given">Given parameter set (no AoR calibration).</p>`;
+  const within = v.within_target_sd ? "within" : "outside";
+  return `<p id="verification-outcome" data-outcome="${p.verified ? "passed" : "failed"}" class="${p.verified ? "ok" : "bad"}">
+    Verification ${p.verified ? "passed" : "failed"}: ${v.mean.toFixed(2)} &plusmn; ${v.sd.toFixed(2)} deg (n = ${v.n})
+    against the measured ${v.target_mean} &plusmn; ${v.target_sd} deg: mean ${within} the measured sd, Welch p = ${v.p.toFixed(3)}
+    (passes when the mean is within the measured sd and p &ge; alpha).</p>`;
+}
+
+// Why no solution passed and what to change, with the numbers (GET .../parameters: diagnosis).
+function diagnosisText(d) {
+  if (!d) return "";
+  const tries = d.what_to_try.map((t) => `<li><code>${escape(t.field)}</code>${t.value == null ? "" : ` = ${escape(t.value)}`}: ${escape(t.why)}</li>`).join("");
+  return `<div id="diagnosis"><p class="why">${escape(d.why)}</p>
+    ${tries ? `<p><b>What to try</b></p><ul class="what-to-try">${tries}</ul>` : ""}</div>`;
+}
 
 const layout = (title, x, y, extra = {}) => Object.assign({
   margin: { l: 50, r: 10, t: 30, b: 45 }, title: { text: title, font: { size: 13 } },
@@ -277,5 +306,5 @@ async function refresh() {
   }
 }
 
-loadDefaults().then(refresh);
+loadDefaults().then(() => (location.hash ? route() : refresh()));
 setInterval(refresh, 1500);

@@ -195,6 +195,24 @@ json openapi_document() {
     paths[r.path][method] = op;
   }
   paths[kOpenApiPath]["get"] = {{"summary", "This document"}, {"responses", {{"200", {{"description", "OK"}}}}}};
+  // What a seed fixes (docs/REPRODUCIBILITY.md); the other fields: GET /api/defaults.
+  paths["/api/campaigns"]["post"]["requestBody"] = {
+      {"required", true},
+      {"content",
+       {{"application/json",
+         {{"schema",
+           {{"type", "object"},
+            {"description", "A campaign spec; {} takes every default (GET /api/defaults lists them)"},
+            {"properties",
+             {{"seed",
+               {{"type", "integer"}, {"minimum", 0},
+                {"description",
+                 "Master seed of every run of the campaign. The same spec and seed give the same campaign bit for bit "
+                 "on any x86-64 machine with AVX2 and FMA running a binary of the same commit, compiler and libraries "
+                 "(built for -march=x86-64-v3, the default); across other builds, compilers or library versions "
+                 "only statistically. Each run records its provenance (commit, compiler, ISA, CPU, threads, attempt)."}}},
+              {"preset", {{"type", "string"}, {"enum", {"quick", "paper"}},
+                          {"description", "quick: a smoke test, not a calibration (seed sd ~7 deg); paper: 1.5 mm particles"}}}}}}}}}}}};
   return {{"openapi", "3.0.3"},
           {"info", {{"title", "soilcal"}, {"version", "0.1.0"},
                     {"description", "Calibration campaigns for DEM soil models (PB -> SA -> BB -> solve -> verify)"}}},

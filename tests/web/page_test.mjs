@@ -1,10 +1,14 @@
 // The progress page in a real headless Chromium (Debian's) driven by playwright-core:
 // submit a quick campaign from the form, watch the progress bar reach 100 %, check every plot
-// rendered, keep a screenshot, and check the verified angle of repose through the API.
+// rendered, keep a screenshot, and check that the page shows the verification outcome, pass or
+// fail, with the numbers the API has (and, on a failure, why and what to try). Whether a quick
+// campaign calibrates is decided by seed noise (a smoke preset): the test asserts what the page
+// does with either outcome, never which outcome it is.
 //
 // usage: node page_test.mjs SOILCAL_BINARY WEB_DIR ARTIFACT_DIR
+//   SOILCAL_PAGE_SEED   the campaign's seed (default 1)
 import { spawn } from "node:child_process";
-import { mkdirSync, rmSync } from "node:fs";
+import { mkdirSync, readFileSync, rmSync } from "node:fs";
 import { createRequire } from "node:module";
 import path from "node:path";
 import os from "node:os";
@@ -16,6 +20,59 @@ const { chromium } = require("playwright-core");
 const timeoutMs = Number(process.env.SOILCAL_PAGE_TEST_TIMEOUT_S || 1500) * 1000;
 const failures = [];
 const check = (ok, what) => { console.log(`${ok ? "ok  " : "FAIL"} ${what}`); if (!ok) failures.push(what); };
+
+// The page states the verification outcome the API reports, with its numbers; a failure also
+// says why (the means tried against the band) and what to try (fields of the plan with values).
+async function checkVerificationShown(page, params) {
+  const v = params.verification;
+  console.log(`verification ${params.verified ? "passed" : "failed"}: ${v.mean.toFixed(3)} +- ${v.sd.toFixed(3)} deg ` +
+              `(target ${v.target_mean} +- ${v.target_sd}), p = ${v.p.toFixed(3)}`);
+  check(typeof params.verified === "boolean", `the API reports the verification outcome (verified = ${params.verified})`);
+  const outcome = await page.$eval("#verification-outcome", (e) => ({ o: e.dataset.outcome, text: e.textContent })).catch(() => null);
+  check(outcome?.o === (params.verified ? "passed" : "failed"), `the page shows the outcome (${outcome?.o})`);
+  check(outcome?.text.includes(v.mean.toFixed(2)) && outcome?.text.includes(v.sd.toFixed(2)) && outcome?.text.includes(v.p.toFixed(3)),
+        "the outcome carries the verified mean, sd and Welch p");
+  if (params.verified) {
+    check(Math.abs(v.mean - v.target_mean) <= v.target_sd && v.p >= 0.05, "a passed verification meets its criterion");
+    check(await page.$("#diagnosis") === null, "a passed verification shows no diagnosis");
+    return;
+  }
+  const d = params.diagnosis;
+  check(d && d.attempts.length >= 1 && d.what_to_try.length >= 1, "a failed verification comes with a diagnosis (why, what to try)");
+  const why = await page.$eval("#diagnosis .why", (e) => e.textContent).catch(() => "");
+  check(d.attempts.every((a) => why.includes(a.mean_deg.toFixed(2))), "the page says why: every verified mean against the band");
+  const tries = await page.$$eval("#diagnosis .what-to-try li", (li) => li.map((e) => e.textContent));
+  check(tries.length === d.what_to_try.length && tries.every((t) => /\d/.test(t)),
+        `the page lists what to try with numbers (${tries.length}: ${tries.map((t) => t.split(":")[0]).join("; ")})`);
+}
+
+// The parameter set downloads as a JSON file with every factor and a finite value for each.
+async function checkParametersDownload(page, spec) {
+  const [download] = await Promise.all([page.waitForEvent("download"), page.click("#download-parameters")]);
+  const file = await download.path();
+  const doc = JSON.parse(readFileSync(file, "utf8"));
+  const names = spec.factors.map((f) => f.parameter);
+  check(names.every((n) => Number.isFinite(doc.parameters?.[n])) && Object.values(doc.parameters).every(Number.isFinite),
+        `the parameter set downloads complete (${Object.keys(doc.parameters || {}).length} parameters, every factor)`);
+}
+
+// A campaign opens from its address after a reload, a run link opens that run, back returns.
+async function checkAddresses(page, url, id) {
+  await page.goto(`${url}#/campaigns/${id}`);
+  await page.reload();
+  await page.waitForFunction((cid) => document.querySelector("#detail-title")?.textContent.startsWith(`Campaign ${cid}:`) &&
+                                      document.querySelector("#campaign-table tbody tr.selected")?.dataset.id === String(cid), id);
+  check(true, `#/campaigns/${id} opens the campaign after a reload`);
+  // A locator, not an element handle: the table is redrawn on every poll.
+  const link = page.locator("#points-table tbody tr a.run-link").first();
+  const run = Number(await link.textContent());
+  await link.click();
+  await page.waitForFunction((r) => document.querySelector("#heap-caption").textContent.startsWith(`Heap of run ${r} `), run);
+  check(await page.evaluate(() => location.hash) === `#/campaigns/${id}/runs/${run}`, `a run link opens run ${run} at its own address`);
+  await page.goBack();
+  await page.waitForFunction((cid) => location.hash === `#/campaigns/${cid}`, id);
+  check(true, "the back button returns to the campaign");
+}
 
 mkdirSync(artifacts, { recursive: true });
 const db = path.join(os.tmpdir(), `soilcal_page_${process.pid}.sqlite`);
@@ -40,7 +97,7 @@ const browser = await chromium.launch({
          "--disable-background-networking", "--disable-component-update", "--disable-sync"],
 });
 try {
-  const page = await browser.newPage({ viewport: { width: 1400, height: 2200 } });
+  const page = await browser.newPage({ viewport: { width: 1400, height: 2200 }, acceptDownloads: true });
   page.on("pageerror", (e) => failures.push(`page error: ${e.message}`));
   await page.goto(url);
   await page.waitForFunction(() => document.querySelector("textarea[name=spec]").value.includes("plackett") ||
@@ -55,6 +112,7 @@ try {
   check(true, "an out-of-range target is refused naming target.aor_mean_deg");
 
   await page.fill("input[name=aor_mean_deg]", "44.32");
+  await page.fill("input[name=seed]", process.env.SOILCAL_PAGE_SEED || "1");
   await page.selectOption("select[name=preset]", "quick");
   await page.click("button[type=submit]");
   await page.waitForSelector("#campaign-table tbody tr[data-id]");
@@ -81,15 +139,12 @@ try {
   await page.screenshot({ path: path.join(artifacts, "campaign_page.png"), fullPage: true });
   console.log(`screenshot: ${path.join(artifacts, "campaign_page.png")}`);
 
-  // The fitted parameter set through the API: verified, within the measured sd of the target.
   const id = await page.$eval("#campaign-table tbody tr.selected", (e) => e.dataset.id);
+  check(await page.evaluate(() => location.hash) === `#/campaigns/${id}`, "the open campaign has its own address (#/campaigns/ID)");
   const params = await (await fetch(`${url}api/campaigns/${id}/parameters`)).json();
-  const v = params.verification;
-  console.log(`verified AoR ${v?.mean?.toFixed(3)} +- ${v?.sd?.toFixed(3)} deg (target 44.32 +- 2.001), p = ${v?.p?.toFixed(3)}`);
-  check(params.verified === true, "verification passed (Welch t-test against the measurement)");
-  check(Math.abs(v.mean - 44.32) <= 2.001, "the verified AoR is within the measured sd of 44.32");
-  check(typeof params.parameters.soil_soil_static_friction === "number" && typeof params.parameters.jkr_surface_energy_J_m2 === "number",
-        "the parameter set is complete (Table 6 names)");
+  await checkVerificationShown(page, params);
+  await checkParametersDownload(page, spec);
+  await checkAddresses(page, url, id);
 
   // Direct shear measurements arrive after the AoR calibration: the campaign goes on to validate
   // the parameters on them, and the page shows the envelope and the residual per normal stress.
