@@ -16,8 +16,8 @@ endif()
 # same instructions execute, and -march=native on two CPUs of one "kind" (Zen 3 without AVX-512,
 # Zen 4/5 with it) emits different vector code (Eigen's reductions change their summation order
 # with the packet width), so one seed gave two campaigns (issue 11, docs/REPRODUCIBILITY.md).
-# x86-64-v3 (AVX2 + FMA, every x86 server CPU since 2015) keeps the speed; "native" is for
-# benchmarks on one machine only. FMA contraction is stated, not left to the compiler's default.
+# x86-64-v3 (AVX2 + FMA, every x86 server CPU since 2015) costs ~7 % on the quick AoR against
+# AVX-512 on a Zen 5; "native" is for benchmarks on one machine only. FMA contraction is stated, not left to the compiler's default.
 set(SOILCAL_ARCH "x86-64-v3" CACHE STRING "Target ISA passed to -march (x86-64-v3, native, or empty for the compiler's default)")
 option(SOILCAL_WERROR "Treat warnings as errors" OFF)
 
