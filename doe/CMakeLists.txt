@@ -19,6 +19,10 @@ add_library(soilcal_doe
   shear_envelope.cpp
   effect_attribution.cpp
   power.cpp
+  residual_check.cpp
+  signature_curve.cpp
+  evidence_planning.cpp
+  effect_evidence.cpp
 )
 target_include_directories(soilcal_doe PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(soilcal_doe PUBLIC Eigen3::Eigen PRIVATE GSL::gsl NLopt::nlopt_cxx)

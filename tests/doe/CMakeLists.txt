@@ -8,3 +8,6 @@ soilcal_test(doe_tests
   power_test.cpp
 )
 target_link_libraries(doe_tests PRIVATE soilcal_doe nlohmann_json::nlohmann_json)
+
+soilcal_test(doe_evidence_tests effect_evidence_test.cpp)
+target_link_libraries(doe_evidence_tests PRIVATE soilcal_doe)

@@ -1,0 +1,316 @@
+#include "doe/effect_evidence.hpp"
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <gsl/gsl_statistics_double.h>
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+
+namespace soilcal::doe {
+namespace {
+
+constexpr double kLog2Pi = 1.8378770664093453;  // ln(2 pi)
+constexpr int kGrid = 200;
+
+/// One data set (observed or a bootstrap replicate): the residual and its variance per observable.
+struct Data {
+  std::vector<double> r, v0;
+};
+
+Data data_of(const std::vector<Observable>& obs) {
+  Data d;
+  for (const auto& o : obs) {
+    d.r.push_back(o.measured.mean - o.simulated.mean);
+    d.v0.push_back(residual_variance(o));
+  }
+  return d;
+}
+
+double base_log_likelihood(const Data& d) {
+  double ll = 0;
+  for (std::size_t i = 0; i < d.r.size(); ++i) ll -= 0.5 * (d.r[i] * d.r[i] / d.v0[i] + std::log(d.v0[i]) + kLog2Pi);
+  return ll;
+}
+
+double log_likelihood(const Data& d, const SignatureCurve& c, double x) {
+  double ll = 0;
+  for (std::size_t i = 0; i < d.r.size(); ++i) {
+    const double v = d.v0[i] + c.variance(i, x), e = d.r[i] - c.change(i, x);
+    ll -= 0.5 * (e * e / v + std::log(v) + kLog2Pi);
+  }
+  return ll;
+}
+
+/// 1 - weighted SS after / before, with the base model's weights.
+double explained_fraction(const Data& d, const SignatureCurve& c, double x) {
+  double before = 0, after = 0;
+  for (std::size_t i = 0; i < d.r.size(); ++i) {
+    const double e = d.r[i] - c.change(i, x);
+    before += d.r[i] * d.r[i] / d.v0[i];
+    after += e * e / d.v0[i];
+  }
+  return before > 0 ? 1.0 - after / before : 0.0;
+}
+
+struct Fit {
+  double x = 0, log_likelihood = 0;
+};
+
+/// Maximum likelihood over the simulated range: a grid (the curves are piecewise linear, so
+/// the likelihood may have several local maxima), then NLopt COBYLA within the best grid cell.
+Fit fit_candidate(const Data& d, const SignatureCurve& c) {
+  Fit best{c.lo(), log_likelihood(d, c, c.lo())};
+  const double step = (c.hi() - c.lo()) / kGrid;
+  for (int g = 1; g <= kGrid; ++g) {
+    const double x = g == kGrid ? c.hi() : c.lo() + g * step;
+    const double ll = log_likelihood(d, c, x);
+    if (ll > best.log_likelihood) best = {x, ll};
+  }
+  struct Ctx {
+    const Data* d;
+    const SignatureCurve* c;
+  } ctx{&d, &c};
+  nlopt::opt opt(nlopt::LN_COBYLA, 1);
+  opt.set_lower_bounds(std::max(c.lo(), best.x - step));
+  opt.set_upper_bounds(std::min(c.hi(), best.x + step));
+  opt.set_max_objective(
+      [](const std::vector<double>& x, std::vector<double>&, void* p) {
+        const auto* k = static_cast<Ctx*>(p);
+        return log_likelihood(*k->d, *k->c, x[0]);
+      },
+      &ctx);
+  opt.set_xtol_abs(1e-6 * step);
+  opt.set_maxeval(100);
+  std::vector<double> x{best.x};
+  double ll = best.log_likelihood;
+  try {
+    opt.optimize(x, ll);
+  } catch (const std::exception&) {
+    return best;  // a failed polish keeps the grid optimum
+  }
+  return ll > best.log_likelihood ? Fit{x[0], ll} : best;
+}
+
+// --- parametric bootstrap over specimens, seeds and signature seeds ----------------------------
+
+struct RngFree {
+  void operator()(gsl_rng* r) const { gsl_rng_free(r); }
+};
+using Rng = std::unique_ptr<gsl_rng, RngFree>;
+
+/// A new sample of the same size: mean ~ N(mean, sd^2/n), sd^2 ~ sd^2 chi2(n-1)/(n-1).
+SampleSummary redraw(const SampleSummary& s, gsl_rng* rng) {
+  if (s.n < 2) return s;  // one seed: its scatter is unknown, it stays
+  const double dof = s.n - 1.0;
+  SampleSummary out = s;
+  out.mean = s.mean + gsl_ran_gaussian(rng, s.sd / std::sqrt(static_cast<double>(s.n)));
+  out.sd = std::max(s.sd * std::sqrt(gsl_ran_chisq(rng, dof) / dof), 1e-3 * s.sd);  // keeps a variance > 0
+  return out;
+}
+
+CandidateSignature redraw(const CandidateSignature& s, gsl_rng* rng) {
+  CandidateSignature out = s;
+  const double dof = std::max(1, s.seeds - 1);
+  for (std::size_t k = 0; k < s.values.size(); ++k)
+    for (std::size_t i = 0; i < s.mean[k].size(); ++i) {
+      out.mean[k][i] += gsl_ran_gaussian(rng, s.standard_error[k][i]);
+      if (s.seeds >= 2) out.standard_error[k][i] *= std::sqrt(gsl_ran_chisq(rng, dof) / dof);
+    }
+  return out;
+}
+
+struct Draws {
+  std::vector<std::vector<double>> explained, x, aicc;  ///< [candidate][replicate]
+};
+
+Draws bootstrap(const std::vector<Observable>& obs, const std::vector<CandidateSignature>& sigs,
+                const EvidenceOptions& opt) {
+  const int n = static_cast<int>(obs.size());
+  Draws out{std::vector<std::vector<double>>(sigs.size()), std::vector<std::vector<double>>(sigs.size()),
+            std::vector<std::vector<double>>(sigs.size())};
+  Rng rng(gsl_rng_alloc(gsl_rng_mt19937));
+  gsl_rng_set(rng.get(), static_cast<unsigned long>(opt.seed));
+  for (int b = 0; b < opt.bootstrap_replicates; ++b) {
+    std::vector<Observable> again = obs;
+    for (auto& o : again) o.measured = redraw(o.measured, rng.get()), o.simulated = redraw(o.simulated, rng.get());
+    const Data d = data_of(again);
+    for (std::size_t c = 0; c < sigs.size(); ++c) {
+      const SignatureCurve curve(redraw(sigs[c], rng.get()), obs.size());
+      const Fit f = fit_candidate(d, curve);
+      out.explained[c].push_back(explained_fraction(d, curve, f.x));
+      out.x[c].push_back(f.x);
+      out.aicc[c].push_back(aicc(f.log_likelihood, 1, n));
+    }
+  }
+  return out;
+}
+
+/// Percentile interval of `level` (GSL quantiles of the sorted draws).
+Interval percentile(std::vector<double> v, double level) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  const double tail = 0.5 * (1.0 - level);
+  return {gsl_stats_quantile_from_sorted_data(v.data(), 1, v.size(), tail),
+          gsl_stats_quantile_from_sorted_data(v.data(), 1, v.size(), 1.0 - tail)};
+}
+
+}  // namespace
+
+double aicc(double log_likelihood, int k, int n) {
+  if (k < 0 || n <= k + 1) throw std::invalid_argument("aicc: needs observations > parameters + 1");
+  return -2.0 * log_likelihood + 2.0 * k + 2.0 * k * (k + 1.0) / (n - k - 1.0);  // B&A 2002, Eq. 2.14
+}
+
+const char* to_string(EvidenceOutcome o) {
+  switch (o) {
+    case EvidenceOutcome::identified: return "identified";
+    case EvidenceOutcome::nothing_to_add: return "nothing_to_add";
+    case EvidenceOutcome::undetermined: return "undetermined";
+    case EvidenceOutcome::unexplained: return "unexplained";
+  }
+  return "?";
+}
+
+namespace {
+
+void check_options(const EvidenceOptions& o) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("evidence options: " + what);
+  };
+  require(o.alpha > 0 && o.alpha < 1, "alpha must be in (0, 1)");
+  require(o.support_delta_aicc >= 0 && o.identify_delta_aicc >= 0, "AICc thresholds must be >= 0");
+  require(o.bootstrap_replicates >= 0 && o.bootstrap_replicates <= 100000, "bootstrap_replicates must be in [0, 100000]");
+  require(o.interval_level > 0 && o.interval_level < 1, "interval_level must be in (0, 1)");
+}
+
+CandidateEvidence evaluate(const CandidateSignature& s, const SignatureCurve& curve, const Data& d,
+                           const std::vector<Observable>& obs, double base_ll) {
+  const int n = static_cast<int>(obs.size());
+  const Fit f = fit_candidate(d, curve);
+  CandidateEvidence e;
+  e.name = s.name;
+  e.parameter = s.parameter;
+  e.value = curve.from_axis(f.x);
+  e.base_value = s.values[s.base_index];
+  const double tol = 1e-3 * (curve.hi() - curve.lo());
+  e.at_bound = f.x <= curve.lo() + tol || f.x >= curve.hi() - tol;
+  e.log_likelihood = f.log_likelihood;
+  e.aicc = aicc(f.log_likelihood, 1, n);
+  e.gain_over_base = aicc(base_ll, 0, n) - e.aicc;
+  e.likelihood_ratio = std::max(0.0, 2.0 * (f.log_likelihood - base_ll));
+  e.likelihood_ratio_p = gsl_cdf_chisq_Q(e.likelihood_ratio, 1.0);  // Wilks; interior theta
+  e.explained_fraction = explained_fraction(d, curve, f.x);
+  for (std::size_t i = 0; i < obs.size(); ++i) e.predicted_change.push_back(curve.change(i, f.x));
+  e.precision = signature_precision(obs, curve);
+  return e;
+}
+
+std::string percent(double f) { return std::to_string(static_cast<int>(std::lround(100 * f))) + "%"; }
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+/// The three-way decision (plus unexplained) on the candidates sorted by AICc.
+void decide(EvidenceReport& r, const Draws& draws, const std::vector<std::size_t>& order, const EvidenceOptions& opt) {
+  if (!r.residual.significant) {
+    r.outcome = EvidenceOutcome::nothing_to_add;
+    r.reason = "the residual is within the noise on every test (joint p = " + number(r.residual.joint_p) + ")";
+    return;
+  }
+  std::string failed;
+  for (const auto& t : r.residual.failed_tests) failed += (failed.empty() ? "" : ", ") + t;
+  if (r.candidates.empty() || r.candidates.front().gain_over_base < opt.support_delta_aicc) {
+    r.outcome = EvidenceOutcome::unexplained;
+    r.reason = "the residual is significant (" + failed + ") but no candidate beats the base model by " +
+               number(opt.support_delta_aicc) + " in AICc";
+    return;
+  }
+  const CandidateEvidence& best = r.candidates.front();
+  for (const auto& c : r.candidates)
+    if (c.delta_aicc < opt.identify_delta_aicc) r.contenders.push_back(c.name);
+  bool margin_clear = true;
+  if (r.candidates.size() > 1) {
+    std::vector<double> diff;
+    for (std::size_t b = 0; b < draws.explained[order[0]].size(); ++b)
+      diff.push_back(draws.explained[order[0]][b] - draws.explained[order[1]][b]);
+    r.winner_margin = percentile(diff, opt.interval_level);
+    margin_clear = diff.empty() || r.winner_margin.low > 0;
+    if (!margin_clear && r.contenders.size() == 1) r.contenders.push_back(r.candidates[1].name);
+  }
+  const std::string lead = best.name + " (" + best.parameter + " = " + number(best.value) + ", explains " +
+                           percent(best.explained_fraction) + ")";
+  if (!best.at_bound && r.contenders.size() == 1 && margin_clear) {
+    r.outcome = EvidenceOutcome::identified;
+    r.winner = 0;
+    r.reason = failed + " residual: " + lead + (r.candidates.size() > 1
+                   ? ", next " + r.candidates[1].name + " dAICc " + number(r.candidates[1].delta_aicc) : "");
+    return;
+  }
+  r.outcome = EvidenceOutcome::undetermined;
+  r.reason = failed + " residual: " + lead;
+  if (best.at_bound) r.reason += " at the bound of its range: extend " + best.parameter + " beyond " + number(best.value);
+  if (r.contenders.size() > 1) {
+    r.reason += "; within dAICc " + number(opt.identify_delta_aicc) + " or the bootstrap:";
+    for (std::size_t i = 1; i < r.contenders.size(); ++i) r.reason += " " + r.contenders[i];
+  }
+}
+
+}  // namespace
+
+EvidenceReport weigh_evidence(const std::vector<Observable>& obs, const std::vector<CandidateSignature>& sigs,
+                              const EvidenceOptions& opt) {
+  check_options(opt);
+  EvidenceReport r;
+  r.residual = check_residual(obs, opt.alpha);
+  r.observations = static_cast<int>(obs.size());
+  if (r.observations < 3) throw std::invalid_argument("observables: AICc of a one-parameter effect needs >= 3");
+  const Data d = data_of(obs);
+  std::vector<SignatureCurve> curves;
+  for (const auto& s : sigs) curves.emplace_back(s, obs.size());
+  r.base_log_likelihood = base_log_likelihood(d);
+  r.base_aicc = aicc(r.base_log_likelihood, 0, r.observations);
+
+  std::vector<CandidateEvidence> all;
+  for (std::size_t c = 0; c < sigs.size(); ++c) all.push_back(evaluate(sigs[c], curves[c], d, obs, r.base_log_likelihood));
+  const Draws draws = bootstrap(obs, sigs, opt);
+  for (std::size_t c = 0; c < sigs.size(); ++c) {
+    all[c].explained_interval = percentile(draws.explained[c], opt.interval_level);
+    const Interval x = percentile(draws.x[c], opt.interval_level);
+    all[c].value_interval = {curves[c].from_axis(x.low), curves[c].from_axis(x.high)};
+  }
+  for (int b = 0; b < opt.bootstrap_replicates; ++b) {
+    std::size_t lowest = 0;
+    for (std::size_t c = 1; c < sigs.size(); ++c)
+      if (draws.aicc[c][b] < draws.aicc[lowest][b]) lowest = c;
+    if (!sigs.empty()) all[lowest].selection_frequency += 1.0 / opt.bootstrap_replicates;
+  }
+  std::vector<std::size_t> order(sigs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return all[a].aicc < all[b].aicc; });
+  for (std::size_t c : order) r.candidates.push_back(all[c]);
+  for (auto& c : r.candidates) c.delta_aicc = c.aicc - r.candidates.front().aicc;
+
+  decide(r, draws, order, opt);
+  if (r.outcome == EvidenceOutcome::undetermined && r.contenders.size() >= 2) {
+    SeparationOptions so = opt.separation;
+    so.alpha = opt.alpha;
+    const std::size_t a = order[0];
+    const auto named = std::find_if(order.begin() + 1, order.end(), [&](auto c) { return all[c].name == r.contenders[1]; });
+    const std::size_t b = named != order.end() ? *named : order[1];
+    r.separation = separate(obs, all[a].name, curves[a], curves[a].to_axis(all[a].value), all[b].name, curves[b],
+                            curves[b].to_axis(all[b].value), so);
+  }
+  return r;
+}
+
+}  // namespace soilcal::doe

@@ -1,0 +1,90 @@
+#pragma once
+/// Which missing effect does the residual show, and how sure is that (issue 16, items 2-4)?
+///
+/// Model. For observable i (residual_check.hpp) the residual r_i = measured - simulated mean of
+/// the calibrated set. A candidate effect with one parameter theta predicts the change
+/// d_i(theta) = s_i(theta) - s_i(base), its signature s simulated at 2-3 values (piecewise linear
+/// between them, in log theta if log_scale). Replicate noise model:
+///   r_i ~ N(d_i(theta), sigma_i^2),  sigma_i^2 = sd_m^2/n_m + sd_s^2/n_s + se_d,i(theta)^2,
+/// se_d the signature's standard error of the difference (seed replicates; the two means taken
+/// as independent, which is conservative under common random numbers). The base model is
+/// d = 0 (k = 0 parameters), a candidate has k = 1; theta maximises the log-likelihood within the
+/// simulated range. Models are compared by AICc = -2 lnL + 2k + 2k(k+1)/(n-k-1) (Burnham &
+/// Anderson 2002, Eq. 2.14; n = observables) and by the likelihood ratio 2(lnL - lnL_base),
+/// chi2(1) for an interior theta. The explained fraction is 1 - sum((r-d)/s0)^2 / sum(r/s0)^2
+/// with s0 the base model's sigma, and its interval comes from a parametric bootstrap: every
+/// replicate redraws each measured and simulated sample (mean ~ N(mean, sd^2/n), sd^2 ~
+/// sd^2 chi2(n-1)/(n-1)) and each signature mean (~ N(mean, se^2)), then refits every candidate.
+///
+/// Decision (options below, docs/EVIDENCE.md): nothing_to_add when the residual is not
+/// significant; unexplained when it is but no candidate beats the base model by
+/// support_delta_aicc; identified when the best candidate is off its bounds, every other is
+/// >= identify_delta_aicc worse, and the bootstrap interval of (best - runner-up) explained
+/// fraction excludes 0; otherwise undetermined, naming the contenders and what would separate them.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "doe/evidence_planning.hpp"
+#include "doe/residual_check.hpp"
+#include "doe/signature_curve.hpp"
+
+namespace soilcal::doe {
+
+struct Interval {
+  double low = 0, high = 0;
+};
+
+struct CandidateEvidence {
+  std::string name, parameter;
+  double value = 0, base_value = 0;  ///< maximum-likelihood value within the simulated range
+  bool at_bound = false;             ///< value on an end of the range: the data may want beyond it
+  double log_likelihood = 0, aicc = 0;
+  double delta_aicc = 0;             ///< aicc - the best candidate's (0 for the best)
+  double gain_over_base = 0;         ///< base aicc - aicc (> 0: better than no effect)
+  double likelihood_ratio = 0, likelihood_ratio_p = 1;
+  double explained_fraction = 0;
+  Interval explained_interval, value_interval;  ///< bootstrap percentile intervals
+  double selection_frequency = 0;    ///< share of bootstrap replicates in which it has the lowest aicc
+  std::vector<double> predicted_change;  ///< d_i at value, per observable
+  SignaturePrecision precision;
+};
+
+enum class EvidenceOutcome { identified, nothing_to_add, undetermined, unexplained };
+const char* to_string(EvidenceOutcome o);
+
+struct EvidenceOptions {
+  double alpha = 0.05;               ///< residual test level
+  double support_delta_aicc = 2;     ///< a candidate must beat the base model by this
+  double identify_delta_aicc = 6;    ///< and every other candidate by this (evidence ratio e^3 ~ 20)
+  int bootstrap_replicates = 200;
+  double interval_level = 0.95;
+  std::uint64_t seed = 1;            ///< GSL mt19937 seed of the bootstrap
+  SeparationOptions separation;      ///< power, extra normal stresses (its alpha is set from alpha)
+};
+
+struct EvidenceReport {
+  ResidualCheck residual;
+  int observations = 0;
+  double base_log_likelihood = 0, base_aicc = 0;
+  std::vector<CandidateEvidence> candidates;  ///< lowest aicc first
+  EvidenceOutcome outcome = EvidenceOutcome::nothing_to_add;
+  int winner = -1;                      ///< index into candidates when identified
+  std::vector<std::string> contenders;  ///< when undetermined
+  Interval winner_margin;               ///< bootstrap interval of best - runner-up explained fraction
+  Separation separation;                ///< when undetermined with >= 2 contenders
+  std::string reason;                   ///< one line for people
+};
+
+/// AICc of a model with k parameters fitted to n observations (n > k + 1).
+double aicc(double log_likelihood, int parameters, int observations);
+
+/// Throws std::invalid_argument naming the field for bad observables (check_residual), a
+/// signature whose sizes disagree with the observables, values not ascending, a base index out of
+/// range, a negative standard error, a non-positive log-scale value, bad options, or an extra
+/// normal stress outside the measured range of options.shear_test.
+EvidenceReport weigh_evidence(const std::vector<Observable>& observables,
+                              const std::vector<CandidateSignature>& candidates, const EvidenceOptions& options = {});
+
+}  // namespace soilcal::doe

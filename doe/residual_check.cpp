@@ -1,0 +1,84 @@
+#include "doe/residual_check.hpp"
+
+#include <gsl/gsl_cdf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "doe/hypothesis_tests.hpp"
+
+namespace soilcal::doe {
+namespace {
+
+/// Two-sided p of measured against simulated: Welch when both have a sample sd.
+TTestResult residual_t(const Observable& o) {
+  if (o.simulated.n >= 2)
+    return welch_t_test(o.measured.mean, o.measured.sd, o.measured.n, o.simulated.mean, o.simulated.sd,
+                        o.simulated.n);
+  TTestResult r;  // one seed: a one-sample t against the simulated value
+  r.df = o.measured.n - 1;
+  r.t = (o.measured.mean - o.simulated.mean) / (o.measured.sd / std::sqrt(static_cast<double>(o.measured.n)));
+  r.p = 2.0 * gsl_cdf_tdist_Q(std::abs(r.t), r.df);
+  return r;
+}
+
+/// The chi2(1) quantile with upper tail p; p is kept inside (1e-15, 1) where GSL's inverse is exact.
+double chi2_of_p(double p) { return gsl_cdf_chisq_Qinv(std::clamp(p, 1e-15, 1.0 - 1e-15), 1.0); }
+
+}  // namespace
+
+void check_observable(const Observable& o, std::size_t i) {
+  const std::string where = "observables[" + std::to_string(i) + "] ('" + o.test + "')";
+  auto require = [&](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument(where + ": " + what);
+  };
+  require(!o.test.empty(), "test must be named");
+  require(o.measured.n >= 2, "measured.n must be >= 2");
+  require(o.measured.sd > 0 && std::isfinite(o.measured.sd), "measured.sd must be > 0");
+  require(std::isfinite(o.measured.mean) && std::isfinite(o.simulated.mean), "means must be finite");
+  require(o.simulated.n >= 1, "simulated.n must be >= 1");
+  require(o.simulated.sd >= 0 && std::isfinite(o.simulated.sd), "simulated.sd must be >= 0");
+}
+
+double residual_variance(const Observable& o) {
+  double v = o.measured.sd * o.measured.sd / o.measured.n;
+  if (o.simulated.n >= 2) v += o.simulated.sd * o.simulated.sd / o.simulated.n;
+  return v;
+}
+
+ResidualCheck check_residual(const std::vector<Observable>& observables, double alpha) {
+  if (observables.empty()) throw std::invalid_argument("observables: needs >= 1 entry");
+  if (!(alpha > 0 && alpha < 1)) throw std::invalid_argument("alpha must be in (0, 1)");
+  ResidualCheck out;
+  out.alpha = alpha;
+  for (std::size_t i = 0; i < observables.size(); ++i) {
+    const Observable& o = observables[i];
+    check_observable(o, i);
+    const TTestResult t = residual_t(o);
+    ObservableResidual r{o.test, o.normal_stress_kPa, o.measured.mean - o.simulated.mean,
+                         std::sqrt(residual_variance(o)), t.t, t.df, t.p, chi2_of_p(t.p), false};
+    r.significant = r.p < alpha / static_cast<double>(observables.size());
+    auto test = std::find_if(out.tests.begin(), out.tests.end(), [&](const auto& x) { return x.test == o.test; });
+    if (test == out.tests.end()) test = out.tests.insert(out.tests.end(), TestResidual{o.test});
+    test->levels += 1;
+    test->chi2 += r.chi2;
+    out.joint_chi2 += r.chi2;
+    out.observables.push_back(r);
+  }
+  out.joint_df = static_cast<int>(observables.size());
+  out.joint_p = gsl_cdf_chisq_Q(out.joint_chi2, out.joint_df);
+  for (auto& t : out.tests) {
+    t.p = gsl_cdf_chisq_Q(t.chi2, t.levels);
+    t.significant = t.p < alpha / static_cast<double>(out.tests.size());
+    if (t.significant) out.failed_tests.push_back(t.test);
+  }
+  out.significant = !out.failed_tests.empty() || out.joint_p < alpha;
+  if (out.significant && out.failed_tests.empty())
+    out.failed_tests.push_back(
+        std::min_element(out.tests.begin(), out.tests.end(), [](const auto& a, const auto& b) { return a.p < b.p; })
+            ->test);
+  return out;
+}
+
+}  // namespace soilcal::doe

@@ -1,0 +1,71 @@
+#pragma once
+/// Is the calibrated set's residual significant on every measured test (issue 16, item 1)?
+///
+/// An *observable* is one number a measured test yields: the AoR, or the direct shear strength at
+/// one normal stress. For each, the measured specimens (mean, sd, n) are compared with the
+/// calibrated set's simulated seeds (mean, sd, n) by Welch's t (one simulated seed: the t of the
+/// measured mean against a fixed value, df = n - 1). So that levels with few specimens (small df,
+/// heavy-tailed t) combine correctly, each two-sided p is mapped to the chi-square(1) quantile
+/// with the same tail, q = F^-1_{chi2,1}(1 - p), which is exactly chi2(1) under H0; a test's
+/// statistic is the sum over its levels (chi2 with `levels` df), the joint one the sum over all
+/// observables. A test fails when its p < alpha / tests (Bonferroni over tests), so a wrong AoR
+/// is a failure however many direct shear levels agree; the residual is significant when any
+/// test fails or the joint p < alpha.
+
+#include <string>
+#include <vector>
+
+namespace soilcal::doe {
+
+/// A sample's summary statistics, in the observable's unit (deg for the AoR, kPa for shear).
+struct SampleSummary {
+  double mean = 0, sd = 0;
+  int n = 0;
+};
+
+/// One observable: the measured specimens and the calibrated set's simulated seeds.
+struct Observable {
+  std::string test;              ///< "aor", "direct_shear", ... (observables of one test share it)
+  double normal_stress_kPa = 0;  ///< the level within the test; 0 for a one-level test (AoR)
+  SampleSummary measured;        ///< n >= 2, sd > 0
+  SampleSummary simulated;       ///< n >= 1; sd used when n >= 2
+};
+
+struct ObservableResidual {
+  std::string test;
+  double normal_stress_kPa = 0;
+  double residual = 0;        ///< measured - simulated mean
+  double standard_error = 0;  ///< sqrt(sd_m^2/n_m + sd_s^2/n_s)
+  double t = 0, df = 0, p = 1;
+  double chi2 = 0;            ///< p mapped to a chi2(1) quantile
+  bool significant = false;   ///< p < alpha / observables
+};
+
+struct TestResidual {
+  std::string test;
+  int levels = 0;
+  double chi2 = 0, p = 1;     ///< sum over the levels, chi2(levels)
+  bool significant = false;   ///< p < alpha / tests
+};
+
+struct ResidualCheck {
+  std::vector<ObservableResidual> observables;  ///< input order
+  std::vector<TestResidual> tests;              ///< first-appearance order
+  double joint_chi2 = 0, joint_p = 1;
+  int joint_df = 0;
+  bool significant = false;
+  std::vector<std::string> failed_tests;  ///< tests that fail; the lowest-p one if only joint_p does
+  double alpha = 0.05;
+};
+
+/// Throws std::invalid_argument naming the observable and field for an empty list, an empty test
+/// name, measured n < 2 or sd <= 0, simulated n < 1 or sd < 0, or alpha outside (0, 1).
+ResidualCheck check_residual(const std::vector<Observable>& observables, double alpha = 0.05);
+
+/// Throws std::invalid_argument as check_residual does, for one observable (index i).
+void check_observable(const Observable& o, std::size_t i);
+
+/// Variance of the residual's mean: sd_m^2/n_m (+ sd_s^2/n_s when the simulation has >= 2 seeds).
+double residual_variance(const Observable& o);
+
+}  // namespace soilcal::doe

@@ -1,0 +1,62 @@
+#include "doe/signature_curve.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace soilcal::doe {
+
+SignatureCurve::SignatureCurve(const CandidateSignature& s, std::size_t observables)
+    : log_scale_(s.log_scale), base_(s.base_index), seeds_(s.seeds) {
+  const std::string where = "signature '" + s.name + "'";
+  auto require = [&](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument(where + ": " + what);
+  };
+  const std::size_t n = s.values.size();
+  require(n >= 2, "values needs >= 2 entries");
+  require(s.mean.size() == n && s.standard_error.size() == n, "mean and standard_error need one row per value");
+  require(s.base_index < n, "base_index must be < " + std::to_string(n));
+  require(s.seeds >= 1, "seeds must be >= 1");
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string row = std::string(1, '[').append(std::to_string(k)).append("]");
+    require(s.mean[k].size() == observables && s.standard_error[k].size() == observables,
+            "mean" + row + " and standard_error" + row + " need one entry per observable (" +
+                std::to_string(observables) + ")");
+    require(k == 0 || s.values[k] > s.values[k - 1], "values must be strictly ascending");
+    require(!s.log_scale || s.values[k] > 0, "log-scale values must be > 0");
+    for (std::size_t i = 0; i < observables; ++i)
+      require(std::isfinite(s.mean[k][i]) && s.standard_error[k][i] >= 0 && std::isfinite(s.standard_error[k][i]),
+              "mean" + row + " must be finite and standard_error" + row + " >= 0");
+    xs_.push_back(to_axis(s.values[k]));
+  }
+  change_.assign(observables, {});
+  variance_.assign(observables, {});
+  for (std::size_t i = 0; i < observables; ++i) {
+    const double se_base = s.standard_error[base_][i];
+    for (std::size_t k = 0; k < n; ++k) {
+      change_[i].push_back(s.mean[k][i] - s.mean[base_][i]);
+      const double se = s.standard_error[k][i];
+      variance_[i].push_back(k == base_ ? 0.0 : se * se + se_base * se_base);
+    }
+    change_f_.emplace_back(gsl_interp_alloc(gsl_interp_linear, n));
+    variance_f_.emplace_back(gsl_interp_alloc(gsl_interp_linear, n));
+    gsl_interp_init(change_f_.back().get(), xs_.data(), change_[i].data(), n);
+    gsl_interp_init(variance_f_.back().get(), xs_.data(), variance_[i].data(), n);
+  }
+}
+
+double SignatureCurve::to_axis(double value) const { return log_scale_ ? std::log(value) : value; }
+double SignatureCurve::from_axis(double x) const { return log_scale_ ? std::exp(x) : x; }
+
+double SignatureCurve::eval(const Interp& f, const std::vector<double>& ys, double x) const {
+  // GSL reports a domain error outside [lo, hi]; the callers never extrapolate.
+  return gsl_interp_eval(f.get(), xs_.data(), ys.data(), std::clamp(x, lo(), hi()), nullptr);
+}
+
+double SignatureCurve::change(std::size_t i, double x) const { return eval(change_f_[i], change_[i], x); }
+double SignatureCurve::variance(std::size_t i, double x) const { return eval(variance_f_[i], variance_[i], x); }
+double SignatureCurve::max_variance(std::size_t i) const {
+  return *std::max_element(variance_[i].begin(), variance_[i].end());
+}
+
+}  // namespace soilcal::doe

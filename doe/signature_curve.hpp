@@ -1,0 +1,65 @@
+#pragma once
+/// A candidate effect's signature as curves of its parameter: the change of every observable
+/// from the base value, and the variance of that change, piecewise linear between the simulated
+/// values (GSL linear interpolation; in log(value) when log_scale).
+
+#include <gsl/gsl_interp.h>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace soilcal::doe {
+
+/// One candidate's simulated response on every observable (same order as the observables).
+struct CandidateSignature {
+  std::string name;       ///< e.g. "bonds"
+  std::string parameter;  ///< e.g. "bond_strength_Pa"
+  bool log_scale = false; ///< interpolate in log(value); values > 0 then
+  std::vector<double> values;  ///< strictly ascending, >= 2, the base value among them
+  std::size_t base_index = 0;
+  std::vector<std::vector<double>> mean;            ///< [value][observable] simulated mean
+  std::vector<std::vector<double>> standard_error;  ///< [value][observable] of the mean, >= 0
+  int seeds = 2;          ///< seed replicates behind each mean (for the power calculations)
+};
+
+class SignatureCurve {
+ public:
+  /// Throws std::invalid_argument naming the signature and field when its sizes disagree with
+  /// `observables`, values are not strictly ascending, base_index is out of range, a standard
+  /// error is negative or not finite, a log-scale value is not positive, or seeds < 1.
+  SignatureCurve(const CandidateSignature& s, std::size_t observables);
+
+  double lo() const { return xs_.front(); }  ///< ends of the simulated range, on the axis
+  double hi() const { return xs_.back(); }
+  double base_axis() const { return xs_[base_]; }
+  double to_axis(double value) const;
+  double from_axis(double x) const;
+  std::size_t observables() const { return change_.size(); }
+  int seeds() const { return seeds_; }
+
+  /// d_i(x) = s_i(x) - s_i(base); x is clamped to [lo, hi].
+  double change(std::size_t i, double x) const;
+  /// Variance of d_i(x): se(x)^2 + se(base)^2 at the simulated values (0 at the base), the two
+  /// means taken as independent (conservative under common random numbers); interpolated.
+  double variance(std::size_t i, double x) const;
+  /// The largest variance of d_i over the simulated values.
+  double max_variance(std::size_t i) const;
+
+ private:
+  struct InterpFree {
+    void operator()(gsl_interp* p) const { gsl_interp_free(p); }
+  };
+  using Interp = std::unique_ptr<gsl_interp, InterpFree>;
+  double eval(const Interp& f, const std::vector<double>& ys, double x) const;
+
+  bool log_scale_ = false;
+  std::size_t base_ = 0;
+  int seeds_ = 1;
+  std::vector<double> xs_;
+  std::vector<std::vector<double>> change_, variance_;  ///< [observable][value]
+  std::vector<Interp> change_f_, variance_f_;
+};
+
+}  // namespace soilcal::doe

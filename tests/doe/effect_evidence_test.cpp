@@ -1,0 +1,272 @@
+// Evidence for a missing effect (issue 16) on synthetic data with a known truth: a small
+// "simulator" gives the calibrated set's response and each candidate's change, the measured data
+// are the truth plus fixed noise, and weigh_evidence must recover what was hidden.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "doe/effect_evidence.hpp"
+
+namespace soilcal::doe {
+namespace {
+
+const std::vector<double> kStress_kPa = {50, 100, 200, 300};  // observables 1-4; 0 is the AoR
+constexpr double kSpecimenSd_kPa = 1.5, kSeedSd_kPa = 1.0, kAorSpecimenSd_deg = 2.0, kAorSeedSd_deg = 1.5;
+constexpr int kSpecimens = 3, kSeeds = 3;
+
+/// The calibrated set: tau = 5 kPa + 0.6 sigma, AoR 36 deg.
+std::vector<double> base_response() {
+  std::vector<double> y{36.0};
+  for (double s : kStress_kPa) y.push_back(5.0 + 0.6 * s);
+  return y;
+}
+
+/// A candidate's change of [AoR, tau(50..300)] at parameter value v.
+using Change = std::function<std::vector<double>(double v)>;
+
+struct Candidate {
+  std::string name;
+  std::vector<double> values;
+  std::size_t base_index;
+  Change change;
+};
+
+Candidate bonds() {  // a cohesion, slightly nonlinear in the bond strength, little AoR
+  return {"bonds", {0, 100, 200}, 0, [](double v) {
+            const double c = 0.08 * v + 1e-4 * v * v;
+            return std::vector<double>{0.01 * v, c, c, c, c};
+          }};
+}
+Candidate sliding() {  // a friction slope
+  return {"sliding_friction", {0.3, 0.5, 0.7}, 1, [](double v) {
+            std::vector<double> d{10 * (v - 0.5)};
+            for (double s : kStress_kPa) d.push_back(0.6 * s * (v - 0.5));
+            return d;
+          }};
+}
+Candidate surface_energy() {  // mostly the AoR
+  return {"surface_energy", {0, 5, 10}, 0, [](double v) {
+            const double c = 0.2 * v;
+            return std::vector<double>{1.5 * v, c, c, c, c};
+          }};
+}
+Candidate rolling() {  // AoR strongly, the slope weakly
+  return {"rolling_friction", {0.05, 0.1, 0.2}, 1, [](double v) {
+            std::vector<double> d{40 * (v - 0.1)};
+            for (double s : kStress_kPa) d.push_back(0.3 * s * (v - 0.1));
+            return d;
+          }};
+}
+std::vector<Candidate> catalogue() { return {bonds(), sliding(), surface_energy(), rolling()}; }
+
+CandidateSignature signature(const Candidate& c, double se = 0.3) {
+  CandidateSignature s{c.name, c.name + "_value", false, c.values, c.base_index, {}, {}, 4};
+  const auto base = base_response();
+  for (double v : c.values) {
+    const auto d = c.change(v);
+    std::vector<double> mean;
+    for (std::size_t i = 0; i < d.size(); ++i) mean.push_back(base[i] + d[i]);
+    s.mean.push_back(mean);
+    s.standard_error.emplace_back(d.size(), se);
+  }
+  return s;
+}
+std::vector<CandidateSignature> signatures(const std::vector<Candidate>& cs) {
+  std::vector<CandidateSignature> out;
+  for (const auto& c : cs) out.push_back(signature(c));
+  return out;
+}
+
+/// Measured = calibrated + hidden change + fixed noise (in units of each mean's SE).
+std::vector<Observable> measured(const std::vector<double>& hidden_change) {
+  const std::vector<double> noise = {0.4, -0.6, 0.3, -0.2, 0.5};
+  const auto base = base_response();
+  std::vector<Observable> out;
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    const bool aor = i == 0;
+    const double sd = aor ? kAorSpecimenSd_deg : kSpecimenSd_kPa;
+    Observable o{aor ? "aor" : "direct_shear", aor ? 0.0 : kStress_kPa[i - 1],
+                 {base[i] + hidden_change[i] + noise[i] * sd / std::sqrt(kSpecimens), sd, kSpecimens},
+                 {base[i], aor ? kAorSeedSd_deg : kSeedSd_kPa, kSeeds}};
+    out.push_back(o);
+  }
+  return out;
+}
+
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+TEST(EffectEvidence, AiccFormulaIsPinned) {
+  // Burnham & Anderson 2002, Eq. 2.14: -2 lnL + 2k + 2k(k+1)/(n-k-1).
+  EXPECT_DOUBLE_EQ(aicc(-10.0, 0, 5), 20.0);
+  EXPECT_NEAR(aicc(-10.0, 1, 5), 20.0 + 2.0 + 4.0 / 3.0, 1e-12);
+  EXPECT_NEAR(aicc(-10.0, 2, 6), 20.0 + 4.0 + 12.0 / 3.0, 1e-12);
+  EXPECT_THROW(aicc(-10.0, 1, 2), std::invalid_argument);
+  // The base model's Gaussian log-likelihood with known sigma = 1 (sd 2 over 4 specimens, one
+  // seed): lnL = -1/2 sum r^2 - n/2 ln(2 pi), r = 1, -2, 0.5.
+  std::vector<Observable> obs;
+  for (double r : {1.0, -2.0, 0.5}) obs.push_back({"direct_shear", 100.0 + obs.size(), {10.0 + r, 2.0, 4}, {10.0, 0.0, 1}});
+  EvidenceOptions opt;
+  opt.bootstrap_replicates = 0;
+  const EvidenceReport rep = weigh_evidence(obs, {}, opt);
+  const double ll = -0.5 * (1.0 + 4.0 + 0.25) - 1.5 * std::log(2.0 * M_PI);
+  EXPECT_NEAR(rep.base_log_likelihood, ll, 1e-12);
+  EXPECT_NEAR(rep.base_aicc, -2.0 * ll, 1e-12);
+}
+
+TEST(EffectEvidence, OneLevelTestKeepsItsWelchP) {
+  // chi2(1) quantile of p mapped back by chi2(1) is p again: a one-level test's p is its Welch p.
+  const ResidualCheck rc = check_residual({{"aor", 0, {40.0, 2.0, 3}, {36.0, 1.5, 3}}});
+  EXPECT_NEAR(rc.tests.at(0).p, rc.observables.at(0).p, 1e-9);
+  EXPECT_NEAR(rc.joint_p, rc.observables.at(0).p, 1e-9);
+  EXPECT_GT(rc.observables.at(0).p, 0.01);
+  EXPECT_LT(rc.observables.at(0).p, 0.1);
+}
+
+TEST(EffectEvidence, StrongDistinctEffectIsIdentifiedWithItsValue) {
+  const double hidden = 150;
+  const EvidenceReport r = weigh_evidence(measured(bonds().change(hidden)), signatures(catalogue()));
+  ASSERT_EQ(r.outcome, EvidenceOutcome::identified) << r.reason;
+  ASSERT_EQ(r.winner, 0);
+  const auto& w = r.candidates.front();
+  EXPECT_EQ(w.name, "bonds");
+  EXPECT_NEAR(w.value, hidden, 0.25 * hidden);
+  EXPECT_FALSE(w.at_bound);
+  EXPECT_GE(r.candidates[1].delta_aicc, 6.0);
+  EXPECT_GT(w.explained_fraction, 0.9);
+  EXPECT_LT(w.explained_interval.low, w.explained_fraction + 1e-9);
+  EXPECT_GT(w.explained_interval.high, w.explained_interval.low);
+  EXPECT_LE(w.value_interval.low, hidden);
+  EXPECT_GE(w.value_interval.high, hidden);
+  EXPECT_GT(r.winner_margin.low, 0.0);
+  EXPECT_LT(w.likelihood_ratio_p, 1e-6);
+  EXPECT_GT(w.selection_frequency, 0.9);
+}
+
+TEST(EffectEvidence, NothingHiddenIsNothingToAdd) {
+  const EvidenceReport r = weigh_evidence(measured(std::vector<double>(5, 0.0)), signatures(catalogue()));
+  EXPECT_FALSE(r.residual.significant);
+  EXPECT_EQ(r.outcome, EvidenceOutcome::nothing_to_add) << r.reason;
+  EXPECT_TRUE(r.residual.failed_tests.empty());
+}
+
+TEST(EffectEvidence, LookAlikeCandidatesAreUndeterminedAndSeparatedWhereTheyDiffer) {
+  Candidate twin = bonds();  // the same cohesion but 12 % more of it at 300 kPa
+  twin.name = "bonds_twin";
+  twin.change = [](double v) {
+    auto d = bonds().change(v);
+    d[4] *= 1.12;
+    return d;
+  };
+  const EvidenceReport r = weigh_evidence(measured(bonds().change(150)), signatures({bonds(), twin, sliding()}));
+  ASSERT_EQ(r.outcome, EvidenceOutcome::undetermined) << r.reason;
+  EXPECT_TRUE(contains(r.contenders, "bonds"));
+  EXPECT_TRUE(contains(r.contenders, "bonds_twin"));
+  EXPECT_FALSE(contains(r.contenders, "sliding_friction"));
+  ASSERT_FALSE(r.separation.points.empty());
+  const SeparationPoint& p = r.separation.points.front();
+  EXPECT_EQ(p.test, "direct_shear");
+  EXPECT_DOUBLE_EQ(p.normal_stress_kPa, 300.0);
+  EXPECT_TRUE(p.reachable);
+  EXPECT_GT(p.replicates_for_power, kSpecimens);  // today's 3 do not separate them
+}
+
+TEST(EffectEvidence, ExtraStressesInsideTheRangeOnly) {
+  EvidenceOptions opt;
+  opt.separation.extra_normal_stresses_kPa = {250};
+  Candidate twin = bonds();
+  twin.name = "bonds_twin";
+  twin.change = [](double v) {
+    auto d = bonds().change(v);
+    d[4] *= 1.12;
+    return d;
+  };
+  const auto obs = measured(bonds().change(150));
+  const EvidenceReport r = weigh_evidence(obs, signatures({bonds(), twin}), opt);
+  ASSERT_EQ(r.outcome, EvidenceOutcome::undetermined) << r.reason;
+  const auto extra = std::find_if(r.separation.points.begin(), r.separation.points.end(),
+                                  [](const auto& p) { return !p.measured; });
+  ASSERT_NE(extra, r.separation.points.end());
+  EXPECT_DOUBLE_EQ(extra->normal_stress_kPa, 250.0);
+  EXPECT_LT(extra->z, r.separation.points.front().z);  // between 200 and 300 kPa: less than at 300
+  opt.separation.extra_normal_stresses_kPa = {400};
+  EXPECT_THROW(weigh_evidence(obs, signatures({bonds(), twin}), opt), std::invalid_argument);
+}
+
+TEST(EffectEvidence, ACandidateAtItsBoundDoesNotWin) {
+  // Hidden friction 0.9, beyond the simulated 0.3-0.7: the fit stops at 0.7.
+  const EvidenceReport r = weigh_evidence(measured(sliding().change(0.9)), signatures(catalogue()));
+  EXPECT_NE(r.outcome, EvidenceOutcome::identified) << r.reason;
+  const auto s = std::find_if(r.candidates.begin(), r.candidates.end(), [](const auto& c) { return c.name == "sliding_friction"; });
+  ASSERT_NE(s, r.candidates.end());
+  EXPECT_TRUE(s->at_bound);
+  EXPECT_NEAR(s->value, 0.7, 1e-3);
+  EXPECT_TRUE(contains(r.contenders, "sliding_friction"));
+  EXPECT_NE(r.reason.find("extend"), std::string::npos) << r.reason;
+}
+
+TEST(EffectEvidence, WrongAorAloneIsASignificantResidual) {
+  auto obs = measured(std::vector<double>(5, 0.0));
+  obs[0].measured.mean = 46.0;  // 10 deg above the calibrated set, sd 2 over 3 specimens
+  const ResidualCheck rc = check_residual(obs);
+  EXPECT_TRUE(rc.significant);
+  ASSERT_EQ(rc.failed_tests, std::vector<std::string>{"aor"});
+  ASSERT_EQ(rc.tests.size(), 2u);
+  EXPECT_FALSE(rc.tests[1].significant);  // direct shear is fine
+  EXPECT_TRUE(rc.observables[0].significant);
+  const EvidenceReport r = weigh_evidence(obs, signatures(catalogue()));
+  EXPECT_NE(r.outcome, EvidenceOutcome::nothing_to_add) << r.reason;
+  EXPECT_NE(r.reason.find("aor"), std::string::npos) << r.reason;
+}
+
+TEST(EffectEvidence, SameSeedSameInterval) {
+  const auto obs = measured(bonds().change(150));
+  const auto sigs = signatures(catalogue());
+  EvidenceOptions opt;
+  opt.bootstrap_replicates = 100;
+  opt.seed = 7;
+  const EvidenceReport a = weigh_evidence(obs, sigs, opt), b = weigh_evidence(obs, sigs, opt);
+  opt.seed = 8;
+  const EvidenceReport c = weigh_evidence(obs, sigs, opt);
+  EXPECT_EQ(a.candidates[0].explained_interval.low, b.candidates[0].explained_interval.low);
+  EXPECT_EQ(a.candidates[0].explained_interval.high, b.candidates[0].explained_interval.high);
+  EXPECT_EQ(a.candidates[0].value_interval.low, b.candidates[0].value_interval.low);
+  EXPECT_NE(a.candidates[0].value_interval.low, c.candidates[0].value_interval.low);
+}
+
+TEST(EffectEvidence, SignaturePrecisionIsFlaggedAgainstTheResidual) {
+  const auto obs = measured(bonds().change(150));
+  auto sigs = signatures({bonds()});
+  const EvidenceReport sharp = weigh_evidence(obs, sigs);
+  EXPECT_FALSE(sharp.candidates[0].precision.too_noisy);
+  for (auto& row : sigs[0].standard_error) std::fill(row.begin(), row.end(), 3.0);  // 4 seeds, SE 3 kPa
+  const EvidenceReport blurred = weigh_evidence(obs, sigs);
+  const SignaturePrecision& p = blurred.candidates[0].precision;
+  EXPECT_TRUE(p.too_noisy);
+  EXPECT_GT(p.worst_ratio, 1.0 / 3.0);
+  EXPECT_GT(p.seeds_needed, 4);
+}
+
+TEST(EffectEvidence, BadInputNamesTheField) {
+  auto obs = measured(std::vector<double>(5, 0.0));
+  auto sigs = signatures(catalogue());
+  sigs[1].mean[2].pop_back();
+  try {
+    weigh_evidence(obs, sigs);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sliding_friction"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mean[2]"), std::string::npos) << e.what();
+  }
+  obs[3].measured.n = 1;
+  EXPECT_THROW(check_residual(obs), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace soilcal::doe
