@@ -20,42 +20,52 @@ namespace {
 constexpr double kLog2Pi = 1.8378770664093453;  // ln(2 pi)
 constexpr int kGrid = 200;
 
-/// One data set (observed or a bootstrap replicate): the residual and its variance per observable.
+/// One data set (observed or a bootstrap replicate): the residual and its variance per
+/// observable. The variance is one noise model for every model compared, the base included:
+/// measured and calibrated-set replicates plus the largest signature variance of any candidate
+/// there. A variance that moved with theta would let a candidate "explain" a residual by
+/// claiming more noise where it is large.
 struct Data {
-  std::vector<double> r, v0;
+  std::vector<double> r, v;
 };
 
-Data data_of(const std::vector<Observable>& obs) {
+Data data_of(const std::vector<Observable>& obs, const std::vector<SignatureCurve>& curves) {
   Data d;
-  for (const auto& o : obs) {
-    d.r.push_back(o.measured.mean - o.simulated.mean);
-    d.v0.push_back(residual_variance(o));
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    double signature = 0;
+    for (const auto& c : curves) signature = std::max(signature, c.max_variance(i));
+    d.r.push_back(obs[i].measured.mean - obs[i].simulated.mean);
+    d.v.push_back(residual_variance(obs[i]) + signature);
   }
   return d;
 }
 
-double base_log_likelihood(const Data& d) {
-  double ll = 0;
-  for (std::size_t i = 0; i < d.r.size(); ++i) ll -= 0.5 * (d.r[i] * d.r[i] / d.v0[i] + std::log(d.v0[i]) + kLog2Pi);
-  return ll;
-}
-
-double log_likelihood(const Data& d, const SignatureCurve& c, double x) {
+/// Gaussian log-likelihood of the residual when the model predicts the change d_i = change(i).
+template <typename Change>
+double log_likelihood_of(const Data& d, Change change) {
   double ll = 0;
   for (std::size_t i = 0; i < d.r.size(); ++i) {
-    const double v = d.v0[i] + c.variance(i, x), e = d.r[i] - c.change(i, x);
-    ll -= 0.5 * (e * e / v + std::log(v) + kLog2Pi);
+    const double e = d.r[i] - change(i);
+    ll -= 0.5 * (e * e / d.v[i] + std::log(d.v[i]) + kLog2Pi);
   }
   return ll;
 }
 
-/// 1 - weighted SS after / before, with the base model's weights.
+double base_log_likelihood(const Data& d) {
+  return log_likelihood_of(d, [](std::size_t) { return 0.0; });
+}
+
+double log_likelihood(const Data& d, const SignatureCurve& c, double x) {
+  return log_likelihood_of(d, [&](std::size_t i) { return c.change(i, x); });
+}
+
+/// 1 - weighted SS after / before.
 double explained_fraction(const Data& d, const SignatureCurve& c, double x) {
   double before = 0, after = 0;
   for (std::size_t i = 0; i < d.r.size(); ++i) {
     const double e = d.r[i] - c.change(i, x);
-    before += d.r[i] * d.r[i] / d.v0[i];
-    after += e * e / d.v0[i];
+    before += d.r[i] * d.r[i] / d.v[i];
+    after += e * e / d.v[i];
   }
   return before > 0 ? 1.0 - after / before : 0.0;
 }
@@ -141,11 +151,12 @@ Draws bootstrap(const std::vector<Observable>& obs, const std::vector<CandidateS
   for (int b = 0; b < opt.bootstrap_replicates; ++b) {
     std::vector<Observable> again = obs;
     for (auto& o : again) o.measured = redraw(o.measured, rng.get()), o.simulated = redraw(o.simulated, rng.get());
-    const Data d = data_of(again);
+    std::vector<SignatureCurve> curves;
+    for (const auto& s : sigs) curves.emplace_back(redraw(s, rng.get()), obs.size());
+    const Data d = data_of(again, curves);
     for (std::size_t c = 0; c < sigs.size(); ++c) {
-      const SignatureCurve curve(redraw(sigs[c], rng.get()), obs.size());
-      const Fit f = fit_candidate(d, curve);
-      out.explained[c].push_back(explained_fraction(d, curve, f.x));
+      const Fit f = fit_candidate(d, curves[c]);
+      out.explained[c].push_back(explained_fraction(d, curves[c], f.x));
       out.x[c].push_back(f.x);
       out.aicc[c].push_back(aicc(f.log_likelihood, 1, n));
     }
@@ -274,9 +285,9 @@ EvidenceReport weigh_evidence(const std::vector<Observable>& obs, const std::vec
   r.residual = check_residual(obs, opt.alpha);
   r.observations = static_cast<int>(obs.size());
   if (r.observations < 3) throw std::invalid_argument("observables: AICc of a one-parameter effect needs >= 3");
-  const Data d = data_of(obs);
   std::vector<SignatureCurve> curves;
   for (const auto& s : sigs) curves.emplace_back(s, obs.size());
+  const Data d = data_of(obs, curves);
   r.base_log_likelihood = base_log_likelihood(d);
   r.base_aicc = aicc(r.base_log_likelihood, 0, r.observations);
 

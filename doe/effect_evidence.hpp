@@ -4,15 +4,17 @@
 /// Model. For observable i (residual_check.hpp) the residual r_i = measured - simulated mean of
 /// the calibrated set. A candidate effect with one parameter theta predicts the change
 /// d_i(theta) = s_i(theta) - s_i(base), its signature s simulated at 2-3 values (piecewise linear
-/// between them, in log theta if log_scale). Replicate noise model:
-///   r_i ~ N(d_i(theta), sigma_i^2),  sigma_i^2 = sd_m^2/n_m + sd_s^2/n_s + se_d,i(theta)^2,
-/// se_d the signature's standard error of the difference (seed replicates; the two means taken
-/// as independent, which is conservative under common random numbers). The base model is
+/// between them, in log theta if log_scale). Replicate noise model, one for every model compared:
+///   r_i ~ N(d_i(theta), sigma_i^2),  sigma_i^2 = sd_m^2/n_m + sd_s^2/n_s + max_c,k var(d_c,i(theta_k)),
+/// the last term the largest signature variance of any candidate at any simulated value (seed
+/// replicates; the two means of a difference taken as independent, conservative under common
+/// random numbers). Sharing sigma keeps AICc a comparison of fits: a sigma that moved with theta
+/// would let a candidate "explain" a residual by claiming more noise. The base model is
 /// d = 0 (k = 0 parameters), a candidate has k = 1; theta maximises the log-likelihood within the
 /// simulated range. Models are compared by AICc = -2 lnL + 2k + 2k(k+1)/(n-k-1) (Burnham &
 /// Anderson 2002, Eq. 2.14; n = observables) and by the likelihood ratio 2(lnL - lnL_base),
 /// chi2(1) for an interior theta. The explained fraction is 1 - sum((r-d)/s0)^2 / sum(r/s0)^2
-/// with s0 the base model's sigma, and its interval comes from a parametric bootstrap: every
+/// with s0 = sigma, and its interval comes from a parametric bootstrap: every
 /// replicate redraws each measured and simulated sample (mean ~ N(mean, sd^2/n), sd^2 ~
 /// sd^2 chi2(n-1)/(n-1)) and each signature mean (~ N(mean, se^2)), then refits every candidate.
 ///

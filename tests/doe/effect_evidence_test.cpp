@@ -225,6 +225,37 @@ TEST(EffectEvidence, WrongAorAloneIsASignificantResidual) {
   EXPECT_NE(r.reason.find("aor"), std::string::npos) << r.reason;
 }
 
+TEST(EffectEvidence, WeakEffectIsUndeterminedWithTheHiddenOneAmongTheContenders) {
+  // Bonds at 30 add ~2.5 kPa, 2.4 residual SE: the data cannot tell a cohesion from a slope.
+  const EvidenceReport r = weigh_evidence(measured(bonds().change(30)), signatures(catalogue()));
+  ASSERT_TRUE(r.residual.significant);
+  ASSERT_EQ(r.outcome, EvidenceOutcome::undetermined) << r.reason;
+  EXPECT_TRUE(contains(r.contenders, "bonds"));
+  EXPECT_FALSE(contains(r.contenders, "surface_energy"));
+  // Cohesion against slope differ most at the lowest stress.
+  EXPECT_DOUBLE_EQ(r.separation.points.front().normal_stress_kPa, 50.0);
+}
+
+TEST(EffectEvidence, SeparationPicksTheTestWhereContendersDiffer) {
+  // Rolling and sliding friction both add a slope to the envelope; only the AoR tells them apart.
+  const EvidenceReport r = weigh_evidence(measured(rolling().change(0.15)), signatures(catalogue()));
+  ASSERT_EQ(r.outcome, EvidenceOutcome::undetermined) << r.reason;
+  EXPECT_TRUE(contains(r.contenders, "rolling_friction"));
+  EXPECT_TRUE(contains(r.contenders, "sliding_friction"));
+  const SeparationPoint& p = r.separation.points.front();
+  EXPECT_EQ(p.test, "aor");
+  EXPECT_TRUE(p.reachable);
+  EXPECT_GT(p.replicates_for_power, kSpecimens);
+}
+
+TEST(EffectEvidence, SignificantResidualNoCandidateFitsIsUnexplained) {
+  // A zigzag over the normal stresses: no candidate's monotone signature makes it.
+  const EvidenceReport r = weigh_evidence(measured({0, 6, -6, 6, -6}), signatures(catalogue()));
+  EXPECT_TRUE(r.residual.significant);
+  EXPECT_EQ(r.outcome, EvidenceOutcome::unexplained) << r.reason;
+  EXPECT_LT(r.candidates.front().gain_over_base, 2.0);
+}
+
 TEST(EffectEvidence, SameSeedSameInterval) {
   const auto obs = measured(bonds().change(150));
   const auto sigs = signatures(catalogue());
