@@ -177,7 +177,7 @@ Interval percentile(std::vector<double> v, double level) {
 
 double aicc(double log_likelihood, int k, int n) {
   if (k < 0 || n <= k + 1) throw std::invalid_argument("aicc: needs observations > parameters + 1");
-  return -2.0 * log_likelihood + 2.0 * k + 2.0 * k * (k + 1.0) / (n - k - 1.0);  // B&A 2002, Eq. 2.14
+  return -2.0 * log_likelihood + 2.0 * k + 2.0 * k * (k + 1.0) / (n - k - 1.0);  // Burnham & Anderson 2002, Sec. 2.4
 }
 
 const char* to_string(EvidenceOutcome o) {
@@ -217,7 +217,10 @@ CandidateEvidence evaluate(const CandidateSignature& s, const SignatureCurve& cu
   e.aicc = aicc(f.log_likelihood, 1, n);
   e.gain_over_base = aicc(base_ll, 0, n) - e.aicc;
   e.likelihood_ratio = std::max(0.0, 2.0 * (f.log_likelihood - base_ll));
-  e.likelihood_ratio_p = gsl_cdf_chisq_Q(e.likelihood_ratio, 1.0);  // Wilks; interior theta
+  // Wilks; with the base value on an end of the range half the chi2(1) tail (Self & Liang 1987).
+  const bool base_on_edge = s.base_index == 0 || s.base_index + 1 == s.values.size();
+  const double tail = e.likelihood_ratio > 0 ? gsl_cdf_chisq_Q(e.likelihood_ratio, 1.0) : 1.0;
+  e.likelihood_ratio_p = base_on_edge && e.likelihood_ratio > 0 ? 0.5 * tail : tail;
   e.explained_fraction = explained_fraction(d, curve, f.x);
   for (std::size_t i = 0; i < obs.size(); ++i) e.predicted_change.push_back(curve.change(i, f.x));
   e.precision = signature_precision(obs, curve);

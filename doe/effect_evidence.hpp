@@ -12,8 +12,9 @@
 /// would let a candidate "explain" a residual by claiming more noise. The base model is
 /// d = 0 (k = 0 parameters), a candidate has k = 1; theta maximises the log-likelihood within the
 /// simulated range. Models are compared by AICc = -2 lnL + 2k + 2k(k+1)/(n-k-1) (Burnham &
-/// Anderson 2002, Eq. 2.14; n = observables) and by the likelihood ratio 2(lnL - lnL_base),
-/// chi2(1) for an interior theta. The explained fraction is 1 - sum((r-d)/s0)^2 / sum(r/s0)^2
+/// Anderson 2002, Sec. 2.4; n = observables) and by the likelihood ratio 2(lnL - lnL_base),
+/// chi2(1) (Wilks), or the 50:50 mixture of chi2(0) and chi2(1) when the base value is an end of
+/// the simulated range, i.e. on the boundary of the parameter space (Self & Liang 1987). The explained fraction is 1 - sum((r-d)/s0)^2 / sum(r/s0)^2
 /// with s0 = sigma, and its interval comes from a parametric bootstrap: every
 /// replicate redraws each measured and simulated sample (mean ~ N(mean, sd^2/n), sd^2 ~
 /// sd^2 chi2(n-1)/(n-1)) and each signature mean (~ N(mean, se^2)), then refits every candidate.
