@@ -62,6 +62,8 @@ struct RunCounts {
   int total() const { return queued + running + done + failed + cancelled; }
 };
 
+/// Statements come from the connection's cache (Database::cached): a store made per request on a
+/// pooled connection reuses what earlier requests on that connection prepared.
 class CampaignStore {
  public:
   explicit CampaignStore(Database& db) : db_(db) {}
@@ -138,6 +140,8 @@ class CampaignStore {
   std::optional<double> mean_run_wall_s(std::int64_t campaign_id);
 
  private:
+  /// create_stage's points and their queued runs (inside its transaction).
+  void insert_points(std::int64_t campaign_id, std::int64_t stage_id, const std::vector<NewPoint>& points);
   Database& db_;
 };
 

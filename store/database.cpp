@@ -72,6 +72,62 @@ std::string Statement::column_text(int i) const {
 }
 bool Statement::column_is_null(int i) const { return sqlite3_column_type(stmt_.get(), i) == SQLITE_NULL; }
 
+int Statement::column(std::string_view name) const {
+  if (columns_.empty()) {
+    const int n = sqlite3_column_count(stmt_.get());
+    for (int i = 0; i < n; ++i) {
+      const char* c = sqlite3_column_name(stmt_.get(), i);
+      if (!c) fail(db_, "column name " + std::to_string(i) + " of '" + sql_ + "'");
+      const auto [it, fresh] = columns_.emplace(c, i);
+      if (!fresh) it->second = -1;
+    }
+  }
+  const auto it = columns_.find(name);
+  if (it == columns_.end()) throw DatabaseError("no column " + std::string(name) + " in '" + sql_ + "'");
+  if (it->second < 0) throw DatabaseError("column " + std::string(name) + " is ambiguous in '" + sql_ + "'");
+  return it->second;
+}
+
+std::optional<std::string> Statement::column_text_or_null(std::string_view name) const {
+  const int i = column(name);
+  if (column_is_null(i)) return std::nullopt;
+  return column_text(i);
+}
+
+std::optional<double> Statement::column_double_or_null(std::string_view name) const {
+  const int i = column(name);
+  if (column_is_null(i)) return std::nullopt;
+  return column_double(i);
+}
+
+std::optional<Statement> StatementCache::take(std::string_view sql, Idle*& slot) {
+  std::lock_guard lock(mutex_);
+  auto it = idle_.find(sql);
+  if (it == idle_.end()) it = idle_.emplace(std::string(sql), Idle{}).first;
+  slot = &it->second;
+  if (it->second.empty()) return std::nullopt;
+  Statement s = std::move(it->second.back());
+  it->second.pop_back();
+  return s;
+}
+
+void StatementCache::give_back(Idle& slot, Statement s) {
+  std::lock_guard lock(mutex_);
+  slot.push_back(std::move(s));
+}
+
+CachedStatement::~CachedStatement() {
+  if (!cache_) return;  // moved from
+  statement_.reset();
+  cache_->give_back(*slot_, std::move(statement_));
+}
+
+CachedStatement Database::cached(std::string_view sql) {
+  StatementCache::Idle* slot = nullptr;
+  if (auto s = cache_->take(sql, slot)) return CachedStatement(*cache_, *slot, std::move(*s));
+  return CachedStatement(*cache_, *slot, prepare(std::string(sql)));
+}
+
 Database::Database(const std::string& path, int busy_timeout_ms) {
   sqlite3* raw = nullptr;
   const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,

@@ -4,11 +4,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 struct sqlite3;
@@ -46,6 +49,17 @@ class Statement {
   std::string column_text(int i) const;
   bool column_is_null(int i) const;
 
+  /// Result columns by name: the AS alias, or the column's own name. The names are read from
+  /// SQLite once per statement (a cached statement keeps them); a name the result does not have,
+  /// or has twice, throws DatabaseError.
+  int column(std::string_view name) const;
+  std::int64_t column_int(std::string_view name) const { return column_int(column(name)); }
+  double column_double(std::string_view name) const { return column_double(column(name)); }
+  std::string column_text(std::string_view name) const { return column_text(column(name)); }
+  bool column_is_null(std::string_view name) const { return column_is_null(column(name)); }
+  std::optional<std::string> column_text_or_null(std::string_view name) const;
+  std::optional<double> column_double_or_null(std::string_view name) const;
+
  private:
   int index_of(const std::string& name) const;
   struct Finalizer {
@@ -54,8 +68,41 @@ class Statement {
   sqlite3* db_;
   std::unique_ptr<sqlite3_stmt, Finalizer> stmt_;
   std::string sql_;
+  mutable std::map<std::string, int, std::less<>> columns_;  ///< by name; -1: the name is ambiguous
 };
 
+/// Prepared statements of one connection, by SQL text, ready for reuse.
+class StatementCache {
+ public:
+  /// The idle statements of one SQL text (a map node: its address never changes).
+  using Idle = std::vector<Statement>;
+  /// An idle statement for `sql`, or nullopt; `slot` is where to give it back.
+  std::optional<Statement> take(std::string_view sql, Idle*& slot);
+  void give_back(Idle& slot, Statement s);
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, Idle, std::less<>> idle_;
+};
+
+/// A statement lent from its connection's cache: on destruction it is reset, its bindings are
+/// cleared and it goes back for the next use. Nested uses of the same SQL get their own statement.
+class CachedStatement {
+ public:
+  CachedStatement(StatementCache& cache, StatementCache::Idle& slot, Statement s)
+      : cache_(&cache), slot_(&slot), statement_(std::move(s)) {}
+  CachedStatement(CachedStatement&& o) noexcept
+      : cache_(std::exchange(o.cache_, nullptr)), slot_(o.slot_), statement_(std::move(o.statement_)) {}
+  CachedStatement& operator=(CachedStatement&&) = delete;
+  ~CachedStatement();
+  Statement& operator*() { return statement_; }
+  Statement* operator->() { return &statement_; }
+
+ private:
+  StatementCache* cache_;
+  StatementCache::Idle* slot_;
+  Statement statement_;
+};
 /// One schema step: applied in order, each in its own transaction, tracked by PRAGMA user_version.
 struct Migration {
   int version;
@@ -71,7 +118,10 @@ class Database {
   explicit Database(const std::string& path, int busy_timeout_ms = 5000);
 
   void exec(const std::string& sql);
+  /// A new statement, finalized when it goes (one-off statements: PRAGMAs, migrations).
   Statement prepare(const std::string& sql) { return Statement(db_.get(), sql); }
+  /// The repositories' statements: prepared once per connection and reused (see CachedStatement).
+  CachedStatement cached(std::string_view sql);
   std::int64_t last_insert_id() const;
   int changes() const;
 
@@ -89,6 +139,8 @@ class Database {
     void operator()(sqlite3* db) const;
   };
   std::unique_ptr<sqlite3, Closer> db_;
+  // After db_: destroyed first, so the statements are finalized before the connection closes.
+  std::unique_ptr<StatementCache> cache_ = std::make_unique<StatementCache>();
 };
 
 /// Connections to one database file for threads that each need their own (the HTTP workers):
