@@ -1,6 +1,7 @@
 #include "doe/residual_check.hpp"
 
 #include <gsl/gsl_cdf.h>
+#include <gsl/gsl_statistics_double.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,6 +28,15 @@ TTestResult residual_t(const Observable& o) {
 double chi2_of_p(double p) { return gsl_cdf_chisq_Qinv(std::clamp(p, 1e-15, 1.0 - 1e-15), 1.0); }
 
 }  // namespace
+
+SampleSummary summarise(const std::vector<double>& x) {
+  if (x.empty()) throw std::invalid_argument("summarise: needs >= 1 replicate");
+  for (double v : x)
+    if (!std::isfinite(v)) throw std::invalid_argument("summarise: replicates must be finite");
+  const double mean = gsl_stats_mean(x.data(), 1, x.size());
+  const double sd = x.size() > 1 ? gsl_stats_sd_m(x.data(), 1, x.size(), mean) : 0.0;
+  return {mean, sd, static_cast<int>(x.size())};
+}
 
 void check_observable(const Observable& o, std::size_t i) {
   const std::string where = "observables[" + std::to_string(i) + "] ('" + o.test + "')";

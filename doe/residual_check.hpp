@@ -23,6 +23,10 @@ struct SampleSummary {
   int n = 0;
 };
 
+/// Mean, sample sd (n - 1; 0 for one value) and n of replicate values (GSL). Throws
+/// std::invalid_argument for an empty list or a value that is not finite.
+SampleSummary summarise(const std::vector<double>& replicates);
+
 /// One observable: the measured specimens and the calibrated set's simulated seeds.
 struct Observable {
   std::string test;              ///< "aor", "direct_shear", ... (observables of one test share it)

@@ -3,8 +3,37 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
+
+#include "doe/residual_check.hpp"
 
 namespace soilcal::doe {
+
+CandidateSignature signature_from_replicates(std::string name, std::string parameter, bool log_scale,
+                                             std::vector<double> values, std::size_t base_index,
+                                             const std::vector<std::vector<std::vector<double>>>& replicates,
+                                             const std::vector<double>& fallback_seed_sd) {
+  const std::string where = "signature '" + name + "': ";
+  if (replicates.size() != values.size()) throw std::invalid_argument(where + "replicates needs one row per value");
+  CandidateSignature s{std::move(name), std::move(parameter), log_scale, std::move(values), base_index, {}, {}, 0};
+  int seeds = 0;
+  for (const auto& row : replicates) {
+    std::vector<double> mean, se;
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      const SampleSummary m = summarise(row[i]);
+      const bool fallback = m.n < 2;
+      if (fallback && !(i < fallback_seed_sd.size() && fallback_seed_sd[i] > 0))
+        throw std::invalid_argument(where + "a one-seed mean needs fallback_seed_sd[" + std::to_string(i) + "] > 0");
+      mean.push_back(m.mean);
+      se.push_back((fallback ? fallback_seed_sd[i] : m.sd) / std::sqrt(static_cast<double>(m.n)));
+      seeds = seeds == 0 ? m.n : std::min(seeds, m.n);
+    }
+    s.mean.push_back(std::move(mean));
+    s.standard_error.push_back(std::move(se));
+  }
+  s.seeds = std::max(seeds, 1);
+  return s;
+}
 
 SignatureCurve::SignatureCurve(const CandidateSignature& s, std::size_t observables)
     : log_scale_(s.log_scale), base_(s.base_index), seeds_(s.seeds) {

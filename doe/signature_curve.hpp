@@ -24,6 +24,16 @@ struct CandidateSignature {
   int seeds = 2;          ///< seed replicates behind each mean (for the power calculations)
 };
 
+/// A signature from the runs: replicates[value][observable] holds the seed replicates of one
+/// mean. SE = sd / sqrt(n); a mean from one seed takes fallback_seed_sd[observable] / 1 (e.g. the
+/// calibrated set's seed sd there: the seed scatter hardly changes with the parameter). seeds is
+/// the smallest replicate count. Throws std::invalid_argument naming the field for sizes that
+/// disagree, an empty replicate list, or a one-seed mean without a fallback > 0.
+CandidateSignature signature_from_replicates(std::string name, std::string parameter, bool log_scale,
+                                             std::vector<double> values, std::size_t base_index,
+                                             const std::vector<std::vector<std::vector<double>>>& replicates,
+                                             const std::vector<double>& fallback_seed_sd = {});
+
 class SignatureCurve {
  public:
   /// Throws std::invalid_argument naming the signature and field when its sizes disagree with

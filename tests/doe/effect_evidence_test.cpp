@@ -103,7 +103,7 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
 }
 
 TEST(EffectEvidence, AiccFormulaIsPinned) {
-  // Burnham & Anderson 2002, Eq. 2.14: -2 lnL + 2k + 2k(k+1)/(n-k-1).
+  // Burnham & Anderson 2002, Sec. 2.4: -2 lnL + 2k + 2k(k+1)/(n-k-1).
   EXPECT_DOUBLE_EQ(aicc(-10.0, 0, 5), 20.0);
   EXPECT_NEAR(aicc(-10.0, 1, 5), 20.0 + 2.0 + 4.0 / 3.0, 1e-12);
   EXPECT_NEAR(aicc(-10.0, 2, 6), 20.0 + 4.0 + 12.0 / 3.0, 1e-12);
@@ -282,6 +282,22 @@ TEST(EffectEvidence, SignaturePrecisionIsFlaggedAgainstTheResidual) {
   EXPECT_TRUE(p.too_noisy);
   EXPECT_GT(p.worst_ratio, 1.0 / 3.0);
   EXPECT_GT(p.seeds_needed, 4);
+}
+
+TEST(EffectEvidence, SignatureFromSeedReplicates) {
+  const SampleSummary m = summarise({1.0, 2.0, 3.0});
+  EXPECT_DOUBLE_EQ(m.mean, 2.0);
+  EXPECT_DOUBLE_EQ(m.sd, 1.0);
+  EXPECT_EQ(m.n, 3);
+  // Two observables; the second value's AoR ran one seed: its SE falls back to 1.5 deg.
+  const CandidateSignature s = signature_from_replicates(
+      "bonds", "bond_strength_Pa", false, {0, 100}, 0, {{{36, 37}, {60, 61, 62}}, {{38}, {70, 72, 74}}}, {1.5, 1.0});
+  EXPECT_DOUBLE_EQ(s.mean[1][0], 38.0);
+  EXPECT_DOUBLE_EQ(s.standard_error[1][0], 1.5);
+  EXPECT_DOUBLE_EQ(s.standard_error[1][1], 2.0 / std::sqrt(3.0));
+  EXPECT_DOUBLE_EQ(s.standard_error[0][0], std::sqrt(0.5) / std::sqrt(2.0));
+  EXPECT_EQ(s.seeds, 1);
+  EXPECT_THROW(signature_from_replicates("b", "p", false, {0, 100}, 0, {{{36, 37}}, {{38}}}), std::invalid_argument);
 }
 
 TEST(EffectEvidence, BadInputNamesTheField) {
