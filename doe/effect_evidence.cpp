@@ -20,33 +20,40 @@ namespace {
 constexpr double kLog2Pi = 1.8378770664093453;  // ln(2 pi)
 constexpr int kGrid = 200;
 
-/// One data set (observed or a bootstrap replicate): the residual and its variance per
-/// observable. The variance is one noise model for every model compared, the base included:
-/// measured and calibrated-set replicates plus the largest signature variance of any candidate
-/// there. A variance that moved with theta would let a candidate "explain" a residual by
-/// claiming more noise where it is large.
+/// One data set (observed or a bootstrap replicate): per observable the residual, its variance
+/// and, for the Student-t model, its degrees of freedom. The variance is one noise model for
+/// every model compared, the base included: measured and calibrated-set replicates plus the
+/// largest signature variance of any candidate there. A variance that moved with theta would let
+/// a candidate "explain" a residual by claiming more noise where it is large.
 struct Data {
-  std::vector<double> r, v;
+  std::vector<double> r, v, log_c, nu;  ///< log_c: the density's constant; nu = 0: Gaussian
 };
 
-Data data_of(const std::vector<Observable>& obs, const std::vector<SignatureCurve>& curves) {
+Data data_of(const std::vector<Observable>& obs, const std::vector<SignatureCurve>& curves, ResidualLikelihood model) {
   Data d;
   for (std::size_t i = 0; i < obs.size(); ++i) {
     double signature = 0;
     for (const auto& c : curves) signature = std::max(signature, c.max_variance(i));
+    const double v = residual_variance(obs[i]) + signature;
+    const double nu = model == ResidualLikelihood::student_t ? residual_t_test(obs[i]).df : 0.0;
     d.r.push_back(obs[i].measured.mean - obs[i].simulated.mean);
-    d.v.push_back(residual_variance(obs[i]) + signature);
+    d.v.push_back(v);
+    d.nu.push_back(nu);
+    d.log_c.push_back(nu > 0 ? std::lgamma(0.5 * (nu + 1)) - std::lgamma(0.5 * nu) - 0.5 * std::log(nu * M_PI * v)
+                             : -0.5 * (std::log(v) + kLog2Pi));
   }
   return d;
 }
 
-/// Gaussian log-likelihood of the residual when the model predicts the change d_i = change(i).
+/// Log-likelihood of the residual when the model predicts the change d_i = change(i): the
+/// scaled t density with nu_i df (the variance is estimated from a few replicates) or the
+/// Gaussian one.
 template <typename Change>
 double log_likelihood_of(const Data& d, Change change) {
   double ll = 0;
   for (std::size_t i = 0; i < d.r.size(); ++i) {
-    const double e = d.r[i] - change(i);
-    ll -= 0.5 * (e * e / d.v[i] + std::log(d.v[i]) + kLog2Pi);
+    const double e = d.r[i] - change(i), q = e * e / d.v[i];
+    ll += d.log_c[i] - (d.nu[i] > 0 ? 0.5 * (d.nu[i] + 1) * std::log1p(q / d.nu[i]) : 0.5 * q);
   }
   return ll;
 }
@@ -153,7 +160,7 @@ Draws bootstrap(const std::vector<Observable>& obs, const std::vector<CandidateS
     for (auto& o : again) o.measured = redraw(o.measured, rng.get()), o.simulated = redraw(o.simulated, rng.get());
     std::vector<SignatureCurve> curves;
     for (const auto& s : sigs) curves.emplace_back(redraw(s, rng.get()), obs.size());
-    const Data d = data_of(again, curves);
+    const Data d = data_of(again, curves, opt.likelihood);
     for (std::size_t c = 0; c < sigs.size(); ++c) {
       const Fit f = fit_candidate(d, curves[c]);
       out.explained[c].push_back(explained_fraction(d, curves[c], f.x));
@@ -243,22 +250,22 @@ void decide(EvidenceReport& r, const Draws& draws, const std::vector<std::size_t
   }
   std::string failed;
   for (const auto& t : r.residual.failed_tests) failed += (failed.empty() ? "" : ", ") + t;
-  if (r.candidates.empty() || r.candidates.front().gain_over_base < opt.support_delta_aicc) {
+  if (r.candidates.empty() || !r.candidates.front().explains) {
     r.outcome = EvidenceOutcome::unexplained;
     r.reason = "the residual is significant (" + failed + ") but no candidate beats the base model by " +
-               number(opt.support_delta_aicc) + " in AICc";
+               number(opt.support_delta_aicc) + " in AICc while explaining part of it";
     return;
   }
   const CandidateEvidence& best = r.candidates.front();
   for (const auto& c : r.candidates)
-    if (c.delta_aicc < opt.identify_delta_aicc) r.contenders.push_back(c.name);
-  bool margin_clear = true;
+    if (c.explains && c.delta_aicc < opt.identify_delta_aicc) r.contenders.push_back(c.name);
+  bool margin_clear = true;  // only a runner-up that explains can blur the winner
   if (r.candidates.size() > 1) {
     std::vector<double> diff;
     for (std::size_t b = 0; b < draws.explained[order[0]].size(); ++b)
       diff.push_back(draws.explained[order[0]][b] - draws.explained[order[1]][b]);
     r.winner_margin = percentile(diff, opt.interval_level);
-    margin_clear = diff.empty() || r.winner_margin.low > 0;
+    margin_clear = diff.empty() || r.winner_margin.low > 0 || !r.candidates[1].explains;
     if (!margin_clear && r.contenders.size() == 1) r.contenders.push_back(r.candidates[1].name);
   }
   const std::string lead = best.name + " (" + best.parameter + " = " + number(best.value) + ", explains " +
@@ -272,11 +279,15 @@ void decide(EvidenceReport& r, const Draws& draws, const std::vector<std::size_t
   }
   r.outcome = EvidenceOutcome::undetermined;
   r.reason = failed + " residual: " + lead;
-  if (best.at_bound) r.reason += " at the bound of its range: extend " + best.parameter + " beyond " + number(best.value);
   if (r.contenders.size() > 1) {
     r.reason += "; within dAICc " + number(opt.identify_delta_aicc) + " or the bootstrap:";
     for (std::size_t i = 1; i < r.contenders.size(); ++i) r.reason += " " + r.contenders[i];
   }
+  std::string extend;
+  for (const auto& c : r.candidates)
+    if (c.at_bound && std::find(r.contenders.begin(), r.contenders.end(), c.name) != r.contenders.end())
+      extend += (extend.empty() ? "" : ", ") + c.parameter + " beyond " + number(c.value);
+  if (!extend.empty()) r.reason += "; at the bound of the simulated range, extend " + extend;
 }
 
 }  // namespace
@@ -290,7 +301,7 @@ EvidenceReport weigh_evidence(const std::vector<Observable>& obs, const std::vec
   if (r.observations < 3) throw std::invalid_argument("observables: AICc of a one-parameter effect needs >= 3");
   std::vector<SignatureCurve> curves;
   for (const auto& s : sigs) curves.emplace_back(s, obs.size());
-  const Data d = data_of(obs, curves);
+  const Data d = data_of(obs, curves, opt.likelihood);
   r.base_log_likelihood = base_log_likelihood(d);
   r.base_aicc = aicc(r.base_log_likelihood, 0, r.observations);
 
@@ -310,7 +321,10 @@ EvidenceReport weigh_evidence(const std::vector<Observable>& obs, const std::vec
   }
   std::vector<std::size_t> order(sigs.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return all[a].aicc < all[b].aicc; });
+  for (auto& c : all) c.explains = c.gain_over_base >= opt.support_delta_aicc && c.explained_fraction > 0;
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) {
+    return all[a].explains != all[b].explains ? all[a].explains : all[a].aicc < all[b].aicc;
+  });
   for (std::size_t c : order) r.candidates.push_back(all[c]);
   for (auto& c : r.candidates) c.delta_aicc = c.aicc - r.candidates.front().aicc;
 

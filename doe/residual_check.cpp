@@ -12,18 +12,6 @@
 namespace soilcal::doe {
 namespace {
 
-/// Two-sided p of measured against simulated: Welch when both have a sample sd.
-TTestResult residual_t(const Observable& o) {
-  if (o.simulated.n >= 2)
-    return welch_t_test(o.measured.mean, o.measured.sd, o.measured.n, o.simulated.mean, o.simulated.sd,
-                        o.simulated.n);
-  TTestResult r;  // one seed: a one-sample t against the simulated value
-  r.df = o.measured.n - 1;
-  r.t = (o.measured.mean - o.simulated.mean) / (o.measured.sd / std::sqrt(static_cast<double>(o.measured.n)));
-  r.p = 2.0 * gsl_cdf_tdist_Q(std::abs(r.t), r.df);
-  return r;
-}
-
 /// The chi2(1) quantile with upper tail p; p is kept inside (1e-15, 1) where GSL's inverse is exact.
 double chi2_of_p(double p) { return gsl_cdf_chisq_Qinv(std::clamp(p, 1e-15, 1.0 - 1e-15), 1.0); }
 
@@ -36,6 +24,17 @@ SampleSummary summarise(const std::vector<double>& x) {
   const double mean = gsl_stats_mean(x.data(), 1, x.size());
   const double sd = x.size() > 1 ? gsl_stats_sd_m(x.data(), 1, x.size(), mean) : 0.0;
   return {mean, sd, static_cast<int>(x.size())};
+}
+
+TTestResult residual_t_test(const Observable& o) {
+  if (o.simulated.n >= 2)
+    return welch_t_test(o.measured.mean, o.measured.sd, o.measured.n, o.simulated.mean, o.simulated.sd,
+                        o.simulated.n);
+  TTestResult r;  // one seed: a one-sample t against the simulated value
+  r.df = o.measured.n - 1;
+  r.t = (o.measured.mean - o.simulated.mean) / (o.measured.sd / std::sqrt(static_cast<double>(o.measured.n)));
+  r.p = 2.0 * gsl_cdf_tdist_Q(std::abs(r.t), r.df);
+  return r;
 }
 
 void check_observable(const Observable& o, std::size_t i) {
@@ -65,7 +64,7 @@ ResidualCheck check_residual(const std::vector<Observable>& observables, double 
   for (std::size_t i = 0; i < observables.size(); ++i) {
     const Observable& o = observables[i];
     check_observable(o, i);
-    const TTestResult t = residual_t(o);
+    const TTestResult t = residual_t_test(o);
     ObservableResidual r{o.test, o.normal_stress_kPa, o.measured.mean - o.simulated.mean,
                          std::sqrt(residual_variance(o)), t.t, t.df, t.p, chi2_of_p(t.p), false};
     r.significant = r.p < alpha / static_cast<double>(observables.size());

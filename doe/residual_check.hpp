@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "doe/hypothesis_tests.hpp"
+
 namespace soilcal::doe {
 
 /// A sample's summary statistics, in the observable's unit (deg for the AoR, kPa for shear).
@@ -68,6 +70,10 @@ ResidualCheck check_residual(const std::vector<Observable>& observables, double 
 
 /// Throws std::invalid_argument as check_residual does, for one observable (index i).
 void check_observable(const Observable& o, std::size_t i);
+
+/// Measured against simulated: Welch's t (two-sided p, Welch-Satterthwaite df) when the
+/// simulation has >= 2 seeds, else the one-sample t of the measured mean, df = n_m - 1.
+TTestResult residual_t_test(const Observable& o);
 
 /// Variance of the residual's mean: sd_m^2/n_m (+ sd_s^2/n_s when the simulation has >= 2 seeds).
 double residual_variance(const Observable& o);

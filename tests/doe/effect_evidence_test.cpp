@@ -108,16 +108,24 @@ TEST(EffectEvidence, AiccFormulaIsPinned) {
   EXPECT_NEAR(aicc(-10.0, 1, 5), 20.0 + 2.0 + 4.0 / 3.0, 1e-12);
   EXPECT_NEAR(aicc(-10.0, 2, 6), 20.0 + 4.0 + 12.0 / 3.0, 1e-12);
   EXPECT_THROW(aicc(-10.0, 1, 2), std::invalid_argument);
-  // The base model's Gaussian log-likelihood with known sigma = 1 (sd 2 over 4 specimens, one
-  // seed): lnL = -1/2 sum r^2 - n/2 ln(2 pi), r = 1, -2, 0.5.
+  // The base model's log-likelihood with sigma = 1 (sd 2 over 4 specimens, one seed), r = 1, -2,
+  // 0.5. Gaussian: lnL = -1/2 sum r^2 - n/2 ln(2 pi). Student t with nu = 3 df: per observable
+  // ln Gamma(2) - ln Gamma(3/2) - 1/2 ln(3 pi) - 2 ln(1 + r^2/3), Gamma(3/2) = sqrt(pi)/2.
   std::vector<Observable> obs;
   for (double r : {1.0, -2.0, 0.5}) obs.push_back({"direct_shear", 100.0 + obs.size(), {10.0 + r, 2.0, 4}, {10.0, 0.0, 1}});
   EvidenceOptions opt;
   opt.bootstrap_replicates = 0;
-  const EvidenceReport rep = weigh_evidence(obs, {}, opt);
+  opt.likelihood = ResidualLikelihood::gaussian;
+  const EvidenceReport gauss = weigh_evidence(obs, {}, opt);
   const double ll = -0.5 * (1.0 + 4.0 + 0.25) - 1.5 * std::log(2.0 * M_PI);
-  EXPECT_NEAR(rep.base_log_likelihood, ll, 1e-12);
-  EXPECT_NEAR(rep.base_aicc, -2.0 * ll, 1e-12);
+  EXPECT_NEAR(gauss.base_log_likelihood, ll, 1e-12);
+  EXPECT_NEAR(gauss.base_aicc, -2.0 * ll, 1e-12);
+  opt.likelihood = ResidualLikelihood::student_t;
+  const EvidenceReport t = weigh_evidence(obs, {}, opt);
+  double ll_t = 0;
+  for (double r : {1.0, -2.0, 0.5}) ll_t += -std::log(std::sqrt(M_PI) / 2) - 0.5 * std::log(3 * M_PI) - 2 * std::log(1 + r * r / 3);
+  EXPECT_NEAR(t.base_log_likelihood, ll_t, 1e-12);
+  EXPECT_NEAR(t.base_aicc, -2.0 * ll_t, 1e-12);
 }
 
 TEST(EffectEvidence, OneLevelTestKeepsItsWelchP) {
@@ -253,7 +261,30 @@ TEST(EffectEvidence, SignificantResidualNoCandidateFitsIsUnexplained) {
   const EvidenceReport r = weigh_evidence(measured({0, 6, -6, 6, -6}), signatures(catalogue()));
   EXPECT_TRUE(r.residual.significant);
   EXPECT_EQ(r.outcome, EvidenceOutcome::unexplained) << r.reason;
-  EXPECT_LT(r.candidates.front().gain_over_base, 2.0);
+  for (const auto& c : r.candidates) EXPECT_FALSE(c.explains) << c.name;
+}
+
+TEST(EffectEvidence, StudentTDoesNotTrustTwoSpecimenSds) {
+  // The quick preset: 2 specimens a level, one seed, specimen sds of 0.9-20.6 kPa. The
+  // Gaussian takes each sd as known and calls bonds certain (LR p ~ 1e-16) on data whose residual
+  // test is not significant; the t with the residual's df (1 here) does not.
+  const std::vector<double> sds = {0.9, 12.0, 20.6, 6.0};
+  auto obs = measured(bonds().change(60));
+  for (std::size_t j = 1; j < obs.size(); ++j) {
+    obs[j].measured.n = 2;
+    obs[j].measured.sd = sds[j - 1];
+    obs[j].simulated.n = 1;
+  }
+  obs[1].measured.mean += 1.2;
+  obs[4].measured.mean += 6.0;
+  EvidenceOptions opt;
+  opt.bootstrap_replicates = 20;
+  const EvidenceReport t = weigh_evidence(obs, signatures({bonds()}), opt);
+  opt.likelihood = ResidualLikelihood::gaussian;
+  const EvidenceReport gauss = weigh_evidence(obs, signatures({bonds()}), opt);
+  EXPECT_FALSE(t.residual.significant);
+  EXPECT_LT(gauss.candidates[0].likelihood_ratio_p, 1e-10);
+  EXPECT_GT(t.candidates[0].likelihood_ratio_p, 1e-5);
 }
 
 TEST(EffectEvidence, SameSeedSameInterval) {
