@@ -5,13 +5,15 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/range_error.hpp"
+
 namespace soilcal::core {
 namespace {
 
-[[noreturn]] void fail(const std::string& where, const std::string& field, double value,
-                       const std::string& range) {
-  throw std::invalid_argument(where + "." + field + " = " + std::to_string(value) +
-                              " is outside the allowed range " + range);
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+[[noreturn]] void fail(const std::string& where, const std::string& field, double value, const Interval& range) {
+  throw_out_of_range(where + "." + field, value, range);
 }
 
 }  // namespace
@@ -19,25 +21,25 @@ namespace {
 void validate(const Material& m) {
   const std::string where = "material '" + m.name + "'";
   if (!(m.youngs_modulus_Pa > 0.0) || !std::isfinite(m.youngs_modulus_Pa))
-    fail(where, "youngs_modulus_Pa", m.youngs_modulus_Pa, "(0, inf)");
+    fail(where, "youngs_modulus_Pa", m.youngs_modulus_Pa, {'(', 0, kInf, ')'});
   if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
-    fail(where, "poisson_ratio", m.poisson_ratio, "(-1, 0.5)");
+    fail(where, "poisson_ratio", m.poisson_ratio, {'(', -1, 0.5, ')'});
   if (!(m.density_kg_m3 > 0.0) || !std::isfinite(m.density_kg_m3))
-    fail(where, "density_kg_m3", m.density_kg_m3, "(0, inf)");
+    fail(where, "density_kg_m3", m.density_kg_m3, {'(', 0, kInf, ')'});
 }
 
 void validate(const PairProperties& p, const std::string& pair_name) {
   const std::string where = "pair '" + pair_name + "'";
   if (!(p.restitution > 0.0 && p.restitution <= 1.0))
-    fail(where, "restitution", p.restitution, "(0, 1]");
+    fail(where, "restitution", p.restitution, {'(', 0, 1, ']'});
   if (!(p.sliding_friction >= 0.0) || !std::isfinite(p.sliding_friction))
-    fail(where, "sliding_friction", p.sliding_friction, "[0, inf)");
+    fail(where, "sliding_friction", p.sliding_friction, {'[', 0, kInf, ')'});
   if (!(p.rolling_friction >= 0.0) || !std::isfinite(p.rolling_friction))
-    fail(where, "rolling_friction", p.rolling_friction, "[0, inf)");
+    fail(where, "rolling_friction", p.rolling_friction, {'[', 0, kInf, ')'});
   if (!(p.surface_energy_J_m2 >= 0.0) || !std::isfinite(p.surface_energy_J_m2))
-    fail(where, "surface_energy_J_m2", p.surface_energy_J_m2, "[0, inf)");
+    fail(where, "surface_energy_J_m2", p.surface_energy_J_m2, {'[', 0, kInf, ')'});
   if (!(p.rolling_damping_ratio >= 0.0 && p.rolling_damping_ratio <= 1.0))
-    fail(where, "rolling_damping_ratio", p.rolling_damping_ratio, "[0, 1]");
+    fail(where, "rolling_damping_ratio", p.rolling_damping_ratio, {'[', 0, 1, ']'});
 }
 
 double shear_modulus_Pa(const Material& m) {

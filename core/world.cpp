@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 
+#include "core/range_error.hpp"
 #include "core/time_step.hpp"
 
 #ifdef _OPENMP
@@ -20,12 +22,7 @@ namespace {
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Calls f.template operator()<N, R>() for the scene's model combination: the one switch that
 // picks the inlined contact pipeline, once per loop.
@@ -68,11 +65,9 @@ ParticleId World::add_sphere(const SphereSpec& s) {
   if (initialized_) fail("add_sphere: the world is already initialized");
   const auto id = static_cast<ParticleId>(p_.size());
   if (s.material >= materials_.size())
-    fail("sphere " + std::to_string(id) + ".material = " + std::to_string(s.material) +
-         " is outside the allowed range [0, " + std::to_string(materials_.size()) + ")");
+    throw_out_of_range("sphere " + std::to_string(id) + ".material", s.material, {'[', 0, double(materials_.size()), ')'});
   if (!(s.radius_m > 0.0) || !std::isfinite(s.radius_m))
-    fail("sphere " + std::to_string(id) + ".radius_m = " + num(s.radius_m) +
-         " is outside the allowed range (0, inf)");
+    throw_out_of_range("sphere " + std::to_string(id) + ".radius_m", s.radius_m, {'(', 0, kInf, ')'});
   const double rho = materials_[s.material].density_kg_m3;
   const double m = rho * 4.0 / 3.0 * std::numbers::pi * s.radius_m * s.radius_m * s.radius_m;
   const double inertia = 0.4 * m * s.radius_m * s.radius_m;  // solid sphere
@@ -113,13 +108,11 @@ ClumpId World::add_clump(const ClumpSpec& spec) {
   const auto cid = static_cast<ClumpId>(clumps_.size());
   const std::string who = "clump " + std::to_string(cid);
   if (spec.shape >= templates_.size())
-    fail(who + ".shape = " + std::to_string(spec.shape) + " is outside the allowed range [0, " +
-         std::to_string(templates_.size()) + ")");
+    throw_out_of_range(who + ".shape", spec.shape, {'[', 0, double(templates_.size()), ')'});
   if (spec.material >= materials_.size())
-    fail(who + ".material = " + std::to_string(spec.material) + " is outside the allowed range [0, " +
-         std::to_string(materials_.size()) + ")");
+    throw_out_of_range(who + ".material", spec.material, {'[', 0, double(materials_.size()), ')'});
   if (!(spec.scale > 0.0) || !std::isfinite(spec.scale))
-    fail(who + ".scale = " + num(spec.scale) + " is outside the allowed range (0, inf)");
+    throw_out_of_range(who + ".scale", spec.scale, {'(', 0, kInf, ')'});
   const TemplateData& t = templates_[spec.shape];
   const double rho = materials_[spec.material].density_kg_m3;
   const double sc = spec.scale, s5 = sc * sc * sc * sc * sc;
@@ -230,8 +223,7 @@ Vec3 World::clump_angular_velocity_rad_s(ClumpId id) const {
 WallId World::add_wall(std::string name, WallShape shape, MaterialId material, Vec3 velocity_m_s) {
   if (initialized_) fail("add_wall: the world is already initialized");
   if (material >= materials_.size())
-    fail("wall '" + name + "'.material = " + std::to_string(material) +
-         " is outside the allowed range [0, " + std::to_string(materials_.size()) + ")");
+    throw_out_of_range("wall '" + name + "'.material", material, {'[', 0, double(materials_.size()), ')'});
   Wall w;
   w.name = std::move(name);
   w.shape = shape;
@@ -263,11 +255,11 @@ void World::validate_servo(const Wall& w) const {
   const std::string who = "wall '" + w.name + "'.servo";
   if (std::holds_alternative<CylinderWall>(w.shape)) fail(who + ": only plane and rectangle walls can be servo-controlled");
   if (!(w.servo->target_force_N >= 0.0) || !std::isfinite(w.servo->target_force_N))
-    fail(who + ".target_force_N = " + num(w.servo->target_force_N) + " is outside the allowed range [0, inf)");
+    throw_out_of_range(who + ".target_force_N", w.servo->target_force_N, {'[', 0, kInf, ')'});
   if (!(w.servo->gain_m_per_N_s > 0.0) || !std::isfinite(w.servo->gain_m_per_N_s))
-    fail(who + ".gain_m_per_N_s = " + num(w.servo->gain_m_per_N_s) + " is outside the allowed range (0, inf)");
+    throw_out_of_range(who + ".gain_m_per_N_s", w.servo->gain_m_per_N_s, {'(', 0, kInf, ')'});
   if (!(w.servo->max_speed_m_s > 0.0) || !std::isfinite(w.servo->max_speed_m_s))
-    fail(who + ".max_speed_m_s = " + num(w.servo->max_speed_m_s) + " is outside the allowed range (0, inf)");
+    throw_out_of_range(who + ".max_speed_m_s", w.servo->max_speed_m_s, {'(', 0, kInf, ')'});
 }
 
 void World::initialize() {
@@ -282,14 +274,11 @@ void World::initialize() {
   constexpr int max_threads = 1;  // built without OpenMP
 #endif
   if (settings_.threads < 1 || settings_.threads > max_threads)
-    fail("settings.threads = " + std::to_string(settings_.threads) + " is outside the allowed range [1, " +
-         std::to_string(max_threads) + "]");
+    throw_out_of_range("settings.threads", settings_.threads, {'[', 1, double(max_threads), ']'});
   if (!(settings_.time_step_fraction > 0.0 && settings_.time_step_fraction <= 1.0))
-    fail("settings.time_step_fraction = " + num(settings_.time_step_fraction) +
-         " is outside the allowed range (0, 1]");
+    throw_out_of_range("settings.time_step_fraction", settings_.time_step_fraction, {'(', 0, 1, ']'});
   if (!(settings_.max_overlap_fraction > 0.0 && settings_.max_overlap_fraction <= 1.0))
-    fail("settings.max_overlap_fraction = " + num(settings_.max_overlap_fraction) +
-         " is outside the allowed range (0, 1]");
+    throw_out_of_range("settings.max_overlap_fraction", settings_.max_overlap_fraction, {'(', 0, 1, ']'});
 
   // which material pairs are in use: particle-particle and particle-wall
   std::vector<char> used_mat(nm, 0);
@@ -310,7 +299,7 @@ void World::initialize() {
       if (used_mat[a]) used_pair[a * nm + w.material] = used_pair[w.material * nm + a] = 1;
 
   skin_ = settings_.skin_m.value_or(p_.size() ? 0.2 * r_min : 1e-3);
-  if (!(skin_ > 0.0)) fail("settings.skin_m = " + num(skin_) + " is outside the allowed range (0, inf)");
+  if (!(skin_ > 0.0)) throw_out_of_range("settings.skin_m", skin_, {'(', 0, kInf, ')'});
   laws_.assign(nm * nm, PairLaw{});
   reach_.assign(nm * nm, skin_);
   for (std::size_t a = 0; a < nm; ++a) {
@@ -337,10 +326,10 @@ void World::initialize() {
   }
   if (settings_.time_step_s) {
     dt_ = *settings_.time_step_s;
-    if (!(dt_ > 0.0)) fail("settings.time_step_s = " + num(dt_) + " is outside the allowed range (0, inf)");
+    if (!(dt_ > 0.0)) throw_out_of_range("settings.time_step_s", dt_, {'(', 0, kInf, ')'});
     if (dt_ > rayleigh_dt_)
-      fail("settings.time_step_s = " + num(dt_) + " s exceeds the stable limit, the Rayleigh time step " +
-           num(rayleigh_dt_) + " s (paper Eq. 14)");
+      fail("settings.time_step_s = " + format_number(dt_) + " s exceeds the stable limit, the Rayleigh time step " +
+           format_number(rayleigh_dt_) + " s (paper Eq. 14)");
   } else {
     dt_ = settings_.time_step_fraction * (p_.size() ? rayleigh_dt_ : 1e-5);
   }
@@ -758,14 +747,12 @@ std::size_t World::form_bonds(const BondProperties& bond, const BondSelection& s
   if (!initialized_) fail("form_bonds: call it after initialize() (bonds form between steps)");
   validate(bond);
   if (!(sel.contact_radius_factor > 0.0 && sel.contact_radius_factor <= 2.0))
-    fail("bond selection.contact_radius_factor = " + num(sel.contact_radius_factor) +
-         " is outside the allowed range (0, 2]");
+    throw_out_of_range("bond selection.contact_radius_factor", sel.contact_radius_factor, {'(', 0, 2, ']'});
   const std::size_t nm = materials_.size();
   std::vector<char> selected(nm, sel.materials.empty() ? 1 : 0);
   for (const MaterialId m : sel.materials) {
     if (m >= nm)
-      fail("bond selection.materials: material id " + std::to_string(m) + " is outside the allowed range [0, " +
-           std::to_string(nm) + ")");
+      throw_out_of_range("bond selection.materials: material id", m, {'[', 0, double(nm), ')'});
     selected[m] = 1;
   }
   const BondLaw law = make_bond_law(bond);
@@ -839,11 +826,11 @@ std::size_t World::form_bonds(const BondProperties& bond, const BondSelection& s
     const double w2 = std::max(w2_normal, w2_shear);
     if (w2 > 0.0 && 1.0 / std::sqrt(w2) < steps_per_radian * dt_) {
       const bool by_normal = w2_normal >= w2_shear;
-      fail("bond." + std::string(by_normal ? "normal_stiffness_N_m3 = " + num(bond.normal_stiffness_N_m3)
-                                           : "shear_stiffness_N_m3 = " + num(bond.shear_stiffness_N_m3)) +
+      fail("bond." + std::string(by_normal ? "normal_stiffness_N_m3 = " + format_number(bond.normal_stiffness_N_m3)
+                                           : "shear_stiffness_N_m3 = " + format_number(bond.shear_stiffness_N_m3)) +
            " is too stiff for the time step: spheres " + std::to_string(ida) + " and " + std::to_string(idb) +
-           " get 1/omega = sqrt(m*/k) = " + num(1.0 / std::sqrt(w2)) + " s, below the allowed " +
-           num(steps_per_radian) + " x time_step_s = " + num(steps_per_radian * dt_) +
+           " get 1/omega = sqrt(m*/k) = " + format_number(1.0 / std::sqrt(w2)) + " s, below the allowed " +
+           format_number(steps_per_radian) + " x time_step_s = " + format_number(steps_per_radian * dt_) +
            " s (lower the stiffness or the time step)");
     }
   }
@@ -994,17 +981,17 @@ bool World::finish_step() {
   e.kind = failure_.kind;
   e.particle = p_.id[failure_.slot];
   e.time_s = time_s_;
-  const std::string who = "particle " + std::to_string(e.particle) + " at t = " + num(time_s_) + " s (step " +
+  const std::string who = "particle " + std::to_string(e.particle) + " at t = " + format_number(time_s_) + " s (step " +
                           std::to_string(steps_) + ")";
   switch (e.kind) {
     case SimulationError::Kind::not_finite: e.message = who + ": velocity is not finite"; break;
     case SimulationError::Kind::speed:
-      e.message = who + ": speed " + num(failure_.value) + " m/s exceeds max_speed_m_s = " +
-                  num(settings_.max_speed_m_s);
+      e.message = who + ": speed " + format_number(failure_.value) + " m/s exceeds max_speed_m_s = " +
+                  format_number(settings_.max_speed_m_s);
       break;
     case SimulationError::Kind::overlap:
-      e.message = who + ": overlap " + num(failure_.value) + " m exceeds max_overlap_fraction = " +
-                  num(settings_.max_overlap_fraction) + " of its radius";
+      e.message = who + ": overlap " + format_number(failure_.value) + " m exceeds max_overlap_fraction = " +
+                  format_number(settings_.max_overlap_fraction) + " of its radius";
       break;
   }
   error_ = e;

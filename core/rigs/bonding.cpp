@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "core/rigs/presets.hpp"
-#include "core/rigs/range_error.hpp"
+#include "core/range_error.hpp"
 
 namespace soilcal::core {
 namespace {

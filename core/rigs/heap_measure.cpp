@@ -1,6 +1,6 @@
 #include "core/rigs/heap_measure.hpp"
 
-#include "core/rigs/range_error.hpp"
+#include "core/range_error.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "core/rigs/packing.hpp"
 
-#include "core/rigs/range_error.hpp"
+#include "core/range_error.hpp"
 
 #include <algorithm>
 #include <array>

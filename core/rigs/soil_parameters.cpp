@@ -2,23 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include "core/range_error.hpp"
 
 namespace soilcal::core {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
-std::string range_text(const ParameterInfo& i) {
-  if (i.is_switch) return "{" + num(i.min) + ", " + num(i.max) + "}";
-  return std::string(i.min_open ? "(" : "[") + num(i.min) + ", " + num(i.max) + "]";
+Interval allowed(const ParameterInfo& i) {
+  if (i.is_switch) return {'{', i.min, i.max, '}'};
+  return {i.min_open ? '(' : '[', i.min, i.max, ']'};
 }
 
 bool in_range(const ParameterInfo& i, double v) {
@@ -65,8 +59,7 @@ void SoilParameters::validate() const {
   for (const ParameterInfo& i : parameter_table()) {
     const double v = this->*i.field;
     if (!in_range(i, v))
-      throw std::invalid_argument("parameter " + std::string(i.name) + " = " + num(v) +
-                                  " is outside the allowed range " + range_text(i));
+      throw_out_of_range("parameter " + std::string(i.name), v, allowed(i));
   }
   if (!bonds()) return;
   // the bond law divides by these (contact/bond.hpp); 0 is allowed only while bonds are off
@@ -78,7 +71,7 @@ void SoilParameters::validate() const {
       {"bond_disk_radius_m", bond_disk_radius_m}};
   for (const auto& [name, v] : positive)
     if (!(v > 0.0))
-      throw std::invalid_argument("parameter " + std::string(name) + " = " + num(v) +
+      throw std::invalid_argument("parameter " + std::string(name) + " = " + format_number(v) +
                                   " must be > 0 with bonds_enabled = 1 (0 is allowed only with bonds_enabled = 0)");
 }
 
@@ -90,8 +83,7 @@ void set_parameter(SoilParameters& p, std::string_view name, double value) {
     throw std::invalid_argument("unknown parameter '" + std::string(name) + "' (known: " + known + ")");
   }
   if (!in_range(*info, value))
-    throw std::invalid_argument("parameter " + std::string(info->name) + " = " + num(value) +
-                                " is outside the allowed range " + range_text(*info));
+    throw_out_of_range("parameter " + std::string(info->name), value, allowed(*info));
   p.*(info->field) = value;
 }
 
@@ -106,8 +98,7 @@ SoilParameters at_pb_level(SoilParameters p, std::string_view key, double coded)
   if (!info || info->factor.empty())
     throw std::invalid_argument("'" + std::string(key) + "' is not a PB factor (A..I or its name)");
   if (!(coded >= -1.0 && coded <= 1.0))
-    throw std::invalid_argument("coded level of " + std::string(info->name) + " = " + num(coded) +
-                                " is outside the allowed range [-1, 1]");
+    throw_out_of_range("coded level of " + std::string(info->name), coded, {'[', -1, 1, ']'});
   const double mid = 0.5 * (info->pb_low + info->pb_high), half = 0.5 * (info->pb_high - info->pb_low);
   p.*(info->field) = mid + coded * half;
   return p;

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "core/rigs/range_error.hpp"
+#include "core/range_error.hpp"
 
 namespace soilcal::core {
 namespace {

@@ -3,18 +3,20 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
+#include "core/range_error.hpp"
 #include "core/world.hpp"
 
 namespace soilcal::core {
 
 SettleResult run_settle(const SettleOptions& o) {
   if (o.particles < 1 || o.particles > 50'000'000)
-    throw std::invalid_argument("settle.particles = " + std::to_string(o.particles) +
-                                " is outside the allowed range [1, 5e7]");
-  if (o.steps < 1) throw std::invalid_argument("settle.steps = 0 is outside the allowed range [1, inf)");
+    throw_out_of_range("settle.particles", o.particles, {'[', 1, 5e7, ']'});
+  if (o.steps < 1)
+    throw_out_of_range("settle.steps", o.steps, {'[', 1, std::numeric_limits<double>::infinity(), ')'});
   const auto n = static_cast<int>(std::llround(std::cbrt(static_cast<double>(o.particles))));
   const double spacing = 3.2e-3, radius = 1.5e-3;
   const double half_lattice = 0.5 * (n - 1) * spacing;
