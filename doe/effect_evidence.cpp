@@ -300,7 +300,11 @@ EvidenceReport weigh_evidence(const std::vector<Observable>& obs, const std::vec
   r.observations = static_cast<int>(obs.size());
   if (r.observations < 3) throw std::invalid_argument("observables: AICc of a one-parameter effect needs >= 3");
   std::vector<SignatureCurve> curves;
-  for (const auto& s : sigs) curves.emplace_back(s, obs.size());
+  for (std::size_t c = 0; c < sigs.size(); ++c) {
+    for (std::size_t e = 0; e < c; ++e)
+      if (sigs[e].name == sigs[c].name) throw std::invalid_argument("candidates: name '" + sigs[c].name + "' twice");
+    curves.emplace_back(sigs[c], obs.size());
+  }
   const Data d = data_of(obs, curves, opt.likelihood);
   r.base_log_likelihood = base_log_likelihood(d);
   r.base_aicc = aicc(r.base_log_likelihood, 0, r.observations);
@@ -329,14 +333,15 @@ EvidenceReport weigh_evidence(const std::vector<Observable>& obs, const std::vec
   for (auto& c : r.candidates) c.delta_aicc = c.aicc - r.candidates.front().aicc;
 
   decide(r, draws, order, opt);
-  if (r.outcome == EvidenceOutcome::undetermined && r.contenders.size() >= 2) {
-    SeparationOptions so = opt.separation;
-    so.alpha = opt.alpha;
-    const std::size_t a = order[0];
-    const auto named = std::find_if(order.begin() + 1, order.end(), [&](auto c) { return all[c].name == r.contenders[1]; });
-    const std::size_t b = named != order.end() ? *named : order[1];
-    r.separation = separate(obs, all[a].name, curves[a], curves[a].to_axis(all[a].value), all[b].name, curves[b],
-                            curves[b].to_axis(all[b].value), so);
+  if (r.outcome != EvidenceOutcome::undetermined) return r;
+  SeparationOptions so = opt.separation;
+  so.alpha = opt.alpha;
+  const std::size_t a = order[0];  // the best, contenders[0]
+  for (std::size_t p = 1; p < order.size(); ++p) {
+    const std::size_t b = order[p];
+    if (std::find(r.contenders.begin() + 1, r.contenders.end(), all[b].name) == r.contenders.end()) continue;
+    r.separations.push_back(separate(obs, all[a].name, curves[a], curves[a].to_axis(all[a].value), all[b].name,
+                                     curves[b], curves[b].to_axis(all[b].value), so));
   }
   return r;
 }

@@ -86,14 +86,15 @@ struct EvidenceReport {
   int winner = -1;                      ///< index into candidates when identified
   std::vector<std::string> contenders;  ///< when undetermined
   Interval winner_margin;               ///< bootstrap interval of best - runner-up explained fraction
-  Separation separation;                ///< when undetermined with >= 2 contenders
+  std::vector<Separation> separations;  ///< when undetermined: the best against each other contender
   std::string reason;                   ///< one line for people
 };
 
 /// AICc of a model with k parameters fitted to n observations (n > k + 1).
 double aicc(double log_likelihood, int parameters, int observations);
 
-/// Throws std::invalid_argument naming the field for bad observables (check_residual), a
+/// Throws std::invalid_argument naming the field for bad observables (check_residual), two
+/// candidates of one name, a
 /// signature whose sizes disagree with the observables, values not ascending, a base index out of
 /// range, a negative standard error, a non-positive log-scale value, bad options, or an extra
 /// normal stress outside the measured range of options.shear_test.

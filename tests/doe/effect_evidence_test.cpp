@@ -177,8 +177,10 @@ TEST(EffectEvidence, LookAlikeCandidatesAreUndeterminedAndSeparatedWhereTheyDiff
   EXPECT_TRUE(contains(r.contenders, "bonds"));
   EXPECT_TRUE(contains(r.contenders, "bonds_twin"));
   EXPECT_FALSE(contains(r.contenders, "sliding_friction"));
-  ASSERT_FALSE(r.separation.points.empty());
-  const SeparationPoint& p = r.separation.points.front();
+  ASSERT_EQ(r.separations.size(), 1u);
+  EXPECT_EQ(r.separations[0].a, "bonds");
+  EXPECT_EQ(r.separations[0].b, "bonds_twin");
+  const SeparationPoint& p = r.separations[0].points.front();
   EXPECT_EQ(p.test, "direct_shear");
   EXPECT_DOUBLE_EQ(p.normal_stress_kPa, 300.0);
   EXPECT_TRUE(p.reachable);
@@ -198,11 +200,13 @@ TEST(EffectEvidence, ExtraStressesInsideTheRangeOnly) {
   const auto obs = measured(bonds().change(150));
   const EvidenceReport r = weigh_evidence(obs, signatures({bonds(), twin}), opt);
   ASSERT_EQ(r.outcome, EvidenceOutcome::undetermined) << r.reason;
-  const auto extra = std::find_if(r.separation.points.begin(), r.separation.points.end(),
+  ASSERT_FALSE(r.separations.empty());
+  const auto& points = r.separations[0].points;
+  const auto extra = std::find_if(points.begin(), points.end(),
                                   [](const auto& p) { return !p.measured; });
-  ASSERT_NE(extra, r.separation.points.end());
+  ASSERT_NE(extra, points.end());
   EXPECT_DOUBLE_EQ(extra->normal_stress_kPa, 250.0);
-  EXPECT_LT(extra->z, r.separation.points.front().z);  // between 200 and 300 kPa: less than at 300
+  EXPECT_LT(extra->z, points.front().z);  // between 200 and 300 kPa: less than at 300
   opt.separation.extra_normal_stresses_kPa = {400};
   EXPECT_THROW(weigh_evidence(obs, signatures({bonds(), twin}), opt), std::invalid_argument);
 }
@@ -240,8 +244,9 @@ TEST(EffectEvidence, WeakEffectIsUndeterminedWithTheHiddenOneAmongTheContenders)
   ASSERT_EQ(r.outcome, EvidenceOutcome::undetermined) << r.reason;
   EXPECT_TRUE(contains(r.contenders, "bonds"));
   EXPECT_FALSE(contains(r.contenders, "surface_energy"));
-  // Cohesion against slope differ most at the lowest stress.
-  EXPECT_DOUBLE_EQ(r.separation.points.front().normal_stress_kPa, 50.0);
+  // Cohesion against either slope differs most at the lowest stress.
+  ASSERT_EQ(r.separations.size(), r.contenders.size() - 1);
+  for (const auto& s : r.separations) EXPECT_DOUBLE_EQ(s.points.front().normal_stress_kPa, 50.0) << s.b;
 }
 
 TEST(EffectEvidence, SeparationPicksTheTestWhereContendersDiffer) {
@@ -250,7 +255,8 @@ TEST(EffectEvidence, SeparationPicksTheTestWhereContendersDiffer) {
   ASSERT_EQ(r.outcome, EvidenceOutcome::undetermined) << r.reason;
   EXPECT_TRUE(contains(r.contenders, "rolling_friction"));
   EXPECT_TRUE(contains(r.contenders, "sliding_friction"));
-  const SeparationPoint& p = r.separation.points.front();
+  ASSERT_EQ(r.separations.size(), 1u);
+  const SeparationPoint& p = r.separations[0].points.front();
   EXPECT_EQ(p.test, "aor");
   EXPECT_TRUE(p.reachable);
   EXPECT_GT(p.replicates_for_power, kSpecimens);
@@ -342,6 +348,8 @@ TEST(EffectEvidence, BadInputNamesTheField) {
     EXPECT_NE(std::string(e.what()).find("sliding_friction"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("mean[2]"), std::string::npos) << e.what();
   }
+  sigs = signatures({bonds(), bonds()});
+  EXPECT_THROW(weigh_evidence(obs, sigs), std::invalid_argument);
   obs[3].measured.n = 1;
   EXPECT_THROW(check_residual(obs), std::invalid_argument);
 }
