@@ -205,7 +205,8 @@ void check_options(const EvidenceOptions& o) {
   };
   require(o.alpha > 0 && o.alpha < 1, "alpha must be in (0, 1)");
   require(o.support_delta_aicc >= 0 && o.identify_delta_aicc >= 0, "AICc thresholds must be >= 0");
-  require(o.bootstrap_replicates >= 0 && o.bootstrap_replicates <= 100000, "bootstrap_replicates must be in [0, 100000]");
+  require(o.bootstrap_replicates >= 0 && o.bootstrap_replicates <= 100000,
+          "bootstrap_replicates must be in [0, 100000]");
   require(o.interval_level > 0 && o.interval_level < 1, "interval_level must be in (0, 1)");
 }
 
@@ -273,8 +274,10 @@ void decide(EvidenceReport& r, const Draws& draws, const std::vector<std::size_t
   if (!best.at_bound && r.contenders.size() == 1 && margin_clear) {
     r.outcome = EvidenceOutcome::identified;
     r.winner = 0;
-    r.reason = failed + " residual: " + lead + (r.candidates.size() > 1
-                   ? ", next " + r.candidates[1].name + " dAICc " + number(r.candidates[1].delta_aicc) : "");
+    r.reason =
+        failed + " residual: " + lead +
+        (r.candidates.size() > 1 ? ", next " + r.candidates[1].name + " dAICc " + number(r.candidates[1].delta_aicc)
+                                 : "");
     return;
   }
   r.outcome = EvidenceOutcome::undetermined;
@@ -310,7 +313,8 @@ EvidenceReport weigh_evidence(const std::vector<Observable>& obs, const std::vec
   r.base_aicc = aicc(r.base_log_likelihood, 0, r.observations);
 
   std::vector<CandidateEvidence> all;
-  for (std::size_t c = 0; c < sigs.size(); ++c) all.push_back(evaluate(sigs[c], curves[c], d, obs, r.base_log_likelihood));
+  for (std::size_t c = 0; c < sigs.size(); ++c)
+    all.push_back(evaluate(sigs[c], curves[c], d, obs, r.base_log_likelihood));
   const Draws draws = bootstrap(obs, sigs, opt);
   for (std::size_t c = 0; c < sigs.size(); ++c) {
     all[c].explained_interval = percentile(draws.explained[c], opt.interval_level);

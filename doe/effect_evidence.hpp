@@ -47,14 +47,14 @@ struct CandidateEvidence {
   double value = 0, base_value = 0;  ///< maximum-likelihood value within the simulated range
   bool at_bound = false;             ///< value on an end of the range: the data may want beyond it
   double log_likelihood = 0, aicc = 0;
-  double delta_aicc = 0;             ///< aicc - the first listed candidate's
-  double gain_over_base = 0;         ///< base aicc - aicc (> 0: better than no effect)
+  double delta_aicc = 0;      ///< aicc - the first listed candidate's
+  double gain_over_base = 0;  ///< base aicc - aicc (> 0: better than no effect)
   double likelihood_ratio = 0, likelihood_ratio_p = 1;
   double explained_fraction = 0;
   Interval explained_interval, value_interval;  ///< bootstrap percentile intervals
-  double selection_frequency = 0;    ///< share of bootstrap replicates in which it has the lowest aicc
-  bool explains = false;             ///< gain_over_base >= support_delta_aicc and explained_fraction > 0
-  std::vector<double> predicted_change;  ///< d_i at value, per observable
+  double selection_frequency = 0;               ///< share of bootstrap replicates in which it has the lowest aicc
+  bool explains = false;                        ///< gain_over_base >= support_delta_aicc and explained_fraction > 0
+  std::vector<double> predicted_change;         ///< d_i at value, per observable
   SignaturePrecision precision;
 };
 
@@ -68,13 +68,13 @@ enum class ResidualLikelihood { student_t, gaussian };
 
 struct EvidenceOptions {
   ResidualLikelihood likelihood = ResidualLikelihood::student_t;
-  double alpha = 0.05;               ///< residual test level
-  double support_delta_aicc = 2;     ///< a candidate must beat the base model by this
-  double identify_delta_aicc = 6;    ///< and every other candidate by this (evidence ratio e^3 ~ 20)
+  double alpha = 0.05;             ///< residual test level
+  double support_delta_aicc = 2;   ///< a candidate must beat the base model by this
+  double identify_delta_aicc = 6;  ///< and every other candidate by this (evidence ratio e^3 ~ 20)
   int bootstrap_replicates = 200;
   double interval_level = 0.95;
-  std::uint64_t seed = 1;            ///< GSL mt19937 seed of the bootstrap
-  SeparationOptions separation;      ///< power, extra normal stresses (its alpha is set from alpha)
+  std::uint64_t seed = 1;        ///< GSL mt19937 seed of the bootstrap
+  SeparationOptions separation;  ///< power, extra normal stresses (its alpha is set from alpha)
 };
 
 struct EvidenceReport {

@@ -77,7 +77,8 @@ SignaturePrecision signature_precision(const std::vector<Observable>& obs, const
   double worst_se = 0, worst_ref = 1;
   for (std::size_t i = 0; i < obs.size(); ++i) {
     const double se = std::sqrt(curve.max_variance(i));
-    const double ref = std::max(std::abs(obs[i].measured.mean - obs[i].simulated.mean), std::sqrt(residual_variance(obs[i])));
+    const double ref =
+        std::max(std::abs(obs[i].measured.mean - obs[i].simulated.mean), std::sqrt(residual_variance(obs[i])));
     if (i == 0 || se / ref > out.worst_ratio) {
       out.worst_ratio = se / ref;
       out.worst_test = obs[i].test;
@@ -88,7 +89,8 @@ SignaturePrecision signature_precision(const std::vector<Observable>& obs, const
   }
   out.too_noisy = out.worst_ratio > 1.0 / 3.0;
   // var(d) = (per-seed variance) / seeds, so the per-seed sd is se * sqrt(seeds).
-  out.seeds_needed = replicates_for_standard_error(worst_se * std::sqrt(static_cast<double>(curve.seeds())), worst_ref / 3.0);
+  out.seeds_needed =
+      replicates_for_standard_error(worst_se * std::sqrt(static_cast<double>(curve.seeds())), worst_ref / 3.0);
   return out;
 }
 

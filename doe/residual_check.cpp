@@ -28,8 +28,7 @@ SampleSummary summarise(const std::vector<double>& x) {
 
 TTestResult residual_t_test(const Observable& o) {
   if (o.simulated.n >= 2)
-    return welch_t_test(o.measured.mean, o.measured.sd, o.measured.n, o.simulated.mean, o.simulated.sd,
-                        o.simulated.n);
+    return welch_t_test(o.measured.mean, o.measured.sd, o.measured.n, o.simulated.mean, o.simulated.sd, o.simulated.n);
   TTestResult r;  // one seed: a one-sample t against the simulated value
   r.df = o.measured.n - 1;
   r.t = (o.measured.mean - o.simulated.mean) / (o.measured.sd / std::sqrt(static_cast<double>(o.measured.n)));
@@ -65,8 +64,15 @@ ResidualCheck check_residual(const std::vector<Observable>& observables, double 
     const Observable& o = observables[i];
     check_observable(o, i);
     const TTestResult t = residual_t_test(o);
-    ObservableResidual r{o.test, o.normal_stress_kPa, o.measured.mean - o.simulated.mean,
-                         std::sqrt(residual_variance(o)), t.t, t.df, t.p, chi2_of_p(t.p), false};
+    ObservableResidual r{o.test,
+                         o.normal_stress_kPa,
+                         o.measured.mean - o.simulated.mean,
+                         std::sqrt(residual_variance(o)),
+                         t.t,
+                         t.df,
+                         t.p,
+                         chi2_of_p(t.p),
+                         false};
     r.significant = r.p < alpha / static_cast<double>(observables.size());
     auto test = std::find_if(out.tests.begin(), out.tests.end(), [&](const auto& x) { return x.test == o.test; });
     if (test == out.tests.end()) test = out.tests.insert(out.tests.end(), TestResidual{o.test});
@@ -84,9 +90,9 @@ ResidualCheck check_residual(const std::vector<Observable>& observables, double 
   }
   out.significant = !out.failed_tests.empty() || out.joint_p < alpha;
   if (out.significant && out.failed_tests.empty())
-    out.failed_tests.push_back(
-        std::min_element(out.tests.begin(), out.tests.end(), [](const auto& a, const auto& b) { return a.p < b.p; })
-            ->test);
+    out.failed_tests.push_back(std::min_element(out.tests.begin(), out.tests.end(), [](const auto& a, const auto& b) {
+                                 return a.p < b.p;
+                               })->test);
   return out;
 }
 

@@ -43,15 +43,15 @@ struct ObservableResidual {
   double residual = 0;        ///< measured - simulated mean
   double standard_error = 0;  ///< sqrt(sd_m^2/n_m + sd_s^2/n_s)
   double t = 0, df = 0, p = 1;
-  double chi2 = 0;            ///< p mapped to a chi2(1) quantile
-  bool significant = false;   ///< p < alpha / observables
+  double chi2 = 0;           ///< p mapped to a chi2(1) quantile
+  bool significant = false;  ///< p < alpha / observables
 };
 
 struct TestResidual {
   std::string test;
   int levels = 0;
-  double chi2 = 0, p = 1;     ///< sum over the levels, chi2(levels)
-  bool significant = false;   ///< p < alpha / tests
+  double chi2 = 0, p = 1;    ///< sum over the levels, chi2(levels)
+  bool significant = false;  ///< p < alpha / tests
 };
 
 struct ResidualCheck {

@@ -14,14 +14,14 @@ namespace soilcal::doe {
 
 /// One candidate's simulated response on every observable (same order as the observables).
 struct CandidateSignature {
-  std::string name;       ///< e.g. "bonds"
-  std::string parameter;  ///< e.g. "bond_strength_Pa"
-  bool log_scale = false; ///< interpolate in log(value); values > 0 then
+  std::string name;            ///< e.g. "bonds"
+  std::string parameter;       ///< e.g. "bond_strength_Pa"
+  bool log_scale = false;      ///< interpolate in log(value); values > 0 then
   std::vector<double> values;  ///< strictly ascending, >= 2, the base value among them
   std::size_t base_index = 0;
   std::vector<std::vector<double>> mean;            ///< [value][observable] simulated mean
   std::vector<std::vector<double>> standard_error;  ///< [value][observable] of the mean, >= 0
-  int seeds = 2;          ///< seed replicates behind each mean (for the power calculations)
+  int seeds = 2;                                    ///< seed replicates behind each mean (for the power calculations)
 };
 
 /// A signature from the runs: replicates[value][observable] holds the seed replicates of one

@@ -90,7 +90,8 @@ std::vector<Observable> measured(const std::vector<double>& hidden_change) {
   for (std::size_t i = 0; i < base.size(); ++i) {
     const bool aor = i == 0;
     const double sd = aor ? kAorSpecimenSd_deg : kSpecimenSd_kPa;
-    Observable o{aor ? "aor" : "direct_shear", aor ? 0.0 : kStress_kPa[i - 1],
+    Observable o{aor ? "aor" : "direct_shear",
+                 aor ? 0.0 : kStress_kPa[i - 1],
                  {base[i] + hidden_change[i] + noise[i] * sd / std::sqrt(kSpecimens), sd, kSpecimens},
                  {base[i], aor ? kAorSeedSd_deg : kSeedSd_kPa, kSeeds}};
     out.push_back(o);
@@ -112,7 +113,8 @@ TEST(EffectEvidence, AiccFormulaIsPinned) {
   // 0.5. Gaussian: lnL = -1/2 sum r^2 - n/2 ln(2 pi). Student t with nu = 3 df: per observable
   // ln Gamma(2) - ln Gamma(3/2) - 1/2 ln(3 pi) - 2 ln(1 + r^2/3), Gamma(3/2) = sqrt(pi)/2.
   std::vector<Observable> obs;
-  for (double r : {1.0, -2.0, 0.5}) obs.push_back({"direct_shear", 100.0 + obs.size(), {10.0 + r, 2.0, 4}, {10.0, 0.0, 1}});
+  for (double r : {1.0, -2.0, 0.5})
+    obs.push_back({"direct_shear", 100.0 + obs.size(), {10.0 + r, 2.0, 4}, {10.0, 0.0, 1}});
   EvidenceOptions opt;
   opt.bootstrap_replicates = 0;
   opt.likelihood = ResidualLikelihood::gaussian;
@@ -123,7 +125,8 @@ TEST(EffectEvidence, AiccFormulaIsPinned) {
   opt.likelihood = ResidualLikelihood::student_t;
   const EvidenceReport t = weigh_evidence(obs, {}, opt);
   double ll_t = 0;
-  for (double r : {1.0, -2.0, 0.5}) ll_t += -std::log(std::sqrt(M_PI) / 2) - 0.5 * std::log(3 * M_PI) - 2 * std::log(1 + r * r / 3);
+  for (double r : {1.0, -2.0, 0.5})
+    ll_t += -std::log(std::sqrt(M_PI) / 2) - 0.5 * std::log(3 * M_PI) - 2 * std::log(1 + r * r / 3);
   EXPECT_NEAR(t.base_log_likelihood, ll_t, 1e-12);
   EXPECT_NEAR(t.base_aicc, -2.0 * ll_t, 1e-12);
 }
@@ -202,8 +205,7 @@ TEST(EffectEvidence, ExtraStressesInsideTheRangeOnly) {
   ASSERT_EQ(r.outcome, EvidenceOutcome::undetermined) << r.reason;
   ASSERT_FALSE(r.separations.empty());
   const auto& points = r.separations[0].points;
-  const auto extra = std::find_if(points.begin(), points.end(),
-                                  [](const auto& p) { return !p.measured; });
+  const auto extra = std::find_if(points.begin(), points.end(), [](const auto& p) { return !p.measured; });
   ASSERT_NE(extra, points.end());
   EXPECT_DOUBLE_EQ(extra->normal_stress_kPa, 250.0);
   EXPECT_LT(extra->z, points.front().z);  // between 200 and 300 kPa: less than at 300
@@ -215,7 +217,8 @@ TEST(EffectEvidence, ACandidateAtItsBoundDoesNotWin) {
   // Hidden friction 0.9, beyond the simulated 0.3-0.7: the fit stops at 0.7.
   const EvidenceReport r = weigh_evidence(measured(sliding().change(0.9)), signatures(catalogue()));
   EXPECT_NE(r.outcome, EvidenceOutcome::identified) << r.reason;
-  const auto s = std::find_if(r.candidates.begin(), r.candidates.end(), [](const auto& c) { return c.name == "sliding_friction"; });
+  const auto s = std::find_if(r.candidates.begin(), r.candidates.end(),
+                              [](const auto& c) { return c.name == "sliding_friction"; });
   ASSERT_NE(s, r.candidates.end());
   EXPECT_TRUE(s->at_bound);
   EXPECT_NEAR(s->value, 0.7, 1e-3);
@@ -327,8 +330,8 @@ TEST(EffectEvidence, SignatureFromSeedReplicates) {
   EXPECT_DOUBLE_EQ(m.sd, 1.0);
   EXPECT_EQ(m.n, 3);
   // Two observables; the second value's AoR ran one seed: its SE falls back to 1.5 deg.
-  const CandidateSignature s = signature_from_replicates(
-      "bonds", "bond_strength_Pa", false, {0, 100}, 0, {{{36, 37}, {60, 61, 62}}, {{38}, {70, 72, 74}}}, {1.5, 1.0});
+  const CandidateSignature s = signature_from_replicates("bonds", "bond_strength_Pa", false, {0, 100}, 0,
+                                                         {{{36, 37}, {60, 61, 62}}, {{38}, {70, 72, 74}}}, {1.5, 1.0});
   EXPECT_DOUBLE_EQ(s.mean[1][0], 38.0);
   EXPECT_DOUBLE_EQ(s.standard_error[1][0], 1.5);
   EXPECT_DOUBLE_EQ(s.standard_error[1][1], 2.0 / std::sqrt(3.0));
