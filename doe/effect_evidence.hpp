@@ -93,11 +93,10 @@ struct EvidenceReport {
 /// AICc of a model with k parameters fitted to n observations (n > k + 1).
 double aicc(double log_likelihood, int parameters, int observations);
 
-/// Throws std::invalid_argument naming the field for bad observables (check_residual), two
-/// candidates of one name, a
-/// signature whose sizes disagree with the observables, values not ascending, a base index out of
-/// range, a negative standard error, a non-positive log-scale value, bad options, or an extra
-/// normal stress outside the measured range of options.shear_test.
+/// Throws std::invalid_argument naming the field for bad observables (check_residual), fewer
+/// than 3 observables, two candidates of one name, a signature whose sizes disagree with the
+/// observables (SignatureCurve), bad options, or an extra normal stress outside the measured
+/// range of options.separation.shear_test.
 EvidenceReport weigh_evidence(const std::vector<Observable>& observables,
                               const std::vector<CandidateSignature>& candidates, const EvidenceOptions& options = {});
 
