@@ -45,6 +45,7 @@ void check_observable(const Observable& o, std::size_t i) {
   require(o.measured.n >= 2, "measured.n must be >= 2");
   require(o.measured.sd > 0 && std::isfinite(o.measured.sd), "measured.sd must be > 0");
   require(std::isfinite(o.measured.mean) && std::isfinite(o.simulated.mean), "means must be finite");
+  require(std::isfinite(o.normal_stress_kPa), "normal_stress_kPa must be finite");
   require(o.simulated.n >= 1, "simulated.n must be >= 1");
   require(o.simulated.sd >= 0 && std::isfinite(o.simulated.sd), "simulated.sd must be >= 0");
 }

@@ -52,6 +52,7 @@ SignatureCurve::SignatureCurve(const CandidateSignature& s, std::size_t observab
             "mean" + row + " and standard_error" + row + " need one entry per observable (" +
                 std::to_string(observables) + ")");
     require(k == 0 || s.values[k] > s.values[k - 1], "values must be strictly ascending");
+    require(std::isfinite(s.values[k]), "values must be finite");
     require(!s.log_scale || s.values[k] > 0, "log-scale values must be > 0");
     for (std::size_t i = 0; i < observables; ++i)
       require(std::isfinite(s.mean[k][i]) && s.standard_error[k][i] >= 0 && std::isfinite(s.standard_error[k][i]),

@@ -351,6 +351,9 @@ TEST(EffectEvidence, BadInputNamesTheField) {
     EXPECT_NE(std::string(e.what()).find("sliding_friction"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("mean[2]"), std::string::npos) << e.what();
   }
+  sigs = signatures({bonds()});
+  sigs[0].values.back() = INFINITY;  // GSL would abort on it
+  EXPECT_THROW(weigh_evidence(obs, sigs), std::invalid_argument);
   sigs = signatures({bonds(), bonds()});
   EXPECT_THROW(weigh_evidence(obs, sigs), std::invalid_argument);
   obs[3].measured.n = 1;
