@@ -10,6 +10,12 @@
 #include <string>
 #include <vector>
 
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include <cstdio>
+#include <memory>
+
 #include "doe/effect_evidence.hpp"
 
 namespace soilcal::doe {
@@ -358,6 +364,98 @@ TEST(EffectEvidence, BadInputNamesTheField) {
   EXPECT_THROW(weigh_evidence(obs, sigs), std::invalid_argument);
   obs[3].measured.n = 1;
   EXPECT_THROW(check_residual(obs), std::invalid_argument);
+}
+
+// ---- a study, not a CI test: how often does the decision name a wrong effect? ----------------
+// Run: doe_evidence_tests --gtest_also_run_disabled_tests --gtest_filter='*DecisionErrorRates*'
+// Each trial draws 3 specimens a level, 3 seeds of the calibrated set and 4 seeds per signature
+// value from the synthetic truth (GSL mt19937, seed = trial), and tallies the outcomes.
+
+std::vector<double> draw(gsl_rng* rng, double mean, double sd, int n) {
+  std::vector<double> x;
+  for (int k = 0; k < n; ++k) x.push_back(mean + gsl_ran_gaussian(rng, sd));
+  return x;
+}
+
+std::vector<Observable> drawn_measurement(gsl_rng* rng, const std::vector<double>& hidden) {
+  const auto base = base_response();
+  std::vector<Observable> out;
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    const bool aor = i == 0;
+    out.push_back({aor ? "aor" : "direct_shear", aor ? 0.0 : kStress_kPa[i - 1],
+                   summarise(draw(rng, base[i] + hidden[i], aor ? kAorSpecimenSd_deg : kSpecimenSd_kPa, kSpecimens)),
+                   summarise(draw(rng, base[i], aor ? kAorSeedSd_deg : kSeedSd_kPa, kSeeds))});
+  }
+  return out;
+}
+
+CandidateSignature drawn_signature(gsl_rng* rng, const Candidate& c, int seeds) {
+  const auto base = base_response();
+  std::vector<std::vector<std::vector<double>>> reps;
+  for (double v : c.values) {
+    const auto d = c.change(v);
+    std::vector<std::vector<double>> row;
+    for (std::size_t i = 0; i < d.size(); ++i)
+      row.push_back(draw(rng, base[i] + d[i], i == 0 ? kAorSeedSd_deg : kSeedSd_kPa, seeds));
+    reps.push_back(row);
+  }
+  return signature_from_replicates(c.name, c.name + "_value", false, c.values, c.base_index, reps);
+}
+
+TEST(EffectEvidence, DISABLED_DecisionErrorRates) {
+  struct Scenario {
+    const char* label;
+    std::string truth;  // "" = nothing hidden
+    double value;
+  };
+  const std::vector<Scenario> scenarios = {{"nothing", "", 0},
+                                           {"bonds 150", "bonds", 150},
+                                           {"bonds 30", "bonds", 30},
+                                           {"sliding 0.6", "sliding_friction", 0.6},
+                                           {"rolling 0.15", "rolling_friction", 0.15},
+                                           {"surface 5", "surface_energy", 5}};
+  const auto cat = catalogue();
+  constexpr int kTrials = 100;
+  struct Config {
+    ResidualLikelihood model;
+    double support;
+  };
+  for (const Config cfg : {Config{ResidualLikelihood::student_t, 2.0}, Config{ResidualLikelihood::student_t, 0.0},
+                           Config{ResidualLikelihood::gaussian, 2.0}}) {
+    std::printf(
+        "%s likelihood, support_delta_aicc %g, %d trials a row\n%-13s %6s %6s %6s %6s %7s %6s  value within 25%%\n",
+        cfg.model == ResidualLikelihood::student_t ? "Student-t" : "Gaussian", cfg.support, kTrials, "hidden", "id ok",
+        "id BAD", "und in", "und out", "nothing", "unexpl");
+    for (const auto& sc : scenarios) {
+      int id_ok = 0, id_bad = 0, und_in = 0, und_out = 0, nothing = 0, unexplained = 0, within = 0;
+      for (int trial = 0; trial < kTrials; ++trial) {
+        std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+        gsl_rng_set(rng.get(), 1000 + trial);
+        std::vector<double> hidden(5, 0.0);
+        for (const auto& c : cat)
+          if (c.name == sc.truth) hidden = c.change(sc.value);
+        const auto obs = drawn_measurement(rng.get(), hidden);
+        std::vector<CandidateSignature> sigs;
+        for (const auto& c : cat) sigs.push_back(drawn_signature(rng.get(), c, 4));
+        EvidenceOptions opt;
+        opt.bootstrap_replicates = 100;
+        opt.seed = trial;
+        opt.likelihood = cfg.model;
+        opt.support_delta_aicc = cfg.support;
+        const EvidenceReport r = weigh_evidence(obs, sigs, opt);
+        const bool right = !r.candidates.empty() && r.candidates[0].name == sc.truth;
+        if (r.outcome == EvidenceOutcome::identified) {
+          (right ? id_ok : id_bad)++;
+          within += right && std::abs(r.candidates[0].value - sc.value) <= 0.25 * std::abs(sc.value);
+        }
+        if (r.outcome == EvidenceOutcome::undetermined) (contains(r.contenders, sc.truth) ? und_in : und_out)++;
+        nothing += r.outcome == EvidenceOutcome::nothing_to_add;
+        unexplained += r.outcome == EvidenceOutcome::unexplained;
+      }
+      std::printf("%-13s %6d %6d %6d %6d %7d %6d  %d/%d\n", sc.label, id_ok, id_bad, und_in, und_out, nothing,
+                  unexplained, within, id_ok);
+    }
+  }
 }
 
 }  // namespace
