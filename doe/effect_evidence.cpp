@@ -133,14 +133,24 @@ SampleSummary redraw(const SampleSummary& s, gsl_rng* rng) {
   return out;
 }
 
+/// Each mean ~ N(mean, se^2); with seed-paired changes the base mean's draw is shared and each
+/// change gets its own N(0, change_se^2). SEs ~ se chi(seeds - 1) / sqrt(seeds - 1).
 CandidateSignature redraw(const CandidateSignature& s, gsl_rng* rng) {
   CandidateSignature out = s;
+  const bool paired = !s.change_standard_error.empty();
   const double dof = std::max(1, s.seeds - 1);
-  for (std::size_t k = 0; k < s.values.size(); ++k)
-    for (std::size_t i = 0; i < s.mean[k].size(); ++i) {
-      out.mean[k][i] += gsl_ran_gaussian(rng, s.standard_error[k][i]);
-      if (s.seeds >= 2) out.standard_error[k][i] *= std::sqrt(gsl_ran_chisq(rng, dof) / dof);
+  auto scatter = [&] { return s.seeds >= 2 ? std::sqrt(gsl_ran_chisq(rng, dof) / dof) : 1.0; };
+  const std::size_t b = s.base_index;
+  for (std::size_t i = 0; i < s.mean[b].size(); ++i) {
+    const double base_shift = gsl_ran_gaussian(rng, s.standard_error[b][i]);
+    for (std::size_t k = 0; k < s.values.size(); ++k) {
+      if (k == b) out.mean[k][i] += base_shift;
+      else if (paired) out.mean[k][i] += base_shift + gsl_ran_gaussian(rng, s.change_standard_error[k][i]);
+      else out.mean[k][i] += gsl_ran_gaussian(rng, s.standard_error[k][i]);
+      out.standard_error[k][i] *= scatter();
+      if (paired) out.change_standard_error[k][i] *= scatter();
     }
+  }
   return out;
 }
 

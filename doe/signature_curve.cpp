@@ -9,15 +9,31 @@
 
 namespace soilcal::doe {
 
+namespace {
+
+/// SE of mean(x) - mean(base): from the seed-paired differences where both ran the same >= 2
+/// seeds, else the two means taken as independent.
+double paired_change_se(const std::vector<double>& x, const std::vector<double>& base, double se_x, double se_base) {
+  if (x.size() != base.size() || x.size() < 2) return std::hypot(se_x, se_base);
+  std::vector<double> diff;
+  for (std::size_t j = 0; j < x.size(); ++j) diff.push_back(x[j] - base[j]);
+  return summarise(diff).sd / std::sqrt(static_cast<double>(diff.size()));
+}
+
+}  // namespace
+
 CandidateSignature signature_from_replicates(std::string name, std::string parameter, bool log_scale,
                                              std::vector<double> values, std::size_t base_index,
                                              const std::vector<std::vector<std::vector<double>>>& replicates,
-                                             const std::vector<double>& fallback_seed_sd) {
+                                             const std::vector<double>& fallback_seed_sd, bool seed_paired) {
   const std::string where = "signature '" + name + "': ";
   if (replicates.size() != values.size()) throw std::invalid_argument(where + "replicates needs one row per value");
-  CandidateSignature s{std::move(name), std::move(parameter), log_scale, std::move(values), base_index, {}, {}, 0};
+  if (base_index >= replicates.size()) throw std::invalid_argument(where + "base_index out of range");
+  CandidateSignature s{std::move(name), std::move(parameter), log_scale, std::move(values), base_index, {}, {}, 0, {}};
   int seeds = 0;
   for (const auto& row : replicates) {
+    if (row.size() != replicates[base_index].size())
+      throw std::invalid_argument(where + "every value needs the same observables");
     std::vector<double> mean, se;
     for (std::size_t i = 0; i < row.size(); ++i) {
       const SampleSummary m = summarise(row[i]);
@@ -32,6 +48,15 @@ CandidateSignature signature_from_replicates(std::string name, std::string param
     s.standard_error.push_back(std::move(se));
   }
   s.seeds = std::max(seeds, 1);
+  if (!seed_paired) return s;
+  for (std::size_t k = 0; k < replicates.size(); ++k) {
+    std::vector<double> cse;
+    for (std::size_t i = 0; i < replicates[k].size(); ++i)
+      cse.push_back(k == base_index ? 0.0
+                                    : paired_change_se(replicates[k][i], replicates[base_index][i],
+                                                       s.standard_error[k][i], s.standard_error[base_index][i]));
+    s.change_standard_error.push_back(std::move(cse));
+  }
   return s;
 }
 
@@ -57,6 +82,12 @@ SignatureCurve::SignatureCurve(const CandidateSignature& s, std::size_t observab
     for (std::size_t i = 0; i < observables; ++i)
       require(std::isfinite(s.mean[k][i]) && s.standard_error[k][i] >= 0 && std::isfinite(s.standard_error[k][i]),
               "mean" + row + " must be finite and standard_error" + row + " >= 0");
+    if (!s.change_standard_error.empty()) {
+      require(s.change_standard_error.size() == n && s.change_standard_error[k].size() == observables,
+              "change_standard_error" + row + " needs one entry per observable");
+      for (double c : s.change_standard_error[k])
+        require(c >= 0 && std::isfinite(c), "change_standard_error" + row + " must be >= 0");
+    }
     xs_.push_back(to_axis(s.values[k]));
   }
   change_.assign(observables, {});
@@ -65,8 +96,9 @@ SignatureCurve::SignatureCurve(const CandidateSignature& s, std::size_t observab
     const double se_base = s.standard_error[base_][i];
     for (std::size_t k = 0; k < n; ++k) {
       change_[i].push_back(s.mean[k][i] - s.mean[base_][i]);
-      const double se = s.standard_error[k][i];
-      variance_[i].push_back(k == base_ ? 0.0 : se * se + se_base * se_base);
+      const double se =
+          s.change_standard_error.empty() ? std::hypot(s.standard_error[k][i], se_base) : s.change_standard_error[k][i];
+      variance_[i].push_back(k == base_ ? 0.0 : se * se);
     }
     change_f_.emplace_back(gsl_interp_alloc(gsl_interp_linear, n));
     variance_f_.emplace_back(gsl_interp_alloc(gsl_interp_linear, n));

@@ -22,17 +22,24 @@ struct CandidateSignature {
   std::vector<std::vector<double>> mean;            ///< [value][observable] simulated mean
   std::vector<std::vector<double>> standard_error;  ///< [value][observable] of the mean, >= 0
   int seeds = 2;                                    ///< seed replicates behind each mean (for the power calculations)
+  /// Optional [value][observable]: SE of mean - mean(base) from seed-paired runs (common random
+  /// numbers, much below the two SEs combined). Empty: the two means taken as independent.
+  std::vector<std::vector<double>> change_standard_error;
 };
 
 /// A signature from the runs: replicates[value][observable] holds the seed replicates of one
 /// mean. SE = sd / sqrt(n); a mean from one seed takes fallback_seed_sd[observable] / 1 (e.g. the
 /// calibrated set's seed sd there: the seed scatter hardly changes with the parameter). seeds is
-/// the smallest replicate count. Throws std::invalid_argument naming the field for sizes that
-/// disagree, an empty replicate list, or a one-seed mean without a fallback > 0.
+/// the smallest replicate count. seed_paired: replicate j of every value ran with the base
+/// value's seed j, so change_standard_error is the sd of the paired differences / sqrt(n) (where
+/// both have the same n >= 2; elsewhere the independent combination). Throws
+/// std::invalid_argument naming the field for sizes that disagree, an empty replicate list, or a
+/// one-seed mean without a fallback > 0.
 CandidateSignature signature_from_replicates(std::string name, std::string parameter, bool log_scale,
                                              std::vector<double> values, std::size_t base_index,
                                              const std::vector<std::vector<std::vector<double>>>& replicates,
-                                             const std::vector<double>& fallback_seed_sd = {});
+                                             const std::vector<double>& fallback_seed_sd = {},
+                                             bool seed_paired = false);
 
 class SignatureCurve {
  public:
@@ -51,8 +58,8 @@ class SignatureCurve {
 
   /// d_i(x) = s_i(x) - s_i(base); x is clamped to [lo, hi].
   double change(std::size_t i, double x) const;
-  /// Variance of d_i(x): se(x)^2 + se(base)^2 at the simulated values (0 at the base), the two
-  /// means taken as independent (conservative under common random numbers); interpolated.
+  /// Variance of d_i(x): change_standard_error^2 when given, else se(x)^2 + se(base)^2 (the two
+  /// means independent: conservative under common random numbers), 0 at the base; interpolated.
   double variance(std::size_t i, double x) const;
   /// The largest variance of d_i over the simulated values.
   double max_variance(std::size_t i) const;

@@ -71,7 +71,7 @@ Candidate rolling() {  // AoR strongly, the slope weakly
 std::vector<Candidate> catalogue() { return {bonds(), sliding(), surface_energy(), rolling()}; }
 
 CandidateSignature signature(const Candidate& c, double se = 0.3) {
-  CandidateSignature s{c.name, c.name + "_value", false, c.values, c.base_index, {}, {}, 4};
+  CandidateSignature s{c.name, c.name + "_value", false, c.values, c.base_index, {}, {}, 4, {}};
   const auto base = base_response();
   for (double v : c.values) {
     const auto d = c.change(v);
@@ -103,6 +103,13 @@ std::vector<Observable> measured(const std::vector<double>& hidden_change) {
     out.push_back(o);
   }
   return out;
+}
+
+/// n replicates ~ N(mean, sd^2) (GSL).
+std::vector<double> draw(gsl_rng* rng, double mean, double sd, int n) {
+  std::vector<double> x;
+  for (int k = 0; k < n; ++k) x.push_back(mean + gsl_ran_gaussian(rng, sd));
+  return x;
 }
 
 bool contains(const std::vector<std::string>& v, const std::string& s) {
@@ -346,6 +353,44 @@ TEST(EffectEvidence, SignatureFromSeedReplicates) {
   EXPECT_THROW(signature_from_replicates("b", "p", false, {0, 100}, 0, {{{36, 37}}, {{38}}}), std::invalid_argument);
 }
 
+TEST(EffectEvidence, SeedPairedSignaturesAreSharper) {
+  // Common random numbers: seed j shifts every value's run alike (sd 1 kPa / 1.5 deg), the
+  // parameter's own scatter is 0.1. Paired differences see only the latter.
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), 3);
+  const Candidate c = bonds();
+  const auto base = base_response();
+  constexpr int kPairedSeeds = 4;
+  std::vector<std::vector<double>> seed_shift(base.size());
+  for (std::size_t i = 0; i < base.size(); ++i) seed_shift[i] = draw(rng.get(), 0.0, i == 0 ? 1.5 : 1.0, kPairedSeeds);
+  std::vector<std::vector<std::vector<double>>> reps;
+  for (double v : c.values) {
+    const auto d = c.change(v);
+    std::vector<std::vector<double>> row;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      auto x = draw(rng.get(), base[i] + d[i], 0.1, kPairedSeeds);
+      for (int j = 0; j < kPairedSeeds; ++j) x[j] += seed_shift[i][j];
+      row.push_back(x);
+    }
+    reps.push_back(row);
+  }
+  const auto paired = signature_from_replicates(c.name, "v", false, c.values, c.base_index, reps, {}, true);
+  const auto independent = signature_from_replicates(c.name, "v", false, c.values, c.base_index, reps);
+  ASSERT_EQ(paired.change_standard_error.size(), 3u);
+  EXPECT_EQ(paired.change_standard_error[0][1], 0.0);  // the base
+  EXPECT_LT(paired.change_standard_error[2][1], 0.15);
+  EXPECT_GT(std::hypot(independent.standard_error[2][1], independent.standard_error[0][1]), 0.3);
+  const SignatureCurve curve(paired, base.size());
+  EXPECT_DOUBLE_EQ(curve.variance(1, 200.0), std::pow(paired.change_standard_error[2][1], 2));
+
+  const auto obs = measured(bonds().change(150));
+  const EvidenceReport sharp = weigh_evidence(obs, {paired});
+  const EvidenceReport blurred = weigh_evidence(obs, {independent});
+  EXPECT_LT(sharp.candidates[0].precision.worst_ratio, blurred.candidates[0].precision.worst_ratio / 2);
+  EXPECT_LT(sharp.candidates[0].value_interval.high - sharp.candidates[0].value_interval.low,
+            blurred.candidates[0].value_interval.high - blurred.candidates[0].value_interval.low);
+}
+
 TEST(EffectEvidence, BadInputNamesTheField) {
   auto obs = measured(std::vector<double>(5, 0.0));
   auto sigs = signatures(catalogue());
@@ -370,12 +415,6 @@ TEST(EffectEvidence, BadInputNamesTheField) {
 // Run: doe_evidence_tests --gtest_also_run_disabled_tests --gtest_filter='*DecisionErrorRates*'
 // Each trial draws 3 specimens a level, 3 seeds of the calibrated set and 4 seeds per signature
 // value from the synthetic truth (GSL mt19937, seed = trial), and tallies the outcomes.
-
-std::vector<double> draw(gsl_rng* rng, double mean, double sd, int n) {
-  std::vector<double> x;
-  for (int k = 0; k < n; ++k) x.push_back(mean + gsl_ran_gaussian(rng, sd));
-  return x;
-}
 
 std::vector<Observable> drawn_measurement(gsl_rng* rng, const std::vector<double>& hidden) {
   const auto base = base_response();
