@@ -252,6 +252,24 @@ std::string number(double v) {
   return buf;
 }
 
+/// Percentile intervals of each candidate's explained fraction and value, and how often it has
+/// the lowest AICc of all.
+void summarise_draws(std::vector<CandidateEvidence>& all, const Draws& draws, const std::vector<SignatureCurve>& curves,
+                     const EvidenceOptions& opt) {
+  if (opt.bootstrap_replicates == 0 || all.empty()) return;  // intervals and frequencies stay 0
+  for (std::size_t c = 0; c < all.size(); ++c) {
+    all[c].explained_interval = percentile(draws.explained[c], opt.interval_level);
+    const Interval x = percentile(draws.x[c], opt.interval_level);
+    all[c].value_interval = {curves[c].from_axis(x.low), curves[c].from_axis(x.high)};
+  }
+  for (int b = 0; b < opt.bootstrap_replicates; ++b) {
+    std::size_t lowest = 0;
+    for (std::size_t c = 1; c < all.size(); ++c)
+      if (draws.aicc[c][b] < draws.aicc[lowest][b]) lowest = c;
+    all[lowest].selection_frequency += 1.0 / opt.bootstrap_replicates;
+  }
+}
+
 /// The three-way decision (plus unexplained) on the candidates sorted by AICc.
 void decide(EvidenceReport& r, const Draws& draws, const std::vector<std::size_t>& order, const EvidenceOptions& opt) {
   if (!r.residual.significant) {
@@ -268,8 +286,10 @@ void decide(EvidenceReport& r, const Draws& draws, const std::vector<std::size_t
     return;
   }
   const CandidateEvidence& best = r.candidates.front();
-  for (const auto& c : r.candidates)
-    if (c.explains && c.delta_aicc < opt.identify_delta_aicc) r.contenders.push_back(c.name);
+  r.contenders.push_back(best.name);
+  for (std::size_t c = 1; c < r.candidates.size(); ++c)
+    if (r.candidates[c].explains && r.candidates[c].delta_aicc < opt.identify_delta_aicc)
+      r.contenders.push_back(r.candidates[c].name);
   bool margin_clear = true;  // only a runner-up that explains can blur the winner
   if (r.candidates.size() > 1) {
     std::vector<double> diff;
@@ -326,17 +346,7 @@ EvidenceReport weigh_evidence(const std::vector<Observable>& obs, const std::vec
   for (std::size_t c = 0; c < sigs.size(); ++c)
     all.push_back(evaluate(sigs[c], curves[c], d, obs, r.base_log_likelihood));
   const Draws draws = bootstrap(obs, sigs, opt);
-  for (std::size_t c = 0; c < sigs.size(); ++c) {
-    all[c].explained_interval = percentile(draws.explained[c], opt.interval_level);
-    const Interval x = percentile(draws.x[c], opt.interval_level);
-    all[c].value_interval = {curves[c].from_axis(x.low), curves[c].from_axis(x.high)};
-  }
-  for (int b = 0; b < opt.bootstrap_replicates; ++b) {
-    std::size_t lowest = 0;
-    for (std::size_t c = 1; c < sigs.size(); ++c)
-      if (draws.aicc[c][b] < draws.aicc[lowest][b]) lowest = c;
-    if (!sigs.empty()) all[lowest].selection_frequency += 1.0 / opt.bootstrap_replicates;
-  }
+  summarise_draws(all, draws, curves, opt);
   std::vector<std::size_t> order(sigs.size());
   std::iota(order.begin(), order.end(), 0);
   for (auto& c : all) c.explains = c.gain_over_base >= opt.support_delta_aicc && c.explained_fraction > 0;

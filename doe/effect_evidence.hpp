@@ -71,7 +71,7 @@ struct EvidenceOptions {
   double alpha = 0.05;             ///< residual test level
   double support_delta_aicc = 2;   ///< a candidate must beat the base model by this
   double identify_delta_aicc = 6;  ///< and every other candidate by this (evidence ratio e^3 ~ 20)
-  int bootstrap_replicates = 200;
+  int bootstrap_replicates = 200;  ///< 0: no intervals (all 0), the decision rests on AICc alone
   double interval_level = 0.95;
   std::uint64_t seed = 1;        ///< GSL mt19937 seed of the bootstrap
   SeparationOptions separation;  ///< power, extra normal stresses (its alpha is set from alpha)
