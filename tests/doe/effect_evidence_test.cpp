@@ -322,6 +322,10 @@ TEST(EffectEvidence, SameSeedSameInterval) {
   EXPECT_EQ(a.candidates[0].explained_interval.high, b.candidates[0].explained_interval.high);
   EXPECT_EQ(a.candidates[0].value_interval.low, b.candidates[0].value_interval.low);
   EXPECT_NE(a.candidates[0].value_interval.low, c.candidates[0].value_interval.low);
+  opt.bootstrap_replicates = 0;  // AICc alone: the strong case still decides, without intervals
+  const EvidenceReport none = weigh_evidence(obs, sigs, opt);
+  EXPECT_EQ(none.outcome, EvidenceOutcome::identified);
+  EXPECT_EQ(none.candidates[0].explained_interval.high, 0.0);
 }
 
 TEST(EffectEvidence, SignaturePrecisionIsFlaggedAgainstTheResidual) {
