@@ -15,6 +15,7 @@ add_library(soilcal_service
   campaign/synthetic_measurements.cpp
   exec/thread_pool_executor.cpp
   exec/slurm_executor.cpp
+  exec/subprocess.cpp
   exec/point_job.cpp
   exec/run_provenance.cpp
   pipeline/stage_common.cpp

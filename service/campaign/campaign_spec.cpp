@@ -1,12 +1,16 @@
 #include "service/campaign/campaign_spec.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "core/rigs/soil_parameters.hpp"
+#include "doe/solve_target.hpp"
+#include "doe/steepest_path.hpp"
 #include "service/campaign/measurements.hpp"
 #include "service/pipeline/effect_catalogue.hpp"
 
@@ -75,6 +79,24 @@ class Reader {
     out = v.get<std::string>();
   }
 
+  /// A string naming one of `names` (pairs of spec name and value), listed in the error sorted.
+  template <class E, std::size_t N>
+  void choice(const json* obj, const std::string& key, const std::string& field, E& out,
+              const std::array<std::pair<std::string_view, E>, N>& names) {
+    if (!obj || !obj->contains(key)) return;
+    const json& v = (*obj)[key];
+    for (const auto& [name, value] : names)
+      if (v.is_string() && v.get<std::string>() == name) {
+        out = value;
+        return;
+      }
+    std::set<std::string> allowed;
+    for (const auto& [name, value] : names) allowed.insert(std::string(name));
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    error(field, "must be one of: " + list);
+  }
+
   static std::string fmt(double v) {
     std::ostringstream s;
     s << v;
@@ -86,6 +108,18 @@ class Reader {
 };
 
 using core::parameter_table;
+
+constexpr std::array<std::pair<std::string_view, doe::StepRule>, 2> kStepRules{
+    {{"sign", doe::StepRule::sign_only}, {"proportional", doe::StepRule::proportional}}};
+constexpr std::array<std::pair<std::string_view, doe::Preference>, 2> kPreferences{
+    {{"nearest_center", doe::Preference::nearest_center}, {"desirability", doe::Preference::desirability}}};
+
+template <class E, std::size_t N>
+std::string name_in(const std::array<std::pair<std::string_view, E>, N>& names, E value) {
+  for (const auto& [name, v] : names)
+    if (v == value) return std::string(name);
+  return "unknown";
+}
 
 // The paper's Table 1: the nine screening factors A..I with their levels.
 std::vector<FactorSpec> default_factors() {
@@ -125,16 +159,7 @@ void read_parameter_values(Reader& r, const json& obj, const std::string& where,
   }
 }
 
-}  // namespace
-
-std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const json& body) {
-  std::vector<FieldError> errors;
-  Reader r(errors);
-  CampaignSpec spec;
-  if (!body.is_object()) return std::vector<FieldError>{{"", "the body must be a JSON object"}};
-  r.only(body, "", {"name", "rig", "preset", "seed", "factors", "fixed", "target", "plan", "execution", "calibrated_parameters",
-                   "measurements"});
-
+void read_identity(Reader& r, const json& body, CampaignSpec& spec) {
   if (body.contains("name")) {
     if (!body["name"].is_string() || body["name"].get<std::string>().empty() || body["name"].get<std::string>().size() > 200)
       r.error("name", "must be a string of 1..200 characters");
@@ -147,162 +172,218 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
       r.error("seed", "must be a non-negative integer");
     else spec.seed = body["seed"].get<std::uint64_t>();
   }
+}
 
-  if (body.contains("factors")) {
-    const json& fs = body["factors"];
-    if (!fs.is_array() || fs.empty() || fs.size() > 23) {
-      r.error("factors", "must be an array of 1..23 factors");
-    } else {
-      std::set<std::string> seen;
-      for (std::size_t i = 0; i < fs.size(); ++i) {
-        const std::string where = "factors[" + std::to_string(i) + "]";
-        const json& f = fs[i];
-        if (!f.is_object()) {
-          r.error(where, "must be an object {parameter, low, high}");
-          continue;
-        }
-        r.only(f, where, {"parameter", "symbol", "low", "high", "log_scale"});
-        FactorSpec fac;
-        std::optional<core::ParameterInfo> info;
-        if (!f.contains("parameter") || !f["parameter"].is_string() || !(info = parameter_named(f["parameter"].get<std::string>()))) {
-          r.error(where + ".parameter", "must name a known parameter (" + known_names() + ")");
-          continue;
-        }
-        fac.parameter = std::string(info->name);
-        if (!seen.insert(fac.parameter).second) r.error(where + ".parameter", "appears twice");
-        fac.symbol = info->factor.empty() ? std::string(1, static_cast<char>('A' + i)) : std::string(info->factor);
-        if (f.contains("symbol")) {
-          const json& s = f["symbol"];
-          const std::string sym = s.is_string() ? s.get<std::string>() : "";
-          const bool ok = !sym.empty() && sym.size() <= 16 && std::isalpha(static_cast<unsigned char>(sym[0])) &&
-                          std::all_of(sym.begin(), sym.end(), [](unsigned char c) { return std::isalnum(c) || c == '_'; });
-          if (!ok) r.error(where + ".symbol", "must be 1..16 letters, digits or '_', starting with a letter");
-          else fac.symbol = sym;
-        }
-        fac.low = std::nan(""), fac.high = std::nan("");
-        r.number(&f, "low", where + ".low", fac.low, info->min, info->max, info->min_open);
-        r.number(&f, "high", where + ".high", fac.high, info->min, info->max, info->min_open);
-        if (!f.contains("low") || !f.contains("high")) r.error(where, "needs low and high");
-        else if (std::isfinite(fac.low) && std::isfinite(fac.high) && !(fac.low < fac.high))
-          r.error(where + ".high", "must be greater than low");
-        if (f.contains("log_scale")) {
-          if (!f["log_scale"].is_boolean()) r.error(where + ".log_scale", "must be true or false");
-          else fac.log_scale = f["log_scale"].get<bool>();
-          if (fac.log_scale && !(fac.low > 0)) r.error(where + ".low", "must be > 0 for a log-scale factor");
-        }
-        spec.factors.push_back(fac);
-      }
-      std::set<std::string> symbols;
-      for (const auto& f : spec.factors)
-        if (!symbols.insert(f.symbol).second) r.error("factors", "symbol '" + f.symbol + "' is used twice");
-    }
-  } else {
+// factors[i].symbol: 1..16 letters, digits or '_', starting with a letter.
+bool valid_symbol(const std::string& sym) {
+  return !sym.empty() && sym.size() <= 16 && std::isalpha(static_cast<unsigned char>(sym[0])) &&
+         std::all_of(sym.begin(), sym.end(), [](unsigned char c) { return std::isalnum(c) || c == '_'; });
+}
+
+// One {parameter, symbol, low, high, log_scale} of "factors"; nullopt if it names no parameter.
+std::optional<FactorSpec> read_factor(Reader& r, const json& f, std::size_t i, std::set<std::string>& seen) {
+  const std::string where = "factors[" + std::to_string(i) + "]";
+  if (!f.is_object()) {
+    r.error(where, "must be an object {parameter, low, high}");
+    return std::nullopt;
+  }
+  r.only(f, where, {"parameter", "symbol", "low", "high", "log_scale"});
+  FactorSpec fac;
+  std::optional<core::ParameterInfo> info;
+  if (!f.contains("parameter") || !f["parameter"].is_string() || !(info = parameter_named(f["parameter"].get<std::string>()))) {
+    r.error(where + ".parameter", "must name a known parameter (" + known_names() + ")");
+    return std::nullopt;
+  }
+  fac.parameter = std::string(info->name);
+  if (!seen.insert(fac.parameter).second) r.error(where + ".parameter", "appears twice");
+  fac.symbol = info->factor.empty() ? std::string(1, static_cast<char>('A' + i)) : std::string(info->factor);
+  if (f.contains("symbol")) {
+    const std::string sym = f["symbol"].is_string() ? f["symbol"].get<std::string>() : "";
+    if (!valid_symbol(sym)) r.error(where + ".symbol", "must be 1..16 letters, digits or '_', starting with a letter");
+    else fac.symbol = sym;
+  }
+  fac.low = std::nan(""), fac.high = std::nan("");
+  r.number(&f, "low", where + ".low", fac.low, info->min, info->max, info->min_open);
+  r.number(&f, "high", where + ".high", fac.high, info->min, info->max, info->min_open);
+  if (!f.contains("low") || !f.contains("high")) r.error(where, "needs low and high");
+  else if (std::isfinite(fac.low) && std::isfinite(fac.high) && !(fac.low < fac.high))
+    r.error(where + ".high", "must be greater than low");
+  if (f.contains("log_scale")) {
+    if (!f["log_scale"].is_boolean()) r.error(where + ".log_scale", "must be true or false");
+    else fac.log_scale = f["log_scale"].get<bool>();
+    if (fac.log_scale && !(fac.low > 0)) r.error(where + ".low", "must be > 0 for a log-scale factor");
+  }
+  return fac;
+}
+
+void read_factors(Reader& r, const json& body, CampaignSpec& spec) {
+  if (!body.contains("factors")) {
     spec.factors = default_factors();
+    return;
   }
-
-  if (const json* fixed = r.object(body, "fixed", "fixed")) read_parameter_values(r, *fixed, "fixed", spec.fixed);
-
-  if (const json* t = r.object(body, "target", "target")) {
-    r.only(*t, "target", {"aor_mean_deg", "aor_sd_deg", "replicates"});
-    r.number(t, "aor_mean_deg", "target.aor_mean_deg", spec.target.mean_deg, 5.0, 85.0);
-    r.number(t, "aor_sd_deg", "target.aor_sd_deg", spec.target.sd_deg, 0.0, 30.0);
-    r.integer(t, "replicates", "target.replicates", spec.target.replicates, 1, 1000);
+  const json& fs = body["factors"];
+  if (!fs.is_array() || fs.empty() || fs.size() > 23) {
+    r.error("factors", "must be an array of 1..23 factors");
+    return;
   }
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < fs.size(); ++i)
+    if (auto fac = read_factor(r, fs[i], i, seen)) spec.factors.push_back(*fac);
+  std::set<std::string> symbols;
+  for (const auto& f : spec.factors)
+    if (!symbols.insert(f.symbol).second) r.error("factors", "symbol '" + f.symbol + "' is used twice");
+}
 
-  if (const json* plan = r.object(body, "plan", "plan")) {
-    r.only(*plan, "plan", {"pb", "sa", "bb", "solve", "verify", "validate"});
-    if (const json* pb = r.object(*plan, "pb", "plan.pb")) {
-      r.only(*pb, "plan.pb", {"runs", "center_points", "replicates", "max_factors", "alpha"});
-      r.integer(pb, "runs", "plan.pb.runs", spec.pb.runs, 8, 24);
-      if (!std::set<int>{8, 12, 16, 20, 24}.count(spec.pb.runs)) r.error("plan.pb.runs", "must be one of 8, 12, 16, 20, 24");
-      r.integer(pb, "center_points", "plan.pb.center_points", spec.pb.center_points, 0, 10);
-      r.integer(pb, "replicates", "plan.pb.replicates", spec.pb.replicates, 1, 10);
-      r.integer(pb, "max_factors", "plan.pb.max_factors", spec.pb.max_factors, 2, 7);
-      r.number(pb, "alpha", "plan.pb.alpha", spec.pb.alpha, 1e-4, 0.5);
-    }
-    if (const json* sa = r.object(*plan, "sa", "plan.sa")) {
-      r.only(*sa, "plan.sa", {"steps", "replicates", "step_coded", "rule"});
-      r.integer(sa, "steps", "plan.sa.steps", spec.sa.steps, 2, 20);
-      r.integer(sa, "replicates", "plan.sa.replicates", spec.sa.replicates, 1, 10);
-      r.number(sa, "step_coded", "plan.sa.step_coded", spec.sa.step_coded, 0.05, 2.0);
-      r.choice(sa, "rule", "plan.sa.rule", spec.sa.rule, {"sign", "proportional"});
-    }
-    if (const json* bb = r.object(*plan, "bb", "plan.bb")) {
-      r.only(*bb, "plan.bb", {"center_points", "replicates"});
-      r.integer(bb, "center_points", "plan.bb.center_points", spec.bb.center_points, 1, 10);
-      r.integer(bb, "replicates", "plan.bb.replicates", spec.bb.replicates, 1, 5);
-    }
-    if (const json* so = r.object(*plan, "solve", "plan.solve")) {
-      r.only(*so, "plan.solve", {"preference", "starts"});
-      r.choice(so, "preference", "plan.solve.preference", spec.solve.preference, {"nearest_center", "desirability"});
-      r.integer(so, "starts", "plan.solve.starts", spec.solve.starts, 1, 1000);
-    }
-    if (const json* v = r.object(*plan, "verify", "plan.verify")) {
-      r.only(*v, "plan.verify", {"replicates", "max_attempts", "alpha"});
-      r.integer(v, "replicates", "plan.verify.replicates", spec.verify.replicates, 2, 50);
-      r.integer(v, "max_attempts", "plan.verify.max_attempts", spec.verify.max_attempts, 1, 5);
-      r.number(v, "alpha", "plan.verify.alpha", spec.verify.alpha, 1e-4, 0.5);
-    }
+void read_target(Reader& r, const json& body, CampaignSpec& spec) {
+  const json* t = r.object(body, "target", "target");
+  if (!t) return;
+  r.only(*t, "target", {"aor_mean_deg", "aor_sd_deg", "replicates"});
+  r.number(t, "aor_mean_deg", "target.aor_mean_deg", spec.target.mean_deg, 5.0, 85.0);
+  r.number(t, "aor_sd_deg", "target.aor_sd_deg", spec.target.sd_deg, 0.0, 30.0);
+  r.integer(t, "replicates", "target.replicates", spec.target.replicates, 1, 1000);
+}
+
+// plan.pb, plan.sa, plan.bb, plan.solve and plan.verify: the calibration's stages.
+void read_calibration_plan(Reader& r, const json& plan, CampaignSpec& spec) {
+  if (const json* pb = r.object(plan, "pb", "plan.pb")) {
+    r.only(*pb, "plan.pb", {"runs", "center_points", "replicates", "max_factors", "alpha"});
+    r.integer(pb, "runs", "plan.pb.runs", spec.pb.runs, 8, 24);
+    if (!std::set<int>{8, 12, 16, 20, 24}.count(spec.pb.runs)) r.error("plan.pb.runs", "must be one of 8, 12, 16, 20, 24");
+    r.integer(pb, "center_points", "plan.pb.center_points", spec.pb.center_points, 0, 10);
+    r.integer(pb, "replicates", "plan.pb.replicates", spec.pb.replicates, 1, 10);
+    r.integer(pb, "max_factors", "plan.pb.max_factors", spec.pb.max_factors, 2, 7);
+    r.number(pb, "alpha", "plan.pb.alpha", spec.pb.alpha, 1e-4, 0.5);
   }
-  if (const json* plan = r.object(body, "plan", "plan")) {
-    if (const json* v = r.object(*plan, "validate", "plan.validate")) {
-      r.only(*v, "plan.validate", {"enabled", "replicates", "aor_replicates", "alpha", "min_explained_fraction", "candidates",
-                                   "confirm_replicates"});
-      if (v->contains("enabled")) {
-        if (!(*v)["enabled"].is_boolean()) r.error("plan.validate.enabled", "must be true or false");
-        else spec.validate.enabled = (*v)["enabled"].get<bool>();
+  if (const json* sa = r.object(plan, "sa", "plan.sa")) {
+    r.only(*sa, "plan.sa", {"steps", "replicates", "step_coded", "rule"});
+    r.integer(sa, "steps", "plan.sa.steps", spec.sa.steps, 2, 20);
+    r.integer(sa, "replicates", "plan.sa.replicates", spec.sa.replicates, 1, 10);
+    r.number(sa, "step_coded", "plan.sa.step_coded", spec.sa.step_coded, 0.05, 2.0);
+    r.choice(sa, "rule", "plan.sa.rule", spec.sa.rule, kStepRules);
+  }
+  if (const json* bb = r.object(plan, "bb", "plan.bb")) {
+    r.only(*bb, "plan.bb", {"center_points", "replicates"});
+    r.integer(bb, "center_points", "plan.bb.center_points", spec.bb.center_points, 1, 10);
+    r.integer(bb, "replicates", "plan.bb.replicates", spec.bb.replicates, 1, 5);
+  }
+  if (const json* so = r.object(plan, "solve", "plan.solve")) {
+    r.only(*so, "plan.solve", {"preference", "starts"});
+    r.choice(so, "preference", "plan.solve.preference", spec.solve.preference, kPreferences);
+    r.integer(so, "starts", "plan.solve.starts", spec.solve.starts, 1, 1000);
+  }
+  if (const json* v = r.object(plan, "verify", "plan.verify")) {
+    r.only(*v, "plan.verify", {"replicates", "max_attempts", "alpha"});
+    r.integer(v, "replicates", "plan.verify.replicates", spec.verify.replicates, 2, 50);
+    r.integer(v, "max_attempts", "plan.verify.max_attempts", spec.verify.max_attempts, 1, 5);
+    r.number(v, "alpha", "plan.verify.alpha", spec.verify.alpha, 1e-4, 0.5);
+  }
+}
+
+// plan.validate.candidates: a non-empty list of distinct effect names from the catalogue.
+void read_candidates(Reader& r, const json& c, CampaignSpec& spec) {
+  const auto known = effect_candidate_names();
+  std::string list;
+  for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+  std::vector<std::string> names;
+  bool ok = c.is_array() && !c.empty();
+  if (ok)
+    for (const auto& n : c) {
+      if (!n.is_string() || std::find(known.begin(), known.end(), n.get<std::string>()) == known.end() ||
+          std::find(names.begin(), names.end(), n.get<std::string>()) != names.end()) {
+        ok = false;
+        break;
       }
-      r.integer(v, "replicates", "plan.validate.replicates", spec.validate.replicates, 1, 10);
-      r.integer(v, "aor_replicates", "plan.validate.aor_replicates", spec.validate.aor_replicates, 2, 20);
-      r.integer(v, "confirm_replicates", "plan.validate.confirm_replicates", spec.validate.confirm_replicates, 1, 10);
-      r.number(v, "alpha", "plan.validate.alpha", spec.validate.alpha, 1e-4, 0.5);
-      r.number(v, "min_explained_fraction", "plan.validate.min_explained_fraction", spec.validate.min_explained_fraction, 0.05, 1.0);
-      if (v->contains("candidates")) {
-        const json& c = (*v)["candidates"];
-        const auto known = effect_candidate_names();
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        std::vector<std::string> names;
-        bool ok = c.is_array() && !c.empty();
-        if (ok)
-          for (const auto& n : c) {
-            if (!n.is_string() || std::find(known.begin(), known.end(), n.get<std::string>()) == known.end() ||
-                std::find(names.begin(), names.end(), n.get<std::string>()) != names.end()) {
-              ok = false;
-              break;
-            }
-            names.push_back(n.get<std::string>());
-          }
-        if (!ok) r.error("plan.validate.candidates", "must be a non-empty list of distinct names from: " + list);
-        else spec.validate.candidates = names;
-      }
+      names.push_back(n.get<std::string>());
     }
+  if (!ok) r.error("plan.validate.candidates", "must be a non-empty list of distinct names from: " + list);
+  else spec.validate.candidates = names;
+}
+
+void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
+  const json* v = r.object(plan, "validate", "plan.validate");
+  if (!v) return;
+  r.only(*v, "plan.validate", {"enabled", "replicates", "aor_replicates", "alpha", "min_explained_fraction", "candidates",
+                               "confirm_replicates"});
+  if (v->contains("enabled")) {
+    if (!(*v)["enabled"].is_boolean()) r.error("plan.validate.enabled", "must be true or false");
+    else spec.validate.enabled = (*v)["enabled"].get<bool>();
   }
+  r.integer(v, "replicates", "plan.validate.replicates", spec.validate.replicates, 1, 10);
+  r.integer(v, "aor_replicates", "plan.validate.aor_replicates", spec.validate.aor_replicates, 2, 20);
+  r.integer(v, "confirm_replicates", "plan.validate.confirm_replicates", spec.validate.confirm_replicates, 1, 10);
+  r.number(v, "alpha", "plan.validate.alpha", spec.validate.alpha, 1e-4, 0.5);
+  r.number(v, "min_explained_fraction", "plan.validate.min_explained_fraction", spec.validate.min_explained_fraction, 0.05,
+           1.0);
+  if (v->contains("candidates")) read_candidates(r, (*v)["candidates"], spec);
+}
+
+void read_plan(Reader& r, const json& body, CampaignSpec& spec) {
+  const json* plan = r.object(body, "plan", "plan");
+  if (!plan) return;
+  r.only(*plan, "plan", {"pb", "sa", "bb", "solve", "verify", "validate"});
+  read_calibration_plan(r, *plan, spec);
+  read_validation_plan(r, *plan, spec);
+}
+
+// calibrated_parameters and measurements: what the validation stages start from.
+void read_validation_inputs(Reader& r, const json& body, CampaignSpec& spec) {
   if (const json* cal = r.object(body, "calibrated_parameters", "calibrated_parameters")) {
     read_parameter_values(r, *cal, "calibrated_parameters", spec.calibrated);
     if (cal->empty()) r.error("calibrated_parameters", "must name at least one parameter");
   }
-  if (body.contains("measurements")) {
-    if (!body["measurements"].is_object()) r.error("measurements", "must be an object (as POST .../measurements)");
-    else {
-      const auto m = parse_measurements(body["measurements"]);
-      if (const auto* errs = std::get_if<std::vector<FieldError>>(&m))
-        for (const auto& e : *errs) r.error("measurements." + e.field, e.problem);
-      else spec.measurements = body["measurements"];
-    }
+  if (!body.contains("measurements")) return;
+  if (!body["measurements"].is_object()) {
+    r.error("measurements", "must be an object (as POST .../measurements)");
+    return;
   }
-  if (const json* e = r.object(body, "execution", "execution")) {
-    r.only(*e, "execution", {"executor", "time_limit_s", "retries"});
-    r.choice(e, "executor", "execution.executor", spec.execution.executor, {"local", "slurm"});
-    r.number(e, "time_limit_s", "execution.time_limit_s", spec.execution.time_limit_s, 1.0, 86400.0);
-    r.integer(e, "retries", "execution.retries", spec.execution.retries, 0, 10);
-  }
+  const auto m = parse_measurements(body["measurements"]);
+  if (const auto* errs = std::get_if<std::vector<FieldError>>(&m))
+    for (const auto& e : *errs) r.error("measurements." + e.field, e.problem);
+  else spec.measurements = body["measurements"];
+}
+
+void read_execution(Reader& r, const json& body, CampaignSpec& spec) {
+  const json* e = r.object(body, "execution", "execution");
+  if (!e) return;
+  r.only(*e, "execution", {"executor", "time_limit_s", "retries"});
+  r.choice(e, "executor", "execution.executor", spec.execution.executor, {"local", "slurm"});
+  r.number(e, "time_limit_s", "execution.time_limit_s", spec.execution.time_limit_s, 1.0, 86400.0);
+  r.integer(e, "retries", "execution.retries", spec.execution.retries, 0, 10);
+}
+
+// What no single field shows: enough screening runs for the factors, no factor also fixed.
+void check_consistency(Reader& r, const CampaignSpec& spec) {
   if (static_cast<int>(spec.factors.size()) > spec.pb.runs - 1)
     r.error("factors", std::to_string(spec.factors.size()) + " factors need a screening design of more than " +
                            std::to_string(spec.pb.runs) + " runs (plan.pb.runs)");
   if (static_cast<int>(spec.factors.size()) < 2) r.error("factors", "at least 2 factors are needed");
   for (const auto& f : spec.factors)
     if (spec.fixed.count(f.parameter)) r.error("fixed." + f.parameter, "is also a factor; it cannot be fixed");
+}
+
+}  // namespace
+
+CampaignSpec::Path::Path() : rule(doe::StepRule::sign_only) {}
+CampaignSpec::Solve::Solve() : preference(doe::Preference::nearest_center) {}
+
+std::string spec_name(doe::StepRule rule) { return name_in(kStepRules, rule); }
+std::string spec_name(doe::Preference preference) { return name_in(kPreferences, preference); }
+
+std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const json& body) {
+  if (!body.is_object()) return std::vector<FieldError>{{"", "the body must be a JSON object"}};
+  std::vector<FieldError> errors;
+  Reader r(errors);
+  CampaignSpec spec;
+  r.only(body, "", {"name", "rig", "preset", "seed", "factors", "fixed", "target", "plan", "execution", "calibrated_parameters",
+                   "measurements"});
+  read_identity(r, body, spec);
+  read_factors(r, body, spec);
+  if (const json* fixed = r.object(body, "fixed", "fixed")) read_parameter_values(r, *fixed, "fixed", spec.fixed);
+  read_target(r, body, spec);
+  read_plan(r, body, spec);
+  read_validation_inputs(r, body, spec);
+  read_execution(r, body, spec);
+  check_consistency(r, spec);
   if (!errors.empty()) return errors;
   return spec;
 }
@@ -323,9 +404,9 @@ json to_json(const CampaignSpec& s) {
           {"plan",
            {{"pb", {{"runs", s.pb.runs}, {"center_points", s.pb.center_points}, {"replicates", s.pb.replicates},
                     {"max_factors", s.pb.max_factors}, {"alpha", s.pb.alpha}}},
-            {"sa", {{"steps", s.sa.steps}, {"replicates", s.sa.replicates}, {"step_coded", s.sa.step_coded}, {"rule", s.sa.rule}}},
+            {"sa", {{"steps", s.sa.steps}, {"replicates", s.sa.replicates}, {"step_coded", s.sa.step_coded}, {"rule", spec_name(s.sa.rule)}}},
             {"bb", {{"center_points", s.bb.center_points}, {"replicates", s.bb.replicates}}},
-            {"solve", {{"preference", s.solve.preference}, {"starts", s.solve.starts}}},
+            {"solve", {{"preference", spec_name(s.solve.preference)}, {"starts", s.solve.starts}}},
             {"verify", {{"replicates", s.verify.replicates}, {"max_attempts", s.verify.max_attempts}, {"alpha", s.verify.alpha}}}}},
           {"execution", {{"executor", s.execution.executor}, {"time_limit_s", s.execution.time_limit_s}, {"retries", s.execution.retries}}}};
   out["plan"]["validate"] = {{"enabled", s.validate.enabled}, {"replicates", s.validate.replicates},

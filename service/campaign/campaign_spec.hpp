@@ -9,6 +9,13 @@
 #include <variant>
 #include <vector>
 
+// Declared, not included: this header is included after httplib.h, whose <resolv.h> defines a
+// macro `_res` that breaks Eigen's headers.
+namespace soilcal::doe {
+enum class StepRule;    // doe/steepest_path.hpp
+enum class Preference;  // doe/solve_target.hpp
+}  // namespace soilcal::doe
+
 namespace soilcal::service {
 
 struct FactorSpec {
@@ -36,14 +43,16 @@ struct CampaignSpec {
   struct Path {
     int steps = 5, replicates = 3;
     double step_coded = 0.5;
-    std::string rule = "sign";  ///< sign (the paper's Table 3) or proportional
+    doe::StepRule rule;  ///< "sign" (sign_only, the paper's Table 3; the default) or "proportional"
+    Path();
   } sa;
   struct Surface {
     int center_points = 5, replicates = 1;
   } bb;
   struct Solve {
-    std::string preference = "nearest_center";  ///< or desirability
+    doe::Preference preference;  ///< "nearest_center" (the default) or "desirability"
     int starts = 40;
+    Solve();
   } solve;
   struct Verify {
     int replicates = 5, max_attempts = 2;
@@ -78,6 +87,10 @@ struct FieldError {
 /// Parses and validates; on failure returns every problem found, each naming its field
 /// ("plan.pb.runs") and the allowed values.
 std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const nlohmann::json& body);
+
+/// The spec's names of the doe enums ("sign", "proportional"; "nearest_center", "desirability").
+std::string spec_name(doe::StepRule rule);
+std::string spec_name(doe::Preference preference);
 
 /// The normalised spec with every default filled in (what is stored and shown).
 nlohmann::json to_json(const CampaignSpec& spec);

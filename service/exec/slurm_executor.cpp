@@ -1,111 +1,18 @@
 #include "service/exec/slurm_executor.hpp"
 
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
-extern char** environ;
-
 namespace soilcal::service {
 using nlohmann::json;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-// ---------------------------------------------------------------------------------------------
-// Child processes
-
-CommandOutput run_command(const std::vector<std::string>& argv, double timeout_s) {
-  CommandOutput out;
-  if (argv.empty()) {
-    out.status = 127;
-    out.err = "empty command";
-    return out;
-  }
-  int out_pipe[2], err_pipe[2];
-  if (pipe2(out_pipe, O_CLOEXEC) != 0) {
-    out.status = 127;
-    out.err = std::string("pipe: ") + std::strerror(errno);
-    return out;
-  }
-  if (pipe2(err_pipe, O_CLOEXEC) != 0) {
-    close(out_pipe[0]);
-    close(out_pipe[1]);
-    out.status = 127;
-    out.err = std::string("pipe: ") + std::strerror(errno);
-    return out;
-  }
-  // posix_spawn, not fork: this process has threads, and the child only dup2s and execs.
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(out_pipe[1]);
-  close(err_pipe[1]);
-  if (rc != 0) {
-    close(out_pipe[0]);
-    close(err_pipe[0]);
-    out.status = 127;
-    out.err = argv[0] + ": " + std::strerror(rc);
-    return out;
-  }
-  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
-  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
-  int open_fds = 2;
-  bool timed_out = false;
-  char buf[4096];
-  while (open_fds > 0) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-    if (left <= 0) {
-      timed_out = true;
-      break;
-    }
-    const int n = ::poll(fds, 2, static_cast<int>(std::min<long long>(left, 1000)));
-    if (n < 0 && errno != EINTR) break;
-    for (int i = 0; i < 2; ++i) {
-      if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      const ssize_t got = read(fds[i].fd, buf, sizeof buf);
-      if (got > 0) {
-        (i == 0 ? out.out : out.err).append(buf, static_cast<std::size_t>(got));
-      } else if (got == 0 || errno != EINTR) {
-        close(fds[i].fd);
-        fds[i].fd = -1;
-        --open_fds;
-      }
-    }
-  }
-  if (timed_out) kill(pid, SIGKILL);
-  for (auto& f : fds)
-    if (f.fd >= 0) close(f.fd);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (timed_out) {
-    out.status = 124;
-    out.err += argv[0] + ": timed out after " + std::to_string(timeout_s) + " s";
-  } else {
-    out.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  return out;
-}
 
 namespace {
 
@@ -149,6 +56,17 @@ void write_atomically(const fs::path& p, const std::string& text) {
     if (!out) throw std::runtime_error("cannot write '" + tmp.string() + "'");
   }
   fs::rename(tmp, p);
+}
+
+/// The .jobid file of a key whose spec on disk is the one to submit; null if none or unreadable.
+json read_jobid_file(const fs::path& path) {
+  const auto text = read_text(path);
+  if (!text) return nullptr;
+  try {
+    return json::parse(*text);
+  } catch (const json::exception&) {
+    return nullptr;
+  }
 }
 
 /// States after which a task runs no more (squeue -t all keeps them for MinJobAge seconds).
@@ -406,70 +324,64 @@ void SlurmExecutor::write_jobid(const Task& t) const {
   write_atomically(path_of(t.key, ".jobid"), j.dump() + "\n");
 }
 
+// flush_buffer's phases: collect the buffered jobs, ask for their settings, re-attach the ones a
+// previous service already submitted, group the rest by settings, and submit each group as one
+// array (its script, then sbatch).
+
 void SlurmExecutor::flush_buffer(bool all) {
-  struct Pending {
-    std::int64_t run_id;
-    std::string key, spec;
-    int resubmits;
-    double time_limit_s;
-    SlurmJobSettings settings;
-  };
-  std::vector<Pending> pending;
-  std::vector<PointJob> jobs;
-  {
-    std::lock_guard lock(mutex_);
-    const bool take_fresh = all || batch_ready();  // jobs tried before (sbatch refused) always go
-    for (auto& [id, t] : tasks_)
-      if (t.phase == Phase::buffered && !t.cancel_requested && (take_fresh || !t.fresh)) {
-        t.fresh = false;
-        pending.push_back({id, t.key, to_json(t.job).dump(2) + "\n", t.resubmits, t.job.time_limit_s, {}});
-        jobs.push_back(t.job);
-      }
-  }
+  std::vector<Pending> pending = collect_buffered(all);
   if (pending.empty()) return;
-  if (options_.settings_for) {  // the caller's hook, outside our lock
-    std::vector<Pending> usable;
-    for (std::size_t i = 0; i < pending.size(); ++i) {
-      try {
-        pending[i].settings = options_.settings_for(jobs[i]);
-        usable.push_back(std::move(pending[i]));
-      } catch (const std::exception& e) {
-        // Bad settings fail their job only, with the reason; the rest of the batch goes on.
-        std::lock_guard lock(mutex_);
-        if (const auto it = tasks_.find(pending[i].run_id); it != tasks_.end() && !it->second.done) {
-          PointResult r;
-          r.error = std::string("slurm settings: ") + e.what();
-          finish(it->second, std::move(r));
-        }
-      }
-    }
-    pending.swap(usable);
+  if (options_.settings_for) {
+    pending = apply_job_settings(std::move(pending));
     if (pending.empty()) return;
   }
+  const std::vector<Pending> to_submit = reattach(std::move(pending));
+  for (const auto& group : group_by_settings(to_submit)) submit_array(group);
+}
 
+std::vector<SlurmExecutor::Pending> SlurmExecutor::collect_buffered(bool all) {
+  std::vector<Pending> pending;
+  std::lock_guard lock(mutex_);
+  const bool take_fresh = all || batch_ready();  // jobs tried before (sbatch refused) always go
+  for (auto& [id, t] : tasks_)
+    if (t.phase == Phase::buffered && !t.cancel_requested && (take_fresh || !t.fresh)) {
+      t.fresh = false;
+      pending.push_back({id, t.key, to_json(t.job).dump(2) + "\n", t.resubmits, t.job.time_limit_s, {}, t.job});
+    }
+  return pending;
+}
+
+std::vector<SlurmExecutor::Pending> SlurmExecutor::apply_job_settings(std::vector<Pending> pending) {
+  // The caller's hook, outside our lock.
+  std::vector<Pending> usable;
+  for (auto& p : pending) {
+    try {
+      p.settings = options_.settings_for(p.job);
+      usable.push_back(std::move(p));
+    } catch (const std::exception& e) {
+      // Bad settings fail their job only, with the reason; the rest of the batch goes on.
+      std::lock_guard lock(mutex_);
+      if (const auto it = tasks_.find(p.run_id); it != tasks_.end() && !it->second.done) {
+        PointResult r;
+        r.error = std::string("slurm settings: ") + e.what();
+        finish(it->second, std::move(r));
+      }
+    }
+  }
+  return usable;
+}
+
+std::vector<SlurmExecutor::Pending> SlurmExecutor::reattach(std::vector<Pending> pending) {
   // Re-attach: the same spec already on disk with a result, or with a task still in squeue.
   std::vector<Pending> to_submit;
-  struct Attach {
-    std::int64_t run_id;
-    std::string array_id;
-    int index, resubmits;
-  };
   std::vector<Attach> attach;
   std::map<std::string, std::vector<std::pair<Pending, json>>> by_array;  // candidates to check in squeue
   for (auto& p : pending) {
-    const fs::path spec = path_of(p.key, ".json"), result = path_of(p.key, ".result.json"), jobid = path_of(p.key, ".jobid");
+    const fs::path spec = path_of(p.key, ".json"), result = path_of(p.key, ".result.json"),
+                   jobid = path_of(p.key, ".jobid");
     const auto on_disk = read_text(spec);
     const bool same_spec = on_disk && *on_disk == p.spec;
-    json id_file;
-    if (same_spec) {
-      if (const auto text = read_text(jobid)) {
-        try {
-          id_file = json::parse(*text);
-        } catch (const json::exception&) {
-          id_file = nullptr;
-        }
-      }
-    }
+    const json id_file = same_spec ? read_jobid_file(jobid) : json();
     const bool resubmission = p.resubmits > 0;  // our own retry of a lost task: never re-attach
     if (same_spec && !resubmission && fs::exists(result)) {
       attach.push_back({p.run_id, id_file.is_object() ? id_file.value("array_job_id", std::string()) : std::string(),
@@ -488,41 +400,51 @@ void SlurmExecutor::flush_buffer(bool all) {
     write_atomically(spec, p.spec);
     to_submit.push_back(p);
   }
-  if (!by_array.empty()) {
-    std::set<std::string> ids;
-    for (const auto& [a, v] : by_array) ids.insert(a);
-    bool ok = false;
-    const auto states = squeue_states(ids, ok);
-    for (auto& [array_id, cands] : by_array) {
-      for (auto& [p, id_file] : cands) {
-        const int index = id_file.value("task", -1);
-        const auto it = states.find(task_id(array_id, index));
-        if (ok && it != states.end() && !is_terminal(it->second)) {
-          attach.push_back({p.run_id, array_id, index, id_file.value("resubmits", 0)});
-        } else if (!ok) {
-          // Cannot tell now: leave it buffered for the next poll rather than submit it twice.
-        } else if (fs::exists(path_of(p.key, ".result.json"))) {
-          attach.push_back({p.run_id, array_id, index, id_file.value("resubmits", 0)});  // it just finished
-        } else {
-          to_submit.push_back(p);
-        }
+  if (!by_array.empty()) check_in_squeue(by_array, attach, to_submit);
+  if (!attach.empty()) attach_tasks(attach);
+  return to_submit;
+}
+
+void SlurmExecutor::check_in_squeue(std::map<std::string, std::vector<std::pair<Pending, json>>>& by_array,
+                                    std::vector<Attach>& attach, std::vector<Pending>& to_submit) {
+  std::set<std::string> ids;
+  for (const auto& [a, v] : by_array) ids.insert(a);
+  bool ok = false;
+  const auto states = squeue_states(ids, ok);
+  for (auto& [array_id, cands] : by_array) {
+    for (auto& [p, id_file] : cands) {
+      const int index = id_file.value("task", -1);
+      const auto it = states.find(task_id(array_id, index));
+      if (ok && it != states.end() && !is_terminal(it->second)) {
+        attach.push_back({p.run_id, array_id, index, id_file.value("resubmits", 0)});
+      } else if (!ok) {
+        // Cannot tell now: leave it buffered for the next poll rather than submit it twice.
+      } else if (fs::exists(path_of(p.key, ".result.json"))) {
+        attach.push_back({p.run_id, array_id, index, id_file.value("resubmits", 0)});  // it just finished
+      } else {
+        to_submit.push_back(p);
       }
     }
   }
-  if (!attach.empty()) {
-    std::lock_guard lock(mutex_);
-    for (const auto& a : attach) {
-      const auto it = tasks_.find(a.run_id);
-      if (it == tasks_.end() || it->second.phase != Phase::buffered) continue;
-      Task& t = it->second;
-      t.phase = Phase::submitted;
-      t.array_id = a.array_id;
-      t.index = a.index;
-      t.resubmits = a.resubmits;
-      t.state = "ATTACHED";
-      reattached_++;
-    }
+}
+
+void SlurmExecutor::attach_tasks(const std::vector<Attach>& attach) {
+  std::lock_guard lock(mutex_);
+  for (const auto& a : attach) {
+    const auto it = tasks_.find(a.run_id);
+    if (it == tasks_.end() || it->second.phase != Phase::buffered) continue;
+    Task& t = it->second;
+    t.phase = Phase::submitted;
+    t.array_id = a.array_id;
+    t.index = a.index;
+    t.resubmits = a.resubmits;
+    t.state = "ATTACHED";
+    reattached_++;
   }
+}
+
+std::vector<std::vector<const SlurmExecutor::Pending*>> SlurmExecutor::group_by_settings(
+    const std::vector<Pending>& to_submit) const {
   // Jobs with the same sbatch settings go in one array (of at most max_batch tasks).
   std::vector<std::vector<const Pending*>> groups;
   for (const auto& p : to_submit) {
@@ -532,86 +454,101 @@ void SlurmExecutor::flush_buffer(bool all) {
     if (g == groups.end()) groups.push_back({&p});
     else g->push_back(&p);
   }
-  for (const auto& group : groups) {
-    std::vector<std::int64_t> ids;
-    std::vector<std::string> keys;
-    double longest_s = 0;
-    for (const Pending* p : group) {
-      ids.push_back(p->run_id);
-      keys.push_back(p->key);
-      longest_s = std::max(longest_s, p->time_limit_s);
-    }
-    const SlurmJobSettings& job_settings = group.front()->settings;
-    // One array: task i runs keys[i].
-    static std::atomic<int> counter{0};
-    const auto stamp = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-    const fs::path script = fs::path(options_.work_dir) / "arrays" /
-                            ("array-" + std::to_string(stamp) + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".sh");
-    std::ostringstream s;
-    s << "#!/bin/bash\n"
-      << "# soilcal SlurmExecutor: " << keys.size() << " points; task i runs keys[i] (docs/SLURM.md)\n"
-      << "keys=(";
-    for (const auto& k : keys) s << ' ' << k;
-    s << " )\n"
-      << "key=${keys[$SLURM_ARRAY_TASK_ID]}\n"
-      << "dir=" << shell_quote(options_.work_dir) << "\n"
-      << "echo \"soilcal: task ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} runs $key on $(hostname)\" >&2\n"
-      << "exec " << shell_quote(options_.binary) << " run-point --spec \"$dir/$key.json\" --out \"$dir/$key.result.json\"\n";
-    write_atomically(script, s.str());
-    fs::permissions(script, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
+  return groups;
+}
 
-    std::vector<std::string> argv = {"sbatch", "--parsable"};
-    std::string array = "--array=0-" + std::to_string(keys.size() - 1);
-    if (options_.max_parallel > 0) array += "%" + std::to_string(options_.max_parallel);
-    argv.push_back(array);
-    argv.push_back("--job-name=" + options_.job_name);
-    argv.push_back("--output=" + (fs::path(options_.work_dir) / "logs" / "%A_%a.out").string());
-    argv.push_back("--chdir=" + options_.work_dir);
-    const auto pick = [](const std::string& job, const std::string& service) { return job.empty() ? service : job; };
-    const std::string partition = pick(job_settings.partition, options_.partition);
-    const std::string time_limit = pick(job_settings.time_limit, options_.time_limit);
-    const std::string mem = pick(job_settings.mem, options_.mem);
-    const int cpus = job_settings.cpus_per_task > 0 ? job_settings.cpus_per_task : options_.cpus_per_task;
-    if (!partition.empty()) argv.push_back("--partition=" + partition);
-    argv.push_back("--time=" + (time_limit.empty() ? minutes_for(longest_s) : time_limit));
-    argv.push_back("--cpus-per-task=" + std::to_string(cpus));
-    if (!mem.empty()) argv.push_back("--mem=" + mem);
-    for (const auto& a : options_.extra_sbatch_args) argv.push_back(a);
-    for (const auto& a : job_settings.extra_sbatch_args) argv.push_back(a);
-    argv.push_back(script.string());
-    const CommandOutput r = run_command(argv, options_.command_timeout_s);
-    sbatch_calls_++;
-    const std::string array_id = trim(r.out.substr(0, r.out.find(';')));
-    const bool ok = r.status == 0 && !array_id.empty() &&
-                    std::all_of(array_id.begin(), array_id.end(), [](char c) { return c >= '0' && c <= '9'; });
-    std::lock_guard lock(mutex_);
-    if (!ok) last_error_ = "sbatch failed (status " + std::to_string(r.status) + "): " + trim(r.err.empty() ? r.out : r.err);
-    for (std::size_t j = 0; j < ids.size(); ++j) {
-      const auto it = tasks_.find(ids[j]);
-      if (it == tasks_.end() || it->second.phase != Phase::buffered || it->second.key != keys[j]) continue;
-      Task& t = it->second;
-      if (!ok) {
-        // Kept buffered and tried at the next poll; a cluster that keeps refusing fails the job.
-        if (++t.submit_failures >= 3) {
-          PointResult res;
-          res.error = "sbatch failed: " + trim(r.err.empty() ? r.out : r.err);
-          finish(t, std::move(res));
-        }
-        continue;
+std::string SlurmExecutor::write_array_script(const std::vector<std::string>& keys) const {
+  // One array: task i runs keys[i].
+  static std::atomic<int> counter{0};
+  const auto stamp = std::chrono::duration_cast<std::chrono::milliseconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count();
+  const fs::path script = fs::path(options_.work_dir) / "arrays" /
+                          ("array-" + std::to_string(stamp) + "-" + std::to_string(getpid()) + "-" +
+                           std::to_string(counter++) + ".sh");
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# soilcal SlurmExecutor: " << keys.size() << " points; task i runs keys[i] (docs/SLURM.md)\n"
+    << "keys=(";
+  for (const auto& k : keys) s << ' ' << k;
+  s << " )\n"
+    << "key=${keys[$SLURM_ARRAY_TASK_ID]}\n"
+    << "dir=" << shell_quote(options_.work_dir) << "\n"
+    << "echo \"soilcal: task ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} runs $key on $(hostname)\" >&2\n"
+    << "exec " << shell_quote(options_.binary) << " run-point --spec \"$dir/$key.json\" --out \"$dir/$key.result.json\"\n";
+  write_atomically(script, s.str());
+  fs::permissions(script, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
+  return script.string();
+}
+
+std::vector<std::string> SlurmExecutor::sbatch_argv(const SlurmJobSettings& job_settings, std::size_t tasks,
+                                                    double longest_s, const std::string& script) const {
+  std::vector<std::string> argv = {"sbatch", "--parsable"};
+  std::string array = "--array=0-" + std::to_string(tasks - 1);
+  if (options_.max_parallel > 0) array += "%" + std::to_string(options_.max_parallel);
+  argv.push_back(array);
+  argv.push_back("--job-name=" + options_.job_name);
+  argv.push_back("--output=" + (fs::path(options_.work_dir) / "logs" / "%A_%a.out").string());
+  argv.push_back("--chdir=" + options_.work_dir);
+  const auto pick = [](const std::string& job, const std::string& service) { return job.empty() ? service : job; };
+  const std::string partition = pick(job_settings.partition, options_.partition);
+  const std::string time_limit = pick(job_settings.time_limit, options_.time_limit);
+  const std::string mem = pick(job_settings.mem, options_.mem);
+  const int cpus = job_settings.cpus_per_task > 0 ? job_settings.cpus_per_task : options_.cpus_per_task;
+  if (!partition.empty()) argv.push_back("--partition=" + partition);
+  argv.push_back("--time=" + (time_limit.empty() ? minutes_for(longest_s) : time_limit));
+  argv.push_back("--cpus-per-task=" + std::to_string(cpus));
+  if (!mem.empty()) argv.push_back("--mem=" + mem);
+  for (const auto& a : options_.extra_sbatch_args) argv.push_back(a);
+  for (const auto& a : job_settings.extra_sbatch_args) argv.push_back(a);
+  argv.push_back(script);
+  return argv;
+}
+
+void SlurmExecutor::submit_array(const std::vector<const Pending*>& group) {
+  std::vector<std::int64_t> ids;
+  std::vector<std::string> keys;
+  double longest_s = 0;
+  for (const Pending* p : group) {
+    ids.push_back(p->run_id);
+    keys.push_back(p->key);
+    longest_s = std::max(longest_s, p->time_limit_s);
+  }
+  const std::string script = write_array_script(keys);
+  const CommandOutput r =
+      run_command(sbatch_argv(group.front()->settings, keys.size(), longest_s, script), options_.command_timeout_s);
+  sbatch_calls_++;
+  const std::string array_id = trim(r.out.substr(0, r.out.find(';')));
+  const bool ok = r.status == 0 && !array_id.empty() &&
+                  std::all_of(array_id.begin(), array_id.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const std::string why = trim(r.err.empty() ? r.out : r.err);
+  std::lock_guard lock(mutex_);
+  if (!ok) last_error_ = "sbatch failed (status " + std::to_string(r.status) + "): " + why;
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    const auto it = tasks_.find(ids[j]);
+    if (it == tasks_.end() || it->second.phase != Phase::buffered || it->second.key != keys[j]) continue;
+    Task& t = it->second;
+    if (!ok) {
+      // Kept buffered and tried at the next poll; a cluster that keeps refusing fails the job.
+      if (++t.submit_failures >= 3) {
+        PointResult res;
+        res.error = "sbatch failed: " + why;
+        finish(t, std::move(res));
       }
-      t.phase = Phase::submitted;
-      t.array_id = array_id;
-      t.index = static_cast<int>(j);
-      t.state = "SUBMITTED";
-      t.submit_failures = 0;
-      t.missing_since.reset();
-      try {
-        write_jobid(t);
-      } catch (const std::exception&) {
-        // Without the file a restart submits the job again; it still runs now.
-      }
-      progress_[t.job.run_id] = {t.job.run_id, 0.0, "slurm " + task_id(array_id, t.index) + " submitted"};
+      continue;
     }
+    t.phase = Phase::submitted;
+    t.array_id = array_id;
+    t.index = static_cast<int>(j);
+    t.state = "SUBMITTED";
+    t.submit_failures = 0;
+    t.missing_since.reset();
+    try {
+      write_jobid(t);
+    } catch (const std::exception&) {
+      // Without the file a restart submits the job again; it still runs now.
+    }
+    progress_[t.job.run_id] = {t.job.run_id, 0.0, "slurm " + task_id(array_id, t.index) + " submitted"};
   }
 }
 

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "service/exec/executor.hpp"
+#include "service/exec/subprocess.hpp"  // run_command: the Slurm clients
 
 namespace soilcal::service {
 
@@ -68,14 +69,6 @@ struct SlurmOptions {
   /// Called from the polling thread without the executor's lock.
   std::function<SlurmJobSettings(const PointJob&)> settings_for;
 };
-
-/// Runs a Slurm client command: argv[0] found on PATH. Returns the exit status (127 when it
-/// cannot be started, 124 on timeout) with stdout and stderr.
-struct CommandOutput {
-  int status = 0;
-  std::string out, err;
-};
-CommandOutput run_command(const std::vector<std::string>& argv, double timeout_s = 60);
 
 class SlurmExecutor final : public Executor {
  public:
@@ -134,7 +127,34 @@ class SlurmExecutor final : public Executor {
   bool due() const;
   void poll_once(bool flush_all);
   bool batch_ready() const;
+  /// A buffered job on its way to sbatch.
+  struct Pending {
+    std::int64_t run_id;
+    std::string key, spec;  ///< spec: the job's JSON as written to DIR/<key>.json
+    int resubmits;
+    double time_limit_s;
+    SlurmJobSettings settings;
+    PointJob job;
+  };
+  /// A job a previous service already submitted: its task, to follow instead of submitting again.
+  struct Attach {
+    std::int64_t run_id;
+    std::string array_id;
+    int index, resubmits;
+  };
   void flush_buffer(bool all);
+  std::vector<Pending> collect_buffered(bool all);
+  std::vector<Pending> apply_job_settings(std::vector<Pending> pending);
+  /// Attaches the jobs already submitted; returns the ones to submit.
+  std::vector<Pending> reattach(std::vector<Pending> pending);
+  void check_in_squeue(std::map<std::string, std::vector<std::pair<Pending, nlohmann::json>>>& by_array,
+                       std::vector<Attach>& attach, std::vector<Pending>& to_submit);
+  void attach_tasks(const std::vector<Attach>& attach);
+  std::vector<std::vector<const Pending*>> group_by_settings(const std::vector<Pending>& to_submit) const;
+  std::string write_array_script(const std::vector<std::string>& keys) const;
+  std::vector<std::string> sbatch_argv(const SlurmJobSettings& settings, std::size_t tasks, double longest_s,
+                                       const std::string& script) const;
+  void submit_array(const std::vector<const Pending*>& group);
   void send_cancels();
   void follow();
   bool take_result_file(Task& t);

@@ -17,7 +17,7 @@ StagePlan plan_path(const CampaignSpec& spec, const std::vector<store::RunRecord
   opt.moving = screening_analysis.at("selected").get<std::vector<std::string>>();
   opt.steps = spec.sa.steps;
   opt.step_coded = spec.sa.step_coded;
-  opt.rule = spec.sa.rule == "sign" ? doe::StepRule::sign_only : doe::StepRule::proportional;
+  opt.rule = spec.sa.rule;
   if (opt.rule == doe::StepRule::sign_only) {
     // The paper's path: from the corner that moves the response away from the target, each
     // moving factor walks a fixed fraction of its range toward the other corner.

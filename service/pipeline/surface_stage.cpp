@@ -101,7 +101,7 @@ StageAnalysis analyze_surface(const CampaignSpec& spec, const std::vector<store:
     doe::SolveTargetOptions opt;
     opt.starts = spec.solve.starts;
     opt.seed = spec.seed;
-    opt.preference = spec.solve.preference == "desirability" ? doe::Preference::desirability : doe::Preference::nearest_center;
+    opt.preference = spec.solve.preference;
     const Eigen::VectorXd lo = -Eigen::VectorXd::Ones(static_cast<Eigen::Index>(symbols.size()));
     const doe::TargetSolveResult solved = doe::solve_for_target(fit, lo, -lo, spec.target.mean_deg, opt);
     out.analysis["target_reachable"] = solved.reachable;

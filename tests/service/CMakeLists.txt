@@ -1,6 +1,7 @@
 soilcal_test(service_tests
   doe_cli_test.cpp
   campaign_spec_test.cpp
+  subprocess_test.cpp
   campaign_store_test.cpp
   http_api_test.cpp
   validation_stage_test.cpp

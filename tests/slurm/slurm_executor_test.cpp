@@ -135,16 +135,7 @@ json comparable(json result) {
 // ---------------------------------------------------------------------------------------------
 // Without a cluster
 
-TEST(SlurmCommand, CapturesOutputAndExitStatus) {
-  const CommandOutput ok = run_command({"sh", "-c", "echo out; echo err >&2; exit 3"});
-  EXPECT_EQ(ok.status, 3);
-  EXPECT_EQ(ok.out, "out\n");
-  EXPECT_EQ(ok.err, "err\n");
-  EXPECT_EQ(run_command({"soilcal-no-such-command"}).status, 127);
-  const auto t0 = Clock::now();
-  EXPECT_EQ(run_command({"sleep", "5"}, 0.3).status, 124);
-  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 3.0);
-}
+// run_command (service/exec/subprocess.hpp) is tested in tests/service/subprocess_test.cpp.
 
 TEST(SlurmOptionsTest, RejectsIncompleteOptions) {
   const std::string dir = fresh_dir("options");
