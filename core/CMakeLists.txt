@@ -6,6 +6,11 @@ add_library(soilcal_core
   time_step.cpp
   neighbors/cell_grid.cpp
   world.cpp
+  world_build.cpp
+  world_integrate.cpp
+  world_neighbours.cpp
+  world_forces.cpp
+  world_bonds.cpp
   vtk_writer.cpp
   scenes/settle_scene.cpp
   scenes/aor_bench.cpp

@@ -47,7 +47,7 @@ double shear_modulus_Pa(const Material& m) {
 }
 
 double effective_youngs_modulus_Pa(const Material& a, const Material& b) {
-  // paper Eq. 6
+  // Liu et al. 2023, Eq. 6
   const double inv = (1.0 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus_Pa +
                      (1.0 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus_Pa;
   return 1.0 / inv;
@@ -61,7 +61,7 @@ double effective_shear_modulus_Pa(const Material& a, const Material& b) {
 }
 
 double effective_radius_m(double radius1_m, double radius2_m) {
-  // paper Eq. 7 (1/inf = 0 handles walls)
+  // Liu et al. 2023, Eq. 7 (1/inf = 0 handles walls)
   return 1.0 / (1.0 / radius1_m + 1.0 / radius2_m);
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-/// Materials, material-pair interaction properties and the mixing rules of paper Eqs. 6-7.
+/// Materials, material-pair interaction properties and the mixing rules of Liu et al. 2023, Eqs. 6-7.
 
 #include <string>
 
@@ -18,7 +18,7 @@ struct PairProperties {
   double restitution = 0.5;          ///< coefficient of restitution e, in (0, 1]
   double sliding_friction = 0.5;     ///< static friction mu_s, >= 0
   double rolling_friction = 0.0;     ///< rolling friction mu_r, >= 0
-  double surface_energy_J_m2 = 0.0;  ///< JKR surface energy gamma of paper Eq. 1, >= 0
+  double surface_energy_J_m2 = 0.0;  ///< JKR surface energy gamma of Liu et al. 2023, Eq. 1, >= 0
   double rolling_damping_ratio = 0.0;///< EPSD viscous rolling damping ratio eta_r, in [0, 1] (0 as LIGGGHTS epsd2)
 };
 
@@ -30,7 +30,7 @@ void validate(const PairProperties& p, const std::string& pair_name);
 /// Shear modulus of an isotropic material, G = E / (2 (1 + nu)).
 double shear_modulus_Pa(const Material& m);
 
-/// Effective Young's modulus E* (paper Eq. 6, each material with its own nu):
+/// Effective Young's modulus E* (Liu et al. 2023, Eq. 6, each material with its own nu):
 /// 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2.
 double effective_youngs_modulus_Pa(const Material& a, const Material& b);
 
@@ -38,7 +38,7 @@ double effective_youngs_modulus_Pa(const Material& a, const Material& b);
 /// 1/G* = 2 (2 - nu1)(1 + nu1)/E1 + 2 (2 - nu2)(1 + nu2)/E2.
 double effective_shear_modulus_Pa(const Material& a, const Material& b);
 
-/// Effective radius R* (paper Eq. 7): 1/R* = 1/R1 + 1/R2. A wall is R2 = infinity.
+/// Effective radius R* (Liu et al. 2023, Eq. 7): 1/R* = 1/R1 + 1/R2. A wall is R2 = infinity.
 double effective_radius_m(double radius1_m, double radius2_m);
 
 /// Effective mass m* = m1 m2 / (m1 + m2). A wall or a fixed particle is m2 = infinity.

@@ -7,7 +7,7 @@ namespace soilcal::core {
 
 double rayleigh_time_step_s(double radius_m, double density_kg_m3, double shear_modulus_Pa,
                             double poisson_ratio) {
-  // paper Eq. 14
+  // Liu et al. 2023, Eq. 14
   return std::numbers::pi * radius_m * std::sqrt(density_kg_m3 / shear_modulus_Pa) /
          (0.1631 * poisson_ratio + 0.8766);
 }

@@ -3,7 +3,7 @@
 
 namespace soilcal::core {
 
-/// Rayleigh time step (paper Eq. 14): the period of a Rayleigh surface wave crossing a particle,
+/// Rayleigh time step (Liu et al. 2023, Eq. 14): the period of a Rayleigh surface wave crossing a particle,
 /// T_r = pi R sqrt(rho/G) / (0.1631 nu + 0.8766).
 /// @param radius_m particle radius, @param density_kg_m3, @param shear_modulus_Pa, @param poisson_ratio
 double rayleigh_time_step_s(double radius_m, double density_kg_m3, double shear_modulus_Pa,

@@ -36,7 +36,7 @@ using ClumpId = std::uint32_t;
 struct WorldSettings {
   Vec3 gravity_m_s2{0.0, 0.0, -9.81};
   ContactModels models;                     ///< normal / JKR variant / rolling model, all pairs
-  double time_step_fraction = 0.2;          ///< of the Rayleigh step (paper Eq. 14), in (0, 1]
+  double time_step_fraction = 0.2;          ///< of the Rayleigh step (Liu et al. 2023, Eq. 14), in (0, 1]
   std::optional<double> time_step_s;        ///< explicit step; refused above the Rayleigh step
   std::optional<double> skin_m;             ///< Verlet skin; default 0.2 x smallest radius
   double max_speed_m_s = 100.0;             ///< divergence bound on any particle speed
@@ -57,10 +57,10 @@ struct SphereSpec {
 /// Force control of a plane or rectangle wall (a servo plate): each step the wall moves along its
 /// normal (towards the particles) at  v = clamp(gain (target - measured), -max, max),  measured
 /// being the normal force the particles exert on it; while it touches nothing it approaches at
-/// max speed.
+/// max speed. The one servo of the engine (the direct shear rig's plate uses it).
 struct ServoControl {
   double target_force_N = 0.0;      ///< >= 0 (target stress times the plate area)
-  double gain_m_per_N_s = 0.0;      ///< > 0; stable for gain * contact stiffness * dt well below 1
+  double gain_m_s_per_N = 0.0;      ///< > 0, (m/s) per N; stable for gain * contact stiffness * dt well below 1
   double max_speed_m_s = 0.0;       ///< > 0
 };
 
@@ -113,11 +113,11 @@ struct BondInfo {
   Vec3 force_N{};                 ///< bond force on a (b receives the negative)
   Vec3 moment_Nm{};               ///< twisting + bending moment on a (b receives the negative)
   double normal_force_N = 0.0;    ///< > 0 tension, < 0 compression
-  double normal_stress_Pa = 0.0;  ///< sigma of paper Eq. 12
-  double shear_stress_Pa = 0.0;   ///< tau of paper Eq. 13
+  double normal_stress_Pa = 0.0;  ///< sigma of Liu et al. 2023, Eq. 12
+  double shear_stress_Pa = 0.0;   ///< tau of Liu et al. 2023, Eq. 13
 };
 
-/// Bonds broken since formation, by the criterion that failed (paper Eqs. 12-13).
+/// Bonds broken since formation, by the criterion that failed (Liu et al. 2023, Eqs. 12-13).
 struct BondBreakage {
   std::size_t normal = 0;  ///< sigma (tension + bending) exceeded sigma_max
   std::size_t shear = 0;   ///< tau (shear + twist) exceeded tau_max
@@ -273,12 +273,23 @@ class World {
   double integrate_clumps(const std::vector<Load>& loads, double kick);
   Vec3 clump_omega(const Clump& c, const Vec3& angular_momentum) const;
   void validate_servo(const Wall& w) const;
+  void validate_settings() const;
+  void make_pair_laws(const std::vector<char>& used_mat, double r_max);
+  void choose_time_step(const std::vector<char>& used_mat, const std::vector<double>& r_min_of);
   void rebuild_neighbors();
+  void build_pair_list(const SavedHistory& saved);
+  void find_wall_candidates(const std::vector<SavedHistory>& saved_wall, double r_max);
   void partition_rows();
   PairConstants pair_constants(std::size_t i, std::size_t j, bool jkr) const;
   template <NormalModel N, RollingModel R, bool Threaded> std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
   void compute_forces();
   void bond_forces();
+  std::vector<std::uint64_t> bond_candidates(const BondSelection& sel, const std::vector<char>& selected,
+                                             const std::vector<std::uint64_t>& existing) const;
+  void check_bond_time_step(const BondLaw& law, const BondProperties& bond,
+                            const std::vector<std::uint64_t>& fresh) const;
+  void merge_bonds(const BondLaw& law, const std::vector<std::uint64_t>& existing,
+                   const std::vector<std::uint64_t>& fresh);
   template <NormalModel N, RollingModel R> void pair_forces();
   template <NormalModel N, RollingModel R> void wall_forces();
   Vec3 rolling_torque(std::size_t slot) const;

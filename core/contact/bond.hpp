@@ -1,12 +1,12 @@
 #pragma once
 /// Hertz-Mindlin with Bonding: the parallel bond of Potyondy & Cundall (2004) as EDEM has it
-/// (paper Sec. 3.5, Eqs. 11-13). A bond is a cylinder of radius R_b glued between two spheres
+/// (Liu et al. 2023, Sec. 3.5, Eqs. 11-13). A bond is a cylinder of radius R_b glued between two spheres
 /// at a chosen time; from then on its force and moment grow incrementally with the relative
-/// motion (paper Eq. 11, with EDEM's / Potyondy's constants - the paper misprints two of them):
+/// motion (Liu et al. 2023, Eq. 11, with EDEM's / Potyondy's constants - the paper misprints two of them):
 ///   dF_n = -v_n S_n A_b dt,  dF_t = -v_t S_t A_b dt,
 ///   dM_n = -w_n S_t J dt,    dM_t = -w_t S_n (J/2) dt,
 ///   A_b = pi R_b^2,  J = pi R_b^4 / 2 (polar),  I = J / 2 (bending).
-/// It breaks (paper Eqs. 12-13) when
+/// It breaks (Liu et al. 2023, Eqs. 12-13) when
 ///   sigma = max(F_n,tension, 0) / A_b + |M_t| R_b / I  > sigma_max   (cause: normal), or
 ///   tau   = |F_t| / A_b + |M_n| R_b / J                > tau_max     (cause: shear).
 /// Compression does not count towards sigma (as Potyondy & Cundall's tensile strength: a bond
@@ -20,7 +20,7 @@
 
 namespace soilcal::core {
 
-/// The five bond parameters of EDEM's "Hertz-Mindlin with Bonding" (paper Table 6).
+/// The five bond parameters of EDEM's "Hertz-Mindlin with Bonding" (Liu et al. 2023, Table 6).
 struct BondProperties {
   double normal_stiffness_N_m3 = 0.0;      ///< S_n, normal stiffness per unit area, > 0
   double shear_stiffness_N_m3 = 0.0;       ///< S_t, shear stiffness per unit area, > 0
@@ -110,8 +110,8 @@ struct BondResult {
 }
 
 struct BondStresses {
-  double normal_Pa = 0.0;  ///< sigma of paper Eq. 12
-  double shear_Pa = 0.0;   ///< tau of paper Eq. 13
+  double normal_Pa = 0.0;  ///< sigma of Liu et al. 2023, Eq. 12
+  double shear_Pa = 0.0;   ///< tau of Liu et al. 2023, Eq. 13
 };
 
 /// Paper Eqs. 12-13 (2 |M_t| R_b / J = |M_t| R_b / I); compression does not count towards sigma.
@@ -121,13 +121,13 @@ inline BondStresses bond_stresses(const BondLaw& law, const BondState& s) {
           norm(s.shear_N) / law.area_m2 + std::abs(s.twist_Nm) * rb / law.polar_moment_m4};
 }
 
-/// One step of a bond (paper Eqs. 11-13). Updates `s`; on breakage the result is zero.
+/// One step of a bond (Liu et al. 2023, Eqs. 11-13). Updates `s`; on breakage the result is zero.
 [[gnu::always_inline]] inline BondResult update_bond(const BondLaw& law, const BondInput& in, BondState& s) {
   BondResult r;
   const Vec3& n = in.normal;
   const double dt = in.dt_s;
   const double turn = in.spin_rad_s * dt;
-  // paper Eq. 11, in i's view: the increments oppose the relative motion
+  // Liu et al. 2023, Eq. 11, in i's view: the increments oppose the relative motion
   const double v_n = dot(in.velocity_m_s, n);
   const Vec3 v_t = in.velocity_m_s - v_n * n;
   const double w_n = dot(in.omega_rel_rad_s, n);

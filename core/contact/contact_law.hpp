@@ -50,7 +50,7 @@ inline PairLaw make_pair_law(const Material& a, const Material& b, const PairPro
   law.hertz.effective_youngs_modulus_Pa = e_star;
   law.effective_shear_modulus_Pa = effective_shear_modulus_Pa(a, b);
   const double beta = damping_beta(p.restitution);
-  // paper Eqs. 4-5 with S_n = 2 E* a and S_t = 8 G* a
+  // Liu et al. 2023, Eqs. 4-5 with S_n = 2 E* a and S_t = 8 G* a
   law.normal_damping_factor = damping_factor(beta, 2.0 * e_star);
   law.tangential_damping_factor = damping_factor(beta, 8.0 * law.effective_shear_modulus_Pa);
   law.sliding_friction = p.sliding_friction;
@@ -110,12 +110,12 @@ template <NormalModel Normal, RollingModel Rolling>
   out.normal_force_N = nr.force_N;
   const Vec3& n = in.normal;
   const double vn = dot(in.velocity_m_s, n);  // > 0: approaching
-  // paper Eq. 4: normal damping with S_n = 2 E* a
+  // Liu et al. 2023, Eq. 4: normal damping with S_n = 2 E* a
   const double root_am = std::sqrt(nr.contact_radius_m * in.effective_mass_kg);
   const double c_n = law.normal_damping_factor * root_am;
   const Vec3 f_normal = (-(nr.force_N + c_n * vn)) * n;
 
-  // paper Eqs. 3 and 5: Mindlin spring k_t = S_t = 8 G* a and its damping
+  // Liu et al. 2023, Eqs. 3 and 5: Mindlin spring k_t = S_t = 8 G* a and its damping
   const Vec3 v_t = in.velocity_m_s - vn * n;
   const double k_t = 8.0 * law.effective_shear_modulus_Pa * nr.contact_radius_m;
   const double c_t = law.tangential_damping_factor * root_am;

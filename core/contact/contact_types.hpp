@@ -9,7 +9,7 @@ namespace soilcal::core {
 /// Geometry of one contact between body i and body j (j may be a wall).
 struct ContactGeometry {
   double overlap_m = 0.0;           ///< delta = r_i + r_j - distance; < 0 is a gap (JKR)
-  double effective_radius_m = 0.0;  ///< R* (paper Eq. 7)
+  double effective_radius_m = 0.0;  ///< R* (Liu et al. 2023, Eq. 7)
 };
 
 /// Normal force of one contact. Positive force pushes the bodies apart.

@@ -9,7 +9,7 @@ namespace soilcal::core {
 
 /// Per-pair constants of the Hertz normal force.
 struct HertzNormalParams {
-  double effective_youngs_modulus_Pa = 0.0;  ///< E* (paper Eq. 6)
+  double effective_youngs_modulus_Pa = 0.0;  ///< E* (Liu et al. 2023, Eq. 6)
 };
 
 /// F_n = 4/3 E* sqrt(R*) delta^(3/2) for delta > 0, else no contact.

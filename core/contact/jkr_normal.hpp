@@ -1,6 +1,6 @@
 #pragma once
 /// JKR normal force with surface energy gamma (Johnson, Kendall & Roberts 1971), written as in
-/// paper Eqs. 1-2 (EDEM's "Hertz-Mindlin with JKR"):
+/// Liu et al. 2023, Eqs. 1-2 (EDEM's "Hertz-Mindlin with JKR"):
 ///   F     = 4 E* a^3 / (3 R*) - 4 sqrt(pi gamma E* a^3)        (Eq. 1)
 ///   delta = a^2 / R* - sqrt(4 pi gamma a / E*)                 (Eq. 2)
 /// Eq. 1's gamma is half the textbook work of adhesion w, so the pull-off force is 3 pi gamma R*.
@@ -78,12 +78,12 @@ inline JkrNormalParams make_jkr_params(double effective_youngs_modulus_Pa,
   return s;
 }
 
-/// 4 E* / (3 R*): the repulsive term of paper Eq. 1 is this times a^3.
+/// 4 E* / (3 R*): the repulsive term of Liu et al. 2023, Eq. 1 is this times a^3.
 inline double jkr_repulsion_factor(const JkrNormalParams& p, double effective_radius_m) {
   return 4.0 * p.effective_youngs_modulus_Pa / (3.0 * effective_radius_m);
 }
 
-/// JKR normal force (paper Eqs. 1-2). `previous` carries the warm start and the hysteretic state;
+/// JKR normal force (Liu et al. 2023, Eqs. 1-2). `previous` carries the warm start and the hysteretic state;
 /// `four_e_3r` is jkr_repulsion_factor(p, R*) (a pair loop computes it once per rebuild).
 [[gnu::always_inline]] inline NormalResult jkr_normal(const JkrNormalParams& p, const ContactGeometry& g,
                                const ContactHistory& previous, double four_e_3r) {
@@ -100,7 +100,7 @@ inline double jkr_repulsion_factor(const JkrNormalParams& p, double effective_ra
   const double s = jkr_sqrt_contact_radius(p.c * rs, delta * rs, previous.sqrt_contact_radius);
   const double s3 = s * s * s;
   const double a = s * s;
-  // paper Eq. 1 with a^3 = s^6 and sqrt(a^3) = s^3
+  // Liu et al. 2023, Eq. 1 with a^3 = s^6 and sqrt(a^3) = s^3
   r.in_contact = true;
   r.repulsive_N = four_e_3r * s3 * s3;
   r.force_N = r.repulsive_N - p.adhesion * s3;

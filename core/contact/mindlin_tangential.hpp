@@ -1,11 +1,14 @@
 #pragma once
-/// Mindlin tangential spring with Coulomb limit (paper Eq. 3, as EDEM and LIGGGHTS do it).
+/// Mindlin tangential spring with Coulomb limit (Liu et al. 2023, Eq. 3, as EDEM and LIGGGHTS do it).
 /// The spring is the accumulated tangential displacement xi (history), rotated each step into
 /// the current tangent plane (keeping its length) and advanced by v_t dt;
 ///   F_t = -k_t xi - c_t v_t,   k_t = S_t = 8 G* a.
 /// If the elastic part exceeds mu_s |F_n,repulsive| the spring is shortened to the limit and
 /// the force is the limit (no damping while sliding, as LIGGGHTS).
 
+#include <cmath>
+
+#include "core/contact/tangent_plane.hpp"
 #include "core/vec3.hpp"
 
 namespace soilcal::core {
@@ -23,14 +26,7 @@ struct TangentialResult {
                                            double k_t, double c_t, double friction_limit_N,
                                            double dt_s) {
   TangentialResult r;
-  // rotate the old spring into the current tangent plane, keeping its length
-  Vec3 xi = shear_m;
-  const double old2 = norm_squared(xi);
-  if (old2 > 0.0) {
-    xi -= dot(xi, n) * n;
-    const double new2 = norm_squared(xi);
-    if (new2 > 0.0) xi *= std::sqrt(old2 / new2);
-  }
+  Vec3 xi = rotate_into_tangent_plane(shear_m, n);  // tangent_plane.hpp
   xi += v_t * dt_s;
   const Vec3 elastic = -k_t * xi;
   const double e2 = norm_squared(elastic);

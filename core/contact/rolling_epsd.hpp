@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "core/contact/tangent_plane.hpp"
 #include "core/vec3.hpp"
 
 namespace soilcal::core {
@@ -26,13 +27,7 @@ struct RollingResult {
   // Ai et al. 2011 Eq. 10
   const double k_r = 2.25 * secant_stiffness_N_m * rolling_friction * rolling_friction *
                      rolling_radius_m * rolling_radius_m;
-  Vec3 m = spring_Nm;
-  const double old2 = norm_squared(m);
-  if (old2 > 0.0) {
-    m -= dot(m, n) * n;
-    const double new2 = norm_squared(m);
-    if (new2 > 0.0) m *= std::sqrt(old2 / new2);
-  }
+  Vec3 m = rotate_into_tangent_plane(spring_Nm, n);  // tangent_plane.hpp
   m -= (k_r * dt_s) * w_r;
   const double limit = rolling_friction * rolling_radius_m * repulsive_N;
   const double m2 = norm_squared(m);

@@ -91,53 +91,30 @@ void AorSpec::validate() const {
   measure.validate();
 }
 
-AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64_t seed, const RunControl& control) {
-  spec.validate();
-  params.validate();
-  const auto t0 = std::chrono::steady_clock::now();
-  AorResult res;
-  res.preset = spec.preset;
-  res.seed = seed;
+namespace {
 
-  // ---- scene ----
-  const double rc = 0.5 * spec.cylinder_diameter_m;
-  // largest bounding radius (r_max for spheres) and smallest sphere (sets step and skin)
-  const double r_max = largest_bounding_radius_m(spec.sizes, spec.shapes);
-  const double r_min = smallest_sphere_radius_m(spec.sizes, spec.shapes);
+RainPacking pack_tube(const AorSpec& spec, const SoilParameters& params, std::uint64_t seed) {
   RainSpec rain;
-  rain.region = CylinderRegion{0.0, 0.0, rc, 0.0};
+  rain.region = CylinderRegion{0.0, 0.0, 0.5 * spec.cylinder_diameter_m, 0.0};
   rain.sizes = spec.sizes;
   rain.shapes = spec.shapes;
   rain.fill_height_m = spec.fill_height_m;
   rain.density_kg_m3 = params.density_kg_m3;
   rain.solid_fraction_estimate = spec.solid_fraction_estimate;
-  rain.wall_clearance_m = 0.05 * r_max;
+  rain.wall_clearance_m = 0.05 * largest_bounding_radius_m(spec.sizes, spec.shapes);
   // the open tube can be filled from above its rim: the top layers of the rain may start above it
   // (clumps rain as bounding spheres, fewer per layer and layers further apart: the column
   // grows about as the squared bounding factor, 2.5x for cones)
   const double bounding = spec.shapes.max_bounding_factor();
   rain.max_height_m = 2.0 * spec.cylinder_height_m * std::max(1.0, bounding * bounding);
-  const RainPacking pack = rain_pack(rain, seed);
+  return rain_pack(rain, seed);
+}
 
-  RigContactSetup contacts = rig_contacts(params, spec.surface_energy_scale, spec.rolling);
-  contacts.soil_soil.rolling_damping_ratio = contacts.soil_steel.rolling_damping_ratio = spec.rolling_damping_ratio;
-  WorldSettings ws;
-  ws.models = contacts.models;
-  // the smallest sphere, also inside a clump: the engine refuses a step above its Rayleigh
-  // step, and the JKR limit of a clump's smallest sphere is no looser (its contact sees the
-  // clump's reduced mass at that lever arm, of the order of that sphere's own mass)
-  ws.time_step_s = rig_time_step_s(soil_material(params), contacts.soil_soil, r_min, spec.time_step_fraction);
-  ws.threads = spec.threads;
-  if (spec.skin_fraction) ws.skin_m = *spec.skin_fraction * r_min;
-  ws.max_speed_m_s = spec.max_speed_m_s;
-  World world(ws);
-  const MaterialId soil = world.add_material(soil_material(params));
-  const MaterialId steel = world.add_material(steel_65mn());
-  world.set_pair_properties(soil, soil, contacts.soil_soil);
-  world.set_pair_properties(soil, steel, contacts.soil_steel);
+// The steel plate and the tube: a ring of two-sided rectangles whose inner faces are tangent to
+// the circle of radius rc (so outflow under the rim, and particles outside it, meet a real wall).
+std::vector<WallId> add_plate_and_tube(World& world, const AorSpec& spec, MaterialId steel) {
   world.add_wall("plate", PlaneWall{{0, 0, 0}, {0, 0, 1}}, steel);
-  // the tube: a ring of two-sided rectangles whose inner faces are tangent to the circle of
-  // radius rc (so outflow under the rim, and particles outside it, meet a real wall)
+  const double rc = 0.5 * spec.cylinder_diameter_m;
   std::vector<WallId> tube;
   const int nf = spec.cylinder_facets;
   const double half_width = rc * std::tan(std::numbers::pi / nf);
@@ -149,24 +126,32 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
                                   RectangleWall{rc * radial + Vec3{0, 0, half_h}, -radial, {0, 0, 1}, half_h, half_width},
                                   steel));
   }
-  // bodies: spheres, and clumps of the unit templates scaled by their equivalent radius
+  return tube;
+}
+
+struct AorBodies {
+  std::vector<ParticleId> ids;  // every sphere, clump members included (tops, measurement)
+  BodySet bodies;
+  double body_radius_sum_m = 0.0;
+};
+
+// Spheres, and clumps of the unit templates scaled by their equivalent radius.
+AorBodies add_bodies(World& world, const AorSpec& spec, const RainPacking& pack, MaterialId soil) {
   std::array<std::optional<TemplateId>, 3> templates;
   for (SoilShape sh : all_soil_shapes)
     if (sh != SoilShape::sphere && spec.shapes.fraction(sh) > 0.0)
       templates[static_cast<std::size_t>(sh)] = world.add_clump_template(soil_shape_info(sh).unit);
-  std::vector<ParticleId> ids;  // every sphere, clump members included (tops, measurement)
-  BodySet bodies;
-  ids.reserve(pack.positions_m.size());
-  double body_radius_sum = 0.0;
+  AorBodies out;
+  out.ids.reserve(pack.positions_m.size());
   for (std::size_t i = 0; i < pack.positions_m.size(); ++i) {
-    body_radius_sum += pack.radii_m[i];
+    out.body_radius_sum_m += pack.radii_m[i];
     if (pack.shapes[i] == SoilShape::sphere) {
       SphereSpec sp;
       sp.position_m = pack.positions_m[i];
       sp.radius_m = pack.radii_m[i];
       sp.material = soil;
-      ids.push_back(world.add_sphere(sp));
-      bodies.spheres.push_back(ids.back());
+      out.ids.push_back(world.add_sphere(sp));
+      out.bodies.spheres.push_back(out.ids.back());
       continue;
     }
     ClumpSpec cs;
@@ -176,103 +161,168 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
     cs.material = soil;
     cs.scale = pack.radii_m[i];
     const ClumpId c = world.add_clump(cs);
-    bodies.clumps.push_back(c);
-    for (ParticleId m : world.clump_spheres(c)) ids.push_back(m);
+    out.bodies.clumps.push_back(c);
+    for (ParticleId m : world.clump_spheres(c)) out.ids.push_back(m);
   }
+  return out;
+}
+
+// One run after the scene is built: each phase returns why it stopped the run (nullopt: go on).
+struct AorRun {
+  const AorSpec& spec;
+  const RunControl& control;
+  World& world;
+  const AorBodies& b;
+  AorResult& res;
+
+  using Stop = std::optional<std::string>;
+
+  Stop engine_error() const {
+    return world.error() ? world.error()->message : std::string("the simulation stopped");
+  }
+  Stop stopped(const SettleOutcome& o) {
+    if (o.cancelled) {
+      res.cancelled = true;
+      return "cancelled";
+    }
+    if (o.failed) return engine_error();
+    return std::nullopt;
+  }
+
+  // the rain falls and settles (never before the top layer could have landed)
+  Stop fill(const RainPacking& pack) {
+    SettleCriterion fill = spec.fill_settle;
+    fill.min_time_s = std::max(fill.min_time_s, std::sqrt(2.0 * pack.column_top_m / 9.81));
+    fill.max_time_s = std::max(fill.max_time_s, fill.min_time_s);
+    const SettleOutcome o = settle(world, b.bodies, fill, control, "filling", 0.0, 0.3);
+    if (Stop why = stopped(o)) return why;
+    res.fill_settled = o.settled;
+    res.fill_time_s = o.time_s;
+    control.phase_done("filling", world);
+    res.fill_height_m = highest_top_m(world, b.ids);
+    return std::nullopt;
+  }
+
+  // the tube rises until its rim clears the heap's top by the clearance
+  Stop lift(const std::vector<WallId>& tube) {
+    const double r_max = largest_bounding_radius_m(spec.sizes, spec.shapes);
+    const double clearance = spec.lift_clearance_m > 0.0 ? spec.lift_clearance_m : 2.0 * r_max;
+    for (WallId w : tube) world.set_wall_velocity(w, {0, 0, spec.lift_speed_m_s});
+    const double dt = world.time_step_s();
+    const auto max_lift_steps = static_cast<std::uint64_t>(std::llround(spec.max_lift_time_s / dt));
+    const auto check = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.005 / dt)));
+    const double expected_lift = (res.fill_height_m + clearance) / spec.lift_speed_m_s;
+    control.report("lifting", 0.3);
+    double lifted = 0.0;
+    for (std::uint64_t k = 1; k <= max_lift_steps; ++k) {
+      if (control.cancelled()) {
+        res.cancelled = true;
+        return "cancelled";
+      }
+      if (!world.step()) return engine_error();
+      control.stepped("lifting", world);
+      lifted = static_cast<double>(k) * dt * spec.lift_speed_m_s;
+      if (k % check == 0) {
+        control.report("lifting", 0.3 + 0.4 * std::min(1.0, static_cast<double>(k) * dt / expected_lift));
+        if (lifted > highest_top_m(world, b.ids) + clearance) break;
+      }
+    }
+    for (WallId w : tube) world.set_wall_velocity(w, {});
+    res.lift_time_s = lifted / spec.lift_speed_m_s;
+    control.phase_done("lifting", world);
+    return std::nullopt;
+  }
+
+  Stop settle_heap() {
+    const SettleOutcome o = settle(world, b.bodies, spec.final_settle, control, "settling", 0.7, 0.95);
+    if (Stop why = stopped(o)) return why;
+    res.final_settled = o.settled;
+    res.settle_time_s = o.time_s;
+    control.phase_done("settling", world);
+    res.final_ke_per_particle_J = o.ke_per_particle_J;
+    res.final_rotational_ke_per_particle_J = rotational_energy_per_particle_J(world, b.bodies);
+    return std::nullopt;
+  }
+
+  Stop measure() {
+    control.report("measuring", 0.95);
+    res.positions_m.reserve(b.ids.size());
+    res.radii_m.reserve(b.ids.size());
+    for (ParticleId id : b.ids) {
+      res.positions_m.push_back(world.position_m(id));
+      res.radii_m.push_back(world.radius_m(id));
+    }
+    // clump spheres are measured as spheres; the bins stay one body radius wide (for spheres
+    // this is measure_heap's own default, left to it so sphere runs stay bit for bit)
+    HeapMeasureSpec measure = spec.measure;
+    if (measure.bin_width_m == 0.0 && !b.bodies.clumps.empty())
+      measure.bin_width_m = b.body_radius_sum_m / static_cast<double>(b.bodies.size());
+    res.measurement = measure_heap(res.positions_m, res.radii_m, measure);
+    const HeapMeasurement& m = res.measurement;
+    if (m.valid_sectors == 0)
+      return "no sector of the heap has a flank to fit (heap height " + format_number(m.heap_height_m) + " m)";
+    res.aor_deg = m.aor_deg;
+    res.aor_sd_deg = m.aor_sd_deg;
+    res.sectors_deg = m.sectors_deg;
+    res.silhouette_deg = m.silhouette_deg;
+    for (const FlankFit& f : m.silhouette_fits) res.silhouette_flanks_deg.push_back(f.angle_deg);
+    res.estimates = heap_estimates(m);
+    res.heap_height_m = m.heap_height_m;
+    res.base_radius_m = m.base_radius_m;
+    return std::nullopt;
+  }
+};
+
+}  // namespace
+
+AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64_t seed, const RunControl& control) {
+  spec.validate();
+  params.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  AorResult res;
+  res.preset = spec.preset;
+  res.seed = seed;
+
+  // ---- scene ----
+  const RainPacking pack = pack_tube(spec, params, seed);
+  RigContactSetup contacts = rig_contacts(params, spec.surface_energy_scale, spec.rolling);
+  contacts.soil_soil.rolling_damping_ratio = contacts.soil_steel.rolling_damping_ratio = spec.rolling_damping_ratio;
+  WorldSettings ws;
+  ws.models = contacts.models;
+  // the smallest sphere, also inside a clump, sets step and skin: the engine refuses a step
+  // above its Rayleigh step, and the JKR limit of a clump's smallest sphere is no looser (its
+  // contact sees the clump's reduced mass at that lever arm, of the order of that sphere's own mass)
+  const double r_min = smallest_sphere_radius_m(spec.sizes, spec.shapes);
+  ws.time_step_s = rig_time_step_s(soil_material(params), contacts.soil_soil, r_min, spec.time_step_fraction);
+  ws.threads = spec.threads;
+  if (spec.skin_fraction) ws.skin_m = *spec.skin_fraction * r_min;
+  ws.max_speed_m_s = spec.max_speed_m_s;
+  World world(ws);
+  const MaterialId soil = world.add_material(soil_material(params));
+  const MaterialId steel = world.add_material(steel_65mn());
+  world.set_pair_properties(soil, soil, contacts.soil_soil);
+  world.set_pair_properties(soil, steel, contacts.soil_steel);
+  const std::vector<WallId> tube = add_plate_and_tube(world, spec, steel);
+  const AorBodies bodies = add_bodies(world, spec, pack, soil);
   world.initialize();
-  res.particles = bodies.size();
-  res.sphere_count = ids.size();
-  res.clump_count = bodies.clumps.size();
+  res.particles = bodies.bodies.size();
+  res.sphere_count = bodies.ids.size();
+  res.clump_count = bodies.bodies.clumps.size();
   res.mass_kg = pack.mass_kg;
   res.time_step_s = world.time_step_s();
   res.rayleigh_time_step_s = world.rayleigh_time_step_s();
 
-  auto finish = [&](const std::string& why) -> AorResult& {
-    res.ok = false;
-    res.error = why;
-    res.sim_time_s = world.time_s();
-    res.steps = world.steps();
-    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return res;
-  };
-  auto stopped = [&](const SettleOutcome& o) -> std::optional<std::string> {
-    if (o.cancelled) { res.cancelled = true; return std::string("cancelled"); }
-    if (o.failed) return world.error() ? world.error()->message : std::string("the simulation stopped");
-    return std::nullopt;
-  };
-
-  // ---- filling: the rain falls and settles (never before the top layer could have landed) ----
-  SettleCriterion fill = spec.fill_settle;
-  fill.min_time_s = std::max(fill.min_time_s, std::sqrt(2.0 * pack.column_top_m / 9.81));
-  fill.max_time_s = std::max(fill.max_time_s, fill.min_time_s);
-  const SettleOutcome o1 = settle(world, bodies, fill, control, "filling", 0.0, 0.3);
-  if (auto why = stopped(o1)) return finish(*why);
-  res.fill_settled = o1.settled;
-  res.fill_time_s = o1.time_s;
-  control.phase_done("filling", world);
-  res.fill_height_m = highest_top_m(world, ids);
-
-  // ---- lifting ----
-  const double clearance = spec.lift_clearance_m > 0.0 ? spec.lift_clearance_m : 2.0 * r_max;
-  for (WallId w : tube) world.set_wall_velocity(w, {0, 0, spec.lift_speed_m_s});
-  const double dt = world.time_step_s();
-  const auto max_lift_steps = static_cast<std::uint64_t>(std::llround(spec.max_lift_time_s / dt));
-  const auto check = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.005 / dt)));
-  const double expected_lift = (res.fill_height_m + clearance) / spec.lift_speed_m_s;
-  control.report("lifting", 0.3);
-  double lifted = 0.0;
-  for (std::uint64_t k = 1; k <= max_lift_steps; ++k) {
-    if (control.cancelled()) { res.cancelled = true; return finish("cancelled"); }
-    if (!world.step()) return finish(world.error() ? world.error()->message : "the simulation stopped");
-    control.stepped("lifting", world);
-    lifted = static_cast<double>(k) * dt * spec.lift_speed_m_s;
-    if (k % check == 0) {
-      control.report("lifting", 0.3 + 0.4 * std::min(1.0, static_cast<double>(k) * dt / expected_lift));
-      if (lifted > highest_top_m(world, ids) + clearance) break;
-    }
-  }
-  for (WallId w : tube) world.set_wall_velocity(w, {});
-  res.lift_time_s = lifted / spec.lift_speed_m_s;
-  control.phase_done("lifting", world);
-
-  // ---- settling ----
-  const SettleOutcome o2 = settle(world, bodies, spec.final_settle, control, "settling", 0.7, 0.95);
-  if (auto why = stopped(o2)) return finish(*why);
-  res.final_settled = o2.settled;
-  res.settle_time_s = o2.time_s;
-  control.phase_done("settling", world);
-  res.final_ke_per_particle_J = o2.ke_per_particle_J;
-  res.final_rotational_ke_per_particle_J = rotational_energy_per_particle_J(world, bodies);
-
-  // ---- measuring ----
-  control.report("measuring", 0.95);
-  res.positions_m.reserve(ids.size());
-  res.radii_m.reserve(ids.size());
-  for (ParticleId id : ids) {
-    res.positions_m.push_back(world.position_m(id));
-    res.radii_m.push_back(world.radius_m(id));
-  }
-  // clump spheres are measured as spheres; the bins stay one body radius wide (for spheres
-  // this is measure_heap's own default, left to it so sphere runs stay bit for bit)
-  HeapMeasureSpec measure = spec.measure;
-  if (measure.bin_width_m == 0.0 && !bodies.clumps.empty())
-    measure.bin_width_m = body_radius_sum / static_cast<double>(bodies.size());
-  res.measurement = measure_heap(res.positions_m, res.radii_m, measure);
-  const HeapMeasurement& m = res.measurement;
+  AorRun run{spec, control, world, bodies, res};
+  std::optional<std::string> stop = run.fill(pack);
+  if (!stop) stop = run.lift(tube);
+  if (!stop) stop = run.settle_heap();
+  if (!stop) stop = run.measure();
+  res.ok = !stop;
+  if (stop) res.error = *stop;
   res.sim_time_s = world.time_s();
   res.steps = world.steps();
-  if (m.valid_sectors == 0) return finish("no sector of the heap has a flank to fit (heap height " + format_number(m.heap_height_m) + " m)");
-  res.ok = true;
-  res.aor_deg = m.aor_deg;
-  res.aor_sd_deg = m.aor_sd_deg;
-  res.sectors_deg = m.sectors_deg;
-  res.silhouette_deg = m.silhouette_deg;
-  for (const FlankFit& f : m.silhouette_fits) res.silhouette_flanks_deg.push_back(f.angle_deg);
-  res.estimates = heap_estimates(m);
-  res.heap_height_m = m.heap_height_m;
-  res.base_radius_m = m.base_radius_m;
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  control.report("measuring", 1.0);
+  if (res.ok) control.report("measuring", 1.0);
   return res;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-/// The static angle-of-repose rig (paper Sec. 2.5): a 65Mn steel base plate and an open steel
+/// The static angle-of-repose rig (Liu et al. 2023, Sec. 2.5): a 65Mn steel base plate and an open steel
 /// cylinder, filled by rain insertion and settled, lifted at constant speed until clear of the
 /// heap, settled again, and measured (heap_measure.hpp).
 ///
@@ -36,9 +36,9 @@ struct RigContactSetup {
 };
 RigContactSetup rig_contacts(const SoilParameters& p, double surface_energy_scale, RollingChoice rolling);
 
-/// The rigs' time step: the smaller of `fraction` x the Rayleigh step (paper Eq. 14) of the
+/// The rigs' time step: the smaller of `fraction` x the Rayleigh step (Liu et al. 2023, Eq. 14) of the
 /// smallest particle and a JKR stiffness limit, 0.2 sqrt(m* / k0). Adhesion gives a contact
-/// radius at zero load a0 = (9 pi gamma R*^2 / E*)^(1/3) (paper Eq. 1 with F = 0), so a normal
+/// radius at zero load a0 = (9 pi gamma R*^2 / E*)^(1/3) (Liu et al. 2023, Eq. 1 with F = 0), so a normal
 /// stiffness k0 = 2 E* a0 that, for soft or very adhesive soil (a0/R > 0.1 at G = 3e6 Pa and the
 /// PB high gamma), is far above the Hertz stiffness the Rayleigh step assumes; above about
 /// 0.3 sqrt(m*/k0) such packings were seen to gain energy and never settle.
@@ -69,7 +69,7 @@ struct AorSpec {
   /// Multiplies both surface energies (the coarse preset's Bond-number scaling, (R/R_paper)^2).
   double surface_energy_scale = 1.0;
   double solid_fraction_estimate = 0.58;  ///< for the particle count from fill_height_m
-  double time_step_fraction = 0.2;     ///< of the Rayleigh step (paper Eq. 14), (0, 1]
+  double time_step_fraction = 0.2;     ///< of the Rayleigh step (Liu et al. 2023, Eq. 14), (0, 1]
   RollingChoice rolling = RollingChoice::epsd;
   double rolling_damping_ratio = 0.3;  ///< EPSD viscous rolling damping eta_r, [0, 1]
   int threads = 1;                     ///< engine threads

@@ -1,8 +1,8 @@
 #pragma once
-/// The soil's bonds (paper Sec. 3.5, "Hertz-Mindlin with Bonding" on top of JKR): one function
+/// The soil's bonds (Liu et al. 2023, Sec. 3.5, "Hertz-Mindlin with Bonding" on top of JKR): one function
 /// the rigs call to glue the soil particles together, with the coarse-preset scaling.
 ///
-/// Parameters: `SoilParameters::bonds_enabled` (0 or 1) and the bond fields (paper Table 6
+/// Parameters: `SoilParameters::bonds_enabled` (0 or 1) and the bond fields (Liu et al. 2023, Table 6
 /// names), given in paper-preset units (R = 1.5 mm, R_b = 5 mm).
 ///
 /// Scaling for coarse presets (`length_scale` = R_preset / 1.5 mm, bond_length_scale()):

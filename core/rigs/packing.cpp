@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace soilcal::core {
 namespace {
@@ -117,7 +118,9 @@ double largest_bounding_radius_m(const SizeDistribution& sizes, const ShapeMix& 
   return sizes.max_radius_m() * shapes.max_bounding_factor();
 }
 
-RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
+namespace {
+
+void validate_rain(const RainSpec& s) {
   s.sizes.validate();
   s.shapes.validate("rain.shapes");
   if (!(s.layer_area_fraction > 0.0 && s.layer_area_fraction <= 0.54))
@@ -128,133 +131,191 @@ RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
   if (!(s.layer_gap_fraction >= 0.0 && s.layer_gap_fraction <= 10.0))
     fail("rain.layer_gap_fraction", s.layer_gap_fraction, "[0, 10]");
   if (!(s.density_kg_m3 > 0.0)) fail("rain.density_kg_m3", s.density_kg_m3, "(0, inf)");
+}
 
-  // the rain works with bounding spheres: b_max is r_max for spheres
-  const double r_max = largest_bounding_radius_m(s.sizes, s.shapes);
-  // cross-section: centre, half extents and area
-  double cx = 0, cy = 0, hx = 0, hy = 0, z0 = 0, area = 0;
+// The region's cross-section: centre, half extents, bottom and area.
+struct CrossSection {
+  double cx = 0, cy = 0, hx = 0, hy = 0, z0 = 0, area_m2 = 0;
   bool disk = false;
+};
+
+CrossSection cross_section(const RainSpec& s, double r_max) {
+  CrossSection x;
   if (const auto* c = std::get_if<CylinderRegion>(&s.region)) {
     if (!(c->radius_m > 2.0 * r_max + s.wall_clearance_m))
-      fail("rain.region.radius_m", c->radius_m, "(2 r_max + clearance, inf) = (" + format_number(2 * r_max + s.wall_clearance_m) + ", inf)");
-    disk = true;
-    cx = c->center_x_m; cy = c->center_y_m; hx = hy = c->radius_m; z0 = c->z_bottom_m;
-    area = std::numbers::pi * c->radius_m * c->radius_m;
-  } else {
-    const auto& b = std::get<BoxRegion>(s.region);
-    hx = 0.5 * (b.hi_m.x - b.lo_m.x);
-    hy = 0.5 * (b.hi_m.y - b.lo_m.y);
-    if (!(hx > r_max + s.wall_clearance_m)) fail("rain.region.hi_m.x - lo_m.x", 2 * hx, "(2 r_max + 2 clearance, inf)");
-    if (!(hy > r_max + s.wall_clearance_m)) fail("rain.region.hi_m.y - lo_m.y", 2 * hy, "(2 r_max + 2 clearance, inf)");
-    cx = 0.5 * (b.lo_m.x + b.hi_m.x); cy = 0.5 * (b.lo_m.y + b.hi_m.y); z0 = b.lo_m.z;
-    area = 4.0 * hx * hy;
+      fail("rain.region.radius_m", c->radius_m,
+           "(2 r_max + clearance, inf) = (" + format_number(2 * r_max + s.wall_clearance_m) + ", inf)");
+    x.disk = true;
+    x.cx = c->center_x_m;
+    x.cy = c->center_y_m;
+    x.hx = x.hy = c->radius_m;
+    x.z0 = c->z_bottom_m;
+    x.area_m2 = std::numbers::pi * c->radius_m * c->radius_m;
+    return x;
   }
+  const auto& b = std::get<BoxRegion>(s.region);
+  x.hx = 0.5 * (b.hi_m.x - b.lo_m.x);
+  x.hy = 0.5 * (b.hi_m.y - b.lo_m.y);
+  if (!(x.hx > r_max + s.wall_clearance_m)) fail("rain.region.hi_m.x - lo_m.x", 2 * x.hx, "(2 r_max + 2 clearance, inf)");
+  if (!(x.hy > r_max + s.wall_clearance_m)) fail("rain.region.hi_m.y - lo_m.y", 2 * x.hy, "(2 r_max + 2 clearance, inf)");
+  x.cx = 0.5 * (b.lo_m.x + b.hi_m.x);
+  x.cy = 0.5 * (b.lo_m.y + b.hi_m.y);
+  x.z0 = b.lo_m.z;
+  x.area_m2 = 4.0 * x.hx * x.hy;
+  return x;
+}
 
-  // target
-  const double mean_r3 = s.sizes.mean_cubed_radius_m3();
-  const double particle_volume = 4.0 / 3.0 * std::numbers::pi * mean_r3;
-  std::size_t target_count = 0;
-  double target_mass = 0.0;
+// What to rain: a body count, or (count 0) a mass.
+struct RainTarget {
+  std::size_t count = 0;
+  double mass_kg = 0.0;
+};
+
+RainTarget rain_target(const RainSpec& s, double area_m2) {
+  RainTarget t;
   if (s.particle_count) {
-    target_count = *s.particle_count;
-    if (target_count == 0 || target_count > 50'000'000)
-      fail("rain.particle_count", static_cast<double>(target_count), "[1, 5e7]");
+    t.count = *s.particle_count;
+    if (t.count == 0 || t.count > 50'000'000) fail("rain.particle_count", static_cast<double>(t.count), "[1, 5e7]");
   } else if (s.mass_kg) {
     if (!(*s.mass_kg > 0.0)) fail("rain.mass_kg", *s.mass_kg, "(0, inf)");
-    target_mass = *s.mass_kg;
+    t.mass_kg = *s.mass_kg;
   } else {
     if (!(s.fill_height_m > 0.0)) fail("rain.fill_height_m", s.fill_height_m, "(0, inf)");
-    const double n = area * s.fill_height_m * s.solid_fraction_estimate / particle_volume;
-    target_count = static_cast<std::size_t>(std::llround(std::max(1.0, n)));
+    const double particle_volume = 4.0 / 3.0 * std::numbers::pi * s.sizes.mean_cubed_radius_m3();
+    const double n = area_m2 * s.fill_height_m * s.solid_fraction_estimate / particle_volume;
+    t.count = static_cast<std::size_t>(std::llround(std::max(1.0, n)));
+  }
+  return t;
+}
+
+// The rain, layer by layer: bodies drawn from the distribution and the shape quota, placed at
+// random in the layer's cross-section where their bounding circle keeps `gap` from every other
+// circle of the layer (found on a grid of cells one bounding diameter b_max wide).
+class Rainfall {
+ public:
+  Rainfall(const RainSpec& s, const CrossSection& x, double r_max, std::uint64_t seed)
+      : s_(s), x_(x), cum_(cumulative_number_fractions(s.sizes)), rng_(seed), cell_(2.0 * r_max), gap_(1e-3 * r_max) {
+    nx_ = std::max(1, static_cast<int>(std::ceil(2.0 * x.hx / cell_)));
+    ny_ = std::max(1, static_cast<int>(std::ceil(2.0 * x.hy / cell_)));
+    grid_.resize(static_cast<std::size_t>(nx_) * ny_);
+    draw_body();
   }
 
-  std::mt19937_64 rng(seed);
-  const std::vector<double> cum = cumulative_number_fractions(s.sizes);
-  RainPacking out;
-  const double pitch = 2.0 * r_max * (1.0 + s.layer_gap_fraction);
-  const double cell = 2.0 * r_max;
-  const int nx = std::max(1, static_cast<int>(std::ceil(2.0 * hx / cell)));
-  const int ny = std::max(1, static_cast<int>(std::ceil(2.0 * hy / cell)));
-  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx) * ny);
-  auto cell_of = [&](double x, double y) {
-    const int ix = std::clamp(static_cast<int>((x - (cx - hx)) / cell), 0, nx - 1);
-    const int iy = std::clamp(static_cast<int>((y - (cy - hy)) / cell), 0, ny - 1);
-    return std::pair<int, int>{ix, iy};
-  };
-  const double mean_r2 = [&] {
-    double m = 0.0, prev = 0.0;
-    for (std::size_t i = 0; i < cum.size(); ++i) { m += (cum[i] - prev) * s.sizes.radii_m[i] * s.sizes.radii_m[i]; prev = cum[i]; }
-    return m;
-  }();
-  const double mean_b2 = mean_r2 * mean_squared_bounding_factor(s.shapes);  // bounding circles
-  const auto per_layer = static_cast<std::size_t>(std::max(1.0, s.layer_area_fraction * area / (std::numbers::pi * mean_b2)));
-  constexpr int tries_per_particle = 300;
-  const double gap = 1e-3 * r_max;  // keeps neighbours strictly apart
-
-  auto done = [&] {
-    return target_count ? out.positions_m.size() >= target_count : out.mass_kg >= target_mass;
-  };
-  std::array<double, 3> placed{};  // count or mass per shape, for the quota rule
-  double radius = 0.0, bound = 0.0;
-  SoilShape shape = SoilShape::sphere;
-  Quaternion orientation{};
-  auto draw_body = [&] {
-    radius = draw_radius(s.sizes, cum, rng);
-    shape = choose_shape(s.shapes, placed, s.shapes.by_mass ? radius * radius * radius : 1.0);
-    bound = shape == SoilShape::sphere ? radius : radius * soil_shape_info(shape).bounding_radius_m;
-    orientation = shape == SoilShape::sphere ? Quaternion{} : random_rotation(rng);
-  };
-  draw_body();
-  for (std::size_t layer = 0; !done(); ++layer) {
-    const double z = z0 + s.wall_clearance_m + r_max + gap + static_cast<double>(layer) * pitch;
-    if (z + r_max > s.max_height_m)
-      throw std::invalid_argument("rain: the column would reach z = " + format_number(z + r_max) + " m, above rain.max_height_m = " +
-                                  format_number(s.max_height_m) + " (raise layer_area_fraction or the height, or lower the target)");
-    for (auto& g : grid) g.clear();
-    const std::size_t first = out.positions_m.size();
-    std::size_t in_layer = 0;
-    while (in_layer < per_layer && !done()) {
-      bool ok = false;
-      for (int t = 0; t < tries_per_particle && !ok; ++t) {
-        const double lim_x = hx - bound - s.wall_clearance_m, lim_y = hy - bound - s.wall_clearance_m;
-        const double x = cx + (2.0 * uniform01(rng) - 1.0) * lim_x;
-        const double y = cy + (2.0 * uniform01(rng) - 1.0) * lim_y;
-        if (disk) {
-          const double lim = hx - bound - s.wall_clearance_m;
-          if ((x - cx) * (x - cx) + (y - cy) * (y - cy) > lim * lim) continue;
-        }
-        const auto [ix, iy] = cell_of(x, y);
-        bool free = true;
-        for (int jy = std::max(0, iy - 1); jy <= std::min(ny - 1, iy + 1) && free; ++jy)
-          for (int jx = std::max(0, ix - 1); jx <= std::min(nx - 1, ix + 1) && free; ++jx)
-            for (std::uint32_t k : grid[static_cast<std::size_t>(jy) * nx + jx]) {
-              const Vec3& q = out.positions_m[k];
-              const double rr = bound + out.bounding_radii_m[k] + gap;
-              if ((q.x - x) * (q.x - x) + (q.y - y) * (q.y - y) < rr * rr) { free = false; break; }
-            }
-        if (!free) continue;
-        grid[static_cast<std::size_t>(iy) * nx + ix].push_back(static_cast<std::uint32_t>(out.positions_m.size()));
-        out.positions_m.push_back({x, y, z});
-        out.radii_m.push_back(radius);
-        out.shapes.push_back(shape);
-        out.orientations.push_back(orientation);
-        out.bounding_radii_m.push_back(bound);
-        out.mass_kg += s.density_kg_m3 * body_volume_m3(shape, radius);
-        placed[static_cast<std::size_t>(shape)] += s.shapes.by_mass ? radius * radius * radius : 1.0;
-        ok = true;
+  [[nodiscard]] double gap_m() const { return gap_; }
+  RainPacking& packing() { return out_; }
+  void start_layer() {
+    for (auto& g : grid_) g.clear();
+  }
+  // Places the drawn body at height z (up to tries_per_particle tries) and draws the next one;
+  // false if it found no room (the body is kept for the next layer).
+  bool place_at(double z) {
+    constexpr int tries_per_particle = 300;
+    for (int t = 0; t < tries_per_particle; ++t) {
+      const double lim_x = x_.hx - bound_ - s_.wall_clearance_m, lim_y = x_.hy - bound_ - s_.wall_clearance_m;
+      const double x = x_.cx + (2.0 * uniform01(rng_) - 1.0) * lim_x;
+      const double y = x_.cy + (2.0 * uniform01(rng_) - 1.0) * lim_y;
+      if (x_.disk) {
+        const double lim = x_.hx - bound_ - s_.wall_clearance_m;
+        if ((x - x_.cx) * (x - x_.cx) + (y - x_.cy) * (y - x_.cy) > lim * lim) continue;
       }
-      if (!ok) break;  // layer full for this body: keep it for the next layer
-      ++in_layer;
+      const auto [ix, iy] = cell_of(x, y);
+      if (!free(ix, iy, x, y)) continue;
+      grid_[static_cast<std::size_t>(iy) * nx_ + ix].push_back(static_cast<std::uint32_t>(out_.positions_m.size()));
+      out_.positions_m.push_back({x, y, z});
+      out_.radii_m.push_back(radius_);
+      out_.shapes.push_back(shape_);
+      out_.orientations.push_back(orientation_);
+      out_.bounding_radii_m.push_back(bound_);
+      out_.mass_kg += s_.density_kg_m3 * body_volume_m3(shape_, radius_);
+      placed_[static_cast<std::size_t>(shape_)] += s_.shapes.by_mass ? radius_ * radius_ * radius_ : 1.0;
       draw_body();
+      return true;
     }
-    if (out.positions_m.size() == first)
-      throw std::invalid_argument("rain: no particle of radius " + format_number(radius) + " m (" +
-                                  std::string(soil_shape_name(shape)) + ", bounding radius " + format_number(bound) +
-                                  " m) fits the region's cross-section");
+    return false;
+  }
+  [[noreturn]] void fail_no_fit() const {
+    throw std::invalid_argument("rain: no particle of radius " + format_number(radius_) + " m (" +
+                                std::string(soil_shape_name(shape_)) + ", bounding radius " + format_number(bound_) +
+                                " m) fits the region's cross-section");
+  }
+
+ private:
+  void draw_body() {
+    radius_ = draw_radius(s_.sizes, cum_, rng_);
+    shape_ = choose_shape(s_.shapes, placed_, s_.shapes.by_mass ? radius_ * radius_ * radius_ : 1.0);
+    bound_ = shape_ == SoilShape::sphere ? radius_ : radius_ * soil_shape_info(shape_).bounding_radius_m;
+    orientation_ = shape_ == SoilShape::sphere ? Quaternion{} : random_rotation(rng_);
+  }
+  [[nodiscard]] std::pair<int, int> cell_of(double x, double y) const {
+    const int ix = std::clamp(static_cast<int>((x - (x_.cx - x_.hx)) / cell_), 0, nx_ - 1);
+    const int iy = std::clamp(static_cast<int>((y - (x_.cy - x_.hy)) / cell_), 0, ny_ - 1);
+    return {ix, iy};
+  }
+  [[nodiscard]] bool free(int ix, int iy, double x, double y) const {
+    for (int jy = std::max(0, iy - 1); jy <= std::min(ny_ - 1, iy + 1); ++jy)
+      for (int jx = std::max(0, ix - 1); jx <= std::min(nx_ - 1, ix + 1); ++jx)
+        for (std::uint32_t k : grid_[static_cast<std::size_t>(jy) * nx_ + jx]) {
+          const Vec3& q = out_.positions_m[k];
+          const double rr = bound_ + out_.bounding_radii_m[k] + gap_;
+          if ((q.x - x) * (q.x - x) + (q.y - y) * (q.y - y) < rr * rr) return false;
+        }
+    return true;
+  }
+
+  const RainSpec& s_;
+  const CrossSection x_;
+  const std::vector<double> cum_;
+  std::mt19937_64 rng_;
+  const double cell_, gap_;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<std::uint32_t>> grid_;
+  RainPacking out_;
+  std::array<double, 3> placed_{};  // count or mass per shape, for the quota rule
+  double radius_ = 0.0, bound_ = 0.0;
+  SoilShape shape_ = SoilShape::sphere;
+  Quaternion orientation_{};
+};
+
+// Bodies per layer: layer_area_fraction of the cross-section in mean bounding circles.
+std::size_t bodies_per_layer(const RainSpec& s, double area_m2) {
+  const std::vector<double> cum = cumulative_number_fractions(s.sizes);
+  double mean_r2 = 0.0, prev = 0.0;
+  for (std::size_t i = 0; i < cum.size(); ++i) {
+    mean_r2 += (cum[i] - prev) * s.sizes.radii_m[i] * s.sizes.radii_m[i];
+    prev = cum[i];
+  }
+  const double mean_b2 = mean_r2 * mean_squared_bounding_factor(s.shapes);  // bounding circles
+  return static_cast<std::size_t>(std::max(1.0, s.layer_area_fraction * area_m2 / (std::numbers::pi * mean_b2)));
+}
+
+}  // namespace
+
+RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
+  validate_rain(s);
+  // the rain works with bounding spheres: b_max is r_max for spheres
+  const double r_max = largest_bounding_radius_m(s.sizes, s.shapes);
+  const CrossSection x = cross_section(s, r_max);
+  const RainTarget target = rain_target(s, x.area_m2);
+  const double pitch = 2.0 * r_max * (1.0 + s.layer_gap_fraction);
+  const std::size_t per_layer = bodies_per_layer(s, x.area_m2);
+  Rainfall rain(s, x, r_max, seed);
+  RainPacking& out = rain.packing();
+  auto done = [&] { return target.count ? out.positions_m.size() >= target.count : out.mass_kg >= target.mass_kg; };
+  for (std::size_t layer = 0; !done(); ++layer) {
+    const double z = x.z0 + s.wall_clearance_m + r_max + rain.gap_m() + static_cast<double>(layer) * pitch;
+    if (z + r_max > s.max_height_m)
+      throw std::invalid_argument("rain: the column would reach z = " + format_number(z + r_max) +
+                                  " m, above rain.max_height_m = " + format_number(s.max_height_m) +
+                                  " (raise layer_area_fraction or the height, or lower the target)");
+    rain.start_layer();
+    const std::size_t first = out.positions_m.size();
+    for (std::size_t in_layer = 0; in_layer < per_layer && !done(); ++in_layer)
+      if (!rain.place_at(z)) break;  // layer full for this body: keep it for the next layer
+    if (out.positions_m.size() == first) rain.fail_no_fit();
     out.layers = layer + 1;
     out.column_top_m = z + r_max;
   }
-  return out;
+  return std::move(out);
 }
 
 void SettleCriterion::validate(std::string_view name) const {

@@ -32,7 +32,7 @@ Preset preset_from_name(std::string_view name) {
 std::string_view preset_name(Preset p) { return p == Preset::quick ? "quick" : "paper"; }
 
 double radius_from_rayleigh_step_m(double t, double rho, double g, double nu) {
-  // paper Eq. 14 solved for R
+  // Liu et al. 2023, Eq. 14 solved for R
   return t * (0.1631 * nu + 0.8766) / (std::numbers::pi * std::sqrt(rho / g));
 }
 

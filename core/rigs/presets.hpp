@@ -2,7 +2,7 @@
 /// Rig presets: `paper` (the paper's geometry and particle size) and `quick` (the same geometry
 /// with coarse particles, for CI and demos).
 ///
-/// Paper particle radius, from paper Eq. 14 solved for R:
+/// Paper particle radius, from Liu et al. 2023, Eq. 14 solved for R:
 ///   R = T_r (0.1631 nu + 0.8766) / (pi sqrt(rho / G)).
 /// The AoR calibration reports T_r = 1.5e-4 s (Sec. 2.6) with G varied over the PB range
 /// 1e6..5e6 Pa; at its centre G = 3e6 Pa, nu = 0.4, rho = 2650 kg/m^3 this gives R = 1.51 mm.
@@ -80,7 +80,7 @@ struct PresetReport {
   std::size_t particles = 0;          ///< from the rain target
   double mean_radius_m = 0.0;
   double time_step_s = 0.0;           ///< time_step_fraction x Rayleigh step of the smallest particle
-  double rayleigh_time_step_s = 0.0;  ///< paper Eq. 14
+  double rayleigh_time_step_s = 0.0;  ///< Liu et al. 2023, Eq. 14
   double sim_time_estimate_s = 0.0;   ///< filling + lifting + settling, typical
   std::uint64_t steps_estimate = 0;
   double expected_wall_s = 0.0;       ///< steps x particles / throughput / threads

@@ -1,5 +1,5 @@
 #pragma once
-/// The direct shear rig (paper Sec. 2.7 and 3.4): a split steel box (default cylindrical,
+/// The direct shear rig (Liu et al. 2023, Sec. 2.7 and 3.4): a split steel box (default cylindrical,
 /// 61.8 mm diameter, 20 mm specimen split at mid-height, as the ZJ-type apparatus; a square box
 /// as an option), packed by rain, consolidated by a servo-controlled top plate to the normal
 /// stress, then sheared by moving the lower half at constant speed while the upper half is held
@@ -21,8 +21,9 @@
 /// at 1.5 s, when the particles were generated and before the plate loaded (Sec. 3.4); with
 /// its soft Table 6 bonds (8 cm stretch at break) the loading hardly strained them, so forming
 /// them after consolidation is the same specimen for those bonds and the clean one for stiff
-/// bonds. A bond set the time step cannot carry is refused before simulating: the result has
-/// ok = false and the error names the stiffness (no clamping).
+/// bonds. A bond set the contact time step cannot carry shortens the step before simulating (up
+/// to 10 reductions by 0.8, with a warning naming both steps); only a set that even 0.11 x the
+/// step cannot carry gives ok = false, with the error naming the stiffness.
 
 #include <cstdint>
 #include <optional>
@@ -113,8 +114,8 @@ struct ShearResult {
   bool bonds_enabled = false;          ///< params.bonds_enabled
   std::size_t bonds_formed = 0;
   std::size_t bonds_broken = 0;        ///< total = normal + shear
-  std::size_t bonds_broken_normal = 0; ///< sigma_max exceeded (tension + bending, paper Eq. 12)
-  std::size_t bonds_broken_shear = 0;  ///< tau_max exceeded (shear + twist, paper Eq. 13)
+  std::size_t bonds_broken_normal = 0; ///< sigma_max exceeded (tension + bending, Liu et al. 2023, Eq. 12)
+  std::size_t bonds_broken_shear = 0;  ///< tau_max exceeded (shear + twist, Liu et al. 2023, Eq. 13)
   double bond_disk_radius_m = 0.0;     ///< as applied (scaled, bonding.hpp)
 };
 

@@ -25,15 +25,15 @@ struct SoilParameters {
   double soil_steel_restitution = 0.2;        ///< F
   double soil_steel_static_friction = 0.6;    ///< G
   double soil_steel_rolling_friction = 0.2;   ///< H
-  double jkr_surface_energy_J_m2 = 0.33;      ///< I: soil-soil JKR surface energy gamma (paper Eq. 1)
+  double jkr_surface_energy_J_m2 = 0.33;      ///< I: soil-soil JKR surface energy gamma (Liu et al. 2023, Eq. 1)
   /// Soil-steel JKR surface energy; not a factor of the paper (EDEM default: none), 0 = no adhesion.
   double soil_steel_surface_energy_J_m2 = 0.0;
   /// Contact model switch (a number so that it sits in the parameter table): 0 = Hertz-Mindlin
   /// with JKR only (the paper's AoR calibration, default); 1 = Hertz-Mindlin with Bonding on top
-  /// of JKR (paper Sec. 3.5: the corrected DS model). Only 0 and 1 are allowed. The bond fields
+  /// of JKR (Liu et al. 2023, Sec. 3.5: the corrected DS model). Only 0 and 1 are allowed. The bond fields
   /// below are used only when it is 1 (core/rigs/bonding.hpp; the direct shear rig bonds).
   double bonds_enabled = 0.0;
-  // Bonds (paper Eq. 11-13, Table 6 values), paper-preset (R = 1.5 mm) units; a coarse preset
+  // Bonds (Liu et al. 2023, Eq. 11-13, Table 6 values), paper-preset (R = 1.5 mm) units; a coarse preset
   // scales R_b (bonding.hpp).
   double bond_normal_stiffness_N_m3 = 1e5;        ///< S_n per unit area
   double bond_shear_stiffness_N_m3 = 1e5;         ///< S_tau per unit area

@@ -1,5 +1,5 @@
 #pragma once
-/// The three soil agglomerate shapes of paper Sec. 2.4 (Fig. 3-4) as multisphere clump
+/// The three soil agglomerate shapes of Liu et al. 2023, Sec. 2.4 (Fig. 3-4) as multisphere clump
 /// templates, and a shape mix (fractions by number or by mass) for rain packings.
 ///
 /// Every template is built at unit *equivalent-volume radius*: the union of its spheres has the
@@ -19,7 +19,7 @@
 ///               tangent cone ~ 24 deg (a blunt cone with a rounded base).
 /// After normalisation (`SoilShapeInfo::layout_scale` 0.894 ellipsoid, 0.933 cone) the smallest
 /// sphere is 0.715 (ellipsoid) and 0.373 (cone) equivalent radii and the bounding radius 1.341
-/// and 1.569: the rig time step follows the smallest sphere (paper Eq. 14), so a mix with cones
+/// and 1.569: the rig time step follows the smallest sphere (Liu et al. 2023, Eq. 14), so a mix with cones
 /// takes ~2.7x the steps of spheres, and the rain check (bounding spheres) needs a taller column.
 /// The sphere is a plain sphere (exact volume and radius 1), never a one-sphere clump.
 

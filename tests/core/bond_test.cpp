@@ -18,7 +18,7 @@ namespace {
 constexpr double pi = std::numbers::pi;
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// paper Table 6: S_n = S_t = 1e5 N/m^3, sigma_max = tau_max = 8e3 Pa, R_b = 5 mm
+// Liu et al. 2023, Table 6: S_n = S_t = 1e5 N/m^3, sigma_max = tau_max = 8e3 Pa, R_b = 5 mm
 BondProperties table6() { return {1e5, 1e5, 8e3, 8e3, 5e-3}; }
 
 // closed forms written out here (not taken from BondLaw), so a wrong constant in the law fails

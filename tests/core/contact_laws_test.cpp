@@ -14,7 +14,7 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-Material soil() { return {"soil", 8.4e7, 0.4, 2650.0}; }  // paper Table 6: G = 3e7, nu = 0.4
+Material soil() { return {"soil", 8.4e7, 0.4, 2650.0}; }  // Liu et al. 2023, Table 6: G = 3e7, nu = 0.4
 Material steel() { return {"steel", 2.1e11, 0.3, 7850.0}; }
 
 TEST(PairProperties, EffectiveModulusUsesEachMaterialsOwnPoisson) {
@@ -83,10 +83,10 @@ TEST(JkrNormal, ExactRootOfEquation2) {
     const NormalResult r = jkr_normal(p, {delta, c.r_star}, {});
     ASSERT_TRUE(r.in_contact) << delta;
     const double a = r.contact_radius_m;
-    // paper Eq. 2 back-substituted
+    // Liu et al. 2023, Eq. 2 back-substituted
     const double delta_back = a * a / c.r_star - std::sqrt(4 * pi * c.gamma * a / c.e_star);
     EXPECT_NEAR(delta_back, delta, 1e-12 * std::max(1e-6, std::abs(delta))) << delta;
-    // paper Eq. 1
+    // Liu et al. 2023, Eq. 1
     const double f = 4 * c.e_star * a * a * a / (3 * c.r_star) - 4 * std::sqrt(pi * c.gamma * c.e_star * a * a * a);
     EXPECT_NEAR(r.force_N, f, 1e-9 * std::abs(f) + 1e-15) << delta;
     // warm start from a nearby contact radius gives the same root

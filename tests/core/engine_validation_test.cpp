@@ -87,7 +87,7 @@ TEST(HertzCollision, RestitutionMatchesInputOver0p1To0p9) {
 
 // ---- JKR through the engine: pairs across a gap, pull-off -----------------------------------
 TEST(JkrEngine, PullOffForceAndCriticalSeparation) {
-  const Material soil{"soil", 8.4e7, 0.4, 2650.0};  // paper Table 6
+  const Material soil{"soil", 8.4e7, 0.4, 2650.0};  // Liu et al. 2023, Table 6
   const double gamma = 0.33, r = 1e-3, r_star = 0.5e-3;
   const double e_star = effective_youngs_modulus_Pa(soil, soil);
   const double d0 = jkr_zero_load_overlap_m(gamma, r_star, e_star);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the LAMMPS JKR retraction reference (issue 3): two spheres R = 1 mm (R* = 0.5 mm),
-# E = 8.4e7 Pa, nu = 0.4 (paper Table 6 soil), surface energy 0.33 J/m^2, no damping; sphere 2
+# E = 8.4e7 Pa, nu = 0.4 (Liu et al. 2023, Table 6 soil), surface energy 0.33 J/m^2, no damping; sphere 2
 # starts at overlap 2 um and is pulled away at 1 mm/s (fix move) past LAMMPS' break point.
 # Writes "overlap_m force_N" rows (force on sphere 2, > 0 repulsive) to $1 (default: next to
 # this script). Needs Debian's `lmp` (apt-get install lammps).

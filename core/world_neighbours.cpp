@@ -1,0 +1,156 @@
+// World neighbour lists: the Verlet rebuild (cell sort, half pair list, wall candidates) and the
+// partition of the pair rows into thread chunks.
+#include "core/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/world_detail.hpp"
+
+namespace soilcal::core {
+
+using detail::fail;
+using detail::kInf;
+
+void World::rebuild_neighbors() {
+  const std::size_t n = p_.size();
+  // 1. save active histories under stable keys
+  SavedHistory saved;
+  for (std::size_t i = 0; i + 1 < pairs_.first.size(); ++i)
+    for (std::uint32_t e = pairs_.first[i]; e < pairs_.first[i + 1]; ++e)
+      if (pairs_.active[e])
+        saved.save(p_.id[i], p_.id[pairs_.other[e]], pairs_.history[e]);
+  saved.finish();
+  std::vector<SavedHistory> saved_wall(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    for (std::size_t k = 0; k < walls_[w].candidates.size(); ++k)
+      if (walls_[w].history[k].active || walls_[w].history[k].touched)
+        saved_wall[w].save_key(p_.id[walls_[w].candidates[k]], walls_[w].history[k]);
+    saved_wall[w].finish();
+  }
+
+  // 2. sort particles by cell
+  double r_max = 0.0, reach_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) r_max = std::max(r_max, p_.radius_m[i]);
+  for (double r : reach_) reach_max = std::max(reach_max, r);
+  const std::vector<std::uint32_t> order = sort_into_cells(p_.position_m, 2.0 * r_max + reach_max, grid_);
+  p_.permute(order);
+  for (std::size_t k = 0; k < n; ++k) slot_[p_.id[k]] = static_cast<std::uint32_t>(k);
+
+  // 3. the half pair list, 4. the wall candidates, then the thread chunks
+  build_pair_list(saved);
+  find_wall_candidates(saved_wall, r_max);
+  partition_rows();
+  travel_since_build_m_ = 0.0;
+  wall_travel_since_build_m_ = 0.0;
+  rebuild_requested_ = false;
+  ++rebuilds_;
+}
+
+// The half list over the 27-cell stencil (j > i), with the pair's own reach; histories of the
+// pairs still in reach come back from `saved`.
+void World::build_pair_list(const SavedHistory& saved) {
+  const std::size_t n = p_.size();
+  const std::size_t nm = materials_.size();
+  pairs_.first.assign(n + 1, 0);
+  pairs_.other.clear();
+  pairs_.history.clear();
+  pairs_.active.clear();
+  pairs_.constants.clear();
+  const bool jkr = settings_.models.normal == NormalModel::jkr;
+  for (std::size_t i = 0; i < n; ++i) {
+    pairs_.first[i] = static_cast<std::uint32_t>(pairs_.other.size());
+    const Vec3 xi = p_.position_m[i];
+    for_each_later_in_stencil(grid_, static_cast<std::uint32_t>(i), [&](std::uint32_t j) {
+      if (p_.body[i] != Particles::kNoBody && p_.body[i] == p_.body[j]) return;  // same clump
+      const double reach = p_.radius_m[i] + p_.radius_m[j] + reach_[p_.material[i] * nm + p_.material[j]];
+      if (norm_squared(p_.position_m[j] - xi) < reach * reach) {
+        pairs_.other.push_back(j);
+        pairs_.history.push_back(saved.load(p_.id[i], p_.id[j]));
+        pairs_.active.push_back(pairs_.history.back().active || pairs_.history.back().touched ? 1 : 0);
+        pairs_.constants.push_back(pair_constants(i, j, jkr));
+      }
+    });
+  }
+  pairs_.first[n] = static_cast<std::uint32_t>(pairs_.other.size());
+
+}
+
+// Wall candidates: only the cells that overlap the wall's box grown by the farthest reach (cells
+// in index order, so the candidates stay in slot order).
+void World::find_wall_candidates(const std::vector<SavedHistory>& saved_wall, double r_max) {
+  const std::size_t nm = materials_.size();
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    Wall& wall = walls_[w];
+    wall.candidates.clear();
+    wall.history.clear();
+    double grow = 0.0;
+    for (std::size_t a = 0; a < nm; ++a) grow = std::max(grow, reach_[a * nm + wall.material]);
+    grow += r_max;
+    std::visit([&](const auto& shape) {
+      const WallBounds b = bounds(shape);
+      const CellRange cells = cells_overlapping(grid_, b.lo_m - Vec3{grow, grow, grow}, b.hi_m + Vec3{grow, grow, grow});
+      for (int z = cells.lo[2]; z <= cells.hi[2]; ++z)
+        for (int y = cells.lo[1]; y <= cells.hi[1]; ++y)
+          for (int x = cells.lo[0]; x <= cells.hi[0]; ++x) {
+            const int cell = grid_.cell_index(x, y, z);
+            for (std::uint32_t i = grid_.cell_start[cell]; i < grid_.cell_start[cell + 1]; ++i) {
+              const WallPoint wp = closest_point(shape, p_.position_m[i]);
+              if (!wp.valid) continue;
+              if (wp.distance_m < p_.radius_m[i] + reach_[p_.material[i] * nm + wall.material]) {
+                wall.candidates.push_back(i);
+                wall.history.push_back(saved_wall[w].load_key(p_.id[i]));
+              }
+            }
+          }
+    }, wall.shape);
+  }
+}
+
+PairConstants World::pair_constants(std::size_t i, std::size_t j, bool jkr) const {
+  PairConstants c;
+  const double ri = p_.radius_m[i], rj = p_.radius_m[j];
+  c.effective_radius_m = ri * rj / (ri + rj);
+  const double inv_m = p_.inv_mass[i] + p_.inv_mass[j];
+  c.effective_mass_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
+  const double ii = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
+  const double ij = p_.inertia_kg_m2[j] + p_.mass_kg[j] * rj * rj;
+  c.rolling_inertia_kg_m2 = ii * ij / (ii + ij);
+  if (jkr) c.jkr_repulsion_factor = jkr_repulsion_factor(laws_[p_.material[i] * materials_.size() + p_.material[j]].jkr, c.effective_radius_m);
+  return c;
+}
+
+// Splits the pair rows into contiguous chunks of about equal work (rows plus list entries): one
+// chunk on one thread, else kChunksPerThread per thread, handed out dynamically so that a thread
+// whose core is shared with other work takes fewer of them. A chunk writes reactions on slots
+// inside it directly, and on slots past its end (the next cells, rows are cell-sorted) into its
+// own halo buffer, added afterwards in chunk order: no atomics, and a fixed summation order for
+// a given thread count (the chunks do not depend on which thread runs them).
+void World::partition_rows() {
+  constexpr std::size_t kChunksPerThread = 8;
+  const auto t_count = static_cast<std::size_t>(settings_.threads);
+  const std::size_t k_count = t_count == 1 ? 1 : kChunksPerThread * t_count;
+  const std::size_t n = p_.size();
+  chunks_.assign(k_count, {});
+  const double total = static_cast<double>(n + pairs_.other.size());
+  std::size_t row = 0;
+  for (std::size_t t = 0; t < k_count; ++t) {
+    Chunk& c = chunks_[t];
+    c.begin = static_cast<std::uint32_t>(row);
+    const double target = total * static_cast<double>(t + 1) / static_cast<double>(k_count);
+    while (row < n && (t + 1 == k_count || static_cast<double>(row + pairs_.first[row]) < target)) ++row;
+    c.end = static_cast<std::uint32_t>(row);
+    c.halo_end = c.end;
+    for (std::uint32_t e = pairs_.first[c.begin]; e < pairs_.first[c.end]; ++e)
+      c.halo_end = std::max(c.halo_end, pairs_.other[e] + 1);
+  }
+  scratch_.resize(k_count);
+  for (std::size_t t = 0; t < k_count; ++t) {
+    const std::size_t h = chunks_[t].halo_end - chunks_[t].end;
+    scratch_[t].force_N.assign(h, {});
+    scratch_[t].torque_Nm.assign(h, {});
+    scratch_[t].rolling_Nm.assign(h, 0.0);
+  }
+}
+
+}  // namespace soilcal::core
