@@ -5,9 +5,9 @@
 #include <cctype>
 #include <cmath>
 #include <set>
-#include <sstream>
 #include <string_view>
 
+#include "core/range_error.hpp"
 #include "core/rigs/soil_parameters.hpp"
 #include "doe/solve_target.hpp"
 #include "doe/steepest_path.hpp"
@@ -50,7 +50,7 @@ class Reader {
     const json& v = (*obj)[key];
     if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < min || v.get<double>() > max ||
         (min_open && v.get<double>() == min)) {
-      error(field, "must be a number in " + std::string(min_open ? "(" : "[") + fmt(min) + ", " + fmt(max) + "]");
+      error(field, "must be a number in " + core::interval_text({min_open ? '(' : '[', min, max, ']'}));
       return;
     }
     out = v.get<double>();
@@ -60,7 +60,7 @@ class Reader {
     if (!obj || !obj->contains(key)) return;
     const json& v = (*obj)[key];
     if (!v.is_number_integer() || v.get<long long>() < min || v.get<long long>() > max) {
-      error(field, "must be an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+      error(field, "must be an integer in " + core::interval_text({'[', double(min), double(max), ']'}));
       return;
     }
     out = v.get<int>();
@@ -95,12 +95,6 @@ class Reader {
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
     error(field, "must be one of: " + list);
-  }
-
-  static std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
   }
 
  private:
@@ -154,7 +148,7 @@ void read_parameter_values(Reader& r, const json& obj, const std::string& where,
     r.number(&obj, k, where + "." + k, value, info->min, info->max, info->min_open);
     // An on/off switch (bonds_enabled): 0.5 would be neither, and the rig tests == 1.
     if (info->is_switch && v.is_number() && v.get<double>() != info->min && v.get<double>() != info->max)
-      r.error(where + "." + k, "is an on/off switch: " + Reader::fmt(info->min) + " or " + Reader::fmt(info->max));
+      r.error(where + "." + k, "is an on/off switch: " + core::format_number(info->min) + " or " + core::format_number(info->max));
     out[k] = value;
   }
 }

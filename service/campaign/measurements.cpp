@@ -2,7 +2,8 @@
 
 #include <cmath>
 #include <set>
-#include <sstream>
+
+#include "core/range_error.hpp"
 
 namespace soilcal::service {
 using nlohmann::json;
@@ -18,9 +19,7 @@ void numbers(const json& v, const std::string& field, double lo, double hi, std:
   }
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!v[i].is_number() || !std::isfinite(v[i].get<double>()) || v[i].get<double>() < lo || v[i].get<double>() > hi) {
-      std::ostringstream range;
-      range << "[" << lo << ", " << hi << "]";
-      errors.push_back({field + "[" + std::to_string(i) + "]", "must be a number in " + range.str()});
+      errors.push_back({field + "[" + std::to_string(i) + "]", "must be a number in " + core::interval_text({'[', lo, hi, ']'})});
       continue;
     }
     out.push_back(v[i].get<double>());
@@ -68,7 +67,7 @@ std::variant<Measurements, std::vector<FieldError>> parse_measurements(const jso
         const json& sigma = l["normal_stress_kPa"];
         numbers(l["shear_strength_kPa"], where + ".shear_strength_kPa", 0.0, 5000.0, 20, level.shear_strength_kPa, errors);
         if (!sigma.is_number() || !(sigma.get<double>() >= 1.0 && sigma.get<double>() <= 5000.0)) {
-          errors.push_back({where + ".normal_stress_kPa", "must be a number in [1, 5000]"});
+          errors.push_back({where + ".normal_stress_kPa", "must be a number in " + core::interval_text({'[', 1.0, 5000.0, ']'})});
           continue;
         }
         level.normal_stress_kPa = sigma.get<double>();

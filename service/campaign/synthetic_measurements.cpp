@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/range_error.hpp"
 #include "core/rigs/soil_parameters.hpp"
 #include "service/campaign/campaign_spec.hpp"
 #include "service/exec/point_job.hpp"
@@ -21,6 +22,12 @@ namespace {
 
 [[noreturn]] void bad(const std::string& field, const std::string& range) {
   throw std::invalid_argument("synth: " + field + " must be " + range);
+}
+
+/// "synth: <field> = <value> is outside the allowed range [lo, hi]" (core/range_error.hpp).
+template <class T>
+[[noreturn]] void out_of_range(const std::string& field, T value, const core::Interval& allowed) {
+  core::throw_out_of_range("synth: " + field, value, allowed);
 }
 
 json with_hidden(json p, const std::vector<std::pair<std::string, double>>& hidden) {
@@ -38,12 +45,12 @@ json with_hidden(json p, const std::vector<std::pair<std::string, double>>& hidd
 void SynthSpec::validate() const {
   if (normal_stress_kPa.empty() || normal_stress_kPa.size() > 20) bad("normal_stress_kPa", "a list of 1..20 stresses");
   for (double s : normal_stress_kPa)
-    if (!(s > 0 && s <= 10000)) bad("normal_stress_kPa", "in (0, 10000] kPa");
-  if (specimens < 1 || specimens > 10) bad("specimens", "in [1, 10]");
-  if (!(noise_kPa >= 0 && noise_kPa <= 100)) bad("noise_kPa", "in [0, 100]");
-  if (aor_replicates < 0 || aor_replicates > 20) bad("aor_replicates", "in [0, 20]");
-  if (!(aor_noise_deg >= 0 && aor_noise_deg <= 10)) bad("aor_noise_deg", "in [0, 10]");
-  if (threads < 1 || threads > 64) bad("threads", "in [1, 64]");
+    if (!(s > 0 && s <= 10000)) out_of_range("normal_stress_kPa", s, {'(', 0, 10000, ']'});
+  if (specimens < 1 || specimens > 10) out_of_range("specimens", specimens, {'[', 1, 10, ']'});
+  if (!(noise_kPa >= 0 && noise_kPa <= 100)) out_of_range("noise_kPa", noise_kPa, {'[', 0, 100, ']'});
+  if (aor_replicates < 0 || aor_replicates > 20) out_of_range("aor_replicates", aor_replicates, {'[', 0, 20, ']'});
+  if (!(aor_noise_deg >= 0 && aor_noise_deg <= 10)) out_of_range("aor_noise_deg", aor_noise_deg, {'[', 0, 10, ']'});
+  if (threads < 1 || threads > 64) out_of_range("threads", threads, {'[', 1, 64, ']'});
 }
 
 std::vector<std::pair<std::string, double>> parse_hidden_effects(const std::string& text) {

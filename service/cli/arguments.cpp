@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/range_error.hpp"
+
 namespace soilcal::service {
 
 namespace {
@@ -71,8 +73,8 @@ double Arguments::number(const std::string& flag, double fallback, double min, d
     used = 0;
   }
   if (used == 0 || used != v->size() || !std::isfinite(x) || x < min || x > max)
-    throw std::invalid_argument("--" + flag + ": '" + *v + "' must be a number in [" + std::to_string(min) + ", " +
-                                std::to_string(max) + "]");
+    throw std::invalid_argument("--" + flag + ": '" + *v + "' must be a number in " +
+                                core::interval_text({'[', min, max, ']'}));
   return x;
 }
 
@@ -87,8 +89,8 @@ long Arguments::integer(const std::string& flag, long fallback, long min, long m
     used = 0;
   }
   if (used == 0 || used != v->size() || x < min || x > max)
-    throw std::invalid_argument("--" + flag + ": '" + *v + "' must be an integer in [" + std::to_string(min) + ", " +
-                                std::to_string(max) + "]");
+    throw std::invalid_argument("--" + flag + ": '" + *v + "' must be an integer in [" + core::format_number(min) + ", " +
+                                core::format_number(max) + "]");
   return x;
 }
 

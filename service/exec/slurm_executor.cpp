@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/range_error.hpp"
+
 namespace soilcal::service {
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -103,7 +105,7 @@ SlurmJobSettings slurm_job_settings_from_json(const json& j) {
     else if (name == "mem") text(s.mem);
     else if (name == "cpus_per_task") {
       if (!value.is_number_integer() || value.get<long>() < 1 || value.get<long>() > 1024)
-        throw std::invalid_argument("slurm.cpus_per_task: must be an integer in [1, 1024]");
+        throw std::invalid_argument("slurm.cpus_per_task: must be an integer in " + core::interval_text({'[', 1, 1024, ']'}));
       s.cpus_per_task = value.get<int>();
     } else if (name == "sbatch_args") {
       if (!value.is_array()) throw std::invalid_argument("slurm.sbatch_args: must be a list of strings");
