@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config clang-format
   libeigen3-dev libnlopt-cxx-dev libgsl-dev libsqlite3-dev
   libcpp-httplib-dev nlohmann-json3-dev libgtest-dev
 )

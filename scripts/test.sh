@@ -4,6 +4,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # browser: chromium for the page test; peers: LAMMPS and LIGGGHTS for the live engine comparisons
 SOILCAL_EXTRA="browser peers ${SOILCAL_EXTRA:-}" scripts/setup.sh
+# Fail fast, before the build: clang-format on the changed C++ files, no line over 120 columns.
+scripts/check_format.sh
 scripts/vendor_web.sh
 scripts/build.sh -DSOILCAL_WERROR=ON
 # The seed data sits beside the project (../shared/seed); tests find it through this variable.
