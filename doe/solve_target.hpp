@@ -9,12 +9,9 @@
 #include "doe/desirability.hpp"
 #include "doe/least_squares.hpp"
 
-namespace soilcal::doe {
+#include "doe/choices.hpp"
 
-enum class Preference {
-  nearest_center,  ///< rank by distance to the design centre (least extrapolation, smallest PI)
-  desirability,    ///< rank by Derringer-Suich desirability of the factor goals and the response
-};
+namespace soilcal::doe {
 
 struct SolveTargetOptions {
   int starts = 40;          ///< multi-start points (the centre, then seeded uniform points in the box)

@@ -9,12 +9,9 @@
 #include "doe/factor.hpp"
 #include "doe/least_squares.hpp"
 
-namespace soilcal::doe {
+#include "doe/choices.hpp"
 
-enum class StepRule {
-  proportional,  ///< classic: each factor moves step * b_j / max|b|, the largest effect by `step`
-  sign_only,     ///< each factor moves `step` coded units in the sign of b_j (the paper's Table 3)
-};
+namespace soilcal::doe {
 
 struct SteepestPathOptions {
   double step_coded = 0.5;  ///< coded units per step (see StepRule)

@@ -8,22 +8,30 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace soilcal::store {
 
 enum class CampaignState { queued, running, done, failed, cancelled };
 enum class RunState { queued, running, done, failed, cancelled };
+/// A stage is created running (its runs queued) and ends done (analysed), failed or cancelled.
+enum class StageState { running = 1, done, failed, cancelled };
 
 /// The SQL names, in enum order (the same five for both).
 inline constexpr std::array<std::string_view, 5> kStateNames{"queued", "running", "done", "failed", "cancelled"};
 
 inline std::string to_string(CampaignState s) { return std::string(kStateNames[static_cast<std::size_t>(s)]); }
 inline std::string to_string(RunState s) { return std::string(kStateNames[static_cast<std::size_t>(s)]); }
+inline std::string to_string(StageState s) { return std::string(kStateNames[static_cast<std::size_t>(s)]); }
 
 template <class State>
 std::optional<State> state_named(std::string_view name) {
   for (std::size_t i = 0; i < kStateNames.size(); ++i)
-    if (kStateNames[i] == name) return static_cast<State>(i);
+    if (kStateNames[i] == name) {
+      if constexpr (std::is_same_v<State, StageState>)
+        if (i == 0) return std::nullopt;  // a stage is never queued
+      return static_cast<State>(i);
+    }
   return std::nullopt;
 }
 

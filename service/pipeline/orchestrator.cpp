@@ -4,8 +4,7 @@
 #include <iostream>
 #include <set>
 
-#include "service/pipeline/stage_plan.hpp"
-#include "service/pipeline/validation_stage.hpp"
+#include "service/pipeline/stage_registry.hpp"
 #include "store/schema.hpp"
 
 namespace soilcal::service {
@@ -97,18 +96,21 @@ void Orchestrator::dispatch() {
     const auto e = executors_.find(spec.execution.executor);
     if (e == executors_.end()) {
       const auto c = store_.campaign(run.campaign_id);
-      if (c) finish(*c, "failed", nullptr, "this service has no '" + spec.execution.executor + "' executor");
+      if (c)
+        finish(*c, store::CampaignState::failed, nullptr,
+               "this service has no '" + spec.execution.executor + "' executor");
       refused.insert(run.campaign_id);
       continue;
     }
     // A rig is deterministic in (parameters, test, seed): reuse a finished twin's result, and
     // wait for a running twin rather than simulate the same thing twice.
     if (const auto twin = store_.identical_run(run)) {
-      if (twin->status == "running") continue;
+      if (twin->status == store::to_string(store::RunState::running)) continue;
       if (store_.start_run(run.id)) {
         store_.finish_run(run.id, *twin->response, twin->result_json.value_or("{}"), 0.0);
-        store_.add_event(run.campaign_id, "cached", "run " + std::to_string(run.id) + " reused the result of run " +
-                                                        std::to_string(twin->id) + " (same parameters, test and seed)");
+        store_.add_event(run.campaign_id, "cached",
+                         "run " + std::to_string(run.id) + " reused the result of run " + std::to_string(twin->id) +
+                             " (same parameters, test and seed)");
       }
       continue;
     }
@@ -139,12 +141,14 @@ void Orchestrator::collect() {
         continue;
       }
       const auto run = store_.run(r.run_id);
-      if (!run || run->status != "running") continue;  // cancelled meanwhile: nothing to record
+      if (!run || run->status != store::to_string(store::RunState::running))
+        continue;  // cancelled meanwhile: nothing to record
       const auto c = store_.campaign(run->campaign_id);
       if (!c) continue;
       const int retries = std::get<CampaignSpec>(parse_campaign_spec(json::parse(c->spec_json))).execution.retries;
       store_.fail_run(r.run_id, r.error,
-                      static_cast<std::int64_t>(retry_seed(static_cast<std::uint64_t>(run->seed), run->attempts)), retries);
+                      static_cast<std::int64_t>(retry_seed(static_cast<std::uint64_t>(run->seed), run->attempts)),
+                      retries);
     }
   }
 }
@@ -159,13 +163,52 @@ Measurements Orchestrator::campaign_measurements(std::int64_t campaign_id, const
   return m;
 }
 
-void Orchestrator::finish(const store::CampaignRecord& c, const std::string& state, const json& result,
+void Orchestrator::finish(const store::CampaignRecord& c, store::CampaignState state, const json& result,
                           const std::optional<std::string>& error) {
   // One transaction; refused if the campaign was cancelled or deleted meanwhile (a cancel stays).
-  const auto to = store::state_named<store::CampaignState>(state);
-  if (!to) throw std::logic_error("no campaign state " + state);
-  store_.transition_campaign(c.id, *to, c.current_stage, error,
+  store_.transition_campaign(c.id, state, c.current_stage, error,
                              result.is_null() ? std::nullopt : std::optional<std::string>(result.dump()));
+}
+
+void Orchestrator::finish_done(const store::CampaignRecord& c, const CampaignSpec& spec) {
+  finish(c, store::CampaignState::done, campaign_result(c, spec, CampaignHistory(store_.stages(c.id))), std::nullopt);
+}
+
+void Orchestrator::create(const store::CampaignRecord& c, const StagePlan& plan) {
+  store_.create_stage(c.id, stage_name(plan.id), plan.design.dump(), plan.points);
+}
+
+bool Orchestrator::analyse_finished(const store::CampaignRecord& c, const CampaignSpec& spec,
+                                    const std::vector<store::StageRecord>& stages, store::StageRecord& last) {
+  const store::RunCounts counts = store_.run_counts(c.id, last.id);
+  if (counts.queued + counts.running > 0) return false;
+  // Cancelled since it was listed: its runs ended unfinished, there is nothing to analyse.
+  const auto now = store_.campaign(c.id);
+  if (!now || now->state != store::to_string(store::CampaignState::running)) return false;
+  const auto runs = store_.runs_of_stage(last.id);
+  const CampaignHistory history(stages);
+  const StageContext context{spec, history, last, runs, [&] { return campaign_measurements(c.id, spec); }};
+  // Points that failed after their retries are reported with the analysis; the stage goes on
+  // with the points that ran, and fails only if its analysis cannot be made without them.
+  StageAnalysis a = stage_definition(last).analyse(context);
+  if (counts.failed > 0) {
+    json errors = json::array();
+    for (const auto& r : runs)
+      if (r.status == store::to_string(store::RunState::failed))
+        errors.push_back({{"run_id", r.id}, {"point", r.point_index}, {"error", r.error.value_or("")}});
+    a.analysis["failed_runs"] = errors;
+    a.message += " (" + std::to_string(counts.failed) + " runs failed after retries and were left out)";
+  }
+  const auto state = a.failed ? store::StageState::failed : store::StageState::done;
+  store_.finish_stage(last.id, store::to_string(state), a.analysis.dump());
+  store_.add_event(c.id, a.failed ? "error" : "analysis", a.message);
+  if (a.failed) {
+    finish(c, store::CampaignState::failed, nullptr, a.message);
+    return false;
+  }
+  last.state = store::to_string(state);
+  last.analysis_json = a.analysis.dump();
+  return true;
 }
 
 void Orchestrator::advance(const store::CampaignRecord& c) {
@@ -173,119 +216,24 @@ void Orchestrator::advance(const store::CampaignRecord& c) {
   try {
     auto stages = store_.stages(c.id);
     if (stages.empty()) {
-      if (!spec.calibrated.empty()) {  // validate a given parameter set: no AoR calibration
-        const Measurements m = campaign_measurements(c.id, spec);
-        if (!can_validate(spec, m)) {
-          finish(c, "failed", nullptr, "calibrated_parameters given but no direct shear measurements (>= 2 normal stresses) to validate them on");
-          return;
-        }
-        const StagePlan plan = plan_ds(spec, {parameter_set(spec, spec.calibrated), m, std::nullopt});
-        store_.create_stage(c.id, plan.name, plan.design.dump(), plan.points);
-        return;
-      }
-      const StagePlan plan = plan_screening(spec);
-      store_.create_stage(c.id, plan.name, plan.design.dump(), plan.points);
-      return;
+      const auto first = first_stage(spec, campaign_measurements(c.id, spec));
+      if (const auto* why = std::get_if<std::string>(&first))
+        return finish(c, store::CampaignState::failed, nullptr, *why);
+      return create(c, std::get<StagePlan>(first));
     }
-    store::StageRecord last = stages.back();
-    if (last.state == "running") {
-      const store::RunCounts counts = store_.run_counts(c.id, last.id);
-      if (counts.queued + counts.running > 0) return;
-      // Cancelled since it was listed: its runs ended unfinished, there is nothing to analyse.
-      if (const auto now = store_.campaign(c.id); !now || now->state != store::to_string(store::CampaignState::running)) return;
-      const auto runs = store_.runs_of_stage(last.id);
-      // Points that failed after their retries are reported with the analysis; the stage goes
-      // on with the points that ran, and fails only if its analysis cannot be made without them.
-      StageAnalysis a;
-      if (last.name == "pb") a = analyze_screening(spec, runs);
-      else if (last.name == "sa") a = analyze_path(spec, runs, json::parse(last.design_json));
-      else if (last.name == "bb") a = analyze_surface(spec, runs, json::parse(last.design_json));
-      else if (last.name == "ds") a = analyze_ds(spec, runs, json::parse(last.design_json));
-      else if (last.name == "effects") a = analyze_effects(spec, runs, analysis_named(stages, "ds"));
-      else if (last.name == "recal")
-        a = analyze_recal(spec, runs, json::parse(last.design_json), analysis_named(stages, "ds"), analysis_named(stages, "effects"));
-      else if (last.name == "confirm") a = analyze_confirm(spec, runs, json::parse(last.design_json), analysis_named(stages, "ds"));
-      else a = analyze_verify(spec, runs);
-      if (counts.failed > 0) {
-        json errors = json::array();
-        for (const auto& r : runs)
-          if (r.status == "failed") errors.push_back({{"run_id", r.id}, {"point", r.point_index}, {"error", r.error.value_or("")}});
-        a.analysis["failed_runs"] = errors;
-        a.message += " (" + std::to_string(counts.failed) + " runs failed after retries and were left out)";
-      }
-      store_.finish_stage(last.id, a.failed ? "failed" : "done", a.analysis.dump());
-      store_.add_event(c.id, a.failed ? "error" : "analysis", a.message);
-      if (a.failed) {
-        finish(c, "failed", nullptr, a.message);
-        return;
-      }
-      last.state = "done";
-      last.analysis_json = a.analysis.dump();
-    }
-    if (last.state != "done") return;
-    const json analysis = json::parse(last.analysis_json);
-    auto analysis_of = [&](const std::string& name) {
-      for (const auto& s : stages)
-        if (s.name == name) return json::parse(s.analysis_json);
-      throw std::runtime_error("stage " + name + " missing");
-    };
-    auto design_of = [&](const std::string& name) {
-      for (const auto& s : stages)
-        if (s.name == name) return json::parse(s.design_json);
-      throw std::runtime_error("stage " + name + " missing");
-    };
-    StagePlan next;
-    if (last.name == "pb") {
-      next = plan_path(spec, store_.runs_of_stage(last.id), analysis);
-    } else if (last.name == "sa") {
-      next = plan_surface(spec, json::parse(last.design_json), analysis, analysis_of("pb"));
-    } else if (last.name == "bb") {
-      std::vector<std::string> sols;
-      for (const auto& s : analysis.at("solutions")) sols.push_back(s.dump());
-      store_.save_solutions(c.id, sols);
-      next = plan_verify(spec, analysis, 1);
-    } else if (last.name == "ds") {
-      if (!analysis.at("significant").get<bool>()) {
-        finish(c, "done", campaign_result(c, spec, store_.stages(c.id)), std::nullopt);
-        return;
-      }
-      next = plan_effects(spec, analysis);
-    } else if (last.name == "effects") {
-      if (analysis.at("chosen").is_null()) {
-        finish(c, "done", campaign_result(c, spec, store_.stages(c.id)), std::nullopt);
-        return;
-      }
-      next = plan_recal(spec, analysis_named(stages, "ds"), analysis);
-    } else if (last.name == "recal") {
-      next = plan_confirm(spec, analysis_named(stages, "ds"), analysis);
-    } else if (last.name == "confirm") {
-      finish(c, "done", campaign_result(c, spec, store_.stages(c.id)), std::nullopt);
-      return;
-    } else if (last.name.rfind("verify", 0) == 0) {  // verify, verify_2, ...
-      const int attempt = design_of(last.name).at("solution_rank").get<int>();
-      const json surface = analysis_of("bb");
-      const json solution = design_of(last.name).at("solution");
-      const bool passed = analysis.at("passed").get<bool>();
-      const bool more = attempt < spec.verify.max_attempts && attempt < static_cast<int>(surface.at("solutions").size());
-      if (!passed && more) {
-        store_.add_event(c.id, "verification", "solution " + std::to_string(attempt) + " failed verification; trying solution " +
-                                                   std::to_string(attempt + 1));
-        next = plan_verify(spec, surface, attempt + 1);
-      } else {
-        const Measurements m = campaign_measurements(c.id, spec);
-        if (can_validate(spec, m)) {  // on to the second test with the verified solution
-          const json aor = {{"mean", analysis.at("mean")}, {"sd", analysis.at("sd")}, {"n", analysis.at("n")}, {"values", analysis.at("values")}};
-          next = plan_ds(spec, {solution.at("parameters"), m, aor});
-          store_.create_stage(c.id, next.name, next.design.dump(), next.points);
-          return;
-        }
-        finish(c, "done", campaign_result(c, spec, store_.stages(c.id)), std::nullopt);
-        return;
-      }
-    }
-    store_.create_stage(c.id, next.name, next.design.dump(), next.points);
+    store::StageRecord& last = stages.back();
+    if (last.state == store::to_string(store::StageState::running) && !analyse_finished(c, spec, stages, last)) return;
+    if (last.state != store::to_string(store::StageState::done)) return;
+    const auto runs = store_.runs_of_stage(last.id);
+    const CampaignHistory history(stages);
+    const StageContext context{spec, history, last, runs, [&] { return campaign_measurements(c.id, spec); }};
+    const NextStage next = stage_definition(last).next(context);
+    if (!next.solutions.empty()) store_.save_solutions(c.id, next.solutions);
+    if (next.event) store_.add_event(c.id, "verification", *next.event);
+    if (!next.plan) return finish_done(c, spec);
+    create(c, *next.plan);
   } catch (const std::exception& e) {
-    finish(c, "failed", nullptr, std::string("pipeline error: ") + e.what());
+    finish(c, store::CampaignState::failed, nullptr, std::string("pipeline error: ") + e.what());
   }
 }
 

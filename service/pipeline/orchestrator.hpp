@@ -1,7 +1,7 @@
 #pragma once
 /// The campaign state machine: starts queued campaigns, hands queued runs to the executor,
 /// records their results, and when a stage's runs are all finished analyses it and plans the
-/// next stage (PB -> SA -> BB -> verify [-> verify_2 ...]). All state is in SQLite, so after a
+/// next stage from the stage table (stage_registry.hpp). All state is in SQLite, so after a
 /// crash a new orchestrator continues where the old one stopped: in-flight runs are queued again,
 /// finished runs are never run twice.
 
@@ -14,7 +14,9 @@
 
 #include "service/campaign/measurements.hpp"
 #include "service/exec/executor.hpp"
+#include "service/pipeline/stage_plan.hpp"
 #include "store/campaign_store.hpp"
+#include "store/states.hpp"
 
 namespace soilcal::service {
 
@@ -28,7 +30,7 @@ class Orchestrator {
 
   void start();  ///< runs the loop in a background thread
   void stop();
-  void wake();   ///< something changed (a new campaign, a cancel): look now
+  void wake();  ///< something changed (a new campaign, a cancel): look now
   /// One pass of the loop (public for tests that drive it by hand).
   void tick();
 
@@ -38,8 +40,13 @@ class Orchestrator {
   void collect();
   void advance(const store::CampaignRecord& campaign);
   Measurements campaign_measurements(std::int64_t campaign_id, const CampaignSpec& spec);
-  void finish(const store::CampaignRecord& campaign, const std::string& state, const nlohmann::json& result,
+  /// Analyses `last` when its runs are all over; false when it is not (yet) done.
+  bool analyse_finished(const store::CampaignRecord& campaign, const CampaignSpec& spec,
+                        const std::vector<store::StageRecord>& stages, store::StageRecord& last);
+  void create(const store::CampaignRecord& campaign, const StagePlan& plan);
+  void finish(const store::CampaignRecord& campaign, store::CampaignState state, const nlohmann::json& result,
               const std::optional<std::string>& error);
+  void finish_done(const store::CampaignRecord& campaign, const CampaignSpec& spec);
 
   store::Database db_;
   store::CampaignStore store_;

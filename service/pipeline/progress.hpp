@@ -16,9 +16,6 @@ struct CampaignProgress {
   nlohmann::json stages = nlohmann::json::array();  ///< [{name, state, fraction, runs}]
 };
 
-/// Runs the stages not yet created will need, by the spec's plan.
-int estimated_runs(const CampaignSpec& spec, const std::string& stage);
-
 CampaignProgress campaign_progress(const CampaignSpec& spec, const store::CampaignRecord& campaign,
                                    store::CampaignStore& store, int workers);
 

@@ -1,11 +1,12 @@
-// Stage 1: Plackett-Burman screening of every factor on the response (paper Sec. 2.6, Table 2).
+// Stage 1: Plackett-Burman screening of every factor on the response (Liu et al. 2023, Sec. 2.6,
+// Table 2).
 #include <algorithm>
 #include <cmath>
 
 #include "doe/anova.hpp"
 #include "doe/designs/plackett_burman.hpp"
 #include "service/json/doe_json.hpp"
-#include "service/pipeline/stage_plan.hpp"
+#include "service/pipeline/screening_dataset.hpp"
 
 namespace soilcal::service {
 using nlohmann::json;
@@ -21,7 +22,8 @@ StagePlan plan_screening(const CampaignSpec& spec) {
   std::vector<std::string> symbols;
   for (const auto& f : factors) symbols.push_back(f.name);
   const doe::Design d = doe::plackett_burman(symbols, spec.pb.runs, spec.pb.center_points);
-  StagePlan plan{"pb", design_to_json(d, factors), {}};
+  const StageId id{StageKind::screening};
+  StagePlan plan{id, design_to_json(d, factors), {}};
   for (int i = 0; i < d.runs(); ++i) {
     json coded = json::object();
     std::map<std::string, double> natural;
@@ -30,22 +32,19 @@ StagePlan plan_screening(const CampaignSpec& spec) {
       coded[factors[j].name] = c;
       natural[spec.factors[j].parameter] = factors[j].to_natural(c);
     }
-    store::NewPoint p{coded.dump(), parameter_set(spec, natural).dump(), {}};
-    for (int r = 0; r < spec.pb.replicates; ++r)
-      p.replicate_seeds.push_back(static_cast<std::int64_t>(run_seed(spec.seed, "pb", i, r)));
-    plan.points.push_back(std::move(p));
+    plan.points.push_back({coded.dump(), parameter_set(spec, natural).dump(),
+                           replicate_seeds(spec.seed, seed_key(id), i, spec.pb.replicates)});
   }
   return plan;
 }
 
-doe::Dataset screening_dataset(const CampaignSpec& spec, const std::vector<store::RunRecord>& runs,
-                               std::vector<double>* center_responses) {
+doe::Dataset screening_dataset(const CampaignSpec& spec, const Runs& runs, std::vector<double>* center_responses) {
   std::vector<std::string> symbols;
   for (const auto& f : spec.factors) symbols.push_back(f.symbol);
   // The main-effects model is fitted to the factorial runs; centre runs measure curvature.
   std::vector<std::pair<Eigen::VectorXd, double>> factorial;
   for (const auto& r : runs) {
-    if (r.status != "done" || !r.response) continue;
+    if (!finished_ok(r)) continue;
     const auto coded = coded_values(r);
     Eigen::VectorXd x(static_cast<Eigen::Index>(symbols.size()));
     for (std::size_t j = 0; j < symbols.size(); ++j) x(static_cast<Eigen::Index>(j)) = coded.at(symbols[j]);
@@ -55,68 +54,72 @@ doe::Dataset screening_dataset(const CampaignSpec& spec, const std::vector<store
       factorial.emplace_back(x, *r.response);
     }
   }
-  doe::Dataset data{symbols, Eigen::MatrixXd(static_cast<Eigen::Index>(factorial.size()), static_cast<Eigen::Index>(symbols.size())),
-                    Eigen::VectorXd(static_cast<Eigen::Index>(factorial.size())), "response"};
-  for (std::size_t i = 0; i < factorial.size(); ++i) {
-    data.x.row(static_cast<Eigen::Index>(i)) = factorial[i].first.transpose();
-    data.y(static_cast<Eigen::Index>(i)) = factorial[i].second;
+  const auto n = static_cast<Eigen::Index>(factorial.size());
+  doe::Dataset data{symbols, Eigen::MatrixXd(n, static_cast<Eigen::Index>(symbols.size())), Eigen::VectorXd(n),
+                    "response"};
+  for (Eigen::Index i = 0; i < n; ++i) {
+    data.x.row(i) = factorial[static_cast<std::size_t>(i)].first.transpose();
+    data.y(i) = factorial[static_cast<std::size_t>(i)].second;
   }
   return data;
 }
 
-StageAnalysis analyze_screening(const CampaignSpec& spec, const std::vector<store::RunRecord>& runs) {
+namespace {
+
+// Effects (high minus low = 2 x coded coefficient), most significant first (the Pareto chart).
+std::vector<ScreeningEffect> ranked_effects(const CampaignSpec& spec, const doe::Fit& fit) {
+  std::vector<ScreeningEffect> effects;
+  for (const auto& c : fit.coefficients) {
+    if (c.name == "intercept") continue;
+    const auto f =
+        std::find_if(spec.factors.begin(), spec.factors.end(), [&](const FactorSpec& s) { return s.symbol == c.name; });
+    const bool finite = std::isfinite(c.p);
+    effects.push_back({c.name, f->parameter, 2 * c.estimate, c.t, finite ? std::optional<double>(c.p) : std::nullopt,
+                       finite && c.p < spec.pb.alpha});
+  }
+  // NaN p (no residual df) compares false, as it did before p became optional.
+  const auto p = [](const ScreeningEffect& e) { return e.p.value_or(std::nan("")); };
+  std::sort(effects.begin(), effects.end(), [&](const auto& a, const auto& b) { return p(a) < p(b); });
+  return effects;
+}
+
+std::optional<Curvature> curvature_of(const std::vector<double>& center, const doe::Dataset& data) {
+  if (center.empty()) return std::nullopt;
+  double cm = 0;
+  for (double c : center) cm += c / static_cast<double>(center.size());
+  return Curvature{cm, data.y.mean(), cm - data.y.mean()};
+}
+
+}  // namespace
+
+Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Runs& runs) {
   std::vector<double> center;
   const doe::Dataset data = screening_dataset(spec, runs, &center);
-  const std::vector<std::string>& symbols = data.factor_names;
-  StageAnalysis out;
   try {
-    const doe::Fit fit = doe::fit_least_squares(data, doe::model_terms("linear", symbols));
+    const doe::Fit fit = doe::fit_least_squares(data, doe::model_terms("linear", data.factor_names));
     const doe::Anova anova = doe::anova(data, fit);
-    out.analysis = analysis_to_json(fit, anova);
-    // Effects (high minus low = 2 x coded coefficient) ranked for the Pareto chart.
-    struct Effect {
-      std::string symbol, parameter;
-      double effect, t, p;
-    };
-    std::vector<Effect> effects;
-    for (const auto& c : fit.coefficients) {
-      if (c.name == "intercept") continue;
-      const auto it = std::find_if(spec.factors.begin(), spec.factors.end(), [&](const FactorSpec& f) { return f.symbol == c.name; });
-      effects.push_back({c.name, it->parameter, 2 * c.estimate, c.t, c.p});
-    }
-    std::sort(effects.begin(), effects.end(), [](const Effect& a, const Effect& b) { return a.p < b.p; });
-    json effect_list = json::array(), selected = json::array();
-    int significant = 0;
-    for (const auto& e : effects) {
-      const bool sig = std::isfinite(e.p) && e.p < spec.pb.alpha;
-      significant += sig;
-      effect_list.push_back({{"symbol", e.symbol}, {"parameter", e.parameter}, {"effect", e.effect}, {"t", e.t},
-                             {"p", std::isfinite(e.p) ? json(e.p) : json(nullptr)}, {"significant", sig}});
-    }
+    ScreeningAnalysis a;
+    a.regression = analysis_to_json(fit, anova);
+    a.residual_sd = anova.std_dev;
+    a.runs = fit.n;
+    a.effects = ranked_effects(spec, fit);
+    for (const auto& e : a.effects) a.significant_count += e.significant;
     // Forward: the most significant factors, at most max_factors, at least 2 (a surface needs 2).
-    const int forward = std::clamp(significant, 2, spec.pb.max_factors);
-    for (int i = 0; i < forward && i < static_cast<int>(effects.size()); ++i) selected.push_back(effects[static_cast<std::size_t>(i)].symbol);
-    out.analysis["effects"] = effect_list;
-    out.analysis["selected"] = selected;
-    out.analysis["significant_count"] = significant;
-    if (significant < 2)
-      out.analysis["note"] = "fewer than 2 factors significant at alpha = " + std::to_string(spec.pb.alpha) +
-                             "; the 2 strongest go forward";
-    if (!center.empty()) {
-      double cm = 0;
-      for (double c : center) cm += c / static_cast<double>(center.size());
-      out.analysis["curvature"] = {{"center_mean", cm}, {"factorial_mean", data.y.mean()},
-                                   {"difference", cm - data.y.mean()}};
-    }
+    const int forward = std::clamp(a.significant_count, 2, spec.pb.max_factors);
+    for (int i = 0; i < forward && i < static_cast<int>(a.effects.size()); ++i)
+      a.selected.push_back(a.effects[static_cast<std::size_t>(i)].symbol);
+    if (a.significant_count < 2)
+      a.note = "fewer than 2 factors significant at alpha = " + std::to_string(spec.pb.alpha) +
+               "; the 2 strongest go forward";
+    a.curvature = curvature_of(center, data);
     std::string names;
-    for (const auto& s : selected) names += (names.empty() ? "" : ", ") + s.get<std::string>();
-    out.message = "screening: " + std::to_string(significant) + " significant factors; forward: " + names;
+    for (const auto& s : a.selected) names += (names.empty() ? "" : ", ") + s;
+    const std::string message =
+        "screening: " + std::to_string(a.significant_count) + " significant factors; forward: " + names;
+    return {std::move(a), false, message};
   } catch (const std::exception& e) {
-    out.failed = true;
-    out.message = std::string("screening analysis failed: ") + e.what();
-    out.analysis = {{"error", out.message}};
+    return analysis_failed<ScreeningAnalysis>(std::string("screening analysis failed: ") + e.what());
   }
-  return out;
 }
 
 }  // namespace soilcal::service

@@ -1,0 +1,182 @@
+#pragma once
+/// What each stage hands the next: its design and its analysis as types. Stored as JSON (the
+/// conversions are in service/json/analysis_json.hpp); a later stage reads these, never raw JSON,
+/// so a renamed field fails to compile rather than at run time.
+///
+/// Parameter sets stay JSON objects (name -> value, paper_tables.json names): they are the
+/// engine's input and the API's output. Tables shown only on the page (the regression's
+/// coefficient and ANOVA tables, the term diagnosis) stay as the JSON doe_json.hpp makes.
+
+#include <array>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "doe/effect_attribution.hpp"
+#include "doe/shear_envelope.hpp"
+
+namespace soilcal::service {
+
+using ParameterSet = nlohmann::json;
+using FactorValues = std::map<std::string, double>;  ///< symbol (or parameter) -> value
+
+/// Mean, sample sd, count and the values of replicate responses.
+struct SampleStats {
+  double mean = 0, sd = 0;
+  int n = 0;
+  std::vector<double> values;  ///< empty when only the summary is known (a target from the spec)
+};
+SampleStats sample_stats(const std::vector<double>& values);
+
+// ---- pb ----
+struct ScreeningEffect {
+  std::string symbol, parameter;
+  double effect = 0;  ///< high minus low (2 x the coded coefficient)
+  double t = 0;
+  std::optional<double> p;  ///< none when the fit has no residual degrees of freedom
+  bool significant = false;
+};
+struct Curvature {
+  double center_mean = 0, factorial_mean = 0, difference = 0;
+};
+struct ScreeningAnalysis {
+  nlohmann::json regression;             ///< coefficients and ANOVA (analysis_to_json), for the page
+  double residual_sd = 0;                ///< the regression's std_dev
+  int runs = 0;                          ///< factorial runs fitted
+  std::vector<ScreeningEffect> effects;  ///< most significant first
+  std::vector<std::string> selected;     ///< symbols that go forward
+  int significant_count = 0;
+  std::optional<std::string> note;
+  std::optional<Curvature> curvature;
+};
+
+// ---- sa ----
+struct PathPoint {
+  int step = 0;
+  FactorValues coded, natural;  ///< by factor symbol
+  double predicted = 0;
+  bool clipped = false;
+};
+struct PathDesign {
+  std::string direction;  ///< ascent or descent
+  FactorValues gradient_coded;
+  std::optional<int> target_step;
+  std::vector<PathPoint> points;
+  std::vector<std::string> moving;  ///< the screened symbols that move along the path
+  double target = 0;
+};
+struct PathStepResult {
+  int step = 0;
+  SampleStats response;
+  double relative_error_percent = 0;
+  double predicted = 0;
+  FactorValues natural;
+};
+struct PathAnalysis {
+  std::vector<PathStepResult> steps;
+  int best_step = 0;
+  double best_relative_error_percent = 0;
+  double target = 0;
+};
+
+// ---- bb ----
+struct FactorRange {
+  std::string symbol;
+  double low = 0, high = 0;  ///< natural units of the design's -1 and +1
+};
+struct SurfaceDesign {
+  nlohmann::json layout;                          ///< design_to_json: kind, runs (for the page)
+  std::vector<FactorRange> factors;               ///< the moving factors' levels
+  std::map<std::string, std::string> parameters;  ///< symbol -> parameter name
+  FactorValues held;                              ///< parameter -> value of the factors held
+  int path_best_step = 0;
+};
+struct TargetSolution {
+  FactorValues coded;   ///< by symbol
+  FactorValues values;  ///< by parameter name, natural units
+  double predicted = 0, pi_low = 0, pi_high = 0, distance_to_center = 0;
+  ParameterSet parameters;  ///< the complete set
+};
+struct SurfaceAnalysis {
+  nlohmann::json regression;  ///< analysis_to_json, diagnosis, predicted_vs_actual, polynomial
+  double r2 = 0;
+  bool target_reachable = false;
+  std::array<double, 2> predicted_range{0, 0};
+  std::vector<TargetSolution> solutions;  ///< ranked
+};
+
+// ---- verify ----
+struct VerificationDesign {
+  int solution_rank = 1;
+  TargetSolution solution;
+};
+struct VerificationAnalysis {
+  SampleStats response;
+  double target_mean = 0, target_sd = 0, relative_error_percent = 0;
+  bool within_target_sd = false;
+  double t = 0, df = 0, p = 1;
+  bool passed = false;
+};
+
+// ---- ds ----
+struct ShearValidationDesign {
+  ParameterSet parameters;                                ///< the calibrated set
+  std::vector<double> levels_kPa;                         ///< ascending normal stresses
+  std::vector<doe::StrengthObservation> measured_points;  ///< every specimen
+  SampleStats aor_target;                                 ///< measured AoR (or the spec's target)
+  std::optional<SampleStats> aor_base;                    ///< AoR of the set from verification; none: ds runs it
+};
+struct ShearValidation {
+  ShearValidationDesign design;  ///< aor_base always set here
+  doe::EnvelopeComparison before;
+  std::vector<doe::StrengthObservation> simulated_points;
+  bool significant = false;
+  const SampleStats& aor_base() const { return *design.aor_base; }
+};
+
+// ---- effects ----
+struct EffectsDesign {
+  std::vector<std::string> candidates;
+  std::map<std::string, std::vector<double>> values;  ///< candidate -> signature values
+};
+struct EffectsAnalysis {
+  std::vector<doe::CandidateExplanation> candidates;  ///< best explanation first
+  std::map<std::string, doe::EffectSignature> signatures;
+  std::vector<std::string> skipped;  ///< candidates whose signature runs did not all finish
+  std::string reason;
+  double base_aor_seed0_deg = 0;  ///< AoR of the base set with the first seed
+  std::optional<std::string> chosen;
+  std::optional<double> chosen_value;
+};
+
+// ---- recal ----
+struct RecalibrationDesign {
+  std::string candidate, parameter;
+  std::vector<double> values;
+};
+struct Recalibration {
+  std::string candidate, parameter;
+  double value = 0;
+  std::vector<double> predicted_shear_kPa;
+  double predicted_aor_deg = 0, misfit = 0;
+  bool aor_within_sd = false, at_bound = false;
+  std::vector<double> fit_values, fit_aor_deg;
+  std::vector<std::vector<double>> fit_shear_kPa;
+  ParameterSet parameters;  ///< the set with the effect at `value`
+};
+
+// ---- confirm ----
+struct ConfirmationDesign {
+  ParameterSet parameters;
+};
+struct Confirmation {
+  doe::EnvelopeComparison after;
+  std::vector<doe::StrengthObservation> simulated_points;
+  SampleStats aor;
+  ParameterSet parameters;
+  bool aor_within_sd = false;
+};
+
+}  // namespace soilcal::service

@@ -1,0 +1,120 @@
+// Stage 7 (recal): the chosen effect at three values around its attributed one, its curves per
+// normal stress fitted, and its value solved on the joint misfit of both tests (NLopt).
+#include <algorithm>
+#include <cmath>
+
+#include "doe/effect_attribution.hpp"
+#include "service/pipeline/effect_catalogue.hpp"
+#include "service/pipeline/validation_common.hpp"
+
+namespace soilcal::service {
+using nlohmann::json;
+using namespace validation;
+
+namespace {
+
+// Three values around the attributed one; at a bound the design moves inside rather than
+// collapse onto it.
+std::vector<double> design_values(const EffectCandidate& c, double v) {
+  std::vector<double> values;
+  if (c.multiplicative) {
+    const double centre = std::clamp(v, c.design_floor / 0.7, c.upper / 1.4);
+    for (double f : {0.7, 1.0, 1.4}) values.push_back(centre * f);
+  } else {
+    const double step = 0.1 * (c.upper - c.lower);
+    const double centre = std::clamp(v, c.lower + step, c.upper - step);
+    for (double f : {-1.0, 0.0, 1.0}) values.push_back(centre + f * step);
+  }
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  return values;
+}
+
+struct EffectPoint {
+  std::vector<double> shear_kPa;  ///< per level
+  double aor_deg = 0;
+};
+
+// The design's own runs, and the candidate's signature values near them (same seeds).
+std::map<double, EffectPoint> fit_points(const EffectCandidate& c, const RecalibrationDesign& design,
+                                         const ShearValidation& ds, const EffectsAnalysis& effects, const Runs& runs) {
+  const std::size_t levels = ds.design.levels_kPa.size();
+  std::map<double, EffectPoint> points;
+  for (double v : design.values) {
+    const Responses r = responses(runs, [&](const json& k) { return same_value(k.at("value").get<double>(), v); });
+    const std::vector<double> row = r.first_shear(levels);
+    if (r.shear.size() != levels || row.empty() || r.aor.empty()) continue;
+    points[v] = {row, r.aor.front()};
+  }
+  if (points.size() < 2) return points;
+  const double lo = points.begin()->first, hi = points.rbegin()->first;
+  const doe::EffectSignature& sig = effects.signatures.at(c.name);
+  for (std::size_t i = 0; i < sig.values.size(); ++i) {
+    const double v = sig.values[i];
+    const bool near =
+        c.multiplicative ? (v >= lo / 2.5 && v <= hi * 2.5 && v > 0) : (v >= lo - (hi - lo) && v <= hi + (hi - lo));
+    if (near && !points.count(v)) points[v] = {sig.shear_kPa.at(i), sig.aor_deg.at(i)};
+  }
+  return points;
+}
+
+doe::EffectMeasurement effect_measurement(const ShearValidation& ds) {
+  doe::EffectMeasurement m;
+  for (const auto& l : ds.before.levels) m.shear_mean_kPa.push_back(l.measured_mean_kPa);
+  m.shear_se_kPa = level_errors(ds.before);
+  m.aor_mean_deg = ds.design.aor_target.mean;
+  m.aor_sd_deg = aor_sd_floor(ds.design.aor_target);
+  return m;
+}
+
+}  // namespace
+
+StagePlan plan_recalibration(const CampaignSpec& spec, const ShearValidation& ds, const EffectsAnalysis& effects) {
+  const EffectCandidate& c = effect_candidate(effects.chosen.value());
+  const RecalibrationDesign design{c.name, c.parameter, design_values(c, effects.chosen_value.value())};
+  const auto& levels = ds.design.levels_kPa;
+  StagePlan plan{StageId{StageKind::recalibration}, design, {}};
+  for (double x : design.values) {
+    const ParameterSet params = c.apply(ds.design.parameters, x);
+    for (std::size_t j = 0; j < levels.size(); ++j)
+      plan.points.push_back(
+          point({{"value", x}, {"level", j}}, params, {shear_seed(spec, j, 0)}, shear_test(spec, levels[j])));
+    plan.points.push_back(point({{"value", x}, {"level", -1}}, params, {aor_seed(spec, 0)}, aor_test(spec)));
+  }
+  return plan;
+}
+
+Analysed<Recalibration> analyse_recalibration(const CampaignSpec&, const Runs& runs, const RecalibrationDesign& design,
+                                              const ShearValidation& ds, const EffectsAnalysis& effects) {
+  const EffectCandidate& c = effect_candidate(design.candidate);
+  const std::map<double, EffectPoint> points = fit_points(c, design, ds, effects, runs);
+  if (points.size() < 2) return analysis_failed<Recalibration>("recalibration: fewer than 2 design values finished");
+  // The design's AoR is one seed's; shift it by the base model's (mean of replicates - seed 0).
+  const double aor_shift = ds.aor_base().mean - effects.base_aor_seed0_deg;
+  doe::EffectDesign d{c.parameter, c.log_scale, {}, {}, {}};
+  for (const auto& [v, p] : points) {
+    d.values.push_back(v);
+    d.shear_kPa.push_back(p.shear_kPa);
+    d.aor_deg.push_back(p.aor_deg + aor_shift);
+  }
+  if (d.values.size() < 3)
+    return analysis_failed<Recalibration>("recalibration: fewer than 3 values of " + c.parameter + " to fit");
+  const doe::EffectSolution s = doe::solve_effect(d, effect_measurement(ds));
+  Recalibration r{c.name,
+                  c.parameter,
+                  s.value,
+                  s.predicted_shear_kPa,
+                  s.predicted_aor_deg,
+                  s.misfit,
+                  s.aor_within_sd,
+                  s.at_bound,
+                  d.values,
+                  d.aor_deg,
+                  d.shear_kPa,
+                  c.apply(ds.design.parameters, s.value)};
+  const std::string message =
+      "recalibration: " + c.parameter + " = " + std::to_string(s.value) + (s.at_bound ? " (at the design edge)" : "");
+  return {std::move(r), false, message};
+}
+
+}  // namespace soilcal::service

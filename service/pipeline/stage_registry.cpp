@@ -1,0 +1,185 @@
+#include "service/pipeline/stage_registry.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace soilcal::service {
+using nlohmann::json;
+
+namespace {
+
+template <class T>
+T design_of(const StageContext& c) {
+  return json::parse(c.stage.design_json).get<T>();
+}
+template <class T>
+T analysis_of(const StageContext& c) {
+  return json::parse(c.stage.analysis_json).get<T>();
+}
+NextStage done() { return {}; }
+NextStage then(StagePlan plan) { return {std::move(plan), {}, std::nullopt}; }
+
+// Normal stresses of the validation, as far as the spec tells (4 otherwise).
+int shear_levels(const CampaignSpec& spec) {
+  if (spec.measurements.is_object() && spec.measurements.contains("direct_shear"))
+    return static_cast<int>(spec.measurements["direct_shear"].size());
+  return 4;
+}
+bool calibrates(const CampaignSpec& spec) { return spec.calibrated.empty(); }
+bool validates(const CampaignSpec& spec) {
+  const bool shear_given = spec.measurements.is_object() && spec.measurements.contains("direct_shear");
+  return spec.validate.enabled && (shear_given || !spec.calibrated.empty());
+}
+bool only_on_finding(const CampaignSpec&) { return false; }
+
+// ---- the calibration ----
+
+StageDefinition screening() {
+  return {StageKind::screening, [](const StageContext& c) { return stored(analyse_screening(c.spec, c.runs)); },
+          [](const StageContext& c) { return then(plan_path(c.spec, c.runs, analysis_of<ScreeningAnalysis>(c))); },
+          [](const CampaignSpec& s) { return (s.pb.runs + s.pb.center_points) * s.pb.replicates; }, calibrates};
+}
+
+StageDefinition path() {
+  return {StageKind::path,
+          [](const StageContext& c) { return stored(analyse_path(c.spec, c.runs, design_of<PathDesign>(c))); },
+          [](const StageContext& c) {
+            return then(plan_surface(c.spec, design_of<PathDesign>(c), analysis_of<PathAnalysis>(c)));
+          },
+          [](const CampaignSpec& s) { return s.sa.steps * s.sa.replicates; }, calibrates};
+}
+
+int surface_runs(const CampaignSpec& s) {
+  const int k = std::min<int>(s.pb.max_factors, static_cast<int>(s.factors.size()));
+  const int edges = k == 2 ? 8 : k == 3 ? 12 : k == 4 ? 24 : k == 5 ? 40 : k == 6 ? 48 : 56;
+  return (edges + s.bb.center_points) * s.bb.replicates;
+}
+
+StageDefinition surface() {
+  return {StageKind::surface,
+          [](const StageContext& c) { return stored(analyse_surface(c.spec, c.runs, design_of<SurfaceDesign>(c))); },
+          [](const StageContext& c) {
+            const auto a = analysis_of<SurfaceAnalysis>(c);
+            NextStage next = then(plan_verification(c.spec, a, 1));
+            for (const auto& s : a.solutions) next.solutions.push_back(json(s).dump());
+            return next;
+          },
+          surface_runs, calibrates};
+}
+
+// A failed solution is followed by the next one; the verified (or last) one goes on to the
+// direct shear validation when there are measurements for it.
+NextStage after_verification(const StageContext& c) {
+  const auto design = design_of<VerificationDesign>(c);
+  const auto a = analysis_of<VerificationAnalysis>(c);
+  const auto surface = c.history.analysis<SurfaceAnalysis>(StageKind::surface);
+  const int attempt = design.solution_rank;
+  const bool more = attempt < c.spec.verify.max_attempts && attempt < static_cast<int>(surface.solutions.size());
+  if (!a.passed && more) {
+    NextStage next = then(plan_verification(c.spec, surface, attempt + 1));
+    next.event =
+        "solution " + std::to_string(attempt) + " failed verification; trying solution " + std::to_string(attempt + 1);
+    return next;
+  }
+  const Measurements m = c.measurements();
+  if (!can_validate(c.spec, m)) return done();
+  return then(plan_shear_validation(c.spec, {design.solution.parameters, m, a.response}));
+}
+
+StageDefinition verification() {
+  return {StageKind::verification, [](const StageContext& c) { return stored(analyse_verification(c.spec, c.runs)); },
+          after_verification, [](const CampaignSpec& s) { return s.verify.replicates; }, calibrates};
+}
+
+// ---- the validation ----
+
+StageDefinition shear_validation() {
+  return {StageKind::shear_validation,
+          [](const StageContext& c) {
+            return stored(analyse_shear_validation(c.spec, c.runs, design_of<ShearValidationDesign>(c)));
+          },
+          [](const StageContext& c) {
+            const auto ds = analysis_of<ShearValidation>(c);
+            return ds.significant ? then(plan_effects(c.spec, ds)) : done();
+          },
+          [](const CampaignSpec& s) {
+            return shear_levels(s) * s.validate.replicates + (s.calibrated.empty() ? 0 : s.validate.aor_replicates);
+          },
+          validates};
+}
+
+StageDefinition effects() {
+  return {
+      StageKind::effects,
+      [](const StageContext& c) {
+        return stored(
+            analyse_effects(c.spec, c.runs, c.history.analysis<ShearValidation>(StageKind::shear_validation)));
+      },
+      [](const StageContext& c) {
+        const auto e = analysis_of<EffectsAnalysis>(c);
+        if (!e.chosen) return done();
+        return then(plan_recalibration(c.spec, c.history.analysis<ShearValidation>(StageKind::shear_validation), e));
+      },
+      [](const CampaignSpec& s) {
+        return (1 + 2 * static_cast<int>(s.validate.candidates.size())) * (shear_levels(s) + 1);
+      },
+      only_on_finding};
+}
+
+StageDefinition recalibration() {
+  return {StageKind::recalibration,
+          [](const StageContext& c) {
+            return stored(analyse_recalibration(c.spec, c.runs, design_of<RecalibrationDesign>(c),
+                                                c.history.analysis<ShearValidation>(StageKind::shear_validation),
+                                                c.history.analysis<EffectsAnalysis>(StageKind::effects)));
+          },
+          [](const StageContext& c) {
+            return then(plan_confirmation(c.spec, c.history.analysis<ShearValidation>(StageKind::shear_validation),
+                                          analysis_of<Recalibration>(c)));
+          },
+          [](const CampaignSpec& s) { return 3 * (shear_levels(s) + 1); }, only_on_finding};
+}
+
+StageDefinition confirmation() {
+  return {
+      StageKind::confirmation,
+      [](const StageContext& c) {
+        return stored(analyse_confirmation(c.spec, c.runs, design_of<ConfirmationDesign>(c),
+                                           c.history.analysis<ShearValidation>(StageKind::shear_validation)));
+      },
+      [](const StageContext&) { return done(); },
+      [](const CampaignSpec& s) { return shear_levels(s) * s.validate.confirm_replicates + s.validate.aor_replicates; },
+      only_on_finding};
+}
+
+}  // namespace
+
+const std::vector<StageDefinition>& stage_table() {
+  static const std::vector<StageDefinition> table{screening(),        path(),    surface(),       verification(),
+                                                  shear_validation(), effects(), recalibration(), confirmation()};
+  return table;
+}
+
+const StageDefinition& stage_definition(StageKind kind) {
+  for (const auto& d : stage_table())
+    if (d.kind == kind) return d;
+  throw std::logic_error("stage kind without a row in the stage table");
+}
+
+const StageDefinition& stage_definition(const store::StageRecord& stage) {
+  const auto id = parse_stage_name(stage.name);
+  if (!id) throw std::runtime_error("no stage is called '" + stage.name + "'");
+  return stage_definition(id->kind);
+}
+
+std::variant<StagePlan, std::string> first_stage(const CampaignSpec& spec, const Measurements& measured) {
+  if (spec.calibrated.empty()) return plan_screening(spec);
+  // Validate a given parameter set: no AoR calibration.
+  if (!can_validate(spec, measured))
+    return std::string(
+        "calibrated_parameters given but no direct shear measurements (>= 2 normal stresses) to "
+        "validate them on");
+  return plan_shear_validation(spec, {parameter_set(spec, spec.calibrated), measured, std::nullopt});
+}
+
+}  // namespace soilcal::service

@@ -1,0 +1,91 @@
+#pragma once
+/// The stages of a campaign as typed functions, one file each (stage_registry.hpp ties them
+/// together). Liu et al. 2023: screening (Sec. 2.6, Table 2), steepest path (Table 3),
+/// Box-Behnken and the solve (Tables 4-5), verification (Sec. 3.3); then the validation on the
+/// direct shear test (Sec. 3.4-3.5):
+///
+///   ds       the calibrated set at every measured normal stress (replicate seeds), and its AoR
+///            when no verification stage measured it; analysis: envelope comparison.
+///   effects  every catalogue candidate at its signature values, with the ds stage's first seed
+///            at each level (common random numbers); analysis: attribution of the residual.
+///   recal    the chosen effect at three values around its attributed value; analysis: fitted
+///            curves per normal stress and NLopt on the joint misfit of both tests.
+///   confirm  the recalibrated set with the ds stage's seeds; analysis: the errors after.
+
+#include <optional>
+#include <vector>
+
+#include "service/campaign/measurements.hpp"
+#include "service/pipeline/campaign_history.hpp"
+#include "service/pipeline/stage_plan.hpp"
+
+namespace soilcal::service {
+
+using Runs = std::vector<store::RunRecord>;
+
+// ---- pb ----
+StagePlan plan_screening(const CampaignSpec& spec);
+Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Runs& runs);
+
+// ---- sa ----
+StagePlan plan_path(const CampaignSpec& spec, const Runs& screening_runs, const ScreeningAnalysis& screening);
+Analysed<PathAnalysis> analyse_path(const CampaignSpec& spec, const Runs& runs, const PathDesign& design);
+
+// ---- bb ----
+StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, const PathAnalysis& path_analysis);
+/// Fits the quadratic, runs the ANOVA and the diagnosis, and solves for the target.
+Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& runs, const SurfaceDesign& design);
+
+// ---- verify ----
+/// Verification of solution number `attempt` (1-based) of the surface analysis.
+StagePlan plan_verification(const CampaignSpec& spec, const SurfaceAnalysis& surface, int attempt);
+Analysed<VerificationAnalysis> analyse_verification(const CampaignSpec& spec, const Runs& runs);
+
+// ---- ds ----
+/// What the validation starts from.
+struct ValidationStart {
+  ParameterSet parameters;  ///< the calibrated set (complete)
+  Measurements measured;
+  std::optional<SampleStats> aor;  ///< AoR of the set from a verification stage; none: ds runs it
+};
+/// True when the measurements allow a validation (>= 2 direct shear levels).
+bool can_validate(const CampaignSpec& spec, const Measurements& measured);
+StagePlan plan_shear_validation(const CampaignSpec& spec, const ValidationStart& start);
+Analysed<ShearValidation> analyse_shear_validation(const CampaignSpec& spec, const Runs& runs,
+                                                   const ShearValidationDesign& design);
+
+// ---- effects ----
+StagePlan plan_effects(const CampaignSpec& spec, const ShearValidation& ds);
+Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& runs, const ShearValidation& ds);
+
+// ---- recal ----
+StagePlan plan_recalibration(const CampaignSpec& spec, const ShearValidation& ds, const EffectsAnalysis& effects);
+Analysed<Recalibration> analyse_recalibration(const CampaignSpec& spec, const Runs& runs,
+                                              const RecalibrationDesign& design, const ShearValidation& ds,
+                                              const EffectsAnalysis& effects);
+
+// ---- confirm ----
+StagePlan plan_confirmation(const CampaignSpec& spec, const ShearValidation& ds, const Recalibration& recal);
+Analysed<Confirmation> analyse_confirmation(const CampaignSpec& spec, const Runs& runs,
+                                            const ConfirmationDesign& design, const ShearValidation& ds);
+
+// ---- results ----
+/// The validation report from the stages that ran (none: null): residual before (and after),
+/// the candidates' evidence, the added effect and its parameters.
+nlohmann::json validation_report(const std::optional<ShearValidation>& ds,
+                                 const std::optional<EffectsAnalysis>& effects,
+                                 const std::optional<Recalibration>& recal, const std::optional<Confirmation>& confirm);
+nlohmann::json validation_report(const CampaignHistory& history);
+
+/// Why no solution passed verification and what to try (null if none was verified): the
+/// verified means against the target band, the seed sd and screening noise seen, and changes to
+/// the plan ({field, value, why}) sized from that noise.
+nlohmann::json verification_diagnosis(const CampaignSpec& spec, const CampaignHistory& history);
+
+/// The campaign's result document: the parameter set to use (the recalibrated one if the
+/// validation added an effect, else the verified or given one), the AoR verification, the
+/// validation report, and the provenance.
+nlohmann::json campaign_result(const store::CampaignRecord& campaign, const CampaignSpec& spec,
+                               const CampaignHistory& history);
+
+}  // namespace soilcal::service

@@ -1,0 +1,93 @@
+// The validation report: what the ds, effects, recal and confirm stages found, for people.
+#include <cmath>
+
+#include "service/json/analysis_json.hpp"
+#include "service/pipeline/effect_catalogue.hpp"
+#include "service/pipeline/stages.hpp"
+
+namespace soilcal::service {
+using nlohmann::json;
+
+namespace {
+
+json test_errors(const doe::EnvelopeComparison& cmp) {
+  return {{"rmse_kPa", cmp.rmse_kPa},
+          {"max_relative_error", cmp.max_relative_error},
+          {"cohesion_kPa", cmp.simulated.cohesion_kPa},
+          {"friction_angle_deg", cmp.simulated.friction_angle_deg},
+          {"measured_cohesion_kPa", cmp.measured.cohesion_kPa},
+          {"measured_friction_angle_deg", cmp.measured.friction_angle_deg},
+          {"significant", cmp.significant},
+          {"joint_p", cmp.joint_p},
+          {"levels", cmp.levels}};
+}
+
+json aor_errors(const SampleStats& aor, const SampleStats& target) {
+  const double m = aor.mean, t = target.mean;
+  return {{"mean_deg", m},
+          {"sd_deg", aor.sd},
+          {"n", aor.n},
+          {"error_deg", m - t},
+          {"relative_error", (m - t) / t},
+          {"within_measured_sd", std::abs(m - t) <= target.sd}};
+}
+
+json added_effect(const ShearValidation& ds, const Recalibration& recal) {
+  const EffectCandidate& c = effect_candidate(recal.candidate);
+  json changed = json::object();
+  for (const auto& [k, v] : recal.parameters.items())
+    if (ds.design.parameters.value(k, json()) != v) changed[k] = v;
+  return {{"name", c.name},
+          {"description", c.description},
+          {"parameter", c.parameter},
+          {"value", recal.value},
+          {"changed_parameters", changed},
+          {"predicted_shear_kPa", recal.predicted_shear_kPa},
+          {"predicted_aor_deg", recal.predicted_aor_deg},
+          {"at_design_edge", recal.at_bound}};
+}
+
+}  // namespace
+
+json validation_report(const std::optional<ShearValidation>& ds, const std::optional<EffectsAnalysis>& effects,
+                       const std::optional<Recalibration>& recal, const std::optional<Confirmation>& confirm) {
+  if (!ds) return nullptr;
+  const SampleStats& target = ds->design.aor_target;
+  json report{{"measured",
+               {{"direct_shear_points", ds->design.measured_points},
+                {"levels_kPa", ds->design.levels_kPa},
+                {"angle_of_repose", target}}},
+              {"before",
+               {{"parameters", ds->design.parameters},
+                {"direct_shear", test_errors(ds->before)},
+                {"angle_of_repose", aor_errors(ds->aor_base(), target)},
+                {"simulated_points", ds->simulated_points},
+                {"envelope_comparison", ds->before}}},
+              {"residual_significant", ds->significant},
+              {"added_effect", nullptr}};
+  if (effects)
+    report["attribution"] = {{"candidates", effects->candidates},
+                             {"chosen", effects->chosen ? json(*effects->chosen) : json(nullptr)},
+                             {"reason", effects->reason},
+                             {"skipped", effects->skipped}};
+  if (recal) report["added_effect"] = added_effect(*ds, *recal);
+  if (confirm) {
+    report["after"] = {{"parameters", confirm->parameters},
+                       {"direct_shear", test_errors(confirm->after)},
+                       {"angle_of_repose", aor_errors(confirm->aor, target)},
+                       {"simulated_points", confirm->simulated_points},
+                       {"envelope_comparison", confirm->after}};
+    const double before = ds->before.rmse_kPa, after = confirm->after.rmse_kPa;
+    report["direct_shear_rmse_ratio"] = after > 0 ? before / after : 0.0;
+  }
+  return report;
+}
+
+json validation_report(const CampaignHistory& history) {
+  return validation_report(history.analysis_if<ShearValidation>(StageKind::shear_validation),
+                           history.analysis_if<EffectsAnalysis>(StageKind::effects),
+                           history.analysis_if<Recalibration>(StageKind::recalibration),
+                           history.analysis_if<Confirmation>(StageKind::confirmation));
+}
+
+}  // namespace soilcal::service
