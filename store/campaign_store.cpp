@@ -113,18 +113,22 @@ std::vector<StageRecord> read_stages(Statement& s) {
 
 }  // namespace
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
 
 std::int64_t CampaignStore::create_campaign(const std::string& name, const std::string& spec_json) {
   Transaction tx(db_);
-  db_.cached("INSERT INTO campaigns (name, spec_json, state, created_at, updated_at) "
-             "VALUES (:name, :spec, 'queued', :now, :now)")
-      ->bind(":name", name).bind(":spec", spec_json).bind(":now", now_s()).run();
+  db_.cached(
+         "INSERT INTO campaigns (name, spec_json, state, created_at, updated_at) "
+         "VALUES (:name, :spec, 'queued', :now, :now)")
+      ->bind(":name", name)
+      .bind(":spec", spec_json)
+      .bind(":now", now_s())
+      .run();
   const std::int64_t id = db_.last_insert_id();
   db_.cached("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, 'created', 'campaign queued')")
-      ->bind(":c", id).bind(":now", now_s()).run();
+      ->bind(":c", id)
+      .bind(":now", now_s())
+      .run();
   tx.commit();
   return id;
 }
@@ -148,9 +152,9 @@ std::vector<CampaignRecord> CampaignStore::campaigns_in(const std::string& state
 }
 
 CampaignStore::Transition CampaignStore::transition_campaign(std::int64_t id, CampaignState to,
-                                                            const std::optional<std::string>& current_stage,
-                                                            const std::optional<std::string>& error,
-                                                            const std::optional<std::string>& result_json) {
+                                                             const std::optional<std::string>& current_stage,
+                                                             const std::optional<std::string>& error,
+                                                             const std::optional<std::string>& result_json) {
   Transaction tx(db_);
   Transition t;
   {
@@ -162,8 +166,9 @@ CampaignStore::Transition CampaignStore::transition_campaign(std::int64_t id, Ca
   if (!t.from || !allowed(*t.from, to)) return t;
   const std::string state = to_string(to);
   {
-    auto s = db_.cached("UPDATE campaigns SET state = :state, current_stage = :stage, error = :error, "
-                        "result_json = coalesce(:result, result_json), updated_at = :now WHERE id = :id");
+    auto s = db_.cached(
+        "UPDATE campaigns SET state = :state, current_stage = :stage, error = :error, "
+        "result_json = coalesce(:result, result_json), updated_at = :now WHERE id = :id");
     s->bind(":state", state).bind(":now", now_s()).bind(":id", id);
     bind_optional(*s, ":stage", current_stage);
     bind_optional(*s, ":error", error);
@@ -172,8 +177,10 @@ CampaignStore::Transition CampaignStore::transition_campaign(std::int64_t id, Ca
   }
   if (is_terminal(to)) t.runs_ended = cancel_runs(id);
   db_.cached("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, 'state', :m)")
-      ->bind(":c", id).bind(":now", now_s())
-      .bind(":m", state + (current_stage ? " (" + *current_stage + ")" : std::string()) + (error ? ": " + *error : std::string()))
+      ->bind(":c", id)
+      .bind(":now", now_s())
+      .bind(":m", state + (current_stage ? " (" + *current_stage + ")" : std::string()) +
+                      (error ? ": " + *error : std::string()))
       .run();
   tx.commit();
   t.applied = true;
@@ -190,7 +197,10 @@ bool CampaignStore::set_campaign_state(std::int64_t id, const std::string& state
 
 void CampaignStore::set_campaign_result(std::int64_t id, const std::string& result_json) {
   db_.cached("UPDATE campaigns SET result_json = :r, updated_at = :now WHERE id = :id")
-      ->bind(":r", result_json).bind(":now", now_s()).bind(":id", id).run();
+      ->bind(":r", result_json)
+      .bind(":now", now_s())
+      .bind(":id", id)
+      .run();
 }
 
 bool CampaignStore::delete_campaign(std::int64_t id) {
@@ -202,9 +212,14 @@ bool CampaignStore::delete_campaign(std::int64_t id) {
 }
 
 void CampaignStore::add_event(std::int64_t campaign_id, const std::string& kind, const std::string& message) {
-  db_.cached("INSERT INTO events (campaign_id, at, kind, message) SELECT :c, :now, :k, :m "
-             "WHERE EXISTS (SELECT 1 FROM campaigns WHERE id = :c)")
-      ->bind(":c", campaign_id).bind(":now", now_s()).bind(":k", kind).bind(":m", message).run();
+  db_.cached(
+         "INSERT INTO events (campaign_id, at, kind, message) SELECT :c, :now, :k, :m "
+         "WHERE EXISTS (SELECT 1 FROM campaigns WHERE id = :c)")
+      ->bind(":c", campaign_id)
+      .bind(":now", now_s())
+      .bind(":k", kind)
+      .bind(":m", message)
+      .run();
 }
 
 std::vector<EventRecord> CampaignStore::events(std::int64_t campaign_id, int limit) {
@@ -217,7 +232,8 @@ std::vector<EventRecord> CampaignStore::events(std::int64_t campaign_id, int lim
 }
 
 std::optional<std::int64_t> CampaignStore::create_stage(std::int64_t campaign_id, const std::string& name,
-                                                        const std::string& design_json, const std::vector<NewPoint>& points) {
+                                                        const std::string& design_json,
+                                                        const std::vector<NewPoint>& points) {
   Transaction tx(db_);
   {
     auto state = db_.cached("SELECT state FROM campaigns WHERE id = :c");
@@ -232,34 +248,54 @@ std::optional<std::int64_t> CampaignStore::create_stage(std::int64_t campaign_id
     ord->step();
     ordinal = ord->column_int("n");
   }
-  db_.cached("INSERT INTO stages (campaign_id, name, ordinal, state, design_json, started_at) "
-             "VALUES (:c, :name, :ord, 'running', :design, :now)")
-      ->bind(":c", campaign_id).bind(":name", name).bind(":ord", ordinal).bind(":design", design_json)
-      .bind(":now", now_s()).run();
+  db_.cached(
+         "INSERT INTO stages (campaign_id, name, ordinal, state, design_json, started_at) "
+         "VALUES (:c, :name, :ord, 'running', :design, :now)")
+      ->bind(":c", campaign_id)
+      .bind(":name", name)
+      .bind(":ord", ordinal)
+      .bind(":design", design_json)
+      .bind(":now", now_s())
+      .run();
   const std::int64_t stage_id = db_.last_insert_id();
   insert_points(campaign_id, stage_id, points);
   db_.cached("UPDATE campaigns SET current_stage = :name, updated_at = :now WHERE id = :c")
-      ->bind(":name", name).bind(":now", now_s()).bind(":c", campaign_id).run();
+      ->bind(":name", name)
+      .bind(":now", now_s())
+      .bind(":c", campaign_id)
+      .run();
   db_.cached("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, 'stage', :m)")
-      ->bind(":c", campaign_id).bind(":now", now_s())
-      .bind(":m", "stage " + name + " started with " + std::to_string(points.size()) + " points").run();
+      ->bind(":c", campaign_id)
+      .bind(":now", now_s())
+      .bind(":m", "stage " + name + " started with " + std::to_string(points.size()) + " points")
+      .run();
   tx.commit();
   return stage_id;
 }
 
-void CampaignStore::insert_points(std::int64_t campaign_id, std::int64_t stage_id, const std::vector<NewPoint>& points) {
-  auto point = db_.cached("INSERT INTO points (campaign_id, stage_id, idx, coded_json, params_json, test_json) "
-                          "VALUES (:c, :s, :i, :coded, :params, :test)");
-  auto run = db_.cached("INSERT INTO runs (campaign_id, point_id, replicate, seed, status) "
-                        "VALUES (:c, :p, :r, :seed, 'queued')");
+void CampaignStore::insert_points(std::int64_t campaign_id, std::int64_t stage_id,
+                                  const std::vector<NewPoint>& points) {
+  auto point = db_.cached(
+      "INSERT INTO points (campaign_id, stage_id, idx, coded_json, params_json, test_json) "
+      "VALUES (:c, :s, :i, :coded, :params, :test)");
+  auto run = db_.cached(
+      "INSERT INTO runs (campaign_id, point_id, replicate, seed, status) "
+      "VALUES (:c, :p, :r, :seed, 'queued')");
   for (std::size_t i = 0; i < points.size(); ++i) {
-    point->bind(":c", campaign_id).bind(":s", stage_id).bind(":i", static_cast<std::int64_t>(i))
-        .bind(":coded", points[i].coded_json).bind(":params", points[i].params_json)
-        .bind(":test", points[i].test_json).run();
+    point->bind(":c", campaign_id)
+        .bind(":s", stage_id)
+        .bind(":i", static_cast<std::int64_t>(i))
+        .bind(":coded", points[i].coded_json)
+        .bind(":params", points[i].params_json)
+        .bind(":test", points[i].test_json)
+        .run();
     const std::int64_t point_id = db_.last_insert_id();
     for (std::size_t r = 0; r < points[i].replicate_seeds.size(); ++r)
-      run->bind(":c", campaign_id).bind(":p", point_id).bind(":r", static_cast<std::int64_t>(r))
-          .bind(":seed", points[i].replicate_seeds[r]).run();
+      run->bind(":c", campaign_id)
+          .bind(":p", point_id)
+          .bind(":r", static_cast<std::int64_t>(r))
+          .bind(":seed", points[i].replicate_seeds[r])
+          .run();
   }
 }
 
@@ -278,21 +314,33 @@ std::optional<StageRecord> CampaignStore::stage(std::int64_t campaign_id, const 
 
 void CampaignStore::finish_stage(std::int64_t stage_id, const std::string& state, const std::string& analysis_json) {
   db_.cached("UPDATE stages SET state = :state, analysis_json = :a, finished_at = :now WHERE id = :id")
-      ->bind(":state", state).bind(":a", analysis_json).bind(":now", now_s()).bind(":id", stage_id).run();
+      ->bind(":state", state)
+      .bind(":a", analysis_json)
+      .bind(":now", now_s())
+      .bind(":id", stage_id)
+      .run();
 }
 
 void CampaignStore::add_measurement(std::int64_t campaign_id, const std::string& test, const std::string& data_json) {
   Transaction tx(db_);
   db_.cached("INSERT INTO measurements (campaign_id, test, data_json, created_at) VALUES (:c, :t, :d, :now)")
-      ->bind(":c", campaign_id).bind(":t", test).bind(":d", data_json).bind(":now", now_s()).run();
+      ->bind(":c", campaign_id)
+      .bind(":t", test)
+      .bind(":d", data_json)
+      .bind(":now", now_s())
+      .run();
   db_.cached("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, 'measurement', :m)")
-      ->bind(":c", campaign_id).bind(":now", now_s()).bind(":m", "measured " + test + " data received").run();
+      ->bind(":c", campaign_id)
+      .bind(":now", now_s())
+      .bind(":m", "measured " + test + " data received")
+      .run();
   tx.commit();
 }
 
 std::vector<std::pair<std::string, std::string>> CampaignStore::measurements(std::int64_t campaign_id) {
-  auto s = db_.cached("SELECT test, data_json FROM measurements m WHERE campaign_id = :c AND id = "
-                      "(SELECT max(id) FROM measurements WHERE campaign_id = m.campaign_id AND test = m.test) ORDER BY test");
+  auto s = db_.cached(
+      "SELECT test, data_json FROM measurements m WHERE campaign_id = :c AND id = "
+      "(SELECT max(id) FROM measurements WHERE campaign_id = m.campaign_id AND test = m.test) ORDER BY test");
   s->bind(":c", campaign_id);
   std::vector<std::pair<std::string, std::string>> out;
   while (s->step()) out.emplace_back(s->column_text("test"), s->column_text("data_json"));
@@ -342,9 +390,12 @@ std::optional<RunRecord> CampaignStore::run(std::int64_t run_id) {
 }
 
 bool CampaignStore::start_run(std::int64_t run_id) {
-  db_.cached("UPDATE runs SET status = 'running', attempts = attempts + 1, started_at = :now, progress = 0, "
-             "phase = 'starting' WHERE id = :id AND status = 'queued'")
-      ->bind(":now", now_s()).bind(":id", run_id).run();
+  db_.cached(
+         "UPDATE runs SET status = 'running', attempts = attempts + 1, started_at = :now, progress = 0, "
+         "phase = 'starting' WHERE id = :id AND status = 'queued'")
+      ->bind(":now", now_s())
+      .bind(":id", run_id)
+      .run();
   return db_.changes() == 1;
 }
 
@@ -357,9 +408,15 @@ std::optional<RunRecord> CampaignStore::identical_run(const RunRecord& run) {
 }
 
 bool CampaignStore::finish_run(std::int64_t run_id, double response, const std::string& result_json, double wall_s) {
-  db_.cached("UPDATE runs SET status = 'done', response = :y, result_json = :r, wall_s = :w, finished_at = :now, "
-             "progress = 1, phase = 'done', error = NULL WHERE id = :id AND status = 'running'")
-      ->bind(":y", response).bind(":r", result_json).bind(":w", wall_s).bind(":now", now_s()).bind(":id", run_id).run();
+  db_.cached(
+         "UPDATE runs SET status = 'done', response = :y, result_json = :r, wall_s = :w, finished_at = :now, "
+         "progress = 1, phase = 'done', error = NULL WHERE id = :id AND status = 'running'")
+      ->bind(":y", response)
+      .bind(":r", result_json)
+      .bind(":w", wall_s)
+      .bind(":now", now_s())
+      .bind(":id", run_id)
+      .run();
   return db_.changes() == 1;
 }
 
@@ -378,12 +435,19 @@ std::string CampaignStore::fail_run(std::int64_t run_id, const std::string& erro
   const bool retry = attempts <= max_retries;
   if (retry)
     db_.cached("UPDATE runs SET status = 'queued', seed = :seed, error = :e, progress = 0, phase = NULL WHERE id = :id")
-        ->bind(":seed", new_seed).bind(":e", error).bind(":id", run_id).run();
+        ->bind(":seed", new_seed)
+        .bind(":e", error)
+        .bind(":id", run_id)
+        .run();
   else
     db_.cached("UPDATE runs SET status = 'failed', error = :e, finished_at = :now, phase = NULL WHERE id = :id")
-        ->bind(":e", error).bind(":now", now_s()).bind(":id", run_id).run();
+        ->bind(":e", error)
+        .bind(":now", now_s())
+        .bind(":id", run_id)
+        .run();
   db_.cached("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, 'run_failed', :m)")
-      ->bind(":c", campaign_id).bind(":now", now_s())
+      ->bind(":c", campaign_id)
+      .bind(":now", now_s())
       .bind(":m", "run " + std::to_string(run_id) + " attempt " + std::to_string(attempts) + " failed: " + error +
                       (retry ? " (retrying with seed " + std::to_string(new_seed) + ")" : " (giving up)"))
       .run();
@@ -393,38 +457,48 @@ std::string CampaignStore::fail_run(std::int64_t run_id, const std::string& erro
 
 void CampaignStore::set_progress(std::int64_t run_id, double fraction, const std::string& phase) {
   db_.cached("UPDATE runs SET progress = :f, phase = :p WHERE id = :id AND status = 'running'")
-      ->bind(":f", fraction).bind(":p", phase).bind(":id", run_id).run();
+      ->bind(":f", fraction)
+      .bind(":p", phase)
+      .bind(":id", run_id)
+      .run();
 }
 
 int CampaignStore::requeue_in_flight() {
   Transaction tx(db_);
   std::vector<std::pair<std::int64_t, std::int64_t>> counts;
   {
-    auto per_campaign = db_.cached(
-        "SELECT campaign_id, count(*) AS n FROM runs WHERE status = 'running' GROUP BY campaign_id");
-    while (per_campaign->step()) counts.emplace_back(per_campaign->column_int("campaign_id"), per_campaign->column_int("n"));
+    auto per_campaign =
+        db_.cached("SELECT campaign_id, count(*) AS n FROM runs WHERE status = 'running' GROUP BY campaign_id");
+    while (per_campaign->step())
+      counts.emplace_back(per_campaign->column_int("campaign_id"), per_campaign->column_int("n"));
   }
   db_.cached("UPDATE runs SET status = 'queued', progress = 0, phase = NULL WHERE status = 'running'")->run();
   const int n = db_.changes();
   auto event = db_.cached("INSERT INTO events (campaign_id, at, kind, message) VALUES (:c, :now, 'restart', :m)");
   for (const auto& [campaign, count] : counts)
-    event->bind(":c", campaign).bind(":now", now_s())
-        .bind(":m", std::to_string(count) + " runs in flight at the last stop re-queued after a restart").run();
+    event->bind(":c", campaign)
+        .bind(":now", now_s())
+        .bind(":m", std::to_string(count) + " runs in flight at the last stop re-queued after a restart")
+        .run();
   tx.commit();
   return n;
 }
 
 int CampaignStore::cancel_runs(std::int64_t campaign_id) {
-  db_.cached("UPDATE runs SET status = 'cancelled', finished_at = :now "
-             "WHERE campaign_id = :c AND status IN ('queued', 'running')")
-      ->bind(":now", now_s()).bind(":c", campaign_id).run();
+  db_.cached(
+         "UPDATE runs SET status = 'cancelled', finished_at = :now "
+         "WHERE campaign_id = :c AND status IN ('queued', 'running')")
+      ->bind(":now", now_s())
+      .bind(":c", campaign_id)
+      .run();
   return db_.changes();
 }
 
 RunCounts CampaignStore::run_counts(std::int64_t campaign_id, std::optional<std::int64_t> stage_id) {
-  auto s = db_.cached(stage_id ? "SELECT r.status AS status, count(*) AS n FROM runs r JOIN points p ON p.id = r.point_id "
-                                 "WHERE r.campaign_id = :c AND p.stage_id = :s GROUP BY r.status"
-                               : "SELECT status, count(*) AS n FROM runs WHERE campaign_id = :c GROUP BY status");
+  auto s =
+      db_.cached(stage_id ? "SELECT r.status AS status, count(*) AS n FROM runs r JOIN points p ON p.id = r.point_id "
+                            "WHERE r.campaign_id = :c AND p.stage_id = :s GROUP BY r.status"
+                          : "SELECT status, count(*) AS n FROM runs WHERE campaign_id = :c GROUP BY status");
   s->bind(":c", campaign_id);
   if (stage_id) s->bind(":s", *stage_id);
   RunCounts c;

@@ -41,7 +41,7 @@ struct RunRecord {
   double progress = 0;
   std::string coded_json, params_json;  ///< of the run's design point
   std::string stage_name;
-  std::string test_json = "{}";         ///< the point's test (rig, preset, conditions); {} = the campaign's
+  std::string test_json = "{}";  ///< the point's test (rig, preset, conditions); {} = the campaign's
 };
 
 /// A design point to create with its replicate runs.
@@ -99,8 +99,8 @@ class CampaignStore {
 
   /// Creates a stage with its points and queued runs in one transaction; returns the stage id,
   /// or nullopt (and nothing created) if the campaign is not running (cancelled meanwhile).
-  std::optional<std::int64_t> create_stage(std::int64_t campaign_id, const std::string& name, const std::string& design_json,
-                            const std::vector<NewPoint>& points);
+  std::optional<std::int64_t> create_stage(std::int64_t campaign_id, const std::string& name,
+                                           const std::string& design_json, const std::vector<NewPoint>& points);
   std::vector<StageRecord> stages(std::int64_t campaign_id);
   std::optional<StageRecord> stage(std::int64_t campaign_id, const std::string& name);
   void finish_stage(std::int64_t stage_id, const std::string& state, const std::string& analysis_json);

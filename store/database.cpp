@@ -6,7 +6,8 @@ namespace soilcal::store {
 namespace {
 
 [[noreturn]] void fail(sqlite3* db, const std::string& what) {
-  throw DatabaseError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"), db ? sqlite3_extended_errcode(db) : SQLITE_NOMEM);
+  throw DatabaseError(what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"),
+                      db ? sqlite3_extended_errcode(db) : SQLITE_NOMEM);
 }
 
 }  // namespace
@@ -36,7 +37,8 @@ Statement& Statement::bind(const std::string& name, double v) {
   return *this;
 }
 Statement& Statement::bind(const std::string& name, const std::string& v) {
-  if (sqlite3_bind_text(stmt_.get(), index_of(name), v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT) != SQLITE_OK)
+  if (sqlite3_bind_text(stmt_.get(), index_of(name), v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT) !=
+      SQLITE_OK)
     fail(db_, "bind " + name);
   return *this;
 }
@@ -67,7 +69,8 @@ std::int64_t Statement::column_int(int i) const { return sqlite3_column_int64(st
 double Statement::column_double(int i) const { return sqlite3_column_double(stmt_.get(), i); }
 std::string Statement::column_text(int i) const {
   const auto* p = sqlite3_column_text(stmt_.get(), i);
-  return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(stmt_.get(), i)))
+  return p ? std::string(reinterpret_cast<const char*>(p),
+                         static_cast<std::size_t>(sqlite3_column_bytes(stmt_.get(), i)))
            : std::string();
 }
 bool Statement::column_is_null(int i) const { return sqlite3_column_type(stmt_.get(), i) == SQLITE_NULL; }
@@ -130,8 +133,8 @@ CachedStatement Database::cached(std::string_view sql) {
 
 Database::Database(const std::string& path, int busy_timeout_ms) {
   sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
-                                 nullptr);
+  const int rc =
+      sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr);
   db_.reset(raw);
   if (rc != SQLITE_OK) fail(raw, "open '" + path + "'");
   sqlite3_busy_timeout(raw, busy_timeout_ms);
@@ -175,7 +178,9 @@ int Database::migrate(const std::vector<Migration>& migrations) {
       exec(m.sql);
       if (m.rebuilds_tables) {
         Statement check = prepare("PRAGMA foreign_key_check");
-        if (check.step()) throw DatabaseError("migration " + std::to_string(m.version) + " broke a foreign key in " + check.column_text(0));
+        if (check.step())
+          throw DatabaseError("migration " + std::to_string(m.version) + " broke a foreign key in " +
+                              check.column_text(0));
       }
       exec("PRAGMA user_version=" + std::to_string(m.version));
       tx.commit();

@@ -128,7 +128,8 @@ INSERT INTO runs_v3 SELECT id, campaign_id, point_id, replicate, seed, status, a
 DROP TABLE runs;
 ALTER TABLE runs_v3 RENAME TO runs;
 CREATE INDEX runs_by_status ON runs (status, campaign_id);
-)sql", true},
+)sql",
+       true},
   };
   return m;
 }

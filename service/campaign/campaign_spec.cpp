@@ -148,14 +148,16 @@ void read_parameter_values(Reader& r, const json& obj, const std::string& where,
     r.number(&obj, k, where + "." + k, value, info->min, info->max, info->min_open);
     // An on/off switch (bonds_enabled): 0.5 would be neither, and the rig tests == 1.
     if (info->is_switch && v.is_number() && v.get<double>() != info->min && v.get<double>() != info->max)
-      r.error(where + "." + k, "is an on/off switch: " + core::format_number(info->min) + " or " + core::format_number(info->max));
+      r.error(where + "." + k,
+              "is an on/off switch: " + core::format_number(info->min) + " or " + core::format_number(info->max));
     out[k] = value;
   }
 }
 
 void read_identity(Reader& r, const json& body, CampaignSpec& spec) {
   if (body.contains("name")) {
-    if (!body["name"].is_string() || body["name"].get<std::string>().empty() || body["name"].get<std::string>().size() > 200)
+    if (!body["name"].is_string() || body["name"].get<std::string>().empty() ||
+        body["name"].get<std::string>().size() > 200)
       r.error("name", "must be a string of 1..200 characters");
     else spec.name = body["name"].get<std::string>();
   }
@@ -184,7 +186,8 @@ std::optional<FactorSpec> read_factor(Reader& r, const json& f, std::size_t i, s
   r.only(f, where, {"parameter", "symbol", "low", "high", "log_scale"});
   FactorSpec fac;
   std::optional<core::ParameterInfo> info;
-  if (!f.contains("parameter") || !f["parameter"].is_string() || !(info = parameter_named(f["parameter"].get<std::string>()))) {
+  if (!f.contains("parameter") || !f["parameter"].is_string() ||
+      !(info = parameter_named(f["parameter"].get<std::string>()))) {
     r.error(where + ".parameter", "must name a known parameter (" + known_names() + ")");
     return std::nullopt;
   }
@@ -242,7 +245,8 @@ void read_calibration_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   if (const json* pb = r.object(plan, "pb", "plan.pb")) {
     r.only(*pb, "plan.pb", {"runs", "center_points", "replicates", "max_factors", "alpha"});
     r.integer(pb, "runs", "plan.pb.runs", spec.pb.runs, 8, 24);
-    if (!std::set<int>{8, 12, 16, 20, 24}.count(spec.pb.runs)) r.error("plan.pb.runs", "must be one of 8, 12, 16, 20, 24");
+    if (!std::set<int>{8, 12, 16, 20, 24}.count(spec.pb.runs))
+      r.error("plan.pb.runs", "must be one of 8, 12, 16, 20, 24");
     r.integer(pb, "center_points", "plan.pb.center_points", spec.pb.center_points, 0, 10);
     r.integer(pb, "replicates", "plan.pb.replicates", spec.pb.replicates, 1, 10);
     r.integer(pb, "max_factors", "plan.pb.max_factors", spec.pb.max_factors, 2, 7);
@@ -296,8 +300,9 @@ void read_candidates(Reader& r, const json& c, CampaignSpec& spec) {
 void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   const json* v = r.object(plan, "validate", "plan.validate");
   if (!v) return;
-  r.only(*v, "plan.validate", {"enabled", "replicates", "aor_replicates", "alpha", "min_explained_fraction", "candidates",
-                               "confirm_replicates"});
+  r.only(*v, "plan.validate",
+         {"enabled", "replicates", "aor_replicates", "alpha", "min_explained_fraction", "candidates",
+          "confirm_replicates"});
   if (v->contains("enabled")) {
     if (!(*v)["enabled"].is_boolean()) r.error("plan.validate.enabled", "must be true or false");
     else spec.validate.enabled = (*v)["enabled"].get<bool>();
@@ -306,8 +311,8 @@ void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   r.integer(v, "aor_replicates", "plan.validate.aor_replicates", spec.validate.aor_replicates, 2, 20);
   r.integer(v, "confirm_replicates", "plan.validate.confirm_replicates", spec.validate.confirm_replicates, 1, 10);
   r.number(v, "alpha", "plan.validate.alpha", spec.validate.alpha, 1e-4, 0.5);
-  r.number(v, "min_explained_fraction", "plan.validate.min_explained_fraction", spec.validate.min_explained_fraction, 0.05,
-           1.0);
+  r.number(v, "min_explained_fraction", "plan.validate.min_explained_fraction", spec.validate.min_explained_fraction,
+           0.05, 1.0);
   if (v->contains("candidates")) read_candidates(r, (*v)["candidates"], spec);
 }
 
@@ -368,8 +373,9 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
   std::vector<FieldError> errors;
   Reader r(errors);
   CampaignSpec spec;
-  r.only(body, "", {"name", "rig", "preset", "seed", "factors", "fixed", "target", "plan", "execution", "calibrated_parameters",
-                   "measurements"});
+  r.only(body, "",
+         {"name", "rig", "preset", "seed", "factors", "fixed", "target", "plan", "execution", "calibrated_parameters",
+          "measurements"});
   read_identity(r, body, spec);
   read_factors(r, body, spec);
   if (const json* fixed = r.object(body, "fixed", "fixed")) read_parameter_values(r, *fixed, "fixed", spec.fixed);
@@ -386,27 +392,47 @@ json to_json(const CampaignSpec& s) {
   json out;
   json factors = json::array();
   for (const auto& f : s.factors)
-    factors.push_back({{"parameter", f.parameter}, {"symbol", f.symbol}, {"low", f.low}, {"high", f.high},
+    factors.push_back({{"parameter", f.parameter},
+                       {"symbol", f.symbol},
+                       {"low", f.low},
+                       {"high", f.high},
                        {"log_scale", f.log_scale}});
-  out = {{"name", s.name},
-          {"rig", s.rig},
-          {"preset", s.preset},
-          {"seed", s.seed},
-          {"factors", factors},
-          {"fixed", s.fixed},
-          {"target", {{"aor_mean_deg", s.target.mean_deg}, {"aor_sd_deg", s.target.sd_deg}, {"replicates", s.target.replicates}}},
-          {"plan",
-           {{"pb", {{"runs", s.pb.runs}, {"center_points", s.pb.center_points}, {"replicates", s.pb.replicates},
-                    {"max_factors", s.pb.max_factors}, {"alpha", s.pb.alpha}}},
-            {"sa", {{"steps", s.sa.steps}, {"replicates", s.sa.replicates}, {"step_coded", s.sa.step_coded}, {"rule", spec_name(s.sa.rule)}}},
-            {"bb", {{"center_points", s.bb.center_points}, {"replicates", s.bb.replicates}}},
-            {"solve", {{"preference", spec_name(s.solve.preference)}, {"starts", s.solve.starts}}},
-            {"verify", {{"replicates", s.verify.replicates}, {"max_attempts", s.verify.max_attempts}, {"alpha", s.verify.alpha}}}}},
-          {"execution", {{"executor", s.execution.executor}, {"time_limit_s", s.execution.time_limit_s}, {"retries", s.execution.retries}}}};
-  out["plan"]["validate"] = {{"enabled", s.validate.enabled}, {"replicates", s.validate.replicates},
-                             {"aor_replicates", s.validate.aor_replicates}, {"alpha", s.validate.alpha},
+  out = {
+      {"name", s.name},
+      {"rig", s.rig},
+      {"preset", s.preset},
+      {"seed", s.seed},
+      {"factors", factors},
+      {"fixed", s.fixed},
+      {"target",
+       {{"aor_mean_deg", s.target.mean_deg}, {"aor_sd_deg", s.target.sd_deg}, {"replicates", s.target.replicates}}},
+      {"plan",
+       {{"pb",
+         {{"runs", s.pb.runs},
+          {"center_points", s.pb.center_points},
+          {"replicates", s.pb.replicates},
+          {"max_factors", s.pb.max_factors},
+          {"alpha", s.pb.alpha}}},
+        {"sa",
+         {{"steps", s.sa.steps},
+          {"replicates", s.sa.replicates},
+          {"step_coded", s.sa.step_coded},
+          {"rule", spec_name(s.sa.rule)}}},
+        {"bb", {{"center_points", s.bb.center_points}, {"replicates", s.bb.replicates}}},
+        {"solve", {{"preference", spec_name(s.solve.preference)}, {"starts", s.solve.starts}}},
+        {"verify",
+         {{"replicates", s.verify.replicates}, {"max_attempts", s.verify.max_attempts}, {"alpha", s.verify.alpha}}}}},
+      {"execution",
+       {{"executor", s.execution.executor},
+        {"time_limit_s", s.execution.time_limit_s},
+        {"retries", s.execution.retries}}}};
+  out["plan"]["validate"] = {{"enabled", s.validate.enabled},
+                             {"replicates", s.validate.replicates},
+                             {"aor_replicates", s.validate.aor_replicates},
+                             {"alpha", s.validate.alpha},
                              {"min_explained_fraction", s.validate.min_explained_fraction},
-                             {"candidates", s.validate.candidates}, {"confirm_replicates", s.validate.confirm_replicates}};
+                             {"candidates", s.validate.candidates},
+                             {"confirm_replicates", s.validate.confirm_replicates}};
   if (!s.calibrated.empty()) out["calibrated_parameters"] = s.calibrated;
   if (!s.measurements.is_null()) out["measurements"] = s.measurements;
   return out;

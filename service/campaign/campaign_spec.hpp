@@ -30,8 +30,8 @@ struct CampaignSpec {
   std::string rig = "aor";
   std::string preset = "quick";
   std::uint64_t seed = 1;
-  std::vector<FactorSpec> factors;     ///< default: the paper's Table 1
-  std::map<std::string, double> fixed; ///< values of parameters that are not factors (default Table 6)
+  std::vector<FactorSpec> factors;      ///< default: the paper's Table 1
+  std::map<std::string, double> fixed;  ///< values of parameters that are not factors (default Table 6)
   struct Target {
     double mean_deg = 44.32, sd_deg = 2.001;
     int replicates = 5;  ///< physical repetitions behind mean and sd
@@ -60,10 +60,10 @@ struct CampaignSpec {
   } verify;
   /// Validation on the direct shear test and the trace of its residual (issue 6, paper Sec. 3.4-3.5).
   struct Validate {
-    bool enabled = true;      ///< runs when direct shear measurements exist
-    int replicates = 2;       ///< simulated specimens (seeds) per normal stress
-    int aor_replicates = 3;   ///< AoR runs of the calibrated set when no verification measured it
-    double alpha = 0.05;      ///< significance of the residual
+    bool enabled = true;                  ///< runs when direct shear measurements exist
+    int replicates = 2;                   ///< simulated specimens (seeds) per normal stress
+    int aor_replicates = 3;               ///< AoR runs of the calibrated set when no verification measured it
+    double alpha = 0.05;                  ///< significance of the residual
     double min_explained_fraction = 0.5;  ///< of the residual, for a candidate to be chosen
     std::vector<std::string> candidates{"bonds", "surface_energy", "sliding_friction", "rolling_friction",
                                         "shear_modulus"};

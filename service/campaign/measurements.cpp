@@ -19,7 +19,8 @@ void numbers(const json& v, const std::string& field, double lo, double hi, std:
   }
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!v[i].is_number() || !std::isfinite(v[i].get<double>()) || v[i].get<double>() < lo || v[i].get<double>() > hi) {
-      errors.push_back({field + "[" + std::to_string(i) + "]", "must be a number in " + core::interval_text({'[', lo, hi, ']'})});
+      errors.push_back(
+          {field + "[" + std::to_string(i) + "]", "must be a number in " + core::interval_text({'[', lo, hi, ']'})});
       continue;
     }
     out.push_back(v[i].get<double>());
@@ -30,7 +31,8 @@ json summary(const std::vector<double>& v) {
   double mean = 0, ss = 0;
   for (double x : v) mean += x / static_cast<double>(v.size());
   for (double x : v) ss += (x - mean) * (x - mean);
-  return {{"mean", mean}, {"sd", v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0}, {"n", v.size()}};
+  return {
+      {"mean", mean}, {"sd", v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0}, {"n", v.size()}};
 }
 
 }  // namespace
@@ -40,15 +42,15 @@ std::variant<Measurements, std::vector<FieldError>> parse_measurements(const jso
   Measurements m;
   if (!body.is_object()) return std::vector<FieldError>{{"", "the body must be a JSON object"}};
   for (const auto& [k, v] : body.items())
-    if (k != "angle_of_repose" && k != "direct_shear") errors.push_back({k, "unknown field (allowed: angle_of_repose, direct_shear)"});
+    if (k != "angle_of_repose" && k != "direct_shear")
+      errors.push_back({k, "unknown field (allowed: angle_of_repose, direct_shear)"});
   if (!body.contains("angle_of_repose") && !body.contains("direct_shear"))
     errors.push_back({"", "give angle_of_repose, direct_shear or both"});
   if (body.contains("angle_of_repose")) {
     const json& a = body["angle_of_repose"];
     if (!a.is_object() || !a.contains("replicates_deg"))
       errors.push_back({"angle_of_repose", "must be an object {replicates_deg: [...]}"});
-    else
-      numbers(a["replicates_deg"], "angle_of_repose.replicates_deg", 5.0, 85.0, 100, m.aor_deg, errors);
+    else numbers(a["replicates_deg"], "angle_of_repose.replicates_deg", 5.0, 85.0, 100, m.aor_deg, errors);
   }
   if (body.contains("direct_shear")) {
     const json& d = body["direct_shear"];
@@ -65,13 +67,16 @@ std::variant<Measurements, std::vector<FieldError>> parse_measurements(const jso
           continue;
         }
         const json& sigma = l["normal_stress_kPa"];
-        numbers(l["shear_strength_kPa"], where + ".shear_strength_kPa", 0.0, 5000.0, 20, level.shear_strength_kPa, errors);
+        numbers(l["shear_strength_kPa"], where + ".shear_strength_kPa", 0.0, 5000.0, 20, level.shear_strength_kPa,
+                errors);
         if (!sigma.is_number() || !(sigma.get<double>() >= 1.0 && sigma.get<double>() <= 5000.0)) {
-          errors.push_back({where + ".normal_stress_kPa", "must be a number in " + core::interval_text({'[', 1.0, 5000.0, ']'})});
+          errors.push_back(
+              {where + ".normal_stress_kPa", "must be a number in " + core::interval_text({'[', 1.0, 5000.0, ']'})});
           continue;
         }
         level.normal_stress_kPa = sigma.get<double>();
-        if (!seen.insert(level.normal_stress_kPa).second) errors.push_back({where + ".normal_stress_kPa", "appears twice"});
+        if (!seen.insert(level.normal_stress_kPa).second)
+          errors.push_back({where + ".normal_stress_kPa", "appears twice"});
         m.direct_shear.push_back(level);
       }
     }
@@ -86,7 +91,8 @@ json to_json(const Measurements& m) {
   if (!m.direct_shear.empty()) {
     json levels = json::array();
     for (const auto& l : m.direct_shear)
-      levels.push_back({{"normal_stress_kPa", l.normal_stress_kPa}, {"shear_strength_kPa", l.shear_strength_kPa},
+      levels.push_back({{"normal_stress_kPa", l.normal_stress_kPa},
+                        {"shear_strength_kPa", l.shear_strength_kPa},
                         {"summary", summary(l.shear_strength_kPa)}});
     j["direct_shear"] = levels;
   }
@@ -100,7 +106,8 @@ Measurements measurements_from_documents(const std::vector<std::pair<std::string
     if (test == "angle_of_repose") m.aor_deg = d.at("replicates_deg").get<std::vector<double>>();
     if (test == "direct_shear")
       for (const auto& l : d)
-        m.direct_shear.push_back({l.at("normal_stress_kPa").get<double>(), l.at("shear_strength_kPa").get<std::vector<double>>()});
+        m.direct_shear.push_back(
+            {l.at("normal_stress_kPa").get<double>(), l.at("shear_strength_kPa").get<std::vector<double>>()});
   }
   return m;
 }

@@ -35,7 +35,8 @@ json with_hidden(json p, const std::vector<std::pair<std::string, double>>& hidd
   for (const auto& [name, value] : hidden) {
     if (std::find(names.begin(), names.end(), name) != names.end()) p = effect_candidate(name).apply(p, value);
     else if (core::find_parameter(name)) p[name] = value;
-    else throw std::invalid_argument("synth: hidden effect '" + name + "' is neither an effect candidate nor a parameter");
+    else
+      throw std::invalid_argument("synth: hidden effect '" + name + "' is neither an effect candidate nor a parameter");
   }
   return p;
 }
@@ -120,7 +121,9 @@ SynthResult synthesize(const SynthSpec& spec) {
   for (double sigma : spec.normal_stress_kPa) {
     json strengths = json::array(), sims = json::array();
     for (int r = 0; r < spec.specimens; ++r, ++k) {
-      if (!results[k].ok) throw std::runtime_error("synth: direct shear at " + std::to_string(sigma) + " kPa failed: " + results[k].error);
+      if (!results[k].ok)
+        throw std::runtime_error("synth: direct shear at " + std::to_string(sigma) +
+                                 " kPa failed: " + results[k].error);
       sims.push_back(results[k].response);
       strengths.push_back(std::max(0.0, results[k].response + spec.noise_kPa * unit(rng)));
     }
@@ -128,7 +131,8 @@ SynthResult synthesize(const SynthSpec& spec) {
     simulated.push_back({{"normal_stress_kPa", sigma}, {"shear_strength_kPa", sims}});
   }
   for (int r = 0; r < spec.aor_replicates; ++r, ++k) {
-    if (!results[k].ok) throw std::runtime_error("synth: AoR replicate " + std::to_string(r) + " failed: " + results[k].error);
+    if (!results[k].ok)
+      throw std::runtime_error("synth: AoR replicate " + std::to_string(r) + " failed: " + results[k].error);
     aor_sim.push_back(results[k].response);
     aor.push_back(std::clamp(results[k].response + spec.aor_noise_deg * unit(rng), 5.0, 85.0));
   }
@@ -136,8 +140,13 @@ SynthResult synthesize(const SynthSpec& spec) {
   if (spec.aor_replicates > 0) out.measurements["angle_of_repose"] = {{"replicates_deg", aor}};
   json hidden = json::object();
   for (const auto& [name, value] : spec.hidden) hidden[name] = value;
-  out.truth = {{"parameters", params}, {"hidden", hidden}, {"preset", spec.preset}, {"seed", spec.seed},
-               {"specimens", spec.specimens}, {"noise_kPa", spec.noise_kPa}, {"aor_noise_deg", spec.aor_noise_deg}};
+  out.truth = {{"parameters", params},
+               {"hidden", hidden},
+               {"preset", spec.preset},
+               {"seed", spec.seed},
+               {"specimens", spec.specimens},
+               {"noise_kPa", spec.noise_kPa},
+               {"aor_noise_deg", spec.aor_noise_deg}};
   out.simulated = {{"direct_shear", simulated}, {"angle_of_repose_deg", aor_sim}};
   return out;
 }

@@ -20,12 +20,12 @@ struct SynthSpec {
   /// ...) or any parameter name, with its value.
   std::vector<std::pair<std::string, double>> hidden;
   std::vector<double> normal_stress_kPa{50, 100, 200, 300};
-  int specimens = 3;          ///< per normal stress, [1, 10]
-  double noise_kPa = 2.0;     ///< sd of the gauge noise on each strength, [0, 100]
-  int aor_replicates = 3;     ///< [0, 20]
-  double aor_noise_deg = 0.0; ///< sd of the reading noise on each AoR, [0, 10]
+  int specimens = 3;           ///< per normal stress, [1, 10]
+  double noise_kPa = 2.0;      ///< sd of the gauge noise on each strength, [0, 100]
+  int aor_replicates = 3;      ///< [0, 20]
+  double aor_noise_deg = 0.0;  ///< sd of the reading noise on each AoR, [0, 10]
   std::uint64_t seed = 1;
-  int threads = 1;            ///< simulations run at once, [1, 64]
+  int threads = 1;  ///< simulations run at once, [1, 64]
   /// Throws std::invalid_argument naming the field and its allowed range.
   void validate() const;
 };

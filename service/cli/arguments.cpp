@@ -89,8 +89,8 @@ long Arguments::integer(const std::string& flag, long fallback, long min, long m
     used = 0;
   }
   if (used == 0 || used != v->size() || x < min || x > max)
-    throw std::invalid_argument("--" + flag + ": '" + *v + "' must be an integer in [" + core::format_number(min) + ", " +
-                                core::format_number(max) + "]");
+    throw std::invalid_argument("--" + flag + ": '" + *v + "' must be an integer in [" + core::format_number(min) +
+                                ", " + core::format_number(max) + "]");
   return x;
 }
 

@@ -11,9 +11,15 @@ namespace soilcal::service {
 using nlohmann::json;
 
 json to_json(const PointJob& j) {
-  return {{"run_id", j.run_id}, {"campaign_id", j.campaign_id}, {"rig", j.rig}, {"preset", j.preset},
-          {"parameters", j.parameters}, {"seed", j.seed}, {"time_limit_s", j.time_limit_s},
-          {"normal_stress_kPa", j.normal_stress_kPa}, {"attempt", j.attempt}};
+  return {{"run_id", j.run_id},
+          {"campaign_id", j.campaign_id},
+          {"rig", j.rig},
+          {"preset", j.preset},
+          {"parameters", j.parameters},
+          {"seed", j.seed},
+          {"time_limit_s", j.time_limit_s},
+          {"normal_stress_kPa", j.normal_stress_kPa},
+          {"attempt", j.attempt}};
 }
 
 PointJob point_job_from_json(const json& j) {
@@ -35,8 +41,8 @@ PointJob point_job_from_json(const json& j) {
 }
 
 json to_json(const PointResult& r) {
-  return {{"run_id", r.run_id}, {"ok", r.ok}, {"response", r.response}, {"result", r.result},
-          {"error", r.error}, {"wall_s", r.wall_s}};
+  return {{"run_id", r.run_id}, {"ok", r.ok},       {"response", r.response},
+          {"result", r.result}, {"error", r.error}, {"wall_s", r.wall_s}};
 }
 
 PointResult point_result_from_json(const json& j) {

@@ -11,8 +11,8 @@ namespace soilcal::service {
 
 struct PointJob {
   std::int64_t run_id = 0, campaign_id = 0;
-  std::string rig = "aor", preset = "quick";  ///< aor, or shear (one direct shear test)
-  double normal_stress_kPa = 0;               ///< shear: the consolidation stress
+  std::string rig = "aor", preset = "quick";             ///< aor, or shear (one direct shear test)
+  double normal_stress_kPa = 0;                          ///< shear: the consolidation stress
   nlohmann::json parameters = nlohmann::json::object();  ///< complete parameter set (paper names)
   std::uint64_t seed = 1;
   double time_limit_s = 900;

@@ -53,7 +53,8 @@ json run_provenance(int threads, int attempt) {
                            {"march", SOILCAL_MARCH},
                            {"fp_contract", "fast"}};
   static const json cpu = cpu_identity();
-  return {{"binary", binary}, {"cpu", cpu}, {"glibc", gnu_get_libc_version()}, {"threads", threads}, {"attempt", attempt}};
+  return {
+      {"binary", binary}, {"cpu", cpu}, {"glibc", gnu_get_libc_version()}, {"threads", threads}, {"attempt", attempt}};
 }
 
 }  // namespace soilcal::service

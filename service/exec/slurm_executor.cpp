@@ -73,8 +73,8 @@ json read_jobid_file(const fs::path& path) {
 
 /// States after which a task runs no more (squeue -t all keeps them for MinJobAge seconds).
 bool is_terminal(const std::string& state) {
-  static const std::set<std::string> ended = {"BOOT_FAIL", "CANCELLED", "COMPLETED", "DEADLINE", "FAILED",
-                                              "NODE_FAIL", "OUT_OF_MEMORY", "PREEMPTED", "TIMEOUT", "REVOKED"};
+  static const std::set<std::string> ended = {"BOOT_FAIL", "CANCELLED",     "COMPLETED", "DEADLINE", "FAILED",
+                                              "NODE_FAIL", "OUT_OF_MEMORY", "PREEMPTED", "TIMEOUT",  "REVOKED"};
   return ended.count(state) > 0;
 }
 
@@ -105,7 +105,8 @@ SlurmJobSettings slurm_job_settings_from_json(const json& j) {
     else if (name == "mem") text(s.mem);
     else if (name == "cpus_per_task") {
       if (!value.is_number_integer() || value.get<long>() < 1 || value.get<long>() > 1024)
-        throw std::invalid_argument("slurm.cpus_per_task: must be an integer in " + core::interval_text({'[', 1, 1024, ']'}));
+        throw std::invalid_argument("slurm.cpus_per_task: must be an integer in " +
+                                    core::interval_text({'[', 1, 1024, ']'}));
       s.cpus_per_task = value.get<int>();
     } else if (name == "sbatch_args") {
       if (!value.is_array()) throw std::invalid_argument("slurm.sbatch_args: must be a list of strings");
@@ -115,7 +116,8 @@ SlurmJobSettings slurm_job_settings_from_json(const json& j) {
         s.extra_sbatch_args.push_back(a.get<std::string>());
       }
     } else {
-      throw std::invalid_argument("slurm." + name + ": unknown (allowed: partition, time_limit, cpus_per_task, mem, sbatch_args)");
+      throw std::invalid_argument("slurm." + name +
+                                  ": unknown (allowed: partition, time_limit, cpus_per_task, mem, sbatch_args)");
     }
   }
   return s;
@@ -134,21 +136,26 @@ json to_json(const SlurmJobSettings& s) {
 // ---------------------------------------------------------------------------------------------
 // SlurmExecutor
 
-SlurmExecutor::SlurmExecutor(SlurmOptions options) : options_([&] {
-  if (options.work_dir.empty()) throw std::invalid_argument("slurm: work_dir is required (a directory on the shared filesystem)");
-  if (options.binary.empty()) throw std::invalid_argument("slurm: binary is required (the soilcal binary as the nodes see it)");
-  if (!fs::exists(options.binary)) throw std::invalid_argument("slurm: binary '" + options.binary + "' does not exist");
-  if (options.cpus_per_task < 1) throw std::invalid_argument("slurm: cpus_per_task must be at least 1");
-  if (options.max_parallel < 0) throw std::invalid_argument("slurm: max_parallel must be 0 (no throttle) or more");
-  if (options.max_batch < 1) throw std::invalid_argument("slurm: max_batch must be at least 1");
-  if (options.max_in_flight < 1) throw std::invalid_argument("slurm: max_in_flight must be at least 1");
-  if (options.max_resubmits < 0) throw std::invalid_argument("slurm: max_resubmits must be 0 or more");
-  if (!(options.poll_interval_s > 0)) throw std::invalid_argument("slurm: poll_interval_s must be positive");
-  if (!(options.batch_settle_s >= 0)) throw std::invalid_argument("slurm: batch_settle_s must be 0 or more");
-  options.work_dir = fs::absolute(options.work_dir).lexically_normal().string();
-  options.binary = fs::absolute(options.binary).lexically_normal().string();
-  return options;
-}()) {
+SlurmExecutor::SlurmExecutor(SlurmOptions options)
+    : options_([&] {
+        if (options.work_dir.empty())
+          throw std::invalid_argument("slurm: work_dir is required (a directory on the shared filesystem)");
+        if (options.binary.empty())
+          throw std::invalid_argument("slurm: binary is required (the soilcal binary as the nodes see it)");
+        if (!fs::exists(options.binary))
+          throw std::invalid_argument("slurm: binary '" + options.binary + "' does not exist");
+        if (options.cpus_per_task < 1) throw std::invalid_argument("slurm: cpus_per_task must be at least 1");
+        if (options.max_parallel < 0)
+          throw std::invalid_argument("slurm: max_parallel must be 0 (no throttle) or more");
+        if (options.max_batch < 1) throw std::invalid_argument("slurm: max_batch must be at least 1");
+        if (options.max_in_flight < 1) throw std::invalid_argument("slurm: max_in_flight must be at least 1");
+        if (options.max_resubmits < 0) throw std::invalid_argument("slurm: max_resubmits must be 0 or more");
+        if (!(options.poll_interval_s > 0)) throw std::invalid_argument("slurm: poll_interval_s must be positive");
+        if (!(options.batch_settle_s >= 0)) throw std::invalid_argument("slurm: batch_settle_s must be 0 or more");
+        options.work_dir = fs::absolute(options.work_dir).lexically_normal().string();
+        options.binary = fs::absolute(options.binary).lexically_normal().string();
+        return options;
+      }()) {
   fs::create_directories(fs::path(options_.work_dir) / "logs");
   fs::create_directories(fs::path(options_.work_dir) / "arrays");
   if (options_.background) thread_ = std::thread([this] { loop(); });
@@ -260,7 +267,9 @@ bool SlurmExecutor::due() const {
 void SlurmExecutor::loop() {
   std::unique_lock lock(mutex_);
   while (!stopping_) {
-    wake_.wait_for(lock, std::chrono::duration<double>(std::max(0.02, std::min({options_.poll_interval_s, options_.batch_settle_s, 0.25}))),
+    wake_.wait_for(lock,
+                   std::chrono::duration<double>(
+                       std::max(0.02, std::min({options_.poll_interval_s, options_.batch_settle_s, 0.25}))),
                    [&] { return stopping_ || flush_requested_; });
     if (stopping_) break;
     lock.unlock();
@@ -321,8 +330,8 @@ void SlurmExecutor::finish(Task& t, PointResult r) {
 }
 
 void SlurmExecutor::write_jobid(const Task& t) const {
-  const json j{{"array_job_id", t.array_id}, {"task", t.index}, {"task_id", task_id(t.array_id, t.index)},
-               {"resubmits", t.resubmits}, {"run_id", t.job.run_id}, {"seed", t.job.seed}};
+  const json j{{"array_job_id", t.array_id}, {"task", t.index},        {"task_id", task_id(t.array_id, t.index)},
+               {"resubmits", t.resubmits},   {"run_id", t.job.run_id}, {"seed", t.job.seed}};
   write_atomically(path_of(t.key, ".jobid"), j.dump() + "\n");
 }
 
@@ -462,12 +471,12 @@ std::vector<std::vector<const SlurmExecutor::Pending*>> SlurmExecutor::group_by_
 std::string SlurmExecutor::write_array_script(const std::vector<std::string>& keys) const {
   // One array: task i runs keys[i].
   static std::atomic<int> counter{0};
-  const auto stamp = std::chrono::duration_cast<std::chrono::milliseconds>(
-                         std::chrono::system_clock::now().time_since_epoch())
-                         .count();
-  const fs::path script = fs::path(options_.work_dir) / "arrays" /
-                          ("array-" + std::to_string(stamp) + "-" + std::to_string(getpid()) + "-" +
-                           std::to_string(counter++) + ".sh");
+  const auto stamp =
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
+  const fs::path script =
+      fs::path(options_.work_dir) / "arrays" /
+      ("array-" + std::to_string(stamp) + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".sh");
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# soilcal SlurmExecutor: " << keys.size() << " points; task i runs keys[i] (docs/SLURM.md)\n"
@@ -477,7 +486,8 @@ std::string SlurmExecutor::write_array_script(const std::vector<std::string>& ke
     << "key=${keys[$SLURM_ARRAY_TASK_ID]}\n"
     << "dir=" << shell_quote(options_.work_dir) << "\n"
     << "echo \"soilcal: task ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} runs $key on $(hostname)\" >&2\n"
-    << "exec " << shell_quote(options_.binary) << " run-point --spec \"$dir/$key.json\" --out \"$dir/$key.result.json\"\n";
+    << "exec " << shell_quote(options_.binary)
+    << " run-point --spec \"$dir/$key.json\" --out \"$dir/$key.result.json\"\n";
   write_atomically(script, s.str());
   fs::permissions(script, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
   return script.string();
@@ -570,8 +580,8 @@ void SlurmExecutor::send_cancels() {
     const CommandOutput r = run_command(argv, options_.command_timeout_s);
     // scancel of a task that already ended fails harmlessly; a cluster that does not answer is
     // tried again at the next poll.
-    if (r.status != 0 && r.err.find("Invalid job id") == std::string::npos && r.err.find("already completed") == std::string::npos &&
-        r.err.find("is being cancelled") == std::string::npos)
+    if (r.status != 0 && r.err.find("Invalid job id") == std::string::npos &&
+        r.err.find("already completed") == std::string::npos && r.err.find("is being cancelled") == std::string::npos)
       return;
   }
   std::lock_guard lock(mutex_);
@@ -597,7 +607,8 @@ std::map<std::string, std::string> SlurmExecutor::squeue_states(const std::set<s
   std::string list;
   for (const auto& a : array_ids) list += (list.empty() ? "" : ",") + a;
   // -r: one line per array task, pending ones too; -t all: ended tasks stay for MinJobAge.
-  const CommandOutput r = run_command({"squeue", "-h", "-r", "-t", "all", "-j", list, "-o", "%i|%T|%j"}, options_.command_timeout_s);
+  const CommandOutput r =
+      run_command({"squeue", "-h", "-r", "-t", "all", "-j", list, "-o", "%i|%T|%j"}, options_.command_timeout_s);
   if (r.status != 0) {
     // Every listed job already purged from the controller: nothing is queued or running.
     if (r.err.find("Invalid job id") != std::string::npos) ok = true;
@@ -623,7 +634,8 @@ std::map<std::string, std::string> SlurmExecutor::sacct_states(const std::set<st
   if (task_ids.empty() || accounting_ == false) return states;
   std::string list;
   for (const auto& t : task_ids) list += (list.empty() ? "" : ",") + t;
-  const CommandOutput r = run_command({"sacct", "-n", "-P", "-X", "-j", list, "-o", "JobID,State"}, options_.command_timeout_s);
+  const CommandOutput r =
+      run_command({"sacct", "-n", "-P", "-X", "-j", list, "-o", "JobID,State"}, options_.command_timeout_s);
   if (r.status != 0 || r.err.find("disabled") != std::string::npos || r.out.find("disabled") != std::string::npos) {
     accounting_ = false;  // accounting is off here: the result files are the ground truth
     return states;
@@ -683,7 +695,8 @@ void SlurmExecutor::lost(Task& t, const std::string& state) {
   r.error = "slurm task " + id + " ended without a result (state " + state + ")";
   if (t.resubmits > 0) r.error += " after " + std::to_string(t.resubmits) + " resubmits";
   const fs::path log = fs::path(options_.work_dir) / "logs" / (id + ".out");
-  if (const auto text = read_text(log); text && !trim(*text).empty()) r.error += "; " + log.string() + ": " + last_line(*text);
+  if (const auto text = read_text(log); text && !trim(*text).empty())
+    r.error += "; " + log.string() + ": " + last_line(*text);
   finish(t, std::move(r));
 }
 

@@ -48,23 +48,23 @@ SlurmJobSettings slurm_job_settings_from_json(const nlohmann::json& j);
 nlohmann::json to_json(const SlurmJobSettings& s);
 
 struct SlurmOptions {
-  std::string work_dir;                  ///< on a filesystem shared with the compute nodes
-  std::string binary;                    ///< the soilcal binary, as the nodes see it
-  std::string partition;                 ///< sbatch --partition; empty: the cluster's default
-  std::string time_limit;                ///< sbatch --time ("00:30:00"); empty: the jobs' time_limit_s + 1 min
-  int cpus_per_task = 1;                 ///< sbatch --cpus-per-task
-  std::string mem = "1G";                ///< sbatch --mem; empty: the partition's default
-  int max_parallel = 0;                  ///< array throttle %K; 0: no throttle
-  int max_batch = 1000;                  ///< most tasks in one array (larger buffers are split)
-  int max_in_flight = 1000;              ///< free_slots() = max_in_flight - in_flight()
+  std::string work_dir;                        ///< on a filesystem shared with the compute nodes
+  std::string binary;                          ///< the soilcal binary, as the nodes see it
+  std::string partition;                       ///< sbatch --partition; empty: the cluster's default
+  std::string time_limit;                      ///< sbatch --time ("00:30:00"); empty: the jobs' time_limit_s + 1 min
+  int cpus_per_task = 1;                       ///< sbatch --cpus-per-task
+  std::string mem = "1G";                      ///< sbatch --mem; empty: the partition's default
+  int max_parallel = 0;                        ///< array throttle %K; 0: no throttle
+  int max_batch = 1000;                        ///< most tasks in one array (larger buffers are split)
+  int max_in_flight = 1000;                    ///< free_slots() = max_in_flight - in_flight()
   std::vector<std::string> extra_sbatch_args;  ///< passed to sbatch as they are (e.g. "--qos=long")
-  int max_resubmits = 2;                 ///< per key, for tasks that ended without a result
-  double poll_interval_s = 5;            ///< squeue at most this often
-  double batch_settle_s = 0.3;           ///< the buffer goes out when nothing was added for this long
-  double lost_grace_s = 3;               ///< a task gone from squeue gets this long for its file to show
-  std::string job_name = "soilcal";      ///< sbatch --job-name
-  double command_timeout_s = 60;         ///< a Slurm client that takes longer is killed (poll retried)
-  bool background = true;                ///< poll in a thread; false: only poll() and take_*() poll
+  int max_resubmits = 2;                       ///< per key, for tasks that ended without a result
+  double poll_interval_s = 5;                  ///< squeue at most this often
+  double batch_settle_s = 0.3;                 ///< the buffer goes out when nothing was added for this long
+  double lost_grace_s = 3;                     ///< a task gone from squeue gets this long for its file to show
+  std::string job_name = "soilcal";            ///< sbatch --job-name
+  double command_timeout_s = 60;               ///< a Slurm client that takes longer is killed (poll retried)
+  bool background = true;                      ///< poll in a thread; false: only poll() and take_*() poll
   /// Per-job settings (e.g. from the job's campaign spec); empty: every job uses the above.
   /// Called from the polling thread without the executor's lock.
   std::function<SlurmJobSettings(const PointJob&)> settings_for;
@@ -117,9 +117,9 @@ class SlurmExecutor final : public Executor {
     int submit_failures = 0;  ///< sbatch refusals in a row
     bool fresh = true;        ///< buffered and not yet looked at by a poll
     std::chrono::steady_clock::time_point buffered_at{};
-    bool done = false;        ///< its result is in results_
+    bool done = false;  ///< its result is in results_
     bool cancel_requested = false, scancel_sent = false;
-    std::string state;     ///< last squeue state
+    std::string state;  ///< last squeue state
     std::optional<std::chrono::steady_clock::time_point> missing_since;
   };
 
@@ -166,8 +166,8 @@ class SlurmExecutor final : public Executor {
   void write_jobid(const Task& t) const;
 
   const SlurmOptions options_;
-  mutable std::mutex mutex_;       ///< tasks_, results_, progress_
-  std::mutex poll_mutex_;          ///< one poll at a time
+  mutable std::mutex mutex_;  ///< tasks_, results_, progress_
+  std::mutex poll_mutex_;     ///< one poll at a time
   std::condition_variable wake_;
   std::map<std::int64_t, Task> tasks_;  ///< by run id: submitted and not yet taken back
   std::vector<PointResult> results_;

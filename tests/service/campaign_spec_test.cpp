@@ -41,7 +41,8 @@ TEST(CampaignSpec, DefaultsAreThePapersPlanAndTable1) {
   const auto& t6 = test::paper_tables().at("calibrated_table_6");
   EXPECT_DOUBLE_EQ(params["soil_soil_static_friction"].get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(params["density_kg_m3"].get<double>(), t6["density_kg_m3"].get<double>());
-  EXPECT_DOUBLE_EQ(params["bond_critical_normal_stress_Pa"].get<double>(), t6["bond_critical_normal_stress_Pa"].get<double>());
+  EXPECT_DOUBLE_EQ(params["bond_critical_normal_stress_Pa"].get<double>(),
+                   t6["bond_critical_normal_stress_Pa"].get<double>());
   // The normalised spec parses back to the same thing.
   EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(spec)))), to_json(spec));
 }
@@ -67,7 +68,8 @@ TEST(CampaignSpec, EveryProblemIsReportedWithItsFieldAndRange) {
   EXPECT_TRUE(has_error(e, "plan.sa.rule", "sign"));
   EXPECT_TRUE(has_error(e, "plan.verify.replicates", "[2, 50]"));
   EXPECT_TRUE(has_error(errors_of(json::array()), "", "object"));
-  EXPECT_TRUE(has_error(errors_of({{"fixed", {{"soil_soil_static_friction", 0.5}}}}), "fixed.soil_soil_static_friction", "also a factor"));
+  EXPECT_TRUE(has_error(errors_of({{"fixed", {{"soil_soil_static_friction", 0.5}}}}), "fixed.soil_soil_static_friction",
+                        "also a factor"));
 }
 
 TEST(CampaignSpec, ValidationFieldsAreCheckedAndNamed) {

@@ -64,8 +64,9 @@ TEST(CampaignStore, IdenticalRunIsFoundAcrossCampaignsOnlyForTheSameParametersTe
   s.set_campaign_state(a, "running", std::nullopt);
   s.set_campaign_state(b, "running", std::nullopt);
   s.create_stage(a, "ds", "{}", {{"{}", R"({"mu":0.5})", {7}, test}});
-  s.create_stage(b, "ds", "{}", {{"{}", R"({"mu":0.5})", {7, 8}, test}, {"{}", R"({"mu":0.6})", {7}, test},
-                                 {"{}", R"({"mu":0.5})", {7}, "{}"}});
+  s.create_stage(
+      b, "ds", "{}",
+      {{"{}", R"({"mu":0.5})", {7, 8}, test}, {"{}", R"({"mu":0.6})", {7}, test}, {"{}", R"({"mu":0.5})", {7}, "{}"}});
   const auto runs_a = s.runs_of_campaign(a), runs_b = s.runs_of_campaign(b);
   ASSERT_EQ(runs_b.size(), 4u);
   EXPECT_FALSE(s.identical_run(runs_b[0]));  // the twin in campaign a is still queued
@@ -89,7 +90,10 @@ TEST(CampaignStates, TheNamesAreExactlyTheOnesTheSchemaAccepts) {
   CampaignStore s(db);
   const auto id = s.create_campaign("c", "{}");
   for (const auto name : kStateNames)
-    EXPECT_NO_THROW(db.prepare("UPDATE campaigns SET state = :s WHERE id = :id").bind(":s", std::string(name)).bind(":id", id).run());
+    EXPECT_NO_THROW(db.prepare("UPDATE campaigns SET state = :s WHERE id = :id")
+                        .bind(":s", std::string(name))
+                        .bind(":id", id)
+                        .run());
   EXPECT_THROW(db.prepare("UPDATE campaigns SET state = 'paused' WHERE id = :id").bind(":id", id).run(), DatabaseError);
   for (std::size_t i = 0; i < kStateNames.size(); ++i) {
     EXPECT_EQ(to_string(static_cast<CampaignState>(i)), kStateNames[i]);
@@ -178,8 +182,10 @@ TEST(CampaignStates, IdsAreNeverReusedAfterTheMigrationOfAnOldDatabase) {
   s.set_campaign_state(again, "running", std::nullopt);
   s.create_stage(again, "pb", "{}", {{"{}", "{}", {10}}});
   EXPECT_GT(s.runs_of_campaign(again).back().id, newest_run);
-  EXPECT_THROW(db.prepare("INSERT INTO runs (campaign_id, point_id, replicate, seed, status) VALUES (424242, 1, 5, 1, 'queued')").run(),
-               DatabaseError);  // foreign keys are on again
+  EXPECT_THROW(
+      db.prepare("INSERT INTO runs (campaign_id, point_id, replicate, seed, status) VALUES (424242, 1, 5, 1, 'queued')")
+          .run(),
+      DatabaseError);  // foreign keys are on again
 }
 
 }  // namespace states

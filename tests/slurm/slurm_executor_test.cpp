@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -11,7 +12,6 @@
 #include <set>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 #include <cstdlib>
 
@@ -91,10 +91,10 @@ std::string cluster_unavailable() {
   return why;
 }
 
-#define REQUIRE_CLUSTER()                                   \
-  do {                                                      \
-    const std::string why = cluster_unavailable();          \
-    if (!why.empty()) GTEST_SKIP() << why;                  \
+#define REQUIRE_CLUSTER()                          \
+  do {                                             \
+    const std::string why = cluster_unavailable(); \
+    if (!why.empty()) GTEST_SKIP() << why;         \
   } while (0)
 
 /// Takes results until `n` arrived or `timeout_s` passed.
@@ -235,8 +235,9 @@ TEST(SlurmExecutorOffline, OneArrayPerBatchAndPerJobSettings) {
   // Campaign 8 asks for its own partition, memory and an extra option; campaign 9's are wrong.
   o.settings_for = [](const PointJob& j) {
     if (j.campaign_id == 9) return slurm_job_settings_from_json({{"cpus_per_task", "many"}});
-    return j.campaign_id == 8 ? slurm_job_settings_from_json({{"partition", "big"}, {"mem", "8G"}, {"sbatch_args", {"--exclusive"}}})
-                              : SlurmJobSettings{};
+    return j.campaign_id == 8
+               ? slurm_job_settings_from_json({{"partition", "big"}, {"mem", "8G"}, {"sbatch_args", {"--exclusive"}}})
+               : SlurmJobSettings{};
   };
   SlurmExecutor e(o);
   for (int i = 1; i <= 3; ++i) e.submit(quick_job(i, 100 + i, 7));
@@ -303,7 +304,8 @@ TEST(SlurmExecutorOffline, JobIdFileOfAVanishedTaskIsSubmittedAgain) {
   const PointJob job = quick_job(3, 33);
   const std::string key = e.key_of(job);
   std::ofstream(e.path_of(key, ".json")) << to_json(job).dump(2) << "\n";
-  std::ofstream(e.path_of(key, ".jobid")) << json{{"array_job_id", "17"}, {"task", 0}, {"task_id", "17_0"}, {"resubmits", 0}}.dump();
+  std::ofstream(e.path_of(key, ".jobid"))
+      << json{{"array_job_id", "17"}, {"task", 0}, {"task_id", "17_0"}, {"resubmits", 0}}.dump();
   e.submit(job);
   e.poll();
   ASSERT_EQ(fake.calls().size(), 1u);

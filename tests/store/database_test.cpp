@@ -35,7 +35,10 @@ TEST(Database, WalModeAndMigrationsAppliedOnce) {
   Database again(path);
   EXPECT_EQ(again.migrate(kMigrations), 0);  // reopened: nothing to do
   again.prepare("INSERT INTO item (name, value, note) VALUES (:name, :value, :note)")
-      .bind(":name", std::string("mu_s")).bind(":value", 0.734).bind_null(":note").run();
+      .bind(":name", std::string("mu_s"))
+      .bind(":value", 0.734)
+      .bind_null(":note")
+      .run();
   auto q = again.prepare("SELECT name, value, note FROM item");
   ASSERT_TRUE(q.step());
   EXPECT_EQ(q.column_text(0), "mu_s");
@@ -75,7 +78,6 @@ TEST(Database, ErrorsNameTheStatement) {
   EXPECT_THROW(db.prepare("SELECT * FROM item WHERE id = :id").bind(":nope", std::int64_t{1}), DatabaseError);
   EXPECT_THROW(db.exec("INSERT INTO item (value) VALUES (1)"), DatabaseError);  // NOT NULL name
 }
-
 
 /// Statements prepared on the connection now (cached ones included).
 int prepared_statements(Database& db) {
@@ -148,7 +150,10 @@ TEST(Database, ErrorsCarrySqlitesExtendedResultCode) {
   const auto id = store.create_campaign("c", "{}");
   // CHECK: a state the schema does not list.
   try {
-    db.cached("UPDATE campaigns SET state = :s WHERE id = :id")->bind(":s", std::string("paused")).bind(":id", id).run();
+    db.cached("UPDATE campaigns SET state = :s WHERE id = :id")
+        ->bind(":s", std::string("paused"))
+        .bind(":id", id)
+        .run();
     FAIL();
   } catch (const DatabaseError& e) {
     EXPECT_EQ(e.code, SQLITE_CONSTRAINT_CHECK) << e.what();
