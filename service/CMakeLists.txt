@@ -26,6 +26,7 @@ add_library(soilcal_service
   pipeline/effect_catalogue.cpp
   pipeline/validation_stage.cpp
   pipeline/campaign_result.cpp
+  pipeline/stage_csv.cpp
   pipeline/verification_diagnosis.cpp
   pipeline/orchestrator.cpp
   pipeline/progress.cpp

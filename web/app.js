@@ -104,7 +104,8 @@ async function refreshDetail() {
   const c = await api(`/api/campaigns/${id}`);
   $("#detail-title").textContent = `Campaign ${c.id}: ${c.name} — ${c.state}`;
   $("#stage-bars").innerHTML = `<div class="stage"><b>overall</b> <span id="overall-progress">${bar(c.progress)}</span></div>` +
-    c.stages.map((s) => `<div class="stage">${s.name} (${s.state}) ${bar(s.fraction)}</div>`).join("");
+    c.stages.map((s) => `<div class="stage">${s.name} (${s.state}) ${bar(s.fraction)}${s.state === "planned" ? "" :
+      ` <a class="stage-csv" href="/api/campaigns/${id}/stages/${s.name}.csv" download title="runs as CSV (Design-Expert, soilcal doe analyze)">CSV</a>`}</div>`).join("");
   $("#events").innerHTML = c.events.slice(0, 12).map((e) => `<li>${new Date(e.at * 1000).toLocaleTimeString()} ${escape(e.message)}</li>`).join("");
 
   const { points } = await api(`/api/campaigns/${id}/points`);

@@ -1,6 +1,8 @@
 #include "service/cli/doe_command.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <stdexcept>
@@ -23,12 +25,12 @@ const char* kUsage =
     "  soilcal doe design pb|bb|ccd-face|ccd-rotatable|ff2|ff3 --factors N:LOW:HIGH[,...]\n"
     "                     [--runs 8|12|16|20|24] [--center N] [--seed S] [--json]\n"
     "  soilcal doe analyze FILE.csv [--model linear|2fi|quadratic|cubic|A+B+A*B] [--response NAME]\n"
-    "                     [--factors A,B,C] [--levels N:LOW:HIGH,...] [--reduce ALPHA]\n"
+    "                     [--factors A,B,C] [--levels N:LOW:HIGH,...] [--reduce ALPHA] [--skip-center]\n"
     "                     [--diagnose] [--target Y] [--json]\n"
     "  soilcal doe path FILE.csv --target Y [--moving A,B] [--step S] [--steps N]\n"
     "                     [--rule proportional|sign] [--levels N:LOW:HIGH,...] [--json]\n"
     "  design: a design in natural units as CSV (or JSON); analyze: the fit and ANOVA of a CSV of\n"
-    "  runs (factor columns and a response column, e.g. a stage's runs); path: the steepest\n"
+    "  runs (factor columns and a response column, e.g. GET .../stages/pb.csv); path: the steepest\n"
     "  ascent/descent path of a first-order fit towards a target\n"
     "  -h, --help after a command for its options alone\n";
 
@@ -44,9 +46,13 @@ const char* kDesignUsage =
 const char* kAnalyzeUsage =
     "usage: soilcal doe analyze FILE.csv [options]\n"
     "  least-squares fit and ANOVA of the runs in FILE.csv (one column per factor and a response)\n"
+    "  A stage CSV of the service is read as it is: rows whose status is not 'done' are skipped;\n"
+    "  run_id, point, replicate, seed, status and the natural-unit columns ('A: name') are not factors.\n"
+    "  Its stored ANOVA: pb: --model linear --skip-center --response aor_deg; bb: --response aor_deg\n"
     "  --model linear|2fi|quadratic|cubic|A+B+A*B   model terms (default quadratic)\n"
     "  --response NAME            response column (default y)\n"
     "  --factors A,B,C            factor columns (default: every other non-bookkeeping column)\n"
+    "  --skip-center              leave out centre runs (every factor 0), as a screening fit does\n"
     "  --levels N:LOW:HIGH,...    natural ranges, to report solutions in natural units\n"
     "  --reduce ALPHA             backward elimination of terms with p > ALPHA\n"
     "  --diagnose                 which term the model lacks (partial F of omitted terms)\n"
@@ -105,12 +111,57 @@ int design(const std::vector<std::string>& argv, std::ostream& out) {
   return 0;
 }
 
-doe::Dataset read_dataset(const std::string& path, const Arguments& args) {
+// Columns of a stage CSV (GET .../stages/{stage}.csv, service/pipeline/stage_csv.hpp) that are
+// not factors: the run's keys, and the factors in natural units ("A: poisson_ratio") kept there
+// for Design-Expert (the fit is in coded units, the symbol columns).
+bool is_stage_bookkeeping_column(const std::string& name) {
+  return name == "run_id" || name == "point" || name == "replicate" || name == "seed" || name == "status" ||
+         name.find(':') != std::string::npos;
+}
+
+bool is_zero(const std::string& cell) {
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  return !cell.empty() && *end == '\0' && v == 0.0;
+}
+
+// Rows not fitted: runs that did not finish (a status column other than "done") and, when
+// asked, centre runs (every factor 0), which a screening's main-effects fit leaves out.
+struct RowsLeftOut {
+  int not_done = 0, center = 0;
+};
+
+doe::Dataset read_dataset(const std::string& path, const Arguments& args, RowsLeftOut* left_out = nullptr) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument("cannot read '" + path + "'");
-  const doe::CsvTable table = doe::parse_csv(in);
-  return doe::dataset_from_csv(table, args.value_or("response", "y"),
-                               args.value("factors") ? split_names(*args.value("factors")) : std::vector<std::string>{});
+  doe::CsvTable table = doe::parse_csv(in);
+  const std::string response = args.value_or("response", "y");
+  std::vector<std::string> factors;
+  if (args.value("factors")) factors = split_names(*args.value("factors"));
+  if (factors.empty())
+    for (const auto& c : table.columns)
+      if (c != response && !doe::is_bookkeeping_column(c) && !is_stage_bookkeeping_column(c)) factors.push_back(c);
+  if (factors.empty()) throw std::invalid_argument("csv: no factor columns besides '" + response + "'");
+  // Column indices; a missing factor column is reported by dataset_from_csv.
+  auto column = [&](const std::string& name) {
+    const auto at = std::find(table.columns.begin(), table.columns.end(), name);
+    return static_cast<std::size_t>(at - table.columns.begin());
+  };
+  const std::size_t status = column("status");
+  std::vector<std::size_t> factor_columns;
+  for (const auto& f : factors)
+    if (column(f) < table.columns.size()) factor_columns.push_back(column(f));
+  const bool skip_center = args.has("skip-center");
+  RowsLeftOut dropped;
+  std::erase_if(table.cells, [&](const std::vector<std::string>& row) {
+    if (status < row.size() && row[status] != "done") return ++dropped.not_done, true;
+    const bool center =
+        std::all_of(factor_columns.begin(), factor_columns.end(), [&](std::size_t c) { return is_zero(row[c]); });
+    if (skip_center && center) return ++dropped.center, true;
+    return false;
+  });
+  if (left_out) *left_out = dropped;
+  return doe::dataset_from_csv(table, response, factors);
 }
 
 // --levels gives natural ranges for some or all factors, to report solutions in natural units.
@@ -127,10 +178,11 @@ std::vector<doe::Factor> levels_for(const doe::Dataset& d, const Arguments& args
 }
 
 int analyze(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"model", "response", "factors", "target", "levels", "reduce"}, {"diagnose", "json"},
-                       kAnalyzeUsage);
+  const Arguments args(argv, {"model", "response", "factors", "target", "levels", "reduce"},
+                       {"diagnose", "json", "skip-center"}, kAnalyzeUsage);
   if (args.positionals().size() != 1) throw std::invalid_argument(std::string("doe analyze: one CSV file expected\n") + kUsage);
-  const doe::Dataset data = read_dataset(args.positionals()[0], args);
+  RowsLeftOut left_out;
+  const doe::Dataset data = read_dataset(args.positionals()[0], args, &left_out);
   const auto levels = levels_for(data, args);
   const std::string model = args.value_or("model", "quadratic");
   std::vector<doe::Term> terms = doe::model_terms(model, data.factor_names);
@@ -146,6 +198,7 @@ int analyze(const std::vector<std::string>& argv, std::ostream& out) {
   nlohmann::json j = analysis_to_json(fit, anova);
   j["response"] = data.response_name;
   j["model_name"] = model;
+  j["runs_left_out"] = {{"not_done", left_out.not_done}, {"center", left_out.center}};
   if (args.value("reduce")) j["removed_terms"] = removed;
   std::optional<doe::Diagnosis> diagnosis;
   if (args.has("diagnose")) {
@@ -166,6 +219,8 @@ int analyze(const std::vector<std::string>& argv, std::ostream& out) {
   if (args.has("json")) {
     out << j.dump(2) << '\n';
   } else {
+    if (left_out.not_done + left_out.center > 0)
+      out << "Left out: " << left_out.not_done << " runs not done, " << left_out.center << " centre runs\n";
     print_anova_report(out, data, fit, anova, removed);
     if (diagnosis) print_diagnosis(out, *diagnosis);
     if (solved) print_solutions(out, *solved, data.factor_names, levels, j["target"].get<double>());

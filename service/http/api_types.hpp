@@ -18,6 +18,8 @@ struct ApiResponse {
   int status = 200;
   nlohmann::json body = nlohmann::json::object();
   std::map<std::string, std::string> headers;
+  /// A body that is not JSON (e.g. text/csv), sent as is with headers["Content-Type"].
+  std::optional<std::string> text{};
 };
 
 /// Thrown by handlers; the error mapper turns it into {"error": {code, message, field?, details?}}.

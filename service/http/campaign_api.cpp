@@ -2,11 +2,13 @@
 
 #include "service/campaign/campaign_spec.hpp"
 #include "service/campaign/measurements.hpp"
+#include "service/pipeline/stage_csv.hpp"
 #include "service/pipeline/stage_plan.hpp"
 #include "service/pipeline/validation_stage.hpp"
 #include "service/pipeline/progress.hpp"
 #include "store/schema.hpp"
 
+#include <algorithm>
 #include <charconv>
 
 #include "service/http/json_body.hpp"
@@ -134,26 +136,46 @@ ApiResponse CampaignApi::get_points(const ApiRequest& req) {
   return {200, {{"campaign_id", c.id}, {"points", runs}}, {}};
 }
 
+store::StageRecord CampaignApi::stage_or_404(store::CampaignStore& store, const store::CampaignRecord& c,
+                                             const ApiRequest& req) {
+  const std::string& name = req.path_params.at("stage");
+  const bool word = !name.empty() && name.size() <= 32 && std::all_of(name.begin(), name.end(), [](unsigned char ch) {
+    return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_';
+  });
+  if (!word) throw ApiError(400, "bad_request", "stage must be a stage name such as pb, bb or verify_2", "stage");
+  const auto s = store.stage(c.id, name);
+  if (s) return *s;
+  std::string have;
+  for (const auto& st : store.stages(c.id)) have += (have.empty() ? "" : ", ") + st.name;
+  throw ApiError(404, "not_found", "campaign " + std::to_string(c.id) + " has no stage '" + name + "' (has: " +
+                                       (have.empty() ? "none yet" : have) + ")", "stage");
+}
+
 ApiResponse CampaignApi::get_stage(const ApiRequest& req) {
   Session db = session();
   const auto c = campaign_or_404(db.store, req);
-  const std::string& name = req.path_params.at("stage");
-  const auto s = db.store.stage(c.id, name);
-  if (!s) {
-    std::string have;
-    for (const auto& st : db.store.stages(c.id)) have += (have.empty() ? "" : ", ") + st.name;
-    throw ApiError(404, "not_found", "campaign " + std::to_string(c.id) + " has no stage '" + name + "' (has: " +
-                                         (have.empty() ? "none yet" : have) + ")", "stage");
-  }
+  const auto s = stage_or_404(db.store, c, req);
   json results = json::array();
-  for (const auto& r : db.store.runs_of_stage(s->id))
+  for (const auto& r : db.store.runs_of_stage(s.id))
     results.push_back({{"run_id", r.id}, {"point", r.point_index}, {"replicate", r.replicate}, {"status", r.status},
                        {"response", r.response ? json(*r.response) : json(nullptr)}, {"coded", json::parse(r.coded_json)}});
   return {200,
-          {{"campaign_id", c.id}, {"name", s->name}, {"state", s->state}, {"design", json::parse(s->design_json)},
-           {"results", results}, {"analysis", s->analysis_json.empty() ? json(nullptr) : json::parse(s->analysis_json)},
-           {"started_at", s->started_at}, {"finished_at", s->finished_at ? json(*s->finished_at) : json(nullptr)}},
+          {{"campaign_id", c.id}, {"name", s.name}, {"state", s.state}, {"design", json::parse(s.design_json)},
+           {"results", results}, {"analysis", s.analysis_json.empty() ? json(nullptr) : json::parse(s.analysis_json)},
+           {"started_at", s.started_at}, {"finished_at", s.finished_at ? json(*s.finished_at) : json(nullptr)}},
           {}};
+}
+
+ApiResponse CampaignApi::get_stage_csv(const ApiRequest& req) {
+  Session db = session();
+  const auto c = campaign_or_404(db.store, req);
+  const auto s = stage_or_404(db.store, c, req);
+  const std::string file = "soilcal_campaign_" + std::to_string(c.id) + "_" + s.name + ".csv";
+  return {200,
+          nullptr,
+          {{"Content-Type", "text/csv; charset=utf-8"},
+           {"Content-Disposition", "attachment; filename=\"" + file + "\""}},
+          stage_csv(spec_of(c)->spec, s, db.store.runs_of_stage(s.id))};
 }
 
 ApiResponse CampaignApi::get_parameters(const ApiRequest& req) {

@@ -23,6 +23,8 @@ class CampaignApi {
   ApiResponse get_campaign(const ApiRequest&);
   ApiResponse get_points(const ApiRequest&);
   ApiResponse get_stage(const ApiRequest&);
+  /// The stage's runs as CSV (service/pipeline/stage_csv.hpp).
+  ApiResponse get_stage_csv(const ApiRequest&);
   ApiResponse get_parameters(const ApiRequest&);
   ApiResponse get_run(const ApiRequest&);
   ApiResponse get_report(const ApiRequest&);
@@ -42,6 +44,9 @@ class CampaignApi {
   };
   Session session() { return Session(pool_.acquire()); }
   store::CampaignRecord campaign_or_404(store::CampaignStore& store, const ApiRequest& req);
+  /// The stage named by the path parameter `stage`: 400 if it cannot be a stage name, 404 naming
+  /// the stages the campaign has if it has no such stage.
+  store::StageRecord stage_or_404(store::CampaignStore& store, const store::CampaignRecord& c, const ApiRequest& req);
   /// A campaign's spec, parsed and as the document shown (a spec never changes and ids are
   /// never reused: parsed once per campaign).
   struct ParsedSpec {

@@ -39,6 +39,8 @@ const std::vector<Route>& routes() {
       {"GET",    "/api/campaigns",                           &CampaignApi::list_campaigns,  "All campaigns with state and progress"},
       {"GET",    "/api/campaigns/{id}",                      &CampaignApi::get_campaign,    "State, current stage, progress fraction, ETA, events"},
       {"GET",    "/api/campaigns/{id}/points",               &CampaignApi::get_points,      "Every run of every design point"},
+      // Before the JSON stage route, whose pattern also matches "pb.csv".
+      {"GET",    "/api/campaigns/{id}/stages/{stage}.csv",   &CampaignApi::get_stage_csv,   "A stage's runs as CSV (Design-Expert, soilcal doe analyze)"},
       {"GET",    "/api/campaigns/{id}/stages/{stage}",       &CampaignApi::get_stage,       "A stage's design, results and analysis (pb, sa, bb, verify, ds, effects, recal, confirm)"},
       {"GET",    "/api/campaigns/{id}/runs/{run}",           &CampaignApi::get_run,         "One run with its full rig result"},
       {"GET",    "/api/campaigns/{id}/parameters",           &CampaignApi::get_parameters,  "The fitted DEM parameter set with provenance"},
@@ -62,7 +64,8 @@ std::pair<std::string, std::vector<std::string>> to_regex(const std::string& pat
   std::vector<std::string> names;
   for (auto it = std::sregex_iterator(path.begin(), path.end(), param); it != std::sregex_iterator(); ++it)
     names.push_back((*it)[1]);
-  return {std::regex_replace(path, param, "([^/]+)"), names};
+  static const std::regex dot(R"(\.)");
+  return {std::regex_replace(std::regex_replace(path, dot, R"(\.)"), param, "([^/]+)"), names};
 }
 
 // The methods the route table has for a path (HEAD with GET); empty if no route matches it.
@@ -75,7 +78,7 @@ std::vector<std::string> allowed_methods(const std::string& path) {
   }();
   std::vector<std::string> methods;
   for (const auto& [pattern, method] : patterns)
-    if (std::regex_match(path, pattern)) {
+    if (std::regex_match(path, pattern) && std::find(methods.begin(), methods.end(), method) == methods.end()) {
       methods.push_back(method);
       if (method == "GET") methods.push_back("HEAD");
     }
@@ -94,7 +97,8 @@ constexpr const char* kJson = "application/json; charset=utf-8";
 void send(httplib::Response& res, const ApiResponse& r) {
   res.status = r.status;
   for (const auto& [k, v] : r.headers) res.set_header(k, v);
-  if (r.status != 204) res.set_content(dump_safe(r.body), kJson);
+  if (r.text) res.set_content(*r.text, res.get_header_value("Content-Type"));
+  else if (r.status != 204) res.set_content(dump_safe(r.body), kJson);
 }
 
 void send_error(httplib::Response& res, int status, const std::string& code, const std::string& message) {

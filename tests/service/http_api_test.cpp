@@ -1,7 +1,6 @@
 // The REST API against the real server (cpp-httplib on a free loopback port) with the real
 // orchestrator, executor and SQLite store.
 #include <gtest/gtest.h>
-#include <httplib.h>
 
 #include <filesystem>
 #include <regex>
@@ -11,6 +10,9 @@
 #include "service/http/http_server.hpp"
 #include "service/pipeline/orchestrator.hpp"
 #include "service_process.hpp"
+
+// After the project headers: <resolv.h> (through httplib) defines _res, a name Eigen uses.
+#include <httplib.h>
 
 namespace soilcal::service {
 namespace {
@@ -173,7 +175,7 @@ TEST(HttpApi, EveryDocumentedRouteAnswers) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 15);
+  EXPECT_EQ(checked, 16);
   // And the page is served; scripts and JSON go out uncompressed even to a browser that offers
   // brotli (Debian's httplib compresses at quality 11: ~20 s for the plotly bundle).
   auto page = c.Get("/");
