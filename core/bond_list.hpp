@@ -12,10 +12,10 @@
 namespace soilcal::core {
 
 struct BondList {
-  std::vector<std::uint32_t> a;      ///< smaller stable particle id
-  std::vector<std::uint32_t> b;      ///< larger stable particle id
-  std::vector<std::uint32_t> law;    ///< index into `laws` (one per form_bonds call)
-  std::vector<BondState> state;      ///< in a's view (contact/bond.hpp)
+  std::vector<std::uint32_t> a;    ///< smaller stable particle id
+  std::vector<std::uint32_t> b;    ///< larger stable particle id
+  std::vector<std::uint32_t> law;  ///< index into `laws` (one per form_bonds call)
+  std::vector<BondState> state;    ///< in a's view (contact/bond.hpp)
   std::vector<BondLaw> laws;
 
   [[nodiscard]] std::size_t size() const { return a.size(); }

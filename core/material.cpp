@@ -30,8 +30,7 @@ void validate(const Material& m) {
 
 void validate(const PairProperties& p, const std::string& pair_name) {
   const std::string where = "pair '" + pair_name + "'";
-  if (!(p.restitution > 0.0 && p.restitution <= 1.0))
-    fail(where, "restitution", p.restitution, {'(', 0, 1, ']'});
+  if (!(p.restitution > 0.0 && p.restitution <= 1.0)) fail(where, "restitution", p.restitution, {'(', 0, 1, ']'});
   if (!(p.sliding_friction >= 0.0) || !std::isfinite(p.sliding_friction))
     fail(where, "sliding_friction", p.sliding_friction, {'[', 0, kInf, ')'});
   if (!(p.rolling_friction >= 0.0) || !std::isfinite(p.rolling_friction))
@@ -42,9 +41,7 @@ void validate(const PairProperties& p, const std::string& pair_name) {
     fail(where, "rolling_damping_ratio", p.rolling_damping_ratio, {'[', 0, 1, ']'});
 }
 
-double shear_modulus_Pa(const Material& m) {
-  return m.youngs_modulus_Pa / (2.0 * (1.0 + m.poisson_ratio));
-}
+double shear_modulus_Pa(const Material& m) { return m.youngs_modulus_Pa / (2.0 * (1.0 + m.poisson_ratio)); }
 
 double effective_youngs_modulus_Pa(const Material& a, const Material& b) {
   // Liu et al. 2023, Eq. 6

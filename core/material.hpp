@@ -7,19 +7,19 @@ namespace soilcal::core {
 
 /// Bulk properties of one material (soil, steel, ...). SI units.
 struct Material {
-  std::string name;                 ///< label used in error messages
-  double youngs_modulus_Pa = 0.0;   ///< E, > 0
-  double poisson_ratio = 0.0;       ///< nu, in (-1, 0.5)
-  double density_kg_m3 = 0.0;       ///< rho, > 0
+  std::string name;                ///< label used in error messages
+  double youngs_modulus_Pa = 0.0;  ///< E, > 0
+  double poisson_ratio = 0.0;      ///< nu, in (-1, 0.5)
+  double density_kg_m3 = 0.0;      ///< rho, > 0
 };
 
 /// Interaction properties of one material pair (soil-soil, soil-wall), as EDEM tabulates them.
 struct PairProperties {
-  double restitution = 0.5;          ///< coefficient of restitution e, in (0, 1]
-  double sliding_friction = 0.5;     ///< static friction mu_s, >= 0
-  double rolling_friction = 0.0;     ///< rolling friction mu_r, >= 0
-  double surface_energy_J_m2 = 0.0;  ///< JKR surface energy gamma of Liu et al. 2023, Eq. 1, >= 0
-  double rolling_damping_ratio = 0.0;///< EPSD viscous rolling damping ratio eta_r, in [0, 1] (0 as LIGGGHTS epsd2)
+  double restitution = 0.5;            ///< coefficient of restitution e, in (0, 1]
+  double sliding_friction = 0.5;       ///< static friction mu_s, >= 0
+  double rolling_friction = 0.0;       ///< rolling friction mu_r, >= 0
+  double surface_energy_J_m2 = 0.0;    ///< JKR surface energy gamma of Liu et al. 2023, Eq. 1, >= 0
+  double rolling_damping_ratio = 0.0;  ///< EPSD viscous rolling damping ratio eta_r, in [0, 1] (0 as LIGGGHTS epsd2)
 };
 
 /// Throws std::invalid_argument naming the field and its allowed range.

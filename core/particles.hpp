@@ -11,20 +11,20 @@ namespace soilcal::core {
 
 struct Particles {
   std::vector<Vec3> position_m;
-  std::vector<Vec3> velocity_m_s;    ///< mid-step velocity once stepping (see World::step)
+  std::vector<Vec3> velocity_m_s;  ///< mid-step velocity once stepping (see World::step)
   std::vector<Vec3> omega_rad_s;
-  std::vector<Vec3> force_N;         ///< total force of the last evaluation (contacts + gravity)
+  std::vector<Vec3> force_N;  ///< total force of the last evaluation (contacts + gravity)
   std::vector<Vec3> torque_Nm;
   std::vector<double> radius_m;
   std::vector<double> mass_kg;
-  std::vector<double> inv_mass;      ///< 0 for fixed particles; 1/clump mass for clump members (m*)
-  std::vector<double> inertia_kg_m2;  ///< clump members: the clump's smallest principal moment
-  std::vector<double> inv_inertia;   ///< 0 for fixed particles
-  std::vector<double> gravity_mass_kg;  ///< mass_kg, or 0 for fixed particles
+  std::vector<double> inv_mass;              ///< 0 for fixed particles; 1/clump mass for clump members (m*)
+  std::vector<double> inertia_kg_m2;         ///< clump members: the clump's smallest principal moment
+  std::vector<double> inv_inertia;           ///< 0 for fixed particles
+  std::vector<double> gravity_mass_kg;       ///< mass_kg, or 0 for fixed particles
   std::vector<double> rolling_magnitude_Nm;  ///< constant-torque rolling sum of this step
   std::vector<std::uint32_t> material;
   std::vector<std::uint32_t> id;
-  std::vector<std::uint32_t> body;   ///< clump index, or kNoBody for a free sphere
+  std::vector<std::uint32_t> body;  ///< clump index, or kNoBody for a free sphere
 
   static constexpr std::uint32_t kNoBody = 0xffffffffu;
 
@@ -32,13 +32,21 @@ struct Particles {
 
   /// Reorders every array so that new slot k holds old slot order[k] (at rebuilds only).
   void permute(const std::vector<std::uint32_t>& order) {
-    permute_one(position_m, order); permute_one(velocity_m_s, order);
-    permute_one(omega_rad_s, order); permute_one(force_N, order);
+    permute_one(position_m, order);
+    permute_one(velocity_m_s, order);
+    permute_one(omega_rad_s, order);
+    permute_one(force_N, order);
     permute_one(torque_Nm, order);
-    permute_one(radius_m, order); permute_one(mass_kg, order); permute_one(inv_mass, order);
-    permute_one(inertia_kg_m2, order); permute_one(inv_inertia, order);
-    permute_one(gravity_mass_kg, order); permute_one(rolling_magnitude_Nm, order);
-    permute_one(material, order); permute_one(id, order); permute_one(body, order);
+    permute_one(radius_m, order);
+    permute_one(mass_kg, order);
+    permute_one(inv_mass, order);
+    permute_one(inertia_kg_m2, order);
+    permute_one(inv_inertia, order);
+    permute_one(gravity_mass_kg, order);
+    permute_one(rolling_magnitude_Nm, order);
+    permute_one(material, order);
+    permute_one(id, order);
+    permute_one(body, order);
   }
 
  private:

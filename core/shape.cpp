@@ -15,8 +15,7 @@ MassProperties union_mass_properties(const std::vector<SphereElement>& spheres, 
   for (std::size_t k = 0; k < spheres.size(); ++k) {
     const SphereElement& s = spheres[k];
     if (!(s.radius_m > 0.0))
-      throw std::invalid_argument("clump template: spheres[" + std::to_string(k) +
-                                  "].radius_m must be in (0, inf)");
+      throw std::invalid_argument("clump template: spheres[" + std::to_string(k) + "].radius_m must be in (0, inf)");
     lo = {std::min(lo.x, s.center_m.x - s.radius_m), std::min(lo.y, s.center_m.y - s.radius_m),
           std::min(lo.z, s.center_m.z - s.radius_m)};
     hi = {std::max(hi.x, s.center_m.x + s.radius_m), std::max(hi.y, s.center_m.y + s.radius_m),
@@ -53,9 +52,15 @@ MassProperties union_mass_properties(const std::vector<SphereElement>& spheres, 
         if (!inside[(static_cast<std::size_t>(k) * ny + j) * nx + i]) continue;
         const double x = (i + 0.5) * h, y = (j + 0.5) * h, z = (k + 0.5) * h;
         count += 1;
-        sx += x; sy += y; sz += z;
-        sxx += x * x; syy += y * y; szz += z * z;
-        sxy += x * y; sxz += x * z; syz += y * z;
+        sx += x;
+        sy += y;
+        sz += z;
+        sxx += x * x;
+        syy += y * y;
+        szz += z * z;
+        sxy += x * y;
+        sxz += x * z;
+        syz += y * z;
       }
   const double dv = h * h * h;
   MassProperties m;
@@ -136,7 +141,8 @@ ClumpTemplate ellipsoid_template(double a, double b, double c, int target_sphere
 }
 
 ClumpTemplate cone_template(double height, double base_radius, int spheres) {
-  if (!(height > 0 && base_radius > 0)) throw std::invalid_argument("cone_template: height_m and base_radius_m must be in (0, inf)");
+  if (!(height > 0 && base_radius > 0))
+    throw std::invalid_argument("cone_template: height_m and base_radius_m must be in (0, inf)");
   if (spheres < 1) throw std::invalid_argument("cone_template: spheres must be >= 1");
   ClumpTemplate t{"cone", {}};
   const double slant = std::sqrt(height * height + base_radius * base_radius);

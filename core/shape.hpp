@@ -28,9 +28,9 @@ struct ClumpTemplate {
 /// Mass properties of the union of a template's spheres per unit density.
 struct MassProperties {
   double volume_m3 = 0.0;
-  Vec3 center_m{};                         ///< centre of volume, template frame
-  std::array<double, 3> principal_m5{};    ///< principal second moments / density (I / rho), ascending
-  Quaternion principal_axes{};             ///< principal frame -> template frame
+  Vec3 center_m{};                       ///< centre of volume, template frame
+  std::array<double, 3> principal_m5{};  ///< principal second moments / density (I / rho), ascending
+  Quaternion principal_axes{};           ///< principal frame -> template frame
 };
 
 /// Voxel integration of the union on a grid of `resolution` cells along the longest side

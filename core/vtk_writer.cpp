@@ -39,29 +39,31 @@ WallMesh wall_mesh(const World& world, double plane_half_size_m, int segments) {
     m.owner.push_back(wall);
   };
   for (WallId w = 0; w < world.wall_count(); ++w) {
-    std::visit([&](const auto& s) {
-      using S = std::decay_t<decltype(s)>;
-      if constexpr (std::is_same_v<S, PlaneWall>) {
-        const Vec3 u = perpendicular(s.normal), v = cross(s.normal, u);
-        quad(s.point_m, plane_half_size_m * u, plane_half_size_m * v, w);
-      } else if constexpr (std::is_same_v<S, RectangleWall>) {
-        quad(s.center_m, s.half_length_u_m * s.axis_u, s.half_length_v_m * cross(s.normal, s.axis_u), w);
-      } else {
-        const Vec3 u = perpendicular(s.axis), v = cross(s.axis, u);
-        const std::size_t k = m.points.size();
-        for (int j = 0; j < segments; ++j) {
-          const double a = 2.0 * std::numbers::pi * j / segments;
-          const Vec3 radial = s.radius_m * (std::cos(a) * u + std::sin(a) * v);
-          m.points.push_back(s.center_m - s.half_length_m * s.axis + radial);
-          m.points.push_back(s.center_m + s.half_length_m * s.axis + radial);
-        }
-        for (int j = 0; j < segments; ++j) {
-          const std::size_t a = k + 2 * j, b = k + 2 * ((j + 1) % segments);
-          m.quads.push_back({a, b, b + 1, a + 1});
-          m.owner.push_back(w);
-        }
-      }
-    }, world.wall_shape(w));
+    std::visit(
+        [&](const auto& s) {
+          using S = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<S, PlaneWall>) {
+            const Vec3 u = perpendicular(s.normal), v = cross(s.normal, u);
+            quad(s.point_m, plane_half_size_m * u, plane_half_size_m * v, w);
+          } else if constexpr (std::is_same_v<S, RectangleWall>) {
+            quad(s.center_m, s.half_length_u_m * s.axis_u, s.half_length_v_m * cross(s.normal, s.axis_u), w);
+          } else {
+            const Vec3 u = perpendicular(s.axis), v = cross(s.axis, u);
+            const std::size_t k = m.points.size();
+            for (int j = 0; j < segments; ++j) {
+              const double a = 2.0 * std::numbers::pi * j / segments;
+              const Vec3 radial = s.radius_m * (std::cos(a) * u + std::sin(a) * v);
+              m.points.push_back(s.center_m - s.half_length_m * s.axis + radial);
+              m.points.push_back(s.center_m + s.half_length_m * s.axis + radial);
+            }
+            for (int j = 0; j < segments; ++j) {
+              const std::size_t a = k + 2 * j, b = k + 2 * ((j + 1) % segments);
+              m.quads.push_back({a, b, b + 1, a + 1});
+              m.owner.push_back(w);
+            }
+          }
+        },
+        world.wall_shape(w));
   }
   return m;
 }
@@ -147,7 +149,8 @@ void write_particles_vtu(std::ostream& out, const World& world) {
   vtu_begin(out, n, n);
   out << "<PointData Scalars=\"radius_m\" Vectors=\"velocity_m_s\">\n";
   data_array(out, "Float64", "radius_m", 1, n, [&](std::ostream& o, std::size_t i) { o << world.radius_m(i) << '\n'; });
-  data_array(out, "Float64", "velocity_m_s", 3, n, [&](std::ostream& o, std::size_t i) { vec3_line(o, world.velocity_m_s(i)); });
+  data_array(out, "Float64", "velocity_m_s", 3, n,
+             [&](std::ostream& o, std::size_t i) { vec3_line(o, world.velocity_m_s(i)); });
   data_array(out, "Float64", "force_N", 3, n, [&](std::ostream& o, std::size_t i) { vec3_line(o, world.force_N(i)); });
   data_array(out, "Int64", "id", 1, n, [&](std::ostream& o, std::size_t i) { o << i << '\n'; });
   data_array(out, "Int64", "clump_id", 1, n, [&](std::ostream& o, std::size_t i) {
@@ -167,7 +170,8 @@ void write_walls_vtu(std::ostream& out, const World& world, double plane_half_si
   out << "<CellData Scalars=\"wall\">\n";
   data_array(out, "Int64", "wall", 1, m.owner.size(), [&](std::ostream& o, std::size_t i) { o << m.owner[i] << '\n'; });
   out << "</CellData>\n<Points>\n";
-  data_array(out, "Float64", nullptr, 3, m.points.size(), [&](std::ostream& o, std::size_t i) { vec3_line(o, m.points[i]); });
+  data_array(out, "Float64", nullptr, 3, m.points.size(),
+             [&](std::ostream& o, std::size_t i) { vec3_line(o, m.points[i]); });
   out << "</Points>\n";
   vtu_cells(out, m.quads.size(), 4, kVtkQuad, [&](std::ostream& o, std::size_t i) {
     const auto& q = m.quads[i];
@@ -178,7 +182,8 @@ void write_walls_vtu(std::ostream& out, const World& world, double plane_half_si
 
 void write_pvd(std::ostream& out, const std::vector<PvdEntry>& entries) {
   out.precision(12);
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+         "byte_order=\"LittleEndian\">\n<Collection>\n";
   for (const PvdEntry& e : entries)
     out << "<DataSet timestep=\"" << e.time_s << "\" group=\"\" part=\"0\" file=\"" << e.file << "\"/>\n";
   out << "</Collection>\n</VTKFile>\n";

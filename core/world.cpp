@@ -64,7 +64,6 @@ void World::validate_settings() const {
     throw_out_of_range("settings.time_step_fraction", settings_.time_step_fraction, {'(', 0, 1, ']'});
   if (!(settings_.max_overlap_fraction > 0.0 && settings_.max_overlap_fraction <= 1.0))
     throw_out_of_range("settings.max_overlap_fraction", settings_.max_overlap_fraction, {'(', 0, 1, ']'});
-
 }
 
 // The contact law and reach of each material pair in use: particle-particle and particle-wall.
@@ -87,8 +86,8 @@ void World::make_pair_laws(const std::vector<char>& used_mat, double r_max) {
         fail("pair '" + pair_name + "' is in use but has no pair properties (set_pair_properties)");
       validate(*pair_props_[a * nm + b], pair_name);
       // R* bound: a wall contact has R* = r_i, a pair at most r_max / 2; r_max bounds both
-      laws_[a * nm + b] = make_pair_law(materials_[a], materials_[b], *pair_props_[a * nm + b],
-                                        settings_.models, r_max);
+      laws_[a * nm + b] =
+          make_pair_law(materials_[a], materials_[b], *pair_props_[a * nm + b], settings_.models, r_max);
       reach_[a * nm + b] = laws_[a * nm + b].max_gap_m + skin_;
     }
   }
@@ -101,8 +100,8 @@ void World::choose_time_step(const std::vector<char>& used_mat, const std::vecto
   for (std::size_t a = 0; a < nm; ++a) {
     if (!used_mat[a]) continue;
     const Material& m = materials_[a];
-    rayleigh_dt_ = std::min(rayleigh_dt_, core::rayleigh_time_step_s(r_min_of[a], m.density_kg_m3,
-                                                                     shear_modulus_Pa(m), m.poisson_ratio));
+    rayleigh_dt_ = std::min(
+        rayleigh_dt_, core::rayleigh_time_step_s(r_min_of[a], m.density_kg_m3, shear_modulus_Pa(m), m.poisson_ratio));
   }
   if (settings_.time_step_s) {
     dt_ = *settings_.time_step_s;

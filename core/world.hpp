@@ -7,6 +7,7 @@
 /// diverging run (NaN, speed or overlap beyond a bound) stops and `error()` says which particle
 /// and when.
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -35,13 +36,13 @@ using ClumpId = std::uint32_t;
 /// Scene-wide settings, fixed at `initialize()`.
 struct WorldSettings {
   Vec3 gravity_m_s2{0.0, 0.0, -9.81};
-  ContactModels models;                     ///< normal / JKR variant / rolling model, all pairs
-  double time_step_fraction = 0.2;          ///< of the Rayleigh step (Liu et al. 2023, Eq. 14), in (0, 1]
-  std::optional<double> time_step_s;        ///< explicit step; refused above the Rayleigh step
-  std::optional<double> skin_m;             ///< Verlet skin; default 0.2 x smallest radius
-  double max_speed_m_s = 100.0;             ///< divergence bound on any particle speed
-  double max_overlap_fraction = 0.5;        ///< divergence bound on overlap / smaller radius
-  int threads = 1;                          ///< OpenMP threads of the pair loop and particle pass
+  ContactModels models;               ///< normal / JKR variant / rolling model, all pairs
+  double time_step_fraction = 0.2;    ///< of the Rayleigh step (Liu et al. 2023, Eq. 14), in (0, 1]
+  std::optional<double> time_step_s;  ///< explicit step; refused above the Rayleigh step
+  std::optional<double> skin_m;       ///< Verlet skin; default 0.2 x smallest radius
+  double max_speed_m_s = 100.0;       ///< divergence bound on any particle speed
+  double max_overlap_fraction = 0.5;  ///< divergence bound on overlap / smaller radius
+  int threads = 1;                    ///< OpenMP threads of the pair loop and particle pass
 };
 
 /// One sphere to add. A `fixed` sphere keeps its prescribed velocity (infinite mass).
@@ -59,18 +60,18 @@ struct SphereSpec {
 /// being the normal force the particles exert on it; while it touches nothing it approaches at
 /// max speed. The one servo of the engine (the direct shear rig's plate uses it).
 struct ServoControl {
-  double target_force_N = 0.0;      ///< >= 0 (target stress times the plate area)
-  double gain_m_s_per_N = 0.0;      ///< > 0, (m/s) per N; stable for gain * contact stiffness * dt well below 1
-  double max_speed_m_s = 0.0;       ///< > 0
+  double target_force_N = 0.0;  ///< >= 0 (target stress times the plate area)
+  double gain_m_s_per_N = 0.0;  ///< > 0, (m/s) per N; stable for gain * contact stiffness * dt well below 1
+  double max_speed_m_s = 0.0;   ///< > 0
 };
 
 /// One rigid multisphere body to add, from a template registered with add_clump_template.
 struct ClumpSpec {
   TemplateId shape = 0;
-  Vec3 position_m{};            ///< where the centre of mass goes
-  Quaternion orientation{};     ///< template frame -> world
+  Vec3 position_m{};         ///< where the centre of mass goes
+  Quaternion orientation{};  ///< template frame -> world
   MaterialId material = 0;
-  double scale = 1.0;           ///< size scale applied to the template, > 0
+  double scale = 1.0;  ///< size scale applied to the template, > 0
   Vec3 velocity_m_s{};
   Vec3 angular_velocity_rad_s{};
 };
@@ -91,10 +92,8 @@ struct EnergyReport {
   double rotational_J = 0.0;
   double gravitational_J = 0.0;  ///< -sum m g.x
   double elastic_J = 0.0;
-  double bond_J = 0.0;           ///< the intact bonds' four springs (bond_elastic_energy_J)
-  [[nodiscard]] double total_J() const {
-    return translational_J + rotational_J + gravitational_J + elastic_J + bond_J;
-  }
+  double bond_J = 0.0;  ///< the intact bonds' four springs (bond_elastic_energy_J)
+  [[nodiscard]] double total_J() const { return translational_J + rotational_J + gravitational_J + elastic_J + bond_J; }
 };
 
 /// Which sphere pairs `World::form_bonds` glues together.
@@ -193,8 +192,10 @@ class World {
   [[nodiscard]] Vec3 clump_position_m(ClumpId c) const { return clumps_[c].position_m; }
   [[nodiscard]] Vec3 clump_velocity_m_s(ClumpId c) const;
   [[nodiscard]] Vec3 clump_angular_velocity_rad_s(ClumpId c) const;
-  [[nodiscard]] Vec3 clump_angular_momentum(ClumpId c) const;   ///< world frame, kg m^2/s
-  [[nodiscard]] Quaternion clump_orientation(ClumpId c) const { return clumps_[c].orientation; }  ///< principal -> world
+  [[nodiscard]] Vec3 clump_angular_momentum(ClumpId c) const;  ///< world frame, kg m^2/s
+  [[nodiscard]] Quaternion clump_orientation(ClumpId c) const {
+    return clumps_[c].orientation;
+  }  ///< principal -> world
   [[nodiscard]] double clump_mass_kg(ClumpId c) const { return clumps_[c].mass_kg; }
   [[nodiscard]] Vec3 clump_principal_inertia_kg_m2(ClumpId c) const { return clumps_[c].inertia_kg_m2; }
   [[nodiscard]] const std::vector<ParticleId>& clump_spheres(ClumpId c) const { return clumps_[c].members; }
@@ -222,9 +223,7 @@ class World {
   [[nodiscard]] const std::optional<SimulationError>& error() const { return error_; }
   [[nodiscard]] EnergyReport energy() const;
   /// The pair law of two materials (after initialize()).
-  [[nodiscard]] const PairLaw& pair_law(MaterialId a, MaterialId b) const {
-    return laws_[a * materials_.size() + b];
-  }
+  [[nodiscard]] const PairLaw& pair_law(MaterialId a, MaterialId b) const { return laws_[a * materials_.size() + b]; }
 
  private:
   struct Wall {
@@ -243,11 +242,11 @@ class World {
     MassProperties mass;
   };
   struct Clump {
-    std::vector<ParticleId> members;  // stable sphere ids
-    std::vector<Vec3> offsets_m;      // member centres from the centre of mass, principal frame
+    std::vector<ParticleId> members;                        // stable sphere ids
+    std::vector<Vec3> offsets_m;                            // member centres from the centre of mass, principal frame
     Vec3 position_m{}, velocity_m_s{}, angular_momentum{};  // world; mid-step once stepping
-    Quaternion orientation{};         // principal frame -> world
-    Vec3 inertia_kg_m2{};             // principal moments
+    Quaternion orientation{};                               // principal frame -> world
+    Vec3 inertia_kg_m2{};                                   // principal moments
     double mass_kg = 0.0;
   };
   struct Load {
@@ -266,6 +265,11 @@ class World {
   struct Scratch {  // one chunk's halo buffers
     std::vector<Vec3> force_N, torque_Nm;
     std::vector<double> rolling_Nm;
+    void zero() {
+      std::fill(force_N.begin(), force_N.end(), Vec3{});
+      std::fill(torque_Nm.begin(), torque_Nm.end(), Vec3{});
+      std::fill(rolling_Nm.begin(), rolling_Nm.end(), 0.0);
+    }
   };
 
   ParticleId push_sphere(const SphereSpec& s, double mass, double inertia, bool integrated, std::uint32_t body);
@@ -281,7 +285,8 @@ class World {
   void find_wall_candidates(const std::vector<SavedHistory>& saved_wall, double r_max);
   void partition_rows();
   PairConstants pair_constants(std::size_t i, std::size_t j, bool jkr) const;
-  template <NormalModel N, RollingModel R, bool Threaded> std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
+  template <NormalModel N, RollingModel R, bool Threaded>
+  std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
   void compute_forces();
   void bond_forces();
   std::vector<std::uint64_t> bond_candidates(const BondSelection& sel, const std::vector<char>& selected,
@@ -290,8 +295,10 @@ class World {
                             const std::vector<std::uint64_t>& fresh) const;
   void merge_bonds(const BondLaw& law, const std::vector<std::uint64_t>& existing,
                    const std::vector<std::uint64_t>& fresh);
-  template <NormalModel N, RollingModel R> void pair_forces();
-  template <NormalModel N, RollingModel R> void wall_forces();
+  template <NormalModel N, RollingModel R>
+  void pair_forces();
+  template <NormalModel N, RollingModel R>
+  void wall_forces();
   Vec3 rolling_torque(std::size_t slot) const;
   Vec3 velocity_at(std::size_t slot) const;
   Vec3 omega_at(std::size_t slot) const;
@@ -301,8 +308,8 @@ class World {
   WorldSettings settings_;
   std::vector<Material> materials_;
   std::vector<std::optional<PairProperties>> pair_props_;  // n_mat x n_mat, symmetric
-  std::vector<PairLaw> laws_;                               // n_mat x n_mat
-  std::vector<double> reach_;                               // max_gap_m + skin, n_mat x n_mat
+  std::vector<PairLaw> laws_;                              // n_mat x n_mat
+  std::vector<double> reach_;                              // max_gap_m + skin, n_mat x n_mat
   Particles p_;
   std::vector<std::uint32_t> slot_;  // stable id -> slot
   std::vector<Wall> walls_;
@@ -319,7 +326,7 @@ class World {
   bool rebuild_requested_ = false;
   bool synchronized_ = true;  // stored velocities are at the full step (before the first step)
   double dt_ = 0.0, rayleigh_dt_ = 0.0, skin_ = 0.0, time_s_ = 0.0;
-  double travel_since_build_m_ = 0.0;       // bound on any particle's displacement since the build
+  double travel_since_build_m_ = 0.0;  // bound on any particle's displacement since the build
   double wall_travel_since_build_m_ = 0.0;
   std::uint64_t steps_ = 0, rebuilds_ = 0;
   std::size_t contacts_ = 0, wall_contacts_ = 0;

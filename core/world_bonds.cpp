@@ -135,8 +135,8 @@ void World::check_bond_time_step(const BondLaw& law, const BondProperties& bond,
     auto side = [&](std::uint32_t s, double lever) {
       if (p_.inv_mass[s] == 0.0) return std::pair{0.0, 0.0};
       const Vec3 point = p_.position_m[s] + lever * nrm;
-      const double arm = p_.body[s] == Particles::kNoBody ? std::abs(lever)
-                                                           : norm(point - clumps_[p_.body[s]].position_m);
+      const double arm =
+          p_.body[s] == Particles::kNoBody ? std::abs(lever) : norm(point - clumps_[p_.body[s]].position_m);
       return std::pair{1.0 / p_.inertia_kg_m2[s], arm};
     };
     const auto [inv_ii, arm_i] = side(i, p_.radius_m[i] - half_overlap);
@@ -144,8 +144,8 @@ void World::check_bond_time_step(const BondLaw& law, const BondProperties& bond,
     const double inv_m = p_.inv_mass[i] + p_.inv_mass[j];
     const double inv_rot = inv_ii + inv_ij;
     const double w2_normal = std::max(law.normal_N_m * inv_m, law.bend_Nm_rad * inv_rot);
-    const double w2_shear = std::max(law.shear_N_m * (inv_m + arm_i * arm_i * inv_ii + arm_j * arm_j * inv_ij),
-                                     law.twist_Nm_rad * inv_rot);
+    const double w2_shear =
+        std::max(law.shear_N_m * (inv_m + arm_i * arm_i * inv_ii + arm_j * arm_j * inv_ij), law.twist_Nm_rad * inv_rot);
     const double w2 = std::max(w2_normal, w2_shear);
     if (w2 > 0.0 && 1.0 / std::sqrt(w2) < steps_per_radian * dt_) {
       const bool by_normal = w2_normal >= w2_shear;

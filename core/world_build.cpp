@@ -36,7 +36,8 @@ ParticleId World::add_sphere(const SphereSpec& s) {
   if (initialized_) fail("add_sphere: the world is already initialized");
   const auto id = static_cast<ParticleId>(p_.size());
   if (s.material >= materials_.size())
-    throw_out_of_range("sphere " + std::to_string(id) + ".material", s.material, {'[', 0, double(materials_.size()), ')'});
+    throw_out_of_range("sphere " + std::to_string(id) + ".material", s.material,
+                       {'[', 0, double(materials_.size()), ')'});
   if (!(s.radius_m > 0.0) || !std::isfinite(s.radius_m))
     throw_out_of_range("sphere " + std::to_string(id) + ".radius_m", s.radius_m, {'(', 0, kInf, ')'});
   const double rho = materials_[s.material].density_kg_m3;
@@ -45,8 +46,7 @@ ParticleId World::add_sphere(const SphereSpec& s) {
   return push_sphere(s, m, inertia, !s.fixed, Particles::kNoBody);
 }
 
-ParticleId World::push_sphere(const SphereSpec& s, double m, double inertia, bool integrated,
-                              std::uint32_t body) {
+ParticleId World::push_sphere(const SphereSpec& s, double m, double inertia, bool integrated, std::uint32_t body) {
   const auto id = static_cast<ParticleId>(p_.size());
   const bool member = body != Particles::kNoBody;
   p_.position_m.push_back(s.position_m);
@@ -95,8 +95,8 @@ ClumpId World::add_clump(const ClumpSpec& spec) {
   c.position_m = spec.position_m;
   c.velocity_m_s = spec.velocity_m_s;
   const Vec3 w_body = rotate_inverse(c.orientation, spec.angular_velocity_rad_s);
-  c.angular_momentum = rotate(c.orientation, Vec3{c.inertia_kg_m2.x * w_body.x, c.inertia_kg_m2.y * w_body.y,
-                                                  c.inertia_kg_m2.z * w_body.z});
+  c.angular_momentum = rotate(
+      c.orientation, Vec3{c.inertia_kg_m2.x * w_body.x, c.inertia_kg_m2.y * w_body.y, c.inertia_kg_m2.z * w_body.z});
   for (const SphereElement& e : t.shape.spheres) {
     const Vec3 off = sc * rotate_inverse(t.mass.principal_axes, e.center_m - t.mass.center_m);
     const Vec3 arm = rotate(c.orientation, off);
@@ -128,7 +128,8 @@ WallId World::add_wall(std::string name, WallShape shape, MaterialId material, V
 
 WallId World::add_open_box(const std::string& name, Vec3 lo, Vec3 hi, MaterialId material) {
   const Vec3 c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
-  const WallId floor = add_wall(name + ".floor", RectangleWall{{c.x, c.y, lo.z}, {0, 0, 1}, {1, 0, 0}, h.x, h.y}, material);
+  const WallId floor =
+      add_wall(name + ".floor", RectangleWall{{c.x, c.y, lo.z}, {0, 0, 1}, {1, 0, 0}, h.x, h.y}, material);
   add_wall(name + ".-x", RectangleWall{{lo.x, c.y, c.z}, {1, 0, 0}, {0, 1, 0}, h.y, h.z}, material);
   add_wall(name + ".+x", RectangleWall{{hi.x, c.y, c.z}, {-1, 0, 0}, {0, 1, 0}, h.y, h.z}, material);
   add_wall(name + ".-y", RectangleWall{{c.x, lo.y, c.z}, {0, 1, 0}, {0, 0, 1}, h.z, h.x}, material);
@@ -146,7 +147,8 @@ void World::set_wall_servo(WallId wall, std::optional<ServoControl> servo) {
 void World::validate_servo(const Wall& w) const {
   if (!w.servo) return;
   const std::string who = "wall '" + w.name + "'.servo";
-  if (std::holds_alternative<CylinderWall>(w.shape)) fail(who + ": only plane and rectangle walls can be servo-controlled");
+  if (std::holds_alternative<CylinderWall>(w.shape))
+    fail(who + ": only plane and rectangle walls can be servo-controlled");
   if (!(w.servo->target_force_N >= 0.0) || !std::isfinite(w.servo->target_force_N))
     throw_out_of_range(who + ".target_force_N", w.servo->target_force_N, {'[', 0, kInf, ')'});
   if (!(w.servo->gain_m_s_per_N > 0.0) || !std::isfinite(w.servo->gain_m_s_per_N))

@@ -28,12 +28,35 @@ void dispatch(const ContactModels& m, F&& f) {
   else with_rolling.template operator()<NormalModel::jkr>();
 }
 
+// The contact input of a pair at centre distance r along d (i to j): normal, overlap, the
+// pair's constants, and the relative velocity of the contact point, halfway across the overlap.
+template <RollingModel R>
+[[gnu::always_inline]] inline ContactInput pair_input(const Vec3& d, double r, double ri, double rj,
+                                                      const PairConstants& pc, const Vec3& v_i, const Vec3& v_j,
+                                                      const Vec3& w_i, const Vec3& w_j, double dt_s) {
+  ContactInput in;
+  in.normal = d * (1.0 / r);
+  in.overlap_m = ri + rj - r;
+  in.effective_radius_m = pc.effective_radius_m;
+  in.effective_mass_kg = pc.effective_mass_kg;
+  in.jkr_repulsion_factor = pc.jkr_repulsion_factor;
+  const double li = ri - 0.5 * in.overlap_m, lj = rj - 0.5 * in.overlap_m;  // lever arms
+  in.velocity_m_s = v_i - v_j + cross(li * w_i + lj * w_j, in.normal);
+  if constexpr (R == RollingModel::epsd) {
+    in.omega_rel_rad_s = w_i - w_j;
+    in.rolling_inertia_kg_m2 = pc.rolling_inertia_kg_m2;
+  }
+  in.radius_i_m = ri;
+  in.radius_j_m = rj;
+  in.dt_s = dt_s;
+  return in;
+}
+
 }  // namespace
 
 // Rare path. With threads the smallest slot wins, so the report does not depend on timing.
 void World::record(SimulationError::Kind kind, std::uint32_t slot, double value) {
-  SOILCAL_OMP(omp critical(soilcal_record))
-  {
+  SOILCAL_OMP(omp critical(soilcal_record)) {
     if (!failure_.set || slot < failure_.slot) failure_ = {true, kind, slot, value};
   }
 }
@@ -86,11 +109,7 @@ std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
   Vec3* const halo_force = halo.force_N.data();
   Vec3* const halo_torque = halo.torque_Nm.data();
   double* const halo_roll = halo.rolling_Nm.data();
-  if constexpr (Threaded) {
-    std::fill(halo.force_N.begin(), halo.force_N.end(), Vec3{});
-    std::fill(halo.torque_Nm.begin(), halo.torque_Nm.end(), Vec3{});
-    std::fill(halo.rolling_Nm.begin(), halo.rolling_Nm.end(), 0.0);
-  }
+  if constexpr (Threaded) halo.zero();
   for (std::size_t i = chunk.begin; i < end; ++i) {
     const Vec3 xi = pos[i];
     const double ri = rad[i];
@@ -113,22 +132,8 @@ std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
       }
       ContactHistory& h = history[e];
       const double r = std::sqrt(rsq);
-      ContactInput in;
-      in.normal = d * (1.0 / r);
-      in.overlap_m = ri + rj - r;
-      const PairConstants& pc = constants[e];
-      in.effective_radius_m = pc.effective_radius_m;
-      in.effective_mass_kg = pc.effective_mass_kg;
-      in.jkr_repulsion_factor = pc.jkr_repulsion_factor;
+      const ContactInput in = pair_input<R>(d, r, ri, rj, constants[e], vel[i], vel[j], omega[i], omega[j], dt);
       const double li = ri - 0.5 * in.overlap_m, lj = rj - 0.5 * in.overlap_m;  // lever arms
-      in.velocity_m_s = vel[i] - vel[j] + cross(li * omega[i] + lj * omega[j], in.normal);
-      if constexpr (R == RollingModel::epsd) {
-        in.omega_rel_rad_s = omega[i] - omega[j];
-        in.rolling_inertia_kg_m2 = pc.rolling_inertia_kg_m2;
-      }
-      in.radius_i_m = ri;
-      in.radius_j_m = rj;
-      in.dt_s = dt;
       const ContactOutput out = resolve_contact<N, R>(law, in, h);
       active[e] = h.active || h.touched ? 1 : 0;
       if (!out.in_contact) continue;
@@ -170,48 +175,50 @@ void World::wall_forces() {
     wall.torque_Nm = {};
     const Vec3 ref = reference_point(wall.shape);
     std::size_t contacts = 0;
-    std::visit([&](const auto& shape) {
-      for (std::size_t k = 0; k < wall.candidates.size(); ++k) {
-        const std::uint32_t i = wall.candidates[k];
-        const double ri = p_.radius_m[i];
-        const PairLaw& law = laws_[p_.material[i] * nm + wall.material];
-        ContactHistory& h = wall.history[k];
-        const WallPoint wp = closest_point(shape, p_.position_m[i]);
-        if (!wp.valid || wp.distance_m >= ri + law.max_gap_m) {
-          if (h.active) h = ContactHistory{};
-          continue;
-        }
-        ContactInput in;
-        in.normal = wp.normal;
-        in.overlap_m = ri - wp.distance_m;
-        in.effective_radius_m = ri;                  // Liu et al. 2023, Eq. 7 with R_wall = infinity
-        in.effective_mass_kg = p_.inv_mass[i] > 0.0 ? p_.mass_kg[i] : 0.0;
-        const double li = wp.distance_m;             // centre to the wall surface
-        in.velocity_m_s = p_.velocity_m_s[i] - wall.velocity_m_s + cross(li * p_.omega_rad_s[i], in.normal);
-        if constexpr (R == RollingModel::epsd) {
-          in.omega_rel_rad_s = p_.omega_rad_s[i];
-          in.rolling_inertia_kg_m2 = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
-        }
-        in.radius_i_m = ri;
-        in.radius_j_m = 0.0;
-        in.dt_s = dt_;
-        const ContactOutput out = resolve_contact<N, R>(law, in, h);
-        if (!out.in_contact) continue;
-        ++contacts;
-        if (in.overlap_m > settings_.max_overlap_fraction * ri) [[unlikely]]
-          record(SimulationError::Kind::overlap, i, in.overlap_m);
-        p_.force_N[i] += out.force_N;
-        p_.torque_Nm[i] += li * cross(in.normal, out.tangential_N);
-        if constexpr (R == RollingModel::constant_torque) {
-          p_.rolling_magnitude_Nm[i] += out.rolling_magnitude_i_Nm;
-        } else if constexpr (R == RollingModel::epsd) {
-          p_.torque_Nm[i] += out.rolling_torque_Nm;
-        }
-        const Vec3 contact_point = p_.position_m[i] + li * in.normal;
-        wall.force_N -= out.force_N;
-        wall.torque_Nm -= cross(contact_point - ref, out.force_N);
-      }
-    }, wall.shape);
+    std::visit(
+        [&](const auto& shape) {
+          for (std::size_t k = 0; k < wall.candidates.size(); ++k) {
+            const std::uint32_t i = wall.candidates[k];
+            const double ri = p_.radius_m[i];
+            const PairLaw& law = laws_[p_.material[i] * nm + wall.material];
+            ContactHistory& h = wall.history[k];
+            const WallPoint wp = closest_point(shape, p_.position_m[i]);
+            if (!wp.valid || wp.distance_m >= ri + law.max_gap_m) {
+              if (h.active) h = ContactHistory{};
+              continue;
+            }
+            ContactInput in;
+            in.normal = wp.normal;
+            in.overlap_m = ri - wp.distance_m;
+            in.effective_radius_m = ri;  // Liu et al. 2023, Eq. 7 with R_wall = infinity
+            in.effective_mass_kg = p_.inv_mass[i] > 0.0 ? p_.mass_kg[i] : 0.0;
+            const double li = wp.distance_m;  // centre to the wall surface
+            in.velocity_m_s = p_.velocity_m_s[i] - wall.velocity_m_s + cross(li * p_.omega_rad_s[i], in.normal);
+            if constexpr (R == RollingModel::epsd) {
+              in.omega_rel_rad_s = p_.omega_rad_s[i];
+              in.rolling_inertia_kg_m2 = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
+            }
+            in.radius_i_m = ri;
+            in.radius_j_m = 0.0;
+            in.dt_s = dt_;
+            const ContactOutput out = resolve_contact<N, R>(law, in, h);
+            if (!out.in_contact) continue;
+            ++contacts;
+            if (in.overlap_m > settings_.max_overlap_fraction * ri) [[unlikely]]
+              record(SimulationError::Kind::overlap, i, in.overlap_m);
+            p_.force_N[i] += out.force_N;
+            p_.torque_Nm[i] += li * cross(in.normal, out.tangential_N);
+            if constexpr (R == RollingModel::constant_torque) {
+              p_.rolling_magnitude_Nm[i] += out.rolling_magnitude_i_Nm;
+            } else if constexpr (R == RollingModel::epsd) {
+              p_.torque_Nm[i] += out.rolling_torque_Nm;
+            }
+            const Vec3 contact_point = p_.position_m[i] + li * in.normal;
+            wall.force_N -= out.force_N;
+            wall.torque_Nm -= cross(contact_point - ref, out.force_N);
+          }
+        },
+        wall.shape);
     wall_contacts_ += contacts;
   }
 }

@@ -41,8 +41,7 @@ bool World::step() {
   SOILCAL_OMP(omp parallel for num_threads(t_count) if (t_count > 1) schedule(dynamic, 2048) reduction(max : max_v2))
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 tau = torque[i];
-    if (constant_torque && roll[i] > 0.0)
-      tau += limited_rolling_torque(roll[i], omega[i], p_.inertia_kg_m2[i], dt);
+    if (constant_torque && roll[i] > 0.0) tau += limited_rolling_torque(roll[i], omega[i], p_.inertia_kg_m2[i], dt);
     const Vec3 v = vel[i] + (kick * p_.inv_mass[i]) * force[i];
     const Vec3 w = omega[i] + (kick * p_.inv_inertia[i]) * tau;
     const double v2 = norm_squared(v);
@@ -79,7 +78,8 @@ bool World::step() {
   }
   time_s_ += dt;
   ++steps_;
-  if (failure_.set) [[unlikely]] return finish_step();
+  if (failure_.set) [[unlikely]]
+    return finish_step();
   // Verlet skin: no particle moved more than the sum of per-step maximum speeds times dt; two
   // particles close in by at most twice that, a particle and a wall by that plus the wall travel
   travel_since_build_m_ += std::sqrt(max_v2) * dt;
@@ -92,7 +92,8 @@ bool World::step() {
 }
 
 bool World::finish_step() {
-  if (!failure_.set) [[likely]] return true;
+  if (!failure_.set) [[likely]]
+    return true;
   SimulationError e;
   e.kind = failure_.kind;
   e.particle = p_.id[failure_.slot];
@@ -102,12 +103,13 @@ bool World::finish_step() {
   switch (e.kind) {
     case SimulationError::Kind::not_finite: e.message = who + ": velocity is not finite"; break;
     case SimulationError::Kind::speed:
-      e.message = who + ": speed " + format_number(failure_.value) + " m/s exceeds max_speed_m_s = " +
-                  format_number(settings_.max_speed_m_s);
+      e.message = who + ": speed " + format_number(failure_.value) +
+                  " m/s exceeds max_speed_m_s = " + format_number(settings_.max_speed_m_s);
       break;
     case SimulationError::Kind::overlap:
-      e.message = who + ": overlap " + format_number(failure_.value) + " m exceeds max_overlap_fraction = " +
-                  format_number(settings_.max_overlap_fraction) + " of its radius";
+      e.message = who + ": overlap " + format_number(failure_.value) +
+                  " m exceeds max_overlap_fraction = " + format_number(settings_.max_overlap_fraction) +
+                  " of its radius";
       break;
   }
   error_ = e;
@@ -187,8 +189,7 @@ double World::integrate_clumps(const std::vector<Load>& loads, double kick) {
 // Constant-torque rolling of particle slot i: one limited torque from the summed magnitude
 // (rolling_constant_torque.hpp), evaluated with the spin the forces saw (mid-step).
 Vec3 World::rolling_torque(std::size_t i) const {
-  if (settings_.models.rolling != RollingModel::constant_torque || !(p_.rolling_magnitude_Nm[i] > 0.0))
-    return {};
+  if (settings_.models.rolling != RollingModel::constant_torque || !(p_.rolling_magnitude_Nm[i] > 0.0)) return {};
   return limited_rolling_torque(p_.rolling_magnitude_Nm[i], p_.omega_rad_s[i], p_.inertia_kg_m2[i], dt_);
 }
 
@@ -245,19 +246,21 @@ EnergyReport World::energy() const {
       const std::uint32_t j = pairs_.other[e];
       const double ri = p_.radius_m[i], rj = p_.radius_m[j];
       const double overlap = ri + rj - norm(p_.position_m[j] - p_.position_m[i]);
-      r.elastic_J += spring(laws_[p_.material[i] * nm + p_.material[j]], overlap, ri * rj / (ri + rj),
-                            pairs_.history[e]);
+      r.elastic_J +=
+          spring(laws_[p_.material[i] * nm + p_.material[j]], overlap, ri * rj / (ri + rj), pairs_.history[e]);
     }
   for (const Wall& w : walls_)
-    std::visit([&](const auto& shape) {
-      for (std::size_t k = 0; k < w.candidates.size(); ++k) {
-        const std::uint32_t i = w.candidates[k];
-        const WallPoint wp = closest_point(shape, p_.position_m[i]);
-        if (!wp.valid) continue;
-        r.elastic_J += spring(laws_[p_.material[i] * nm + w.material], p_.radius_m[i] - wp.distance_m,
-                              p_.radius_m[i], w.history[k]);
-      }
-    }, w.shape);
+    std::visit(
+        [&](const auto& shape) {
+          for (std::size_t k = 0; k < w.candidates.size(); ++k) {
+            const std::uint32_t i = w.candidates[k];
+            const WallPoint wp = closest_point(shape, p_.position_m[i]);
+            if (!wp.valid) continue;
+            r.elastic_J += spring(laws_[p_.material[i] * nm + w.material], p_.radius_m[i] - wp.distance_m,
+                                  p_.radius_m[i], w.history[k]);
+          }
+        },
+        w.shape);
   for (std::size_t k = 0; k < bonds_.size(); ++k)
     r.bond_J += bond_elastic_energy_J(bonds_.laws[bonds_.law[k]], bonds_.state[k]);
   return r;

@@ -18,8 +18,7 @@ void World::rebuild_neighbors() {
   SavedHistory saved;
   for (std::size_t i = 0; i + 1 < pairs_.first.size(); ++i)
     for (std::uint32_t e = pairs_.first[i]; e < pairs_.first[i + 1]; ++e)
-      if (pairs_.active[e])
-        saved.save(p_.id[i], p_.id[pairs_.other[e]], pairs_.history[e]);
+      if (pairs_.active[e]) saved.save(p_.id[i], p_.id[pairs_.other[e]], pairs_.history[e]);
   saved.finish();
   std::vector<SavedHistory> saved_wall(walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -73,7 +72,6 @@ void World::build_pair_list(const SavedHistory& saved) {
     });
   }
   pairs_.first[n] = static_cast<std::uint32_t>(pairs_.other.size());
-
 }
 
 // Wall candidates: only the cells that overlap the wall's box grown by the farthest reach (cells
@@ -87,23 +85,26 @@ void World::find_wall_candidates(const std::vector<SavedHistory>& saved_wall, do
     double grow = 0.0;
     for (std::size_t a = 0; a < nm; ++a) grow = std::max(grow, reach_[a * nm + wall.material]);
     grow += r_max;
-    std::visit([&](const auto& shape) {
-      const WallBounds b = bounds(shape);
-      const CellRange cells = cells_overlapping(grid_, b.lo_m - Vec3{grow, grow, grow}, b.hi_m + Vec3{grow, grow, grow});
-      for (int z = cells.lo[2]; z <= cells.hi[2]; ++z)
-        for (int y = cells.lo[1]; y <= cells.hi[1]; ++y)
-          for (int x = cells.lo[0]; x <= cells.hi[0]; ++x) {
-            const int cell = grid_.cell_index(x, y, z);
-            for (std::uint32_t i = grid_.cell_start[cell]; i < grid_.cell_start[cell + 1]; ++i) {
-              const WallPoint wp = closest_point(shape, p_.position_m[i]);
-              if (!wp.valid) continue;
-              if (wp.distance_m < p_.radius_m[i] + reach_[p_.material[i] * nm + wall.material]) {
-                wall.candidates.push_back(i);
-                wall.history.push_back(saved_wall[w].load_key(p_.id[i]));
+    std::visit(
+        [&](const auto& shape) {
+          const WallBounds b = bounds(shape);
+          const CellRange cells =
+              cells_overlapping(grid_, b.lo_m - Vec3{grow, grow, grow}, b.hi_m + Vec3{grow, grow, grow});
+          for (int z = cells.lo[2]; z <= cells.hi[2]; ++z)
+            for (int y = cells.lo[1]; y <= cells.hi[1]; ++y)
+              for (int x = cells.lo[0]; x <= cells.hi[0]; ++x) {
+                const int cell = grid_.cell_index(x, y, z);
+                for (std::uint32_t i = grid_.cell_start[cell]; i < grid_.cell_start[cell + 1]; ++i) {
+                  const WallPoint wp = closest_point(shape, p_.position_m[i]);
+                  if (!wp.valid) continue;
+                  if (wp.distance_m < p_.radius_m[i] + reach_[p_.material[i] * nm + wall.material]) {
+                    wall.candidates.push_back(i);
+                    wall.history.push_back(saved_wall[w].load_key(p_.id[i]));
+                  }
+                }
               }
-            }
-          }
-    }, wall.shape);
+        },
+        wall.shape);
   }
 }
 
@@ -116,7 +117,9 @@ PairConstants World::pair_constants(std::size_t i, std::size_t j, bool jkr) cons
   const double ii = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
   const double ij = p_.inertia_kg_m2[j] + p_.mass_kg[j] * rj * rj;
   c.rolling_inertia_kg_m2 = ii * ij / (ii + ij);
-  if (jkr) c.jkr_repulsion_factor = jkr_repulsion_factor(laws_[p_.material[i] * materials_.size() + p_.material[j]].jkr, c.effective_radius_m);
+  if (jkr)
+    c.jkr_repulsion_factor =
+        jkr_repulsion_factor(laws_[p_.material[i] * materials_.size() + p_.material[j]].jkr, c.effective_radius_m);
   return c;
 }
 

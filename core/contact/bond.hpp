@@ -34,13 +34,13 @@ void validate(const BondProperties& b);
 
 /// Constants of one bond set, computed once at formation.
 struct BondLaw {
-  double area_m2 = 0.0;              ///< A_b = pi R_b^2
-  double polar_moment_m4 = 0.0;      ///< J = pi R_b^4 / 2
-  double bending_moment_m4 = 0.0;    ///< I = J / 2
-  double normal_N_m = 0.0;           ///< k_n = S_n A_b
-  double shear_N_m = 0.0;            ///< k_t = S_t A_b
-  double twist_Nm_rad = 0.0;         ///< k_twist = S_t J
-  double bend_Nm_rad = 0.0;          ///< k_bend = S_n I
+  double area_m2 = 0.0;            ///< A_b = pi R_b^2
+  double polar_moment_m4 = 0.0;    ///< J = pi R_b^4 / 2
+  double bending_moment_m4 = 0.0;  ///< I = J / 2
+  double normal_N_m = 0.0;         ///< k_n = S_n A_b
+  double shear_N_m = 0.0;          ///< k_t = S_t A_b
+  double twist_Nm_rad = 0.0;       ///< k_twist = S_t J
+  double bend_Nm_rad = 0.0;        ///< k_bend = S_n I
   double disk_radius_m = 0.0;
   double critical_normal_stress_Pa = 0.0;
   double critical_shear_stress_Pa = 0.0;
@@ -67,18 +67,18 @@ inline BondLaw make_bond_law(const BondProperties& b) {
 /// What a bond carries between steps, in the view of the body with the smaller stable id (i).
 /// Seen from j, the vectors change sign and the scalars do not.
 struct BondState {
-  double normal_N = 0.0;    ///< F_n: > 0 tension (pulls the spheres together), < 0 compression
-  Vec3 shear_N{};           ///< F_t: tangential force on i (in the current contact plane)
-  double twist_Nm = 0.0;    ///< M_n: twisting moment on i about the normal n (i -> j)
-  Vec3 bend_Nm{};           ///< M_t: bending moment on i (in the current contact plane)
+  double normal_N = 0.0;  ///< F_n: > 0 tension (pulls the spheres together), < 0 compression
+  Vec3 shear_N{};         ///< F_t: tangential force on i (in the current contact plane)
+  double twist_Nm = 0.0;  ///< M_n: twisting moment on i about the normal n (i -> j)
+  Vec3 bend_Nm{};         ///< M_t: bending moment on i (in the current contact plane)
 };
 
 /// Relative motion at the bond, in i's view.
 struct BondInput {
-  Vec3 normal{};               ///< unit normal from i to j
-  Vec3 velocity_m_s{};         ///< velocity of i's bond point relative to j's (v_n > 0: approaching)
-  Vec3 omega_rel_rad_s{};      ///< omega_i - omega_j
-  double spin_rad_s = 0.0;     ///< mean spin of the pair about n, (omega_i + omega_j)/2 . n
+  Vec3 normal{};            ///< unit normal from i to j
+  Vec3 velocity_m_s{};      ///< velocity of i's bond point relative to j's (v_n > 0: approaching)
+  Vec3 omega_rel_rad_s{};   ///< omega_i - omega_j
+  double spin_rad_s = 0.0;  ///< mean spin of the pair about n, (omega_i + omega_j)/2 . n
   double dt_s = 0.0;
 };
 
@@ -87,10 +87,10 @@ enum class BondBreak { none, normal, shear };
 /// Force and moment of a bond on i (j receives their negatives; lever-arm torques are the
 /// caller's), and the stresses of Eqs. 12-13.
 struct BondResult {
-  Vec3 force_N{};        ///< total bond force on i
-  Vec3 moment_Nm{};      ///< twisting + bending moment on i
-  double normal_stress_Pa = 0.0;  ///< sigma of Eq. 12
-  double shear_stress_Pa = 0.0;   ///< tau of Eq. 13
+  Vec3 force_N{};                     ///< total bond force on i
+  Vec3 moment_Nm{};                   ///< twisting + bending moment on i
+  double normal_stress_Pa = 0.0;      ///< sigma of Eq. 12
+  double shear_stress_Pa = 0.0;       ///< tau of Eq. 13
   BondBreak broke = BondBreak::none;  ///< broken this step: force and moment are zero
 };
 

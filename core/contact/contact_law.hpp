@@ -43,8 +43,8 @@ struct PairLaw {
 };
 
 /// Builds the constants of a pair; `max_effective_radius_m` bounds R* for the JKR reach.
-inline PairLaw make_pair_law(const Material& a, const Material& b, const PairProperties& p,
-                             const ContactModels& models, double max_effective_radius_m) {
+inline PairLaw make_pair_law(const Material& a, const Material& b, const PairProperties& p, const ContactModels& models,
+                             double max_effective_radius_m) {
   PairLaw law;
   const double e_star = effective_youngs_modulus_Pa(a, b);
   law.hertz.effective_youngs_modulus_Pa = e_star;
@@ -65,42 +65,43 @@ inline PairLaw make_pair_law(const Material& a, const Material& b, const PairPro
 
 /// Everything the law needs to know about one contact, in body i's view (j may be a wall).
 struct ContactInput {
-  Vec3 normal{};                  ///< unit normal from i to j
-  double overlap_m = 0.0;         ///< r_i + r_j - distance (< 0: gap)
+  Vec3 normal{};           ///< unit normal from i to j
+  double overlap_m = 0.0;  ///< r_i + r_j - distance (< 0: gap)
   double effective_radius_m = 0.0;
   double effective_mass_kg = 0.0;
-  Vec3 velocity_m_s{};            ///< velocity of i's contact point relative to j's
-  Vec3 omega_rel_rad_s{};         ///< omega_i - omega_j (EPSD)
-  double radius_i_m = 0.0;        ///< own radii (constant-torque rolling)
-  double radius_j_m = 0.0;        ///< 0 for a wall
+  Vec3 velocity_m_s{};                 ///< velocity of i's contact point relative to j's
+  Vec3 omega_rel_rad_s{};              ///< omega_i - omega_j (EPSD)
+  double radius_i_m = 0.0;             ///< own radii (constant-torque rolling)
+  double radius_j_m = 0.0;             ///< 0 for a wall
   double rolling_inertia_kg_m2 = 0.0;  ///< EPSD damper
   double dt_s = 0.0;
-  double jkr_repulsion_factor = 0.0;   ///< 4 E*/(3 R*) if the caller has it (pair lists), else 0
+  double jkr_repulsion_factor = 0.0;  ///< 4 E*/(3 R*) if the caller has it (pair lists), else 0
 };
 
 /// What the law returns: forces and torques on body i (j receives the opposite force).
 struct ContactOutput {
   bool in_contact = false;
-  Vec3 force_N{};                 ///< total force on i
-  Vec3 tangential_N{};            ///< its tangential part (lever-arm torques are the caller's)
-  Vec3 rolling_torque_Nm{};       ///< EPSD torque on i; j receives its negative
+  Vec3 force_N{};                       ///< total force on i
+  Vec3 tangential_N{};                  ///< its tangential part (lever-arm torques are the caller's)
+  Vec3 rolling_torque_Nm{};             ///< EPSD torque on i; j receives its negative
   double rolling_magnitude_i_Nm = 0.0;  ///< constant-torque magnitude for i (see rolling_constant_torque.hpp)
   double rolling_magnitude_j_Nm = 0.0;
-  double normal_force_N = 0.0;    ///< elastic normal force (> 0 repulsive)
+  double normal_force_N = 0.0;  ///< elastic normal force (> 0 repulsive)
 };
 
 /// One contact through the whole pipeline. `h` is read and updated (reset when out of contact).
 template <NormalModel Normal, RollingModel Rolling>
-[[gnu::always_inline]] inline ContactOutput resolve_contact(const PairLaw& law, const ContactInput& in, ContactHistory& h) {
+[[gnu::always_inline]] inline ContactOutput resolve_contact(const PairLaw& law, const ContactInput& in,
+                                                            ContactHistory& h) {
   ContactOutput out;
   const ContactGeometry g{in.overlap_m, in.effective_radius_m};
   NormalResult nr;
   if constexpr (Normal == NormalModel::hertz) {
     nr = hertz_normal(law.hertz, g);
   } else {
-    nr = jkr_normal(law.jkr, g, h,
-                    in.jkr_repulsion_factor > 0.0 ? in.jkr_repulsion_factor
-                                                  : jkr_repulsion_factor(law.jkr, in.effective_radius_m));
+    nr = jkr_normal(
+        law.jkr, g, h,
+        in.jkr_repulsion_factor > 0.0 ? in.jkr_repulsion_factor : jkr_repulsion_factor(law.jkr, in.effective_radius_m));
   }
   if (!nr.in_contact) {
     if (h.active) h = ContactHistory{};
@@ -119,8 +120,8 @@ template <NormalModel Normal, RollingModel Rolling>
   const Vec3 v_t = in.velocity_m_s - vn * n;
   const double k_t = 8.0 * law.effective_shear_modulus_Pa * nr.contact_radius_m;
   const double c_t = law.tangential_damping_factor * root_am;
-  const TangentialResult t = mindlin_tangential(n, v_t, h.shear_m, k_t, c_t,
-                                                law.sliding_friction * nr.repulsive_N, in.dt_s);
+  const TangentialResult t =
+      mindlin_tangential(n, v_t, h.shear_m, k_t, c_t, law.sliding_friction * nr.repulsive_N, in.dt_s);
   out.force_N = f_normal + t.force_N;
   out.tangential_N = t.force_N;
   h.shear_m = t.shear_m;
@@ -129,16 +130,12 @@ template <NormalModel Normal, RollingModel Rolling>
   h.active = true;
 
   if constexpr (Rolling == RollingModel::constant_torque) {
-    out.rolling_magnitude_i_Nm =
-        rolling_constant_torque_magnitude(law.rolling_friction, nr.repulsive_N, in.radius_i_m);
-    out.rolling_magnitude_j_Nm =
-        rolling_constant_torque_magnitude(law.rolling_friction, nr.repulsive_N, in.radius_j_m);
+    out.rolling_magnitude_i_Nm = rolling_constant_torque_magnitude(law.rolling_friction, nr.repulsive_N, in.radius_i_m);
+    out.rolling_magnitude_j_Nm = rolling_constant_torque_magnitude(law.rolling_friction, nr.repulsive_N, in.radius_j_m);
   } else if constexpr (Rolling == RollingModel::epsd) {
-    const RollingResult r = rolling_epsd(n, in.omega_rel_rad_s, h.roll_torque_Nm,
-                                         law.rolling_friction, in.effective_radius_m,
-                                         nr.secant_stiffness_N_m, nr.repulsive_N,
-                                         law.rolling_damping_ratio, in.rolling_inertia_kg_m2,
-                                         in.dt_s);
+    const RollingResult r = rolling_epsd(n, in.omega_rel_rad_s, h.roll_torque_Nm, law.rolling_friction,
+                                         in.effective_radius_m, nr.secant_stiffness_N_m, nr.repulsive_N,
+                                         law.rolling_damping_ratio, in.rolling_inertia_kg_m2, in.dt_s);
     out.rolling_torque_Nm = r.torque_Nm;
     h.roll_torque_Nm = r.spring_Nm;
   }

@@ -34,14 +34,14 @@ struct JkrNormalParams {
   double effective_youngs_modulus_Pa = 0.0;  ///< E*
   double surface_energy_J_m2 = 0.0;          ///< gamma of Eq. 1
   JkrVariant variant = JkrVariant::edem;
-  double c = 0.0;               ///< sqrt(4 pi gamma / E*), Eq. 2
-  double adhesion = 0.0;        ///< 4 sqrt(pi gamma E*), Eq. 1
-  double critical_gap3 = 0.0;   ///< (-delta_c)^3 / R* = 27/256 c^4
-  double break_gap3 = 0.0;      ///< (-delta_b)^3 / R* = 3 pi^2 gamma^2 / (16 E*^2)
+  double c = 0.0;              ///< sqrt(4 pi gamma / E*), Eq. 2
+  double adhesion = 0.0;       ///< 4 sqrt(pi gamma E*), Eq. 1
+  double critical_gap3 = 0.0;  ///< (-delta_c)^3 / R* = 27/256 c^4
+  double break_gap3 = 0.0;     ///< (-delta_b)^3 / R* = 3 pi^2 gamma^2 / (16 E*^2)
 };
 
-inline JkrNormalParams make_jkr_params(double effective_youngs_modulus_Pa,
-                                       double surface_energy_J_m2, JkrVariant variant) {
+inline JkrNormalParams make_jkr_params(double effective_youngs_modulus_Pa, double surface_energy_J_m2,
+                                       JkrVariant variant) {
   constexpr double pi = std::numbers::pi;
   JkrNormalParams p;
   p.effective_youngs_modulus_Pa = effective_youngs_modulus_Pa;
@@ -86,7 +86,7 @@ inline double jkr_repulsion_factor(const JkrNormalParams& p, double effective_ra
 /// JKR normal force (Liu et al. 2023, Eqs. 1-2). `previous` carries the warm start and the hysteretic state;
 /// `four_e_3r` is jkr_repulsion_factor(p, R*) (a pair loop computes it once per rebuild).
 [[gnu::always_inline]] inline NormalResult jkr_normal(const JkrNormalParams& p, const ContactGeometry& g,
-                               const ContactHistory& previous, double four_e_3r) {
+                                                      const ContactHistory& previous, double four_e_3r) {
   NormalResult r;
   const double delta = g.overlap_m, rs = g.effective_radius_m;
   if (delta < 0.0) {
@@ -132,16 +132,14 @@ inline double jkr_zero_load_overlap_m(double surface_energy_J_m2, double effecti
 inline double jkr_critical_overlap_m(double surface_energy_J_m2, double effective_radius_m,
                                      double effective_youngs_modulus_Pa) {
   const double g = surface_energy_J_m2, e = effective_youngs_modulus_Pa;
-  return -3.0 * std::cbrt(std::numbers::pi * std::numbers::pi * g * g * effective_radius_m /
-                          (16.0 * e * e));
+  return -3.0 * std::cbrt(std::numbers::pi * std::numbers::pi * g * g * effective_radius_m / (16.0 * e * e));
 }
 
 /// LAMMPS' break point of the hysteretic variant: delta_b = -(3 pi^2 gamma^2 R* / (16 E*^2))^(1/3).
 inline double jkr_hysteretic_break_overlap_m(double surface_energy_J_m2, double effective_radius_m,
                                              double effective_youngs_modulus_Pa) {
   const double g = surface_energy_J_m2, e = effective_youngs_modulus_Pa;
-  return -std::cbrt(3.0 * std::numbers::pi * std::numbers::pi * g * g * effective_radius_m /
-                    (16.0 * e * e));
+  return -std::cbrt(3.0 * std::numbers::pi * std::numbers::pi * g * g * effective_radius_m / (16.0 * e * e));
 }
 
 }  // namespace soilcal::core

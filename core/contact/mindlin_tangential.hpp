@@ -14,8 +14,8 @@
 namespace soilcal::core {
 
 struct TangentialResult {
-  Vec3 force_N{};   ///< tangential force on body i
-  Vec3 shear_m{};   ///< updated spring displacement (history)
+  Vec3 force_N{};  ///< tangential force on body i
+  Vec3 shear_m{};  ///< updated spring displacement (history)
   bool sliding = false;
 };
 
@@ -23,8 +23,8 @@ struct TangentialResult {
 /// with respect to j's, @param shear_m previous spring, @param k_t stiffness N/m, @param c_t damping
 /// N s/m, @param friction_limit_N mu_s |F_n repulsive|.
 [[gnu::always_inline]] inline TangentialResult mindlin_tangential(const Vec3& n, const Vec3& v_t, const Vec3& shear_m,
-                                           double k_t, double c_t, double friction_limit_N,
-                                           double dt_s) {
+                                                                  double k_t, double c_t, double friction_limit_N,
+                                                                  double dt_s) {
   TangentialResult r;
   Vec3 xi = rotate_into_tangent_plane(shear_m, n);  // tangent_plane.hpp
   xi += v_t * dt_s;

@@ -16,15 +16,13 @@
 namespace soilcal::core {
 
 /// Contribution of one contact to particle i's rolling torque magnitude: mu_r |F_n| R_i.
-inline double rolling_constant_torque_magnitude(double rolling_friction, double repulsive_N,
-                                                double radius_m) {
+inline double rolling_constant_torque_magnitude(double rolling_friction, double repulsive_N, double radius_m) {
   return rolling_friction * repulsive_N * radius_m;
 }
 
 /// The torque applied to a particle with summed magnitude `magnitude_Nm`, spin `omega`,
 /// moment of inertia `inertia_kg_m2`, step `dt_s`; limited so it cannot reverse the spin.
-inline Vec3 limited_rolling_torque(double magnitude_Nm, const Vec3& omega, double inertia_kg_m2,
-                                   double dt_s) {
+inline Vec3 limited_rolling_torque(double magnitude_Nm, const Vec3& omega, double inertia_kg_m2, double dt_s) {
   const double w2 = norm_squared(omega);
   if (!(magnitude_Nm > 0.0) || !(w2 > 0.0)) return {};
   const double w = std::sqrt(w2);

@@ -14,19 +14,20 @@
 namespace soilcal::core {
 
 struct RollingResult {
-  Vec3 torque_Nm{};       ///< torque on body i (spring + damper)
-  Vec3 spring_Nm{};       ///< updated spring torque (history)
+  Vec3 torque_Nm{};  ///< torque on body i (spring + damper)
+  Vec3 spring_Nm{};  ///< updated spring torque (history)
 };
 
 [[gnu::always_inline]] inline RollingResult rolling_epsd(const Vec3& n, const Vec3& omega_rel, const Vec3& spring_Nm,
-                                  double rolling_friction, double rolling_radius_m,
-                                  double secant_stiffness_N_m, double repulsive_N,
-                                  double damping_ratio, double rolling_inertia_kg_m2, double dt_s) {
+                                                         double rolling_friction, double rolling_radius_m,
+                                                         double secant_stiffness_N_m, double repulsive_N,
+                                                         double damping_ratio, double rolling_inertia_kg_m2,
+                                                         double dt_s) {
   RollingResult r;
   const Vec3 w_r = omega_rel - dot(omega_rel, n) * n;
   // Ai et al. 2011 Eq. 10
-  const double k_r = 2.25 * secant_stiffness_N_m * rolling_friction * rolling_friction *
-                     rolling_radius_m * rolling_radius_m;
+  const double k_r =
+      2.25 * secant_stiffness_N_m * rolling_friction * rolling_friction * rolling_radius_m * rolling_radius_m;
   Vec3 m = rotate_into_tangent_plane(spring_Nm, n);  // tangent_plane.hpp
   m -= (k_r * dt_s) * w_r;
   const double limit = rolling_friction * rolling_radius_m * repulsive_N;

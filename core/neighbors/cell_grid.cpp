@@ -5,8 +5,7 @@
 
 namespace soilcal::core {
 
-std::vector<std::uint32_t> sort_into_cells(const std::vector<Vec3>& positions,
-                                           double min_cell_size_m, CellGrid& grid) {
+std::vector<std::uint32_t> sort_into_cells(const std::vector<Vec3>& positions, double min_cell_size_m, CellGrid& grid) {
   const std::size_t n = positions.size();
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (const Vec3& p : positions) {

@@ -33,8 +33,7 @@ CellRange cells_overlapping(const CellGrid& grid, const Vec3& lo_m, const Vec3& 
 /// Bins `positions` into cells of at least `min_cell_size_m` (grown if the box would need more
 /// than ~2 cells per particle) and returns the slot order that sorts particles by cell. After
 /// the caller applies the order, `grid.cell_start` / `grid.cell_of` describe the sorted slots.
-std::vector<std::uint32_t> sort_into_cells(const std::vector<Vec3>& positions,
-                                           double min_cell_size_m, CellGrid& grid);
+std::vector<std::uint32_t> sort_into_cells(const std::vector<Vec3>& positions, double min_cell_size_m, CellGrid& grid);
 
 /// The 27-cell stencil walk of a half neighbour list: calls visit(m) for every sorted slot m > k
 /// in the cell of slot k and the 26 around it, cells in index order (z, then y, then x), so each

@@ -21,18 +21,18 @@ inline std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
 /// rebuilds: computed once per rebuild instead of once per contact and step (same expressions,
 /// so the same bits).
 struct PairConstants {
-  double effective_radius_m = 0.0;     ///< R* = r_i r_j / (r_i + r_j) (paper Eq. 7)
+  double effective_radius_m = 0.0;     ///< R* = r_i r_j / (r_i + r_j) (Liu et al. 2023, Eq. 7)
   double effective_mass_kg = 0.0;      ///< m* = 1 / (1/m_i + 1/m_j), 0 for two fixed spheres
   double rolling_inertia_kg_m2 = 0.0;  ///< I_r of the EPSD damper: I_i' I_j' / (I_i' + I_j'), I' = I + m r^2
-  double jkr_repulsion_factor = 0.0;   ///< 4 E* / (3 R*) of paper Eq. 1 (JKR only)
+  double jkr_repulsion_factor = 0.0;   ///< 4 E* / (3 R*) of Liu et al. 2023, Eq. 1 (JKR only)
 };
 
 struct PairList {
-  std::vector<std::uint32_t> first;   ///< row i spans entries [first[i], first[i+1])
-  std::vector<std::uint32_t> other;   ///< slot j of each entry
-  std::vector<ContactHistory> history;  ///< in the view of row slot i
-  std::vector<std::uint8_t> active;     ///< 1 if history[e] is in use: rejected neighbours touch only this
-  std::vector<PairConstants> constants; ///< parallel to other
+  std::vector<std::uint32_t> first;      ///< row i spans entries [first[i], first[i+1])
+  std::vector<std::uint32_t> other;      ///< slot j of each entry
+  std::vector<ContactHistory> history;   ///< in the view of row slot i
+  std::vector<std::uint8_t> active;      ///< 1 if history[e] is in use: rejected neighbours touch only this
+  std::vector<PairConstants> constants;  ///< parallel to other
 };
 
 /// Active histories saved across a rebuild, in the canonical view (smaller stable id), sorted.
@@ -46,19 +46,18 @@ class SavedHistory {
   /// Stores `h` under `key` without a change of view (wall contacts: always the particle's view).
   void save_key(std::uint64_t key, const ContactHistory& h) { items_.emplace_back(key, h); }
   [[nodiscard]] ContactHistory load_key(std::uint64_t key) const {
-    auto it = std::lower_bound(items_.begin(), items_.end(), key,
-                               [](const auto& a, std::uint64_t k) { return a.first < k; });
+    auto it =
+        std::lower_bound(items_.begin(), items_.end(), key, [](const auto& a, std::uint64_t k) { return a.first < k; });
     return it == items_.end() || it->first != key ? ContactHistory{} : it->second;
   }
   void finish() {
-    std::sort(items_.begin(), items_.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(items_.begin(), items_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   }
   /// The saved history seen from `id_view`, or a fresh one.
   [[nodiscard]] ContactHistory load(std::uint32_t id_view, std::uint32_t id_other) const {
     const std::uint64_t key = pair_key(id_view, id_other);
-    auto it = std::lower_bound(items_.begin(), items_.end(), key,
-                               [](const auto& a, std::uint64_t k) { return a.first < k; });
+    auto it =
+        std::lower_bound(items_.begin(), items_.end(), key, [](const auto& a, std::uint64_t k) { return a.first < k; });
     if (it == items_.end() || it->first != key) return {};
     return id_view < id_other ? it->second : it->second.reversed();
   }

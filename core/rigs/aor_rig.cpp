@@ -33,7 +33,8 @@ RigContactSetup rig_contacts(const SoilParameters& p, double scale, RollingChoic
   c.soil_soil = soil_soil_properties(p, scale);
   c.soil_steel = soil_steel_properties(p, scale);
   // JKR with no surface energy is Hertz; the Hertz kernel skips the JKR root solve
-  if (c.soil_soil.surface_energy_J_m2 == 0.0 && c.soil_steel.surface_energy_J_m2 == 0.0) c.models.normal = NormalModel::hertz;
+  if (c.soil_soil.surface_energy_J_m2 == 0.0 && c.soil_steel.surface_energy_J_m2 == 0.0)
+    c.models.normal = NormalModel::hertz;
   if (rolling == RollingChoice::epsd) {
     c.models.rolling = RollingModel::epsd;
     c.soil_soil.rolling_friction *= 2.0;  // EPSD arm R* = R/2 for equal spheres; EDEM's arm is R
@@ -69,23 +70,31 @@ double stressed_time_step_s(const Material& soil, const PairProperties& ss, doub
 
 void AorSpec::validate() const {
   sizes.validate();
-  if (!(cylinder_diameter_m > 0.0 && cylinder_diameter_m <= 10.0)) fail("cylinder_diameter_m", cylinder_diameter_m, "(0, 10]");
+  if (!(cylinder_diameter_m > 0.0 && cylinder_diameter_m <= 10.0))
+    fail("cylinder_diameter_m", cylinder_diameter_m, "(0, 10]");
   if (!(cylinder_height_m > 0.0 && cylinder_height_m <= 10.0)) fail("cylinder_height_m", cylinder_height_m, "(0, 10]");
   if (cylinder_facets < 8 || cylinder_facets > 720) fail("cylinder_facets", cylinder_facets, "[8, 720]");
-  if (!(fill_height_m > 0.0 && fill_height_m < cylinder_height_m)) fail("fill_height_m", fill_height_m, "(0, cylinder_height_m)");
+  if (!(fill_height_m > 0.0 && fill_height_m < cylinder_height_m))
+    fail("fill_height_m", fill_height_m, "(0, cylinder_height_m)");
   if (!(lift_speed_m_s > 0.0 && lift_speed_m_s <= 10.0)) fail("lift_speed_m_s", lift_speed_m_s, "(0, 10]");
   if (!(lift_clearance_m >= 0.0)) fail("lift_clearance_m", lift_clearance_m, "[0, inf)");
-  if (!(surface_energy_scale > 0.0 && surface_energy_scale <= 1e4)) fail("surface_energy_scale", surface_energy_scale, "(0, 1e4]");
-  if (!(solid_fraction_estimate > 0.05 && solid_fraction_estimate <= 0.74)) fail("solid_fraction_estimate", solid_fraction_estimate, "(0.05, 0.74]");
-  if (!(time_step_fraction > 0.0 && time_step_fraction <= 1.0)) fail("time_step_fraction", time_step_fraction, "(0, 1]");
+  if (!(surface_energy_scale > 0.0 && surface_energy_scale <= 1e4))
+    fail("surface_energy_scale", surface_energy_scale, "(0, 1e4]");
+  if (!(solid_fraction_estimate > 0.05 && solid_fraction_estimate <= 0.74))
+    fail("solid_fraction_estimate", solid_fraction_estimate, "(0.05, 0.74]");
+  if (!(time_step_fraction > 0.0 && time_step_fraction <= 1.0))
+    fail("time_step_fraction", time_step_fraction, "(0, 1]");
   if (threads < 1 || threads > 256) fail("threads", threads, "[1, 256]");
-  if (skin_fraction && !(*skin_fraction > 0.0 && *skin_fraction <= 2.0)) fail("skin_fraction", *skin_fraction, "(0, 2]");
+  if (skin_fraction && !(*skin_fraction > 0.0 && *skin_fraction <= 2.0))
+    fail("skin_fraction", *skin_fraction, "(0, 2]");
   if (!(max_speed_m_s > 0.0)) fail("max_speed_m_s", max_speed_m_s, "(0, inf)");
-  if (!(rolling_damping_ratio >= 0.0 && rolling_damping_ratio <= 1.0)) fail("rolling_damping_ratio", rolling_damping_ratio, "[0, 1]");
+  if (!(rolling_damping_ratio >= 0.0 && rolling_damping_ratio <= 1.0))
+    fail("rolling_damping_ratio", rolling_damping_ratio, "[0, 1]");
   if (!(max_lift_time_s > 0.0 && max_lift_time_s <= 1e3)) fail("max_lift_time_s", max_lift_time_s, "(0, 1e3]");
   shapes.validate("aor.shapes");
   if (!(2.0 * largest_bounding_radius_m(sizes, shapes) * 4.0 < cylinder_diameter_m))
-    fail("sizes.radii_m (largest bounding radius)", largest_bounding_radius_m(sizes, shapes), "(0, cylinder_diameter_m / 8]");
+    fail("sizes.radii_m (largest bounding radius)", largest_bounding_radius_m(sizes, shapes),
+         "(0, cylinder_diameter_m / 8]");
   fill_settle.validate("aor.fill_settle");
   final_settle.validate("aor.final_settle");
   measure.validate();
@@ -122,9 +131,9 @@ std::vector<WallId> add_plate_and_tube(World& world, const AorSpec& spec, Materi
   for (int k = 0; k < nf; ++k) {
     const double phi = 2.0 * std::numbers::pi * k / nf;
     const Vec3 radial{std::cos(phi), std::sin(phi), 0.0};
-    tube.push_back(world.add_wall("cylinder." + std::to_string(k),
-                                  RectangleWall{rc * radial + Vec3{0, 0, half_h}, -radial, {0, 0, 1}, half_h, half_width},
-                                  steel));
+    tube.push_back(
+        world.add_wall("cylinder." + std::to_string(k),
+                       RectangleWall{rc * radial + Vec3{0, 0, half_h}, -radial, {0, 0, 1}, half_h, half_width}, steel));
   }
   return tube;
 }
@@ -177,9 +186,7 @@ struct AorRun {
 
   using Stop = std::optional<std::string>;
 
-  Stop engine_error() const {
-    return world.error() ? world.error()->message : std::string("the simulation stopped");
-  }
+  Stop engine_error() const { return world.error() ? world.error()->message : std::string("the simulation stopped"); }
   Stop stopped(const SettleOutcome& o) {
     if (o.cancelled) {
       res.cancelled = true;

@@ -69,17 +69,17 @@ struct AorSpec {
   /// Multiplies both surface energies (the coarse preset's Bond-number scaling, (R/R_paper)^2).
   double surface_energy_scale = 1.0;
   double solid_fraction_estimate = 0.58;  ///< for the particle count from fill_height_m
-  double time_step_fraction = 0.2;     ///< of the Rayleigh step (Liu et al. 2023, Eq. 14), (0, 1]
+  double time_step_fraction = 0.2;        ///< of the Rayleigh step (Liu et al. 2023, Eq. 14), (0, 1]
   RollingChoice rolling = RollingChoice::epsd;
   double rolling_damping_ratio = 0.3;  ///< EPSD viscous rolling damping eta_r, [0, 1]
   int threads = 1;                     ///< engine threads
   /// Verlet skin of the neighbour list / smallest sphere radius; none = the engine's 0.2.
   std::optional<double> skin_fraction;
-  double max_speed_m_s = 50.0;         ///< divergence bound on any particle speed (engine)
-  SettleCriterion fill_settle;         ///< after rain insertion
-  SettleCriterion final_settle;        ///< after lifting
-  double max_lift_time_s = 5.0;        ///< cap on the lifting phase
-  HeapMeasureSpec measure;             ///< sectors, flank rule
+  double max_speed_m_s = 50.0;   ///< divergence bound on any particle speed (engine)
+  SettleCriterion fill_settle;   ///< after rain insertion
+  SettleCriterion final_settle;  ///< after lifting
+  double max_lift_time_s = 5.0;  ///< cap on the lifting phase
+  HeapMeasureSpec measure;       ///< sectors, flank rule
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
@@ -92,36 +92,36 @@ struct AorResult {
   std::string error;
   std::string preset;
   std::uint64_t seed = 0;
-  double aor_deg = 0.0;                          ///< mean of the sector angles
-  double aor_sd_deg = 0.0;                       ///< sd of the sector angles
-  std::vector<std::optional<double>> sectors_deg;  ///< per sector (none: too few flank points)
-  double silhouette_deg = 0.0;                   ///< mean of the 4 side-view flank angles
+  double aor_deg = 0.0;                                      ///< mean of the sector angles
+  double aor_sd_deg = 0.0;                                   ///< sd of the sector angles
+  std::vector<std::optional<double>> sectors_deg;            ///< per sector (none: too few flank points)
+  double silhouette_deg = 0.0;                               ///< mean of the 4 side-view flank angles
   std::vector<std::optional<double>> silhouette_flanks_deg;  ///< -x, +x, -y, +y
   /// Every heap estimator's reading (heap_measure.hpp: sectors = aor_deg, silhouette, flanks,
   /// views, envelope, centroid), in the order of all_heap_estimators.
   std::vector<HeapEstimate> estimates;
   double heap_height_m = 0.0;
   double base_radius_m = 0.0;
-  std::size_t particles = 0;                     ///< bodies (free spheres + clumps)
-  std::size_t sphere_count = 0;                  ///< spheres, clump members included
+  std::size_t particles = 0;     ///< bodies (free spheres + clumps)
+  std::size_t sphere_count = 0;  ///< spheres, clump members included
   std::size_t clump_count = 0;
   double mass_kg = 0.0;
-  double fill_height_m = 0.0;                    ///< settled fill before lifting (top of the column)
+  double fill_height_m = 0.0;  ///< settled fill before lifting (top of the column)
   double sim_time_s = 0.0;
   double wall_s = 0.0;
   std::uint64_t steps = 0;
   double time_step_s = 0.0;
   double rayleigh_time_step_s = 0.0;
-  double fill_time_s = 0.0;                      ///< simulated time of each phase
+  double fill_time_s = 0.0;  ///< simulated time of each phase
   double lift_time_s = 0.0;
   double settle_time_s = 0.0;
-  bool fill_settled = false;                     ///< KE criterion met before the cap
+  bool fill_settled = false;  ///< KE criterion met before the cap
   bool final_settled = false;
-  double final_ke_per_particle_J = 0.0;          ///< translational, at the end
+  double final_ke_per_particle_J = 0.0;  ///< translational, at the end
   double final_rotational_ke_per_particle_J = 0.0;
-  HeapMeasurement measurement;                   ///< profiles and fits (for the picture)
-  std::vector<Vec3> positions_m;                 ///< final sphere centres, clump members included
-  std::vector<double> radii_m;                   ///< their radii
+  HeapMeasurement measurement;    ///< profiles and fits (for the picture)
+  std::vector<Vec3> positions_m;  ///< final sphere centres, clump members included
+  std::vector<double> radii_m;    ///< their radii
 };
 
 /// Runs the rig. Throws std::invalid_argument before simulating if `spec` or `params` is

@@ -2,15 +2,15 @@
 
 #include <stdexcept>
 
-#include "core/rigs/presets.hpp"
 #include "core/range_error.hpp"
+#include "core/rigs/presets.hpp"
 
 namespace soilcal::core {
 namespace {
 
 std::string applied(const BondProperties& b, double length_scale) {
-  return "bonds (S_n = " + format_number(b.normal_stiffness_N_m3) + " N/m^3, S_t = " +
-         format_number(b.shear_stiffness_N_m3) + " N/m^3, R_b = " + format_number(b.disk_radius_m) +
+  return "bonds (S_n = " + format_number(b.normal_stiffness_N_m3) +
+         " N/m^3, S_t = " + format_number(b.shear_stiffness_N_m3) + " N/m^3, R_b = " + format_number(b.disk_radius_m) +
          " m = bond_disk_radius_m x " + format_number(length_scale) + " for this preset's particle size)";
 }
 

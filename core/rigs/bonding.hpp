@@ -43,12 +43,12 @@ BondProperties soil_bond_properties(const SoilParameters& p, double length_scale
 
 /// What form_soil_bonds did.
 struct BondingReport {
-  bool enabled = false;              ///< params.bonds_enabled == 1
-  std::size_t formed = 0;            ///< bonds glued by this call
-  BondProperties properties{};       ///< as applied (scaled R_b)
+  bool enabled = false;         ///< params.bonds_enabled == 1
+  std::size_t formed = 0;       ///< bonds glued by this call
+  BondProperties properties{};  ///< as applied (scaled R_b)
   double contact_radius_factor = 0.0;
   double length_scale = 1.0;
-  std::string error;                 ///< non-empty: refused, nothing formed
+  std::string error;  ///< non-empty: refused, nothing formed
   [[nodiscard]] bool ok() const { return error.empty(); }
 };
 

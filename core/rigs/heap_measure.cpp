@@ -32,7 +32,12 @@ void fit_line(FlankFit& f, int min_points) {
   double n = 0, sr = 0, sh = 0, srr = 0, srh = 0, shh = 0;
   for (const ProfilePoint& pt : f.profile) {
     if (!pt.on_flank) continue;
-    n += 1; sr += pt.r_m; sh += pt.h_m; srr += pt.r_m * pt.r_m; srh += pt.r_m * pt.h_m; shh += pt.h_m * pt.h_m;
+    n += 1;
+    sr += pt.r_m;
+    sh += pt.h_m;
+    srr += pt.r_m * pt.r_m;
+    srh += pt.r_m * pt.h_m;
+    shh += pt.h_m * pt.h_m;
   }
   f.points = static_cast<int>(n);
   if (f.points < min_points) return;
@@ -59,7 +64,10 @@ FlankFit fit_flank(std::vector<ProfilePoint> profile, double height, const HeapM
   for (std::size_t k = 0; k < f.profile.size(); ++k)
     if (f.profile[k].h_m > hi) begin = k;
   for (std::size_t k = begin + 1; k < f.profile.size(); ++k)
-    if (f.profile[k].h_m < lo) { end = k + 1; break; }
+    if (f.profile[k].h_m < lo) {
+      end = k + 1;
+      break;
+    }
   for (std::size_t k = begin; k < end; ++k) f.profile[k].on_flank = true;
   fit_line(f, s.min_points);
   return f;
@@ -112,7 +120,8 @@ void fill_holes(HeightMap& map) {
         if (h[k] > 0.0) continue;
         double sum = 0.0;
         int n = 0;
-        for (const std::size_t q : {k - 1, k + 1, k - static_cast<std::size_t>(map.nx), k + static_cast<std::size_t>(map.nx)})
+        for (const std::size_t q :
+             {k - 1, k + 1, k - static_cast<std::size_t>(map.nx), k + static_cast<std::size_t>(map.nx)})
           if (h[q] > 0.0) sum += h[q], ++n;
         if (n >= 2) map.h_m[k] = sum / n;
       }
@@ -159,7 +168,9 @@ HeightMap height_map(const std::vector<Vec3>& x, const std::vector<double>& rad,
 // `flanks`: per wedge, the mean map height in radial bins of width w, fitted in the band.
 std::vector<FlankFit> azimuth_fits(const HeightMap& map, const HeapMeasureSpec& s, double w, double height) {
   const double two_pi = 2.0 * std::numbers::pi;
-  struct Sum { double r = 0, h = 0, n = 0; };
+  struct Sum {
+    double r = 0, h = 0, n = 0;
+  };
   std::vector<std::map<long, Sum>> wedges(static_cast<std::size_t>(s.flank_azimuths));
   for (long j = 0; j < map.ny; ++j)
     for (long i = 0; i < map.nx; ++i) {
@@ -224,8 +235,8 @@ void envelope_estimate(const HeightMap& map, double z0, HeapMeasurement& m) {
   const double zc = first / v;
   m.envelope_volume_m3 = v * map.cell_m * map.cell_m;
   m.envelope_centroid_m = zc;
-  m.envelope_deg = std::atan(std::sqrt(64.0 * std::numbers::pi * zc * zc * zc / (3.0 * m.envelope_volume_m3))) *
-                   180.0 / std::numbers::pi;
+  m.envelope_deg = std::atan(std::sqrt(64.0 * std::numbers::pi * zc * zc * zc / (3.0 * m.envelope_volume_m3))) * 180.0 /
+                   std::numbers::pi;
 }
 
 // `centroid`: mass moments of the particles whose centre is above z0 (see the header).
@@ -237,7 +248,8 @@ std::optional<double> centroid_estimate(const std::vector<Vec3>& x, const std::v
     if (z <= 0.0) continue;
     const double w = rad[k] * rad[k] * rad[k];
     // a sphere's own moment about a vertical axis through its centre: (2/5) m a^2
-    m += w, mx += w * x[k].x, my += w * x[k].y, mz += w * z, mrr += w * (x[k].x * x[k].x + x[k].y * x[k].y + 0.4 * rad[k] * rad[k]);
+    m += w, mx += w * x[k].x, my += w * x[k].y, mz += w * z,
+        mrr += w * (x[k].x * x[k].x + x[k].y * x[k].y + 0.4 * rad[k] * rad[k]);
   }
   if (!(m > 0.0)) return std::nullopt;
   const double xc = mx / m, yc = my / m, zc = mz / m;

@@ -11,10 +11,10 @@
 /// base) and H_p the highest point of one profile (sector or silhouette side), the flank is the
 /// run of profile points (ordered by r) from the outermost point higher than `top_fraction` H_p
 /// to the first point after it lower than `toe_fraction` H, both included (they lie on a cone's
-/// flank line; a standing column, whose flank drops within one bin, keeps two points). Above top_fraction H the apex is rounded (or, for cohesive soil, a plateau);
-/// below toe_fraction H single particles roll out and form the toe. A line h = a + b r is fitted
-/// to the flank by least squares and the angle is atan(-b). Defaults 0.2 and 0.8: the middle
-/// 60 % of the height.
+/// flank line; a standing column, whose flank drops within one bin, keeps two points). Above top_fraction H the apex is
+/// rounded (or, for cohesive soil, a plateau); below toe_fraction H single particles roll out and form the toe. A line
+/// h = a + b r is fitted to the flank by least squares and the angle is atan(-b). Defaults 0.2 and 0.8: the middle 60 %
+/// of the height.
 ///
 /// Estimators that average over the whole heap (issue 14; the sector fits of the highest
 /// particles are noisy on lumpy cohesive heaps). The line fits use the flank rule above on
@@ -48,16 +48,16 @@
 namespace soilcal::core {
 
 struct HeapMeasureSpec {
-  int sectors = 8;                ///< azimuthal sectors, [1, 360]
-  double center_x_m = 0.0;        ///< heap axis
+  int sectors = 8;          ///< azimuthal sectors, [1, 360]
+  double center_x_m = 0.0;  ///< heap axis
   double center_y_m = 0.0;
-  double base_z_m = 0.0;          ///< base plate surface
-  double bin_width_m = 0.0;       ///< radial bin width; 0 = the mean particle radius
-  double toe_fraction = 0.2;      ///< flank starts above this fraction of H, [0, top_fraction)
-  double top_fraction = 0.8;      ///< flank ends below this fraction of H, (toe_fraction, 1]
-  int min_points = 2;             ///< fewer flank points: the sector has no angle, [2, inf)
-  int flank_azimuths = 16;        ///< wedges of the `flanks` estimator, [1, 360]
-  int silhouette_views = 8;       ///< side views of the `views` estimator over 180 deg, [1, 180]
+  double base_z_m = 0.0;      ///< base plate surface
+  double bin_width_m = 0.0;   ///< radial bin width; 0 = the mean particle radius
+  double toe_fraction = 0.2;  ///< flank starts above this fraction of H, [0, top_fraction)
+  double top_fraction = 0.8;  ///< flank ends below this fraction of H, (toe_fraction, 1]
+  int min_points = 2;         ///< fewer flank points: the sector has no angle, [2, inf)
+  int flank_azimuths = 16;    ///< wedges of the `flanks` estimator, [1, 360]
+  int silhouette_views = 8;   ///< side views of the `views` estimator over 180 deg, [1, 180]
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
@@ -80,25 +80,25 @@ struct FlankFit {
 };
 
 struct HeapMeasurement {
-  std::vector<FlankFit> sector_fits;             ///< one per sector, sector k centred at (k + 0.5) 360/N deg
+  std::vector<FlankFit> sector_fits;               ///< one per sector, sector k centred at (k + 0.5) 360/N deg
   std::vector<std::optional<double>> sectors_deg;  ///< per-sector angles (none: no fit)
-  double aor_deg = 0.0;        ///< mean of the sector angles
-  double aor_sd_deg = 0.0;     ///< their sample standard deviation (0 with one sector)
+  double aor_deg = 0.0;                            ///< mean of the sector angles
+  double aor_sd_deg = 0.0;                         ///< their sample standard deviation (0 with one sector)
   int valid_sectors = 0;
   /// Silhouette flanks of two orthogonal side views: -x, +x (view along y), -y, +y (along x).
   std::vector<FlankFit> silhouette_fits;
-  double silhouette_deg = 0.0;     ///< mean of the valid silhouette flank angles
+  double silhouette_deg = 0.0;  ///< mean of the valid silhouette flank angles
   double silhouette_sd_deg = 0.0;
-  double heap_height_m = 0.0;      ///< highest particle top above the base
-  double base_radius_m = 0.0;      ///< mean over sectors of the fitted line's foot (h = 0)
-  double bin_width_m = 0.0;        ///< the bin width used
+  double heap_height_m = 0.0;  ///< highest particle top above the base
+  double base_radius_m = 0.0;  ///< mean over sectors of the fitted line's foot (h = 0)
+  double bin_width_m = 0.0;    ///< the bin width used
   /// Whole-heap estimators (see the top of this file).
   std::vector<FlankFit> azimuth_fits;  ///< `flanks`: wedge k centred at (k + 0.5) 360/N deg
   double flank_deg = 0.0;              ///< mean of the valid wedge angles
   double flank_sd_deg = 0.0;
   int valid_flanks = 0;
-  std::vector<FlankFit> view_fits;     ///< `views`: view k (axis at k 180/M deg), 2k: negative side, 2k+1: positive
-  double views_deg = 0.0;              ///< mean of the valid outline flank angles
+  std::vector<FlankFit> view_fits;  ///< `views`: view k (axis at k 180/M deg), 2k: negative side, 2k+1: positive
+  double views_deg = 0.0;           ///< mean of the valid outline flank angles
   double views_sd_deg = 0.0;
   int valid_views = 0;
   std::optional<double> envelope_deg;  ///< none: no height-map volume above the toe height
@@ -109,9 +109,9 @@ struct HeapMeasurement {
 
 /// The heap's angle estimators, in the order of `all_heap_estimators`.
 enum class HeapEstimator { sectors, silhouette, flanks, views, envelope, centroid };
-inline constexpr std::array<HeapEstimator, 6> all_heap_estimators{
-    HeapEstimator::sectors, HeapEstimator::silhouette, HeapEstimator::flanks,
-    HeapEstimator::views,   HeapEstimator::envelope,   HeapEstimator::centroid};
+inline constexpr std::array<HeapEstimator, 6> all_heap_estimators{HeapEstimator::sectors,  HeapEstimator::silhouette,
+                                                                  HeapEstimator::flanks,   HeapEstimator::views,
+                                                                  HeapEstimator::envelope, HeapEstimator::centroid};
 /// "sectors", "silhouette", "flanks", "views", "envelope", "centroid".
 std::string_view heap_estimator_name(HeapEstimator e);
 
@@ -119,9 +119,9 @@ std::string_view heap_estimator_name(HeapEstimator e);
 /// the sector, wedge or flank angles; 0 for the whole-heap estimators) and the parts' angles.
 struct HeapEstimate {
   HeapEstimator estimator = HeapEstimator::sectors;
-  std::optional<double> deg;               ///< none: the heap gave this estimator nothing to fit
+  std::optional<double> deg;  ///< none: the heap gave this estimator nothing to fit
   double spread_deg = 0.0;
-  int count = 0;                           ///< valid parts (1 for a whole-heap estimate)
+  int count = 0;  ///< valid parts (1 for a whole-heap estimate)
   std::vector<std::optional<double>> parts_deg;
 };
 std::vector<HeapEstimate> heap_estimates(const HeapMeasurement& m);

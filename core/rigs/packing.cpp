@@ -40,7 +40,8 @@ double draw_radius(const SizeDistribution& d, const std::vector<double>& cum, st
 
 // Uniformly random rotation (Shoemake 1992, "Uniform random rotations", Graphics Gems III).
 Quaternion random_rotation(std::mt19937_64& rng) {
-  const double u1 = uniform01(rng), u2 = 2.0 * std::numbers::pi * uniform01(rng), u3 = 2.0 * std::numbers::pi * uniform01(rng);
+  const double u1 = uniform01(rng), u2 = 2.0 * std::numbers::pi * uniform01(rng),
+               u3 = 2.0 * std::numbers::pi * uniform01(rng);
   const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
   return normalized(Quaternion{b * std::cos(u3), a * std::sin(u2), a * std::cos(u2), b * std::sin(u3)});
 }
@@ -56,7 +57,10 @@ SoilShape choose_shape(const ShapeMix& mix, const std::array<double, 3>& placed,
     const double f = mix.fraction(s);
     if (!(f > 0.0)) continue;
     const double deficit = f * total - placed[static_cast<std::size_t>(s)];
-    if (deficit > best_deficit) { best_deficit = deficit; best = s; }
+    if (deficit > best_deficit) {
+      best_deficit = deficit;
+      best = s;
+    }
   }
   return best;
 }
@@ -85,11 +89,12 @@ double body_volume_m3(SoilShape s, double r) {
 void SizeDistribution::validate() const {
   if (radii_m.empty()) throw std::invalid_argument("sizes.radii_m is empty (need at least one radius)");
   if (weights.size() != radii_m.size())
-    throw std::invalid_argument("sizes.weights has " + std::to_string(weights.size()) +
-                                " entries; sizes.radii_m has " + std::to_string(radii_m.size()));
+    throw std::invalid_argument("sizes.weights has " + std::to_string(weights.size()) + " entries; sizes.radii_m has " +
+                                std::to_string(radii_m.size()));
   double sum = 0.0;
   for (std::size_t i = 0; i < radii_m.size(); ++i) {
-    if (!(radii_m[i] > 0.0 && radii_m[i] < 1.0)) fail("sizes.radii_m[" + std::to_string(i) + "]", radii_m[i], "(0, 1) m");
+    if (!(radii_m[i] > 0.0 && radii_m[i] < 1.0))
+      fail("sizes.radii_m[" + std::to_string(i) + "]", radii_m[i], "(0, 1) m");
     if (!(weights[i] >= 0.0) || !std::isfinite(weights[i]))
       fail("sizes.weights[" + std::to_string(i) + "]", weights[i], "[0, inf)");
     sum += weights[i];
@@ -156,8 +161,10 @@ CrossSection cross_section(const RainSpec& s, double r_max) {
   const auto& b = std::get<BoxRegion>(s.region);
   x.hx = 0.5 * (b.hi_m.x - b.lo_m.x);
   x.hy = 0.5 * (b.hi_m.y - b.lo_m.y);
-  if (!(x.hx > r_max + s.wall_clearance_m)) fail("rain.region.hi_m.x - lo_m.x", 2 * x.hx, "(2 r_max + 2 clearance, inf)");
-  if (!(x.hy > r_max + s.wall_clearance_m)) fail("rain.region.hi_m.y - lo_m.y", 2 * x.hy, "(2 r_max + 2 clearance, inf)");
+  if (!(x.hx > r_max + s.wall_clearance_m))
+    fail("rain.region.hi_m.x - lo_m.x", 2 * x.hx, "(2 r_max + 2 clearance, inf)");
+  if (!(x.hy > r_max + s.wall_clearance_m))
+    fail("rain.region.hi_m.y - lo_m.y", 2 * x.hy, "(2 r_max + 2 clearance, inf)");
   x.cx = 0.5 * (b.lo_m.x + b.hi_m.x);
   x.cy = 0.5 * (b.lo_m.y + b.hi_m.y);
   x.z0 = b.lo_m.z;
@@ -320,7 +327,8 @@ RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
 
 void SettleCriterion::validate(std::string_view name) const {
   const std::string n(name);
-  if (!(ke_per_particle_J > 0.0) || !std::isfinite(ke_per_particle_J)) fail(n + ".ke_per_particle_J", ke_per_particle_J, "(0, inf)");
+  if (!(ke_per_particle_J > 0.0) || !std::isfinite(ke_per_particle_J))
+    fail(n + ".ke_per_particle_J", ke_per_particle_J, "(0, inf)");
   if (!(min_time_s >= 0.0)) fail(n + ".min_time_s", min_time_s, "[0, max_time_s]");
   if (!(max_time_s >= min_time_s && max_time_s <= 1e4)) fail(n + ".max_time_s", max_time_s, "[min_time_s, 1e4]");
   if (!(check_interval_s > 0.0 && check_interval_s <= max_time_s + 1e-12))
@@ -372,18 +380,30 @@ SettleOutcome settle(World& w, const BodySet& ids, const SettleCriterion& c, con
                      std::string_view phase, double f0, double f1) {
   SettleOutcome o;
   const double dt = w.time_step_s();
-  const auto check_steps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.check_interval_s / dt)));
+  const auto check_steps =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.check_interval_s / dt)));
   const auto max_steps = static_cast<std::uint64_t>(std::llround(c.max_time_s / dt));
   const auto min_steps = static_cast<std::uint64_t>(std::llround(c.min_time_s / dt));
   control.report(phase, f0);
   for (std::uint64_t k = 1; k <= max_steps; ++k) {
-    if (control.cancelled()) { o.cancelled = true; break; }
-    if (!w.step()) { o.failed = true; break; }
+    if (control.cancelled()) {
+      o.cancelled = true;
+      break;
+    }
+    if (!w.step()) {
+      o.failed = true;
+      break;
+    }
     control.stepped(phase, w);
     if (k % check_steps == 0) {
       o.ke_per_particle_J = kinetic_energy_per_particle_J(w, ids);
-      control.report(phase, f0 + (f1 - f0) * static_cast<double>(k) / static_cast<double>(std::max<std::uint64_t>(1, max_steps)));
-      if (k >= min_steps && o.ke_per_particle_J < c.ke_per_particle_J) { o.settled = true; o.time_s = static_cast<double>(k) * dt; break; }
+      control.report(
+          phase, f0 + (f1 - f0) * static_cast<double>(k) / static_cast<double>(std::max<std::uint64_t>(1, max_steps)));
+      if (k >= min_steps && o.ke_per_particle_J < c.ke_per_particle_J) {
+        o.settled = true;
+        o.time_s = static_cast<double>(k) * dt;
+        break;
+      }
     }
     o.time_s = static_cast<double>(k) * dt;
   }

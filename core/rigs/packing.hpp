@@ -17,8 +17,8 @@
 
 namespace soilcal::core {
 
-/// Radii with weights (for clumps: equivalent-volume radii, see soil_shapes.hpp). Weights are number fractions, or mass fractions (sieve fractions) when
-/// `mass_weights` is set; they need not sum to 1.
+/// Radii with weights (for clumps: equivalent-volume radii, see soil_shapes.hpp). Weights are number fractions, or mass
+/// fractions (sieve fractions) when `mass_weights` is set; they need not sum to 1.
 struct SizeDistribution {
   std::vector<double> radii_m;
   std::vector<double> weights;
@@ -71,12 +71,12 @@ struct RainSpec {
 
 /// The particles of a rain packing (not yet in a world), one entry per body.
 struct RainPacking {
-  std::vector<Vec3> positions_m;            ///< sphere centre / clump centre of mass
-  std::vector<double> radii_m;              ///< sphere radius / clump equivalent-volume radius
-  std::vector<SoilShape> shapes;            ///< shape of each body
-  std::vector<Quaternion> orientations;     ///< template frame -> world (identity for spheres)
-  std::vector<double> bounding_radii_m;     ///< radius of the bounding sphere (= radius for spheres)
-  double column_top_m = 0.0;  ///< top of the inserted column
+  std::vector<Vec3> positions_m;         ///< sphere centre / clump centre of mass
+  std::vector<double> radii_m;           ///< sphere radius / clump equivalent-volume radius
+  std::vector<SoilShape> shapes;         ///< shape of each body
+  std::vector<Quaternion> orientations;  ///< template frame -> world (identity for spheres)
+  std::vector<double> bounding_radii_m;  ///< radius of the bounding sphere (= radius for spheres)
+  double column_top_m = 0.0;             ///< top of the inserted column
   double mass_kg = 0.0;
   std::size_t layers = 0;
 };
@@ -119,10 +119,10 @@ struct SettleCriterion {
 
 /// Outcome of one settling phase.
 struct SettleOutcome {
-  bool settled = false;       ///< the criterion was met (false: time cap, error or cancel)
+  bool settled = false;  ///< the criterion was met (false: time cap, error or cancel)
   bool cancelled = false;
-  bool failed = false;        ///< the engine reported divergence (world.error())
-  double time_s = 0.0;        ///< simulated time spent
+  bool failed = false;             ///< the engine reported divergence (world.error())
+  double time_s = 0.0;             ///< simulated time spent
   double ke_per_particle_J = 0.0;  ///< at the end
 };
 
@@ -137,11 +137,9 @@ double rotational_energy_per_particle_J(const World& world, const BodySet& bodie
 /// Steps `world` until `ids` settle (criterion) or the cap; reports progress as
 /// `fraction_from + elapsed / max_time * (fraction_to - fraction_from)` under `phase`.
 SettleOutcome settle(World& world, const std::vector<ParticleId>& ids, const SettleCriterion& c,
-                     const RunControl& control, std::string_view phase, double fraction_from,
-                     double fraction_to);
+                     const RunControl& control, std::string_view phase, double fraction_from, double fraction_to);
 /// The same for free spheres and clumps (energy per body).
-SettleOutcome settle(World& world, const BodySet& bodies, const SettleCriterion& c,
-                     const RunControl& control, std::string_view phase, double fraction_from,
-                     double fraction_to);
+SettleOutcome settle(World& world, const BodySet& bodies, const SettleCriterion& c, const RunControl& control,
+                     std::string_view phase, double fraction_from, double fraction_to);
 
 }  // namespace soilcal::core

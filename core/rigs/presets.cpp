@@ -117,11 +117,13 @@ PresetReport describe_aor(const AorSpec& s, const SoilParameters& params) {
   std::ostringstream o;
   o.precision(3);
   o << "preset " << r.preset << ": ~" << r.particles << " particles (mean radius " << r.mean_radius_m * 1e3
-    << " mm), step " << r.time_step_s << " s (Rayleigh " << r.rayleigh_time_step_s << " s), ~" << r.steps_estimate << " steps, expected ~" << r.expected_wall_s << " s on " << s.threads
-    << " thread(s); surface energy x " << r.surface_energy_scale << " (Bond number of the paper preset)";
+    << " mm), step " << r.time_step_s << " s (Rayleigh " << r.rayleigh_time_step_s << " s), ~" << r.steps_estimate
+    << " steps, expected ~" << r.expected_wall_s << " s on " << s.threads << " thread(s); surface energy x "
+    << r.surface_energy_scale << " (Bond number of the paper preset)";
   if (!s.shapes.spheres_only())
     o << "; shapes sphere/ellipsoid/cone " << s.shapes.sphere << "/" << s.shapes.ellipsoid << "/" << s.shapes.cone
-      << (s.shapes.by_mass ? " by mass" : " by number") << " (equivalent-volume radii; step from the smallest clump sphere)";
+      << (s.shapes.by_mass ? " by mass" : " by number")
+      << " (equivalent-volume radii; step from the smallest clump sphere)";
   r.notes = o.str();
   return r;
 }
@@ -141,7 +143,8 @@ PresetReport describe_shear(const ShearSpec& s, const SoilParameters& params, do
   r.particles = static_cast<std::size_t>(std::llround(area * s.specimen_height_m * s.solid_fraction_estimate / vol));
   r.mean_radius_m = std::cbrt(s.sizes.mean_cubed_radius_m3());
   const Material soil = soil_material(params);
-  r.rayleigh_time_step_s = rayleigh_time_step_s(s.sizes.min_radius_m(), soil.density_kg_m3, shear_modulus_Pa(soil), soil.poisson_ratio);
+  r.rayleigh_time_step_s =
+      rayleigh_time_step_s(s.sizes.min_radius_m(), soil.density_kg_m3, shear_modulus_Pa(soil), soil.poisson_ratio);
   const RigContactSetup c = rig_contacts(params, s.surface_energy_scale, s.rolling);
   r.time_step_s = std::min(rig_time_step_s(soil, c.soil_soil, s.sizes.min_radius_m(), s.time_step_fraction),
                            stressed_time_step_s(soil, c.soil_soil, s.sizes.min_radius_m(), r.mean_radius_m, sigma));

@@ -77,7 +77,7 @@ ShearSpec shear_preset(Preset p);
 /// What a preset will cost with these parameters (printed by the service before a run).
 struct PresetReport {
   std::string preset;
-  std::size_t particles = 0;          ///< from the rain target
+  std::size_t particles = 0;  ///< from the rain target
   double mean_radius_m = 0.0;
   double time_step_s = 0.0;           ///< time_step_fraction x Rayleigh step of the smallest particle
   double rayleigh_time_step_s = 0.0;  ///< Liu et al. 2023, Eq. 14

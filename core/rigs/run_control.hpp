@@ -18,10 +18,10 @@ namespace soilcal::core {
 
 /// One look at a running rig, e.g. for a VTK frame (core/vtk_writer.hpp).
 struct Observation {
-  std::string_view phase;    ///< as passed to RunControl::progress
-  const World& world;        ///< read-only, between two steps
-  std::size_t run = 0;       ///< which run of a series (run_shear_series: the normal stress's index)
-  bool phase_end = false;    ///< the end of `phase` (else a periodic look)
+  std::string_view phase;  ///< as passed to RunControl::progress
+  const World& world;      ///< read-only, between two steps
+  std::size_t run = 0;     ///< which run of a series (run_shear_series: the normal stress's index)
+  bool phase_end = false;  ///< the end of `phase` (else a periodic look)
 };
 
 /// Progress, cancellation and observation of one rig run (runnable from a worker thread).
@@ -50,7 +50,8 @@ struct RunControl {
   /// A rig calls this after every step; it calls the observer every `observe_every_s`.
   void stepped(std::string_view phase, const World& world) const {
     if (!observer || !(observe_every_s > 0.0)) return;
-    const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(observe_every_s / world.time_step_s())));
+    const auto every =
+        std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(observe_every_s / world.time_step_s())));
     if (world.steps() % every == 0) observer(Observation{phase, world, run_index, false});
   }
   void report(std::string_view phase, double fraction) const {
@@ -60,8 +61,6 @@ struct RunControl {
 
 /// Uniform double in [0, 1) from the top 53 bits of one mt19937_64 draw: the same on every
 /// platform (std::uniform_real_distribution is not specified across standard libraries).
-inline double uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 }  // namespace soilcal::core

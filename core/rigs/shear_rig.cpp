@@ -10,7 +10,6 @@
 #include <sstream>
 #include <stdexcept>
 
-
 namespace soilcal::core {
 namespace {
 
@@ -32,7 +31,8 @@ double mean_radius_m(const SizeDistribution& d) {
 
 // Side walls of one half of the box between z0 and z1: a ring of facets tangent to the circle
 // (cylindrical box) or four rectangles (square box), all two-sided steel.
-std::vector<WallId> add_ring(World& w, const std::string& name, const ShearSpec& s, double z0, double z1, MaterialId steel) {
+std::vector<WallId> add_ring(World& w, const std::string& name, const ShearSpec& s, double z0, double z1,
+                             MaterialId steel) {
   std::vector<WallId> ids;
   const double half_h = 0.5 * (z1 - z0), zc = 0.5 * (z0 + z1), a = 0.5 * s.box_diameter_m;
   if (s.square_box) {
@@ -40,7 +40,8 @@ std::vector<WallId> add_ring(World& w, const std::string& name, const ShearSpec&
     for (int k = 0; k < 4; ++k) {
       const Vec3 n = normals[k];
       const Vec3 u{0, 0, 1};
-      ids.push_back(w.add_wall(name + "." + std::to_string(k), RectangleWall{-a * n + Vec3{0, 0, zc}, n, u, half_h, a}, steel));
+      ids.push_back(
+          w.add_wall(name + "." + std::to_string(k), RectangleWall{-a * n + Vec3{0, 0, zc}, n, u, half_h, a}, steel));
     }
     return ids;
   }
@@ -50,7 +51,8 @@ std::vector<WallId> add_ring(World& w, const std::string& name, const ShearSpec&
     const double phi = 2.0 * std::numbers::pi * k / nf;
     const Vec3 radial{std::cos(phi), std::sin(phi), 0.0};
     ids.push_back(w.add_wall(name + "." + std::to_string(k),
-                             RectangleWall{a * radial + Vec3{0, 0, zc}, -radial, {0, 0, 1}, half_h, half_width}, steel));
+                             RectangleWall{a * radial + Vec3{0, 0, zc}, -radial, {0, 0, 1}, half_h, half_width},
+                             steel));
   }
   return ids;
 }
@@ -60,27 +62,37 @@ std::vector<WallId> add_ring(World& w, const std::string& name, const ShearSpec&
 void ShearSpec::validate() const {
   sizes.validate();
   if (!(box_diameter_m > 0.0 && box_diameter_m <= 2.0)) fail("box_diameter_m", box_diameter_m, "(0, 2]");
-  if (!(specimen_height_m > 0.0 && specimen_height_m <= box_diameter_m)) fail("specimen_height_m", specimen_height_m, "(0, box_diameter_m]");
+  if (!(specimen_height_m > 0.0 && specimen_height_m <= box_diameter_m))
+    fail("specimen_height_m", specimen_height_m, "(0, box_diameter_m]");
   if (box_facets < 8 || box_facets > 720) fail("box_facets", box_facets, "[8, 720]");
   if (!(4.0 * sizes.max_radius_m() <= specimen_height_m))
     fail("sizes.radii_m (largest)", sizes.max_radius_m(), "(0, specimen_height_m / 4]");
-  if (!(surface_energy_scale > 0.0 && surface_energy_scale <= 1e4)) fail("surface_energy_scale", surface_energy_scale, "(0, 1e4]");
-  if (!(solid_fraction_estimate > 0.05 && solid_fraction_estimate <= 0.74)) fail("solid_fraction_estimate", solid_fraction_estimate, "(0.05, 0.74]");
-  if (!(time_step_fraction > 0.0 && time_step_fraction <= 1.0)) fail("time_step_fraction", time_step_fraction, "(0, 1]");
-  if (!(rolling_damping_ratio >= 0.0 && rolling_damping_ratio <= 1.0)) fail("rolling_damping_ratio", rolling_damping_ratio, "[0, 1]");
+  if (!(surface_energy_scale > 0.0 && surface_energy_scale <= 1e4))
+    fail("surface_energy_scale", surface_energy_scale, "(0, 1e4]");
+  if (!(solid_fraction_estimate > 0.05 && solid_fraction_estimate <= 0.74))
+    fail("solid_fraction_estimate", solid_fraction_estimate, "(0.05, 0.74]");
+  if (!(time_step_fraction > 0.0 && time_step_fraction <= 1.0))
+    fail("time_step_fraction", time_step_fraction, "(0, 1]");
+  if (!(rolling_damping_ratio >= 0.0 && rolling_damping_ratio <= 1.0))
+    fail("rolling_damping_ratio", rolling_damping_ratio, "[0, 1]");
   if (threads < 1 || threads > 256) fail("threads", threads, "[1, 256]");
   if (!(max_speed_m_s > 0.0)) fail("max_speed_m_s", max_speed_m_s, "(0, inf)");
   fill_settle.validate("shear.fill_settle");
-  if (!(consolidation_min_time_s >= 0.0)) fail("consolidation_min_time_s", consolidation_min_time_s, "[0, consolidation_max_time_s]");
+  if (!(consolidation_min_time_s >= 0.0))
+    fail("consolidation_min_time_s", consolidation_min_time_s, "[0, consolidation_max_time_s]");
   if (!(consolidation_max_time_s >= consolidation_min_time_s && consolidation_max_time_s <= 100.0))
     fail("consolidation_max_time_s", consolidation_max_time_s, "[consolidation_min_time_s, 100]");
-  if (!(consolidation_tolerance > 0.0 && consolidation_tolerance < 1.0)) fail("consolidation_tolerance", consolidation_tolerance, "(0, 1)");
-  if (!(servo_max_speed_m_s > 0.0 && servo_max_speed_m_s <= 1.0)) fail("servo_max_speed_m_s", servo_max_speed_m_s, "(0, 1]");
-  if (!(approach_speed_m_s > 0.0 && approach_speed_m_s <= 5.0)) fail("approach_speed_m_s", approach_speed_m_s, "(0, 5]");
+  if (!(consolidation_tolerance > 0.0 && consolidation_tolerance < 1.0))
+    fail("consolidation_tolerance", consolidation_tolerance, "(0, 1)");
+  if (!(servo_max_speed_m_s > 0.0 && servo_max_speed_m_s <= 1.0))
+    fail("servo_max_speed_m_s", servo_max_speed_m_s, "(0, 1]");
+  if (!(approach_speed_m_s > 0.0 && approach_speed_m_s <= 5.0))
+    fail("approach_speed_m_s", approach_speed_m_s, "(0, 5]");
   if (!(shear_speed_m_s > 0.0 && shear_speed_m_s <= 1.0)) fail("shear_speed_m_s", shear_speed_m_s, "(0, 1]");
   if (!(shear_displacement_m > 0.0 && shear_displacement_m <= 0.5 * box_diameter_m))
     fail("shear_displacement_m", shear_displacement_m, "(0, box_diameter_m / 2]");
-  if (!(record_interval_m > 0.0 && record_interval_m <= shear_displacement_m)) fail("record_interval_m", record_interval_m, "(0, shear_displacement_m]");
+  if (!(record_interval_m > 0.0 && record_interval_m <= shear_displacement_m))
+    fail("record_interval_m", record_interval_m, "(0, shear_displacement_m]");
   if (!(residual_fraction > 0.0 && residual_fraction < 1.0)) fail("residual_fraction", residual_fraction, "(0, 1)");
   if (!(max_inertial_number > 0.0)) fail("max_inertial_number", max_inertial_number, "(0, inf)");
   if (!(bond_length_scale < 0.0 || (bond_length_scale > 0.0 && bond_length_scale <= 100.0)))
@@ -91,11 +103,16 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma, const std::vec
   if (sigma.size() != tau.size())
     throw std::invalid_argument("fit_mohr_coulomb: " + std::to_string(sigma.size()) + " normal stresses but " +
                                 std::to_string(tau.size()) + " shear stresses");
-  if (sigma.size() < 2) throw std::invalid_argument("fit_mohr_coulomb: needs at least 2 points, got " + std::to_string(sigma.size()));
+  if (sigma.size() < 2)
+    throw std::invalid_argument("fit_mohr_coulomb: needs at least 2 points, got " + std::to_string(sigma.size()));
   const double n = static_cast<double>(sigma.size());
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
   for (std::size_t i = 0; i < sigma.size(); ++i) {
-    sx += sigma[i]; sy += tau[i]; sxx += sigma[i] * sigma[i]; sxy += sigma[i] * tau[i]; syy += tau[i] * tau[i];
+    sx += sigma[i];
+    sy += tau[i];
+    sxx += sigma[i] * sigma[i];
+    sxy += sigma[i] * tau[i];
+    syy += tau[i] * tau[i];
   }
   const double vxx = sxx - sx * sx / n, vxy = sxy - sx * sy / n, vyy = syy - sy * sy / n;
   if (!(vxx > 0.0)) throw std::invalid_argument("fit_mohr_coulomb: the normal stresses are all equal");
@@ -129,8 +146,8 @@ std::optional<std::string> fit_step_to_bonds(const ShearSpec& spec, const SoilPa
     why = check_soil_bonds(params, bond_scale, spec.sizes.min_radius_m(), *ws.time_step_s);
   }
   if (!why && *ws.time_step_s < contact_step_s)
-    res.warnings.push_back("time step " + format_number(*ws.time_step_s) + " s (contacts alone: " +
-                           format_number(contact_step_s) + " s) for the bond stiffness");
+    res.warnings.push_back("time step " + format_number(*ws.time_step_s) +
+                           " s (contacts alone: " + format_number(contact_step_s) + " s) for the bond stiffness");
   return why;
 }
 
@@ -201,9 +218,7 @@ struct ShearRun {
     res.cancelled = true;
     return "cancelled";
   }
-  Stop engine_error() const {
-    return world.error() ? world.error()->message : std::string("the simulation stopped");
-  }
+  Stop engine_error() const { return world.error() ? world.error()->message : std::string("the simulation stopped"); }
   // one step of a phase: cancellation, the step, the observer
   Stop step(std::string_view phase) {
     if (control.cancelled()) return cancelled();
@@ -271,7 +286,8 @@ struct ShearRun {
   // record interval (instantaneous wall forces of coarse particles fluctuate by more than the signal)
   Stop shear() {
     for (WallId w : box.lower) world.set_wall_velocity(w, {spec.shear_speed_m_s, 0, 0});
-    const auto shear_steps = static_cast<std::uint64_t>(std::llround(spec.shear_displacement_m / spec.shear_speed_m_s / dt_s));
+    const auto shear_steps =
+        static_cast<std::uint64_t>(std::llround(spec.shear_displacement_m / spec.shear_speed_m_s / dt_s));
     const auto record_every = std::max<std::uint64_t>(
         1, static_cast<std::uint64_t>(std::llround(spec.record_interval_m / spec.shear_speed_m_s / dt_s)));
     control.report("shearing", 0.4);
@@ -356,8 +372,8 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
   res.inertial_number = inertial;
   res.area_m2 = area;
   if (inertial > spec.max_inertial_number)
-    res.warnings.push_back("inertial number " + format_number(inertial) + " > " + format_number(spec.max_inertial_number) +
-                           ": the shear is not quasi-static at this speed");
+    res.warnings.push_back("inertial number " + format_number(inertial) + " > " +
+                           format_number(spec.max_inertial_number) + ": the shear is not quasi-static at this speed");
 
   // ---- scene ----
   const RainPacking pack = pack_specimen(spec, params, seed);
@@ -413,7 +429,9 @@ ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, doubl
 
 ShearSeriesResult run_shear_series(const ShearSpec& spec, const SoilParameters& params,
                                    const std::vector<double>& stresses, std::uint64_t seed, const RunControl& control) {
-  if (stresses.size() < 2) throw std::invalid_argument("shear series: needs at least 2 normal stresses, got " + std::to_string(stresses.size()));
+  if (stresses.size() < 2)
+    throw std::invalid_argument("shear series: needs at least 2 normal stresses, got " +
+                                std::to_string(stresses.size()));
   spec.validate();
   params.validate();
   ShearSeriesResult out;
@@ -427,7 +445,9 @@ ShearSeriesResult run_shear_series(const ShearSpec& spec, const SoilParameters& 
     sub.observe_every_s = control.observe_every_s;
     sub.run_index = i;
     if (control.progress)
-      sub.progress = [&, i](std::string_view phase, double f) { control.progress(phase, (static_cast<double>(i) + f) / n); };
+      sub.progress = [&, i](std::string_view phase, double f) {
+        control.progress(phase, (static_cast<double>(i) + f) / n);
+      };
     out.points.push_back(run_shear(spec, params, stresses[i], seed, sub));
     const ShearResult& r = out.points.back();
     if (!r.ok) {

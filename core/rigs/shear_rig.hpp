@@ -40,22 +40,22 @@ namespace soilcal::core {
 
 struct ShearSpec {
   std::string preset = "custom";
-  double box_diameter_m = 0.0618;      ///< inner diameter (or side of the square box)
-  bool square_box = false;             ///< square box of side box_diameter_m
-  double specimen_height_m = 0.020;    ///< consolidated specimen, split at mid-height
+  double box_diameter_m = 0.0618;    ///< inner diameter (or side of the square box)
+  bool square_box = false;           ///< square box of side box_diameter_m
+  double specimen_height_m = 0.020;  ///< consolidated specimen, split at mid-height
   /// Vertical gap between the halves, centred on the split; < 0: one mean particle radius (half a
   /// diameter: no particle passes, and none is pinched between the two rims).
   double split_gap_m = -1.0;
-  int box_facets = 24;                 ///< facets of the cylindrical rings, [8, 720]
+  int box_facets = 24;  ///< facets of the cylindrical rings, [8, 720]
   SizeDistribution sizes = SizeDistribution::single(1.5e-3);
-  double surface_energy_scale = 1.0;   ///< Bond-number scaling (see presets.hpp)
+  double surface_energy_scale = 1.0;      ///< Bond-number scaling (see presets.hpp)
   double solid_fraction_estimate = 0.52;  ///< of the consolidated specimen, sets the count
-  double time_step_fraction = 0.25;    ///< of the Rayleigh step, (0, 1]
+  double time_step_fraction = 0.25;       ///< of the Rayleigh step, (0, 1]
   RollingChoice rolling = RollingChoice::epsd;
   double rolling_damping_ratio = 0.3;
   int threads = 1;
-  double max_speed_m_s = 50.0;         ///< divergence bound (engine)
-  SettleCriterion fill_settle;         ///< after rain insertion
+  double max_speed_m_s = 50.0;  ///< divergence bound (engine)
+  SettleCriterion fill_settle;  ///< after rain insertion
   double consolidation_min_time_s = 0.05;
   double consolidation_max_time_s = 0.6;
   double consolidation_tolerance = 0.03;  ///< |sigma - target| / target to accept, (0, 1)
@@ -66,11 +66,11 @@ struct ShearSpec {
   /// Plate speed down to the settled fill before the servo; it stops 0.2 r_max above the highest
   /// particle, so this touches nothing (2 m/s, was 0.2: saves ~0.075 s of simulated time).
   double approach_speed_m_s = 2.0;
-  double shear_speed_m_s = 0.01;       ///< lower half speed (physical: 0.002)
-  double shear_displacement_m = 0.006; ///< total displacement (~10 % of the diameter)
-  double record_interval_m = 1e-4;     ///< curve sampling in displacement (each point: mean over it)
-  double residual_fraction = 0.25;     ///< residual = mean tau over the last part of the curve, (0, 1)
-  double max_inertial_number = 1e-3;   ///< warn above
+  double shear_speed_m_s = 0.01;              ///< lower half speed (physical: 0.002)
+  double shear_displacement_m = 0.006;        ///< total displacement (~10 % of the diameter)
+  double record_interval_m = 1e-4;            ///< curve sampling in displacement (each point: mean over it)
+  double residual_fraction = 0.25;            ///< residual = mean tau over the last part of the curve, (0, 1)
+  double max_inertial_number = 1e-3;          ///< warn above
   bool refuse_inertial_number_above = false;  ///< refuse (throw) instead of warning
   /// Bond disk radius scale (bonding.hpp); < 0: mean particle radius / 1.5 mm (the paper's R).
   double bond_length_scale = -1.0;
@@ -80,10 +80,10 @@ struct ShearSpec {
 
 struct ShearCurvePoint {
   double displacement_m = 0.0;
-  double shear_stress_Pa = 0.0;   ///< force on the held upper half (ring + plate) along x / area
+  double shear_stress_Pa = 0.0;        ///< force on the held upper half (ring + plate) along x / area
   double lower_shear_stress_Pa = 0.0;  ///< minus the force on the driven lower half (ring + base) / area
-  double normal_stress_Pa = 0.0;  ///< servo plate force / area
-  double plate_z_m = 0.0;         ///< top plate height (dilatancy)
+  double normal_stress_Pa = 0.0;       ///< servo plate force / area
+  double plate_z_m = 0.0;              ///< top plate height (dilatancy)
 };
 
 struct ShearResult {
@@ -102,27 +102,27 @@ struct ShearResult {
   std::vector<ShearCurvePoint> curve;
   /// Intact bonds at the end of each curve interval, one per curve point; empty without bonds.
   std::vector<std::size_t> intact_bonds;
-  double specimen_height_m = 0.0;      ///< after consolidation (plate height)
-  double area_m2 = 0.0;                ///< nominal area used for the stresses
+  double specimen_height_m = 0.0;  ///< after consolidation (plate height)
+  double area_m2 = 0.0;            ///< nominal area used for the stresses
   std::size_t particles = 0;
   double sim_time_s = 0.0;
   double wall_s = 0.0;
   std::uint64_t steps = 0;
   double time_step_s = 0.0;
-  bool consolidated = false;           ///< stress within tolerance before the cap
+  bool consolidated = false;  ///< stress within tolerance before the cap
   // bonds (zero without): formed after consolidation, broken during shearing
-  bool bonds_enabled = false;          ///< params.bonds_enabled
+  bool bonds_enabled = false;  ///< params.bonds_enabled
   std::size_t bonds_formed = 0;
-  std::size_t bonds_broken = 0;        ///< total = normal + shear
-  std::size_t bonds_broken_normal = 0; ///< sigma_max exceeded (tension + bending, Liu et al. 2023, Eq. 12)
-  std::size_t bonds_broken_shear = 0;  ///< tau_max exceeded (shear + twist, Liu et al. 2023, Eq. 13)
-  double bond_disk_radius_m = 0.0;     ///< as applied (scaled, bonding.hpp)
+  std::size_t bonds_broken = 0;         ///< total = normal + shear
+  std::size_t bonds_broken_normal = 0;  ///< sigma_max exceeded (tension + bending, Liu et al. 2023, Eq. 12)
+  std::size_t bonds_broken_shear = 0;   ///< tau_max exceeded (shear + twist, Liu et al. 2023, Eq. 13)
+  double bond_disk_radius_m = 0.0;      ///< as applied (scaled, bonding.hpp)
 };
 
 /// One direct shear test at `normal_stress_Pa`. Throws std::invalid_argument for bad input
 /// before simulating; never throws once running (errors go into the result).
-ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, double normal_stress_Pa,
-                      std::uint64_t seed, const RunControl& control = {});
+ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, double normal_stress_Pa, std::uint64_t seed,
+                      const RunControl& control = {});
 
 /// Mohr-Coulomb line tau = c + sigma tan(phi) by least squares.
 struct MohrCoulombFit {
@@ -131,15 +131,16 @@ struct MohrCoulombFit {
   double r2 = 0.0;
 };
 /// Throws std::invalid_argument with fewer than 2 points or mismatched sizes.
-MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& normal_stress_Pa, const std::vector<double>& shear_stress_Pa);
+MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& normal_stress_Pa,
+                                const std::vector<double>& shear_stress_Pa);
 
 struct ShearSeriesResult {
   bool ok = false;
   bool cancelled = false;
   std::string error;
-  std::vector<ShearResult> points;   ///< one per normal stress, in the given order
-  MohrCoulombFit peak_fit;           ///< on the peak strengths
-  MohrCoulombFit residual_fit;       ///< on the residual strengths
+  std::vector<ShearResult> points;  ///< one per normal stress, in the given order
+  MohrCoulombFit peak_fit;          ///< on the peak strengths
+  MohrCoulombFit residual_fit;      ///< on the residual strengths
   double wall_s = 0.0;
 };
 

@@ -58,17 +58,15 @@ std::optional<ParameterInfo> find_parameter(std::string_view key) {
 void SoilParameters::validate() const {
   for (const ParameterInfo& i : parameter_table()) {
     const double v = this->*i.field;
-    if (!in_range(i, v))
-      throw_out_of_range("parameter " + std::string(i.name), v, allowed(i));
+    if (!in_range(i, v)) throw_out_of_range("parameter " + std::string(i.name), v, allowed(i));
   }
   if (!bonds()) return;
   // the bond law divides by these (contact/bond.hpp); 0 is allowed only while bonds are off
-  const std::pair<const char*, double> positive[] = {
-      {"bond_normal_stiffness_N_m3", bond_normal_stiffness_N_m3},
-      {"bond_shear_stiffness_N_m3", bond_shear_stiffness_N_m3},
-      {"bond_critical_normal_stress_Pa", bond_critical_normal_stress_Pa},
-      {"bond_critical_shear_stress_Pa", bond_critical_shear_stress_Pa},
-      {"bond_disk_radius_m", bond_disk_radius_m}};
+  const std::pair<const char*, double> positive[] = {{"bond_normal_stiffness_N_m3", bond_normal_stiffness_N_m3},
+                                                     {"bond_shear_stiffness_N_m3", bond_shear_stiffness_N_m3},
+                                                     {"bond_critical_normal_stress_Pa", bond_critical_normal_stress_Pa},
+                                                     {"bond_critical_shear_stress_Pa", bond_critical_shear_stress_Pa},
+                                                     {"bond_disk_radius_m", bond_disk_radius_m}};
   for (const auto& [name, v] : positive)
     if (!(v > 0.0))
       throw std::invalid_argument("parameter " + std::string(name) + " = " + format_number(v) +
@@ -82,8 +80,7 @@ void set_parameter(SoilParameters& p, std::string_view name, double value) {
     for (const ParameterInfo& i : parameter_table()) known += (known.empty() ? "" : ", ") + std::string(i.name);
     throw std::invalid_argument("unknown parameter '" + std::string(name) + "' (known: " + known + ")");
   }
-  if (!in_range(*info, value))
-    throw_out_of_range("parameter " + std::string(info->name), value, allowed(*info));
+  if (!in_range(*info, value)) throw_out_of_range("parameter " + std::string(info->name), value, allowed(*info));
   p.*(info->field) = value;
 }
 

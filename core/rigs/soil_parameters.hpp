@@ -35,12 +35,12 @@ struct SoilParameters {
   double bonds_enabled = 0.0;
   // Bonds (Liu et al. 2023, Eq. 11-13, Table 6 values), paper-preset (R = 1.5 mm) units; a coarse preset
   // scales R_b (bonding.hpp).
-  double bond_normal_stiffness_N_m3 = 1e5;        ///< S_n per unit area
-  double bond_shear_stiffness_N_m3 = 1e5;         ///< S_tau per unit area
-  double bond_critical_normal_stress_Pa = 8e3;    ///< sigma_max
-  double bond_critical_shear_stress_Pa = 8e3;     ///< tau_max
-  double bond_disk_radius_m = 0.005;              ///< R_b
-  double bond_contact_radius_factor = 1.1;        ///< bonding reach / particle radius
+  double bond_normal_stiffness_N_m3 = 1e5;      ///< S_n per unit area
+  double bond_shear_stiffness_N_m3 = 1e5;       ///< S_tau per unit area
+  double bond_critical_normal_stress_Pa = 8e3;  ///< sigma_max
+  double bond_critical_shear_stress_Pa = 8e3;   ///< tau_max
+  double bond_disk_radius_m = 0.005;            ///< R_b
+  double bond_contact_radius_factor = 1.1;      ///< bonding reach / particle radius
 
   /// True when `bonds_enabled` is 1.
   [[nodiscard]] bool bonds() const { return bonds_enabled == 1.0; }
@@ -52,15 +52,15 @@ struct SoilParameters {
 /// One named parameter: its allowed range (closed unless noted) and, for the nine PB factors,
 /// the paper's Table 1 levels.
 struct ParameterInfo {
-  std::string_view name;          ///< field name, as in paper_tables.json
-  std::string_view factor;        ///< "A".."I" for the PB factors, "" otherwise
-  double min = 0.0;               ///< allowed minimum
-  double max = 0.0;               ///< allowed maximum
-  bool min_open = false;          ///< the minimum itself is not allowed
-  double pb_low = 0.0;            ///< PB -1 level (factors only)
-  double pb_high = 0.0;           ///< PB +1 level (factors only)
+  std::string_view name;    ///< field name, as in paper_tables.json
+  std::string_view factor;  ///< "A".."I" for the PB factors, "" otherwise
+  double min = 0.0;         ///< allowed minimum
+  double max = 0.0;         ///< allowed maximum
+  bool min_open = false;    ///< the minimum itself is not allowed
+  double pb_low = 0.0;      ///< PB -1 level (factors only)
+  double pb_high = 0.0;     ///< PB +1 level (factors only)
   double SoilParameters::*field = nullptr;
-  bool is_switch = false;         ///< only min and max themselves are allowed (bonds_enabled)
+  bool is_switch = false;  ///< only min and max themselves are allowed (bonds_enabled)
 };
 
 /// All parameters, in the order of SoilParameters.

@@ -15,7 +15,8 @@ ClumpTemplate layout(SoilShape s) {
   switch (s) {
     case SoilShape::sphere: return {"sphere", {{{0, 0, 0}, 1.0}}};
     case SoilShape::ellipsoid: return {"ellipsoid", {{{-0.7, 0, 0}, 0.8}, {{0, 0, 0}, 1.0}, {{0.7, 0, 0}, 0.8}}};
-    case SoilShape::cone: return {"cone", {{{0, 0, 0}, 1.0}, {{0.6, 0, 0}, 0.8}, {{1.1, 0, 0}, 0.6}, {{1.5, 0, 0}, 0.4}}};
+    case SoilShape::cone:
+      return {"cone", {{{0, 0, 0}, 1.0}, {{0.6, 0, 0}, 0.8}, {{1.1, 0, 0}, 0.6}, {{1.5, 0, 0}, 0.4}}};
   }
   return {};
 }

@@ -39,12 +39,12 @@ std::string_view soil_shape_name(SoilShape s);
 
 /// A soil shape at unit equivalent-volume radius (all lengths in units of that radius, m).
 struct SoilShapeInfo {
-  ClumpTemplate unit;               ///< spheres, centre of volume at the origin, long axis x
-  double volume_m3 = 0.0;           ///< union volume (4/3 pi up to the voxel error, < 1e-3; sphere exact)
-  double bounding_radius_m = 0.0;   ///< farthest sphere surface from the centre of volume
-  double min_sphere_radius_m = 0.0; ///< smallest sphere of the layout
-  double aspect_ratio = 1.0;        ///< length along x / largest width
-  double layout_scale = 1.0;        ///< factor applied to the layout above to normalise volume
+  ClumpTemplate unit;                ///< spheres, centre of volume at the origin, long axis x
+  double volume_m3 = 0.0;            ///< union volume (4/3 pi up to the voxel error, < 1e-3; sphere exact)
+  double bounding_radius_m = 0.0;    ///< farthest sphere surface from the centre of volume
+  double min_sphere_radius_m = 0.0;  ///< smallest sphere of the layout
+  double aspect_ratio = 1.0;         ///< length along x / largest width
+  double layout_scale = 1.0;         ///< factor applied to the layout above to normalise volume
 };
 
 /// The shape's unit template and its measures (computed once, thread-safe).

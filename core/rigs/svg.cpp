@@ -25,7 +25,7 @@ std::string f2(double v) {
 
 // Maps data coordinates to a panel of the picture.
 struct Panel {
-  double x0, y0, w, h;         // pixels
+  double x0, y0, w, h;  // pixels
   double xmin, xmax, ymin, ymax;
   [[nodiscard]] double px(double x) const { return x0 + (x - xmin) / (xmax - xmin) * w; }
   [[nodiscard]] double py(double y) const { return y0 + h - (y - ymin) / (ymax - ymin) * h; }
@@ -36,12 +36,16 @@ void axes(std::ostringstream& o, const Panel& p, const std::string& xlabel, cons
     << "' fill='none' stroke='#444'/>\n";
   for (int i = 0; i <= ticks; ++i) {
     const double xv = p.xmin + (p.xmax - p.xmin) * i / ticks, yv = p.ymin + (p.ymax - p.ymin) * i / ticks;
-    o << "<text x='" << p.px(xv) << "' y='" << p.y0 + p.h + 14 << "' font-size='10' text-anchor='middle'>" << f1(xv) << "</text>\n";
-    o << "<text x='" << p.x0 - 4 << "' y='" << p.py(yv) + 3 << "' font-size='10' text-anchor='end'>" << f1(yv) << "</text>\n";
+    o << "<text x='" << p.px(xv) << "' y='" << p.y0 + p.h + 14 << "' font-size='10' text-anchor='middle'>" << f1(xv)
+      << "</text>\n";
+    o << "<text x='" << p.x0 - 4 << "' y='" << p.py(yv) + 3 << "' font-size='10' text-anchor='end'>" << f1(yv)
+      << "</text>\n";
   }
-  o << "<text x='" << p.x0 + p.w / 2 << "' y='" << p.y0 + p.h + 30 << "' font-size='11' text-anchor='middle'>" << xlabel << "</text>\n";
-  o << "<text x='" << p.x0 - 36 << "' y='" << p.y0 + p.h / 2 << "' font-size='11' text-anchor='middle' transform='rotate(-90 "
-    << p.x0 - 36 << " " << p.y0 + p.h / 2 << ")'>" << ylabel << "</text>\n";
+  o << "<text x='" << p.x0 + p.w / 2 << "' y='" << p.y0 + p.h + 30 << "' font-size='11' text-anchor='middle'>" << xlabel
+    << "</text>\n";
+  o << "<text x='" << p.x0 - 36 << "' y='" << p.y0 + p.h / 2
+    << "' font-size='11' text-anchor='middle' transform='rotate(-90 " << p.x0 - 36 << " " << p.y0 + p.h / 2 << ")'>"
+    << ylabel << "</text>\n";
 }
 
 const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
@@ -52,7 +56,10 @@ bool flank_ends(const FlankFit& f, double& r0, double& r1) {
   r0 = 1e300;
   r1 = -1e300;
   for (const ProfilePoint& p : f.profile)
-    if (p.on_flank) { r0 = std::min(r0, p.r_m); r1 = std::max(r1, p.r_m); }
+    if (p.on_flank) {
+      r0 = std::min(r0, p.r_m);
+      r1 = std::max(r1, p.r_m);
+    }
   return r1 > r0;
 }
 
@@ -88,10 +95,11 @@ std::string heap_svg(const std::vector<Vec3>& x, const std::vector<double>& rad,
     if (!flank_ends(f, r0, r1)) continue;
     const double sgn = k == 0 ? -1.0 : 1.0;
     const double h0 = f.intercept_m + f.slope * r0, h1 = f.intercept_m + f.slope * r1;
-    o << "<line x1='" << f1(side.px(sgn * r0 * mm)) << "' y1='" << f1(side.py(h0 * mm)) << "' x2='" << f1(side.px(sgn * r1 * mm))
-      << "' y2='" << f1(side.py(h1 * mm)) << "' stroke='#d62728' stroke-width='2.5'/>\n";
-    o << "<text x='" << f1(side.px(sgn * 0.5 * (r0 + r1) * mm) + sgn * 14) << "' y='" << f1(side.py(0.5 * (h0 + h1) * mm) - 8)
-      << "' font-size='13' fill='#d62728' text-anchor='middle'>" << f1(*f.angle_deg) << "&#176;</text>\n";
+    o << "<line x1='" << f1(side.px(sgn * r0 * mm)) << "' y1='" << f1(side.py(h0 * mm)) << "' x2='"
+      << f1(side.px(sgn * r1 * mm)) << "' y2='" << f1(side.py(h1 * mm)) << "' stroke='#d62728' stroke-width='2.5'/>\n";
+    o << "<text x='" << f1(side.px(sgn * 0.5 * (r0 + r1) * mm) + sgn * 14) << "' y='"
+      << f1(side.py(0.5 * (h0 + h1) * mm) - 8) << "' font-size='13' fill='#d62728' text-anchor='middle'>"
+      << f1(*f.angle_deg) << "&#176;</text>\n";
   }
   // sector profiles
   const double rmax = std::max(ext, m.base_radius_m * 1.2);
@@ -102,13 +110,13 @@ std::string heap_svg(const std::vector<Vec3>& x, const std::vector<double>& rad,
     const char* c = kColors[k % 8];
     for (const ProfilePoint& p : f.profile)
       if (p.r_m <= rmax)
-        o << "<circle cx='" << f1(prof.px(p.r_m * mm)) << "' cy='" << f1(prof.py(p.h_m * mm)) << "' r='" << (p.on_flank ? 2.2 : 1.2)
-          << "' fill='" << c << "'/>\n";
+        o << "<circle cx='" << f1(prof.px(p.r_m * mm)) << "' cy='" << f1(prof.py(p.h_m * mm)) << "' r='"
+          << (p.on_flank ? 2.2 : 1.2) << "' fill='" << c << "'/>\n";
     double r0 = 0, r1 = 0;
     if (flank_ends(f, r0, r1))
-      o << "<line x1='" << f1(prof.px(r0 * mm)) << "' y1='" << f1(prof.py((f.intercept_m + f.slope * r0) * mm)) << "' x2='"
-        << f1(prof.px(r1 * mm)) << "' y2='" << f1(prof.py((f.intercept_m + f.slope * r1) * mm)) << "' stroke='" << c
-        << "' stroke-width='1.2'/>\n";
+      o << "<line x1='" << f1(prof.px(r0 * mm)) << "' y1='" << f1(prof.py((f.intercept_m + f.slope * r0) * mm))
+        << "' x2='" << f1(prof.px(r1 * mm)) << "' y2='" << f1(prof.py((f.intercept_m + f.slope * r1) * mm))
+        << "' stroke='" << c << "' stroke-width='1.2'/>\n";
   }
   double ty = 310;
   for (std::size_t k = 0; k < m.sectors_deg.size(); ++k, ty += 12)
@@ -119,7 +127,8 @@ std::string heap_svg(const std::vector<Vec3>& x, const std::vector<double>& rad,
 }
 
 std::string aor_svg(const AorResult& r) {
-  return heap_svg(r.positions_m, r.radii_m, r.measurement, "AoR rig (" + r.preset + ", seed " + std::to_string(r.seed) + "):");
+  return heap_svg(r.positions_m, r.radii_m, r.measurement,
+                  "AoR rig (" + r.preset + ", seed " + std::to_string(r.seed) + "):");
 }
 
 std::string shear_svg(const ShearSeriesResult& r) {
@@ -136,17 +145,19 @@ std::string shear_svg(const ShearSeriesResult& r) {
     }
   }
   tmax *= 1.1;
-  o << "<text x='10' y='18' font-size='13'>Direct shear: peak c = " << f2(r.peak_fit.cohesion_Pa / 1e3) << " kPa, phi = "
-    << f1(r.peak_fit.friction_angle_deg) << " deg, R^2 = " << f2(r.peak_fit.r2) << "; residual c = "
-    << f2(r.residual_fit.cohesion_Pa / 1e3) << " kPa, phi = " << f1(r.residual_fit.friction_angle_deg) << " deg</text>\n";
+  o << "<text x='10' y='18' font-size='13'>Direct shear: peak c = " << f2(r.peak_fit.cohesion_Pa / 1e3)
+    << " kPa, phi = " << f1(r.peak_fit.friction_angle_deg) << " deg, R^2 = " << f2(r.peak_fit.r2)
+    << "; residual c = " << f2(r.residual_fit.cohesion_Pa / 1e3)
+    << " kPa, phi = " << f1(r.residual_fit.friction_angle_deg) << " deg</text>\n";
   const Panel curve{60, 40, 360, 280, 0, dmax * 1e3, 0, tmax};
   axes(o, curve, "shear displacement [mm]", "shear stress [kPa]");
   for (std::size_t k = 0; k < r.points.size(); ++k) {
     const ShearResult& p = r.points[k];
     o << "<polyline fill='none' stroke='" << kColors[k % 8] << "' stroke-width='1.5' points='";
-    for (const ShearCurvePoint& c : p.curve) o << f1(curve.px(c.displacement_m * 1e3)) << "," << f1(curve.py(c.shear_stress_Pa / 1e3)) << " ";
-    o << "'/>\n<text x='" << curve.x0 + 8 << "' y='" << curve.y0 + 14 + 13 * static_cast<double>(k) << "' font-size='11' fill='"
-      << kColors[k % 8] << "'>" << f1(p.normal_stress_target_Pa / 1e3) << " kPa";
+    for (const ShearCurvePoint& c : p.curve)
+      o << f1(curve.px(c.displacement_m * 1e3)) << "," << f1(curve.py(c.shear_stress_Pa / 1e3)) << " ";
+    o << "'/>\n<text x='" << curve.x0 + 8 << "' y='" << curve.y0 + 14 + 13 * static_cast<double>(k)
+      << "' font-size='11' fill='" << kColors[k % 8] << "'>" << f1(p.normal_stress_target_Pa / 1e3) << " kPa";
     if (p.bonds_formed > 0) o << " (bonds: " << p.bonds_formed << " formed, " << p.bonds_broken << " broken)";
     o << "</text>\n";
     // broken bonds over displacement: dashed, scaled so that all bonds broken = the top of the axis
@@ -154,7 +165,8 @@ std::string shear_svg(const ShearSeriesResult& r) {
       o << "<polyline fill='none' stroke='" << kColors[k % 8] << "' stroke-width='1' stroke-dasharray='4,3' points='";
       for (std::size_t i = 0; i < p.curve.size() && i < p.intact_bonds.size(); ++i) {
         const double broken = static_cast<double>(p.bonds_formed - std::min(p.bonds_formed, p.intact_bonds[i]));
-        o << f1(curve.px(p.curve[i].displacement_m * 1e3)) << "," << f1(curve.py(tmax * broken / static_cast<double>(p.bonds_formed))) << " ";
+        o << f1(curve.px(p.curve[i].displacement_m * 1e3)) << ","
+          << f1(curve.py(tmax * broken / static_cast<double>(p.bonds_formed))) << " ";
       }
       o << "'/>\n";
     }
@@ -165,14 +177,14 @@ std::string shear_svg(const ShearSeriesResult& r) {
   for (const ShearResult& p : r.points) {
     o << "<circle cx='" << f1(ts.px(p.normal_stress_target_Pa / 1e3)) << "' cy='" << f1(ts.py(p.peak_shear_Pa / 1e3))
       << "' r='4' fill='#d62728'/>\n";
-    o << "<rect x='" << f1(ts.px(p.normal_stress_target_Pa / 1e3) - 3) << "' y='" << f1(ts.py(p.residual_shear_Pa / 1e3) - 3)
-      << "' width='6' height='6' fill='#1f77b4'/>\n";
+    o << "<rect x='" << f1(ts.px(p.normal_stress_target_Pa / 1e3) - 3) << "' y='"
+      << f1(ts.py(p.residual_shear_Pa / 1e3) - 3) << "' width='6' height='6' fill='#1f77b4'/>\n";
   }
   auto line = [&](const MohrCoulombFit& f, const char* color) {
     const double t = std::tan(f.friction_angle_deg * std::numbers::pi / 180.0);
     const double s1 = smax * 1.1;
-    o << "<line x1='" << f1(ts.px(0)) << "' y1='" << f1(ts.py(f.cohesion_Pa / 1e3)) << "' x2='" << f1(ts.px(s1)) << "' y2='"
-      << f1(ts.py(f.cohesion_Pa / 1e3 + t * s1)) << "' stroke='" << color << "' stroke-width='1.5'/>\n";
+    o << "<line x1='" << f1(ts.px(0)) << "' y1='" << f1(ts.py(f.cohesion_Pa / 1e3)) << "' x2='" << f1(ts.px(s1))
+      << "' y2='" << f1(ts.py(f.cohesion_Pa / 1e3 + t * s1)) << "' stroke='" << color << "' stroke-width='1.5'/>\n";
   };
   if (r.ok) {
     line(r.peak_fit, "#d62728");
@@ -181,8 +193,10 @@ std::string shear_svg(const ShearSeriesResult& r) {
   bool bonded = false;
   for (const ShearResult& p : r.points) bonded = bonded || p.bonds_formed > 0;
   if (bonded)
-    o << "<text x='70' y='" << curve.y0 + curve.h + 48 << "' font-size='11'>dashed: broken bonds, fraction of those formed (top = all)</text>\n";
-  o << "<text x='510' y='58' font-size='11' fill='#d62728'>peak (circles)</text>\n<text x='510' y='72' font-size='11' fill='#1f77b4'>residual (squares)</text>\n";
+    o << "<text x='70' y='" << curve.y0 + curve.h + 48
+      << "' font-size='11'>dashed: broken bonds, fraction of those formed (top = all)</text>\n";
+  o << "<text x='510' y='58' font-size='11' fill='#d62728'>peak (circles)</text>\n<text x='510' y='72' font-size='11' "
+       "fill='#1f77b4'>residual (squares)</text>\n";
   o << "</svg>\n";
   return o.str();
 }

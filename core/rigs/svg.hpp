@@ -13,8 +13,8 @@ namespace soilcal::core {
 /// Side view of a heap (particles projected on the x-z plane) with the fitted left and right
 /// silhouette flank lines and their angles, and one panel of the sector profiles with their
 /// flank fits; the title gives the sector mean, sd and the silhouette angle.
-std::string heap_svg(const std::vector<Vec3>& centers_m, const std::vector<double>& radii_m,
-                     const HeapMeasurement& m, const std::string& title = "");
+std::string heap_svg(const std::vector<Vec3>& centers_m, const std::vector<double>& radii_m, const HeapMeasurement& m,
+                     const std::string& title = "");
 /// heap_svg of a finished AoR run.
 std::string aor_svg(const AorResult& r);
 

@@ -18,7 +18,9 @@ AorBenchResult run_aor_bench(const AorSpec& spec, const SoilParameters& params, 
   AorBenchResult r;
   constexpr std::array<const char*, 3> names{"filling", "lifting", "settling"};
   for (std::size_t k = 0; k < names.size(); ++k) r.phases[k].name = names[k];
-  const auto wall_now = [] { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); };
+  const auto wall_now = [] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  };
   const double c0 = process_cpu_s(), w0 = wall_now();
   // the phase marks: the first step of a phase starts where the last one ended; filling's start
   // is the first step (set-up, packing and the first neighbour build are not a phase)

@@ -14,7 +14,7 @@ namespace soilcal::core {
 struct AorPhaseCost {
   const char* name = "";
   std::uint64_t steps = 0;
-  double cpu_s = 0.0;             ///< process CPU time (all threads)
+  double cpu_s = 0.0;  ///< process CPU time (all threads)
   double wall_s = 0.0;
   std::uint64_t neighbor_rebuilds = 0;
   double contacts_per_particle = 0.0;       ///< pair + wall contacts per sphere at the phase's end
@@ -26,8 +26,8 @@ struct AorPhaseCost {
 };
 
 struct AorBenchResult {
-  AorResult run;                       ///< the rig's own result (angle, steps, ...)
-  double cpu_s = 0.0;                  ///< whole run incl. set-up and measurement
+  AorResult run;       ///< the rig's own result (angle, steps, ...)
+  double cpu_s = 0.0;  ///< whole run incl. set-up and measurement
   double wall_s = 0.0;
   std::array<AorPhaseCost, 3> phases;  ///< filling, lifting, settling
 };

@@ -1,8 +1,8 @@
 #include "core/scenes/settle_scene.hpp"
 
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -15,8 +15,7 @@ namespace soilcal::core {
 SettleResult run_settle(const SettleOptions& o) {
   if (o.particles < 1 || o.particles > 50'000'000)
     throw_out_of_range("settle.particles", o.particles, {'[', 1, 5e7, ']'});
-  if (o.steps < 1)
-    throw_out_of_range("settle.steps", o.steps, {'[', 1, std::numeric_limits<double>::infinity(), ')'});
+  if (o.steps < 1) throw_out_of_range("settle.steps", o.steps, {'[', 1, std::numeric_limits<double>::infinity(), ')'});
   const auto n = static_cast<int>(std::llround(std::cbrt(static_cast<double>(o.particles))));
   const double spacing = 3.2e-3, radius = 1.5e-3;
   const double half_lattice = 0.5 * (n - 1) * spacing;

@@ -18,25 +18,25 @@ namespace soilcal::core {
 struct SettleOptions {
   std::uint64_t particles = 29791;  ///< rounded to the nearest cube n^3
   std::uint64_t steps = 20000;
-  bool jkr = false;                 ///< add JKR cohesion, gamma = 0.33 J/m^2
-  bool dense = false;               ///< jitter the lattice (seeded) so it collapses into a random packing
-  int threads = 1;                  ///< OpenMP threads (results are bitwise reproducible per count)
-  std::uint64_t seed = 1;           ///< for `dense`
-  double skin_m = 0.6e-3;           ///< Verlet skin (LIGGGHTS' 0.6 mm)
+  bool jkr = false;        ///< add JKR cohesion, gamma = 0.33 J/m^2
+  bool dense = false;      ///< jitter the lattice (seeded) so it collapses into a random packing
+  int threads = 1;         ///< OpenMP threads (results are bitwise reproducible per count)
+  std::uint64_t seed = 1;  ///< for `dense`
+  double skin_m = 0.6e-3;  ///< Verlet skin (LIGGGHTS' 0.6 mm)
 };
 
 struct SettleResult {
   std::uint64_t particles = 0;
-  std::uint64_t steps = 0;            ///< steps actually run
-  double wall_s = 0.0;                ///< wall-clock time of the time loop (set-up excluded)
-  double cpu_s = 0.0;                 ///< process CPU time of the time loop (all threads)
+  std::uint64_t steps = 0;  ///< steps actually run
+  double wall_s = 0.0;      ///< wall-clock time of the time loop (set-up excluded)
+  double cpu_s = 0.0;       ///< process CPU time of the time loop (all threads)
   double particle_steps_per_s = 0.0;
-  std::uint64_t contacts = 0;         ///< pair + wall contacts at the last step
-  std::uint64_t pair_contacts = 0;    ///< sphere-sphere contacts (28,830 = 961 columns x 30 for 31^3)
-  std::uint64_t wall_contacts = 0;    ///< sphere-wall contacts (961 on the floor)
+  std::uint64_t contacts = 0;       ///< pair + wall contacts at the last step
+  std::uint64_t pair_contacts = 0;  ///< sphere-sphere contacts (28,830 = 961 columns x 30 for 31^3)
+  std::uint64_t wall_contacts = 0;  ///< sphere-wall contacts (961 on the floor)
   std::uint64_t neighbor_rebuilds = 0;
-  bool ok = true;                     ///< false if the run diverged
-  std::string error;                  ///< the divergence message when !ok
+  bool ok = true;     ///< false if the run diverged
+  std::string error;  ///< the divergence message when !ok
 };
 
 /// Builds and runs the settle problem. Throws std::invalid_argument for bad options.

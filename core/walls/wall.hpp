@@ -29,8 +29,8 @@ struct RectangleWall {
 
 /// Inner surface of a finite cylinder (the angle-of-repose tube): particles live inside.
 struct CylinderWall {
-  Vec3 center_m{};       ///< centre of the axis segment
-  Vec3 axis{0, 0, 1};    ///< unit axis
+  Vec3 center_m{};     ///< centre of the axis segment
+  Vec3 axis{0, 0, 1};  ///< unit axis
   double radius_m = 0.0;
   double half_length_m = 0.0;  ///< the surface spans centre +- half_length along the axis
 };
@@ -115,18 +115,22 @@ inline WallBounds bounds(const CylinderWall& w) {
 
 /// Moves a wall shape by `dx`.
 inline void translate(WallShape& s, const Vec3& dx) {
-  std::visit([&](auto& w) {
-    if constexpr (requires { w.point_m; }) w.point_m += dx;
-    else w.center_m += dx;
-  }, s);
+  std::visit(
+      [&](auto& w) {
+        if constexpr (requires { w.point_m; }) w.point_m += dx;
+        else w.center_m += dx;
+      },
+      s);
 }
 
 /// A reference point of the shape (torques are reported about it).
 inline Vec3 reference_point(const WallShape& s) {
-  return std::visit([](const auto& w) {
-    if constexpr (requires { w.point_m; }) return w.point_m;
-    else return w.center_m;
-  }, s);
+  return std::visit(
+      [](const auto& w) {
+        if constexpr (requires { w.point_m; }) return w.point_m;
+        else return w.center_m;
+      },
+      s);
 }
 
 }  // namespace soilcal::core
