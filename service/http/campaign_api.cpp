@@ -3,6 +3,7 @@
 #include "service/campaign/campaign_spec.hpp"
 #include "service/campaign/measurements.hpp"
 #include "service/pipeline/stage_csv.hpp"
+#include "service/pipeline/stage_kind.hpp"
 #include "service/pipeline/stage_plan.hpp"
 #include "service/pipeline/validation_stage.hpp"
 #include "service/pipeline/progress.hpp"
@@ -139,10 +140,11 @@ ApiResponse CampaignApi::get_points(const ApiRequest& req) {
 store::StageRecord CampaignApi::stage_or_404(store::CampaignStore& store, const store::CampaignRecord& c,
                                              const ApiRequest& req) {
   const std::string& name = req.path_params.at("stage");
-  const bool word = !name.empty() && name.size() <= 32 && std::all_of(name.begin(), name.end(), [](unsigned char ch) {
-    return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_';
-  });
-  if (!word) throw ApiError(400, "bad_request", "stage must be a stage name such as pb, bb or verify_2", "stage");
+  if (!parse_stage_name(name)) {
+    const std::string examples = stage_name(StageKind::screening) + ", " + stage_name(StageKind::surface) + ", " +
+                                 stage_name({StageKind::verification, 2});
+    throw ApiError(400, "bad_request", "stage must be a stage name (" + examples + ", ...)", "stage");
+  }
   const auto s = store.stage(c.id, name);
   if (s) return *s;
   std::string have;

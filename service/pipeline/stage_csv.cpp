@@ -4,6 +4,9 @@
 #include <charconv>
 #include <nlohmann/json.hpp>
 
+#include "service/pipeline/stage_kind.hpp"
+#include "store/states.hpp"
+
 namespace soilcal::service {
 using nlohmann::json;
 
@@ -97,16 +100,19 @@ std::string stage_csv(const CampaignSpec& spec, const store::StageRecord& stage,
     for (const auto& c : l.coded) out += ',' + cell(row.coded.value(c, json()));
     for (const auto* f : l.factors) out += ',' + cell(row.params.value(f->parameter, json()));
     for (const auto& c : l.responses)
-      out += ',' + (c == row.response_column && r.status == "done" && r.response ? number(*r.response) : std::string());
+      out += ',' + (c == row.response_column && r.status == store::to_string(store::RunState::done) && r.response
+                        ? number(*r.response)
+                        : std::string());
     out += '\n';
   }
   return out;
 }
 
-std::string stage_csv_analyze_options(const CampaignSpec& spec, const std::string& stage_name) {
+std::string stage_csv_analyze_options(const CampaignSpec& spec, const std::string& stage) {
   const std::string response = " --response " + response_column(spec.rig);
-  if (stage_name == "pb") return "--model linear --skip-center" + response;
-  if (stage_name == "bb") return "--model quadratic" + response;
+  const auto id = parse_stage_name(stage);
+  if (id && id->kind == StageKind::screening) return "--model linear --skip-center" + response;
+  if (id && id->kind == StageKind::surface) return "--model quadratic" + response;
   return "";
 }
 

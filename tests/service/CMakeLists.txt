@@ -4,6 +4,7 @@ soilcal_test(service_tests
   subprocess_test.cpp
   campaign_store_test.cpp
   http_api_test.cpp
+  stage_csv_test.cpp
   validation_stage_test.cpp
   ../doe/paper_tables.cpp
 )
