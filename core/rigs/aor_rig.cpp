@@ -198,10 +198,8 @@ struct AorRun {
 
   // the rain falls and settles (never before the top layer could have landed)
   Stop fill(const RainPacking& pack) {
-    SettleCriterion fill = spec.fill_settle;
-    fill.min_time_s = std::max(fill.min_time_s, std::sqrt(2.0 * pack.column_top_m / 9.81));
-    fill.max_time_s = std::max(fill.max_time_s, fill.min_time_s);
-    const SettleOutcome o = settle(world, b.bodies, fill, control, "filling", 0.0, 0.3);
+    const SettleOutcome o =
+        settle(world, b.bodies, after_rain(spec.fill_settle, pack.column_top_m), control, "filling", 0.0, 0.3);
     if (Stop why = stopped(o)) return why;
     res.fill_settled = o.settled;
     res.fill_time_s = o.time_s;

@@ -325,6 +325,12 @@ RainPacking rain_pack(const RainSpec& s, std::uint64_t seed) {
   return std::move(out);
 }
 
+SettleCriterion after_rain(SettleCriterion fill, double column_top_m) {
+  fill.min_time_s = std::max(fill.min_time_s, std::sqrt(2.0 * column_top_m / 9.81));
+  fill.max_time_s = std::max(fill.max_time_s, fill.min_time_s);
+  return fill;
+}
+
 void SettleCriterion::validate(std::string_view name) const {
   const std::string n(name);
   if (!(ke_per_particle_J > 0.0) || !std::isfinite(ke_per_particle_J))

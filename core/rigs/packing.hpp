@@ -134,6 +134,10 @@ double rotational_energy_per_particle_J(const World& world, const std::vector<Pa
 double kinetic_energy_per_particle_J(const World& world, const BodySet& bodies);
 double rotational_energy_per_particle_J(const World& world, const BodySet& bodies);
 
+/// The fill criterion of a rain: never settled before the top layer (at column_top_m) could
+/// have fallen to the floor, sqrt(2 h / g); the cap at least that.
+SettleCriterion after_rain(SettleCriterion fill, double column_top_m);
+
 /// Steps `world` until `ids` settle (criterion) or the cap; reports progress as
 /// `fraction_from + elapsed / max_time * (fraction_to - fraction_from)` under `phase`.
 SettleOutcome settle(World& world, const std::vector<ParticleId>& ids, const SettleCriterion& c,

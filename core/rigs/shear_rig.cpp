@@ -228,10 +228,8 @@ struct ShearRun {
   }
 
   Stop fill(const RainPacking& pack) {
-    SettleCriterion fill = spec.fill_settle;
-    fill.min_time_s = std::max(fill.min_time_s, std::sqrt(2.0 * pack.column_top_m / 9.81));
-    fill.max_time_s = std::max(fill.max_time_s, fill.min_time_s);
-    const SettleOutcome o = settle(world, box.ids, fill, control, "filling", 0.0, 0.2);
+    const SettleOutcome o =
+        settle(world, box.ids, after_rain(spec.fill_settle, pack.column_top_m), control, "filling", 0.0, 0.2);
     if (o.cancelled) return cancelled();
     if (o.failed) return engine_error();
     control.phase_done("filling", world);
