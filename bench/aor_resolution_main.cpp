@@ -64,7 +64,8 @@ int remeasure(const std::string& path) {
   core::Vec3 x;
   double radius = 0.0;
   while (in >> x.x >> x.y >> x.z >> radius) r.positions_m.push_back(x), r.radii_m.push_back(radius);
-  const core::HeapMeasurement m = core::measure_heap(r.positions_m, r.radii_m, core::aor_preset(core::Preset::quick).measure);
+  const core::HeapMeasurement m =
+      core::measure_heap(r.positions_m, r.radii_m, core::aor_preset(core::Preset::quick).measure);
   r.ok = m.valid_sectors > 0;
   r.aor_deg = m.aor_deg;
   r.aor_sd_deg = m.aor_sd_deg;
@@ -111,7 +112,8 @@ int main(int argc, char** argv) {
   try {
     if (!remeasure_file.empty()) return remeasure(remeasure_file);
     if (!(radius_mm >= 0.5 && radius_mm <= 10.0)) throw std::invalid_argument("--radius-mm must be in [0.5, 10]");
-    if (!(gamma_exponent >= 0.0 && gamma_exponent <= 3.0)) throw std::invalid_argument("--gamma-exponent must be in [0, 3]");
+    if (!(gamma_exponent >= 0.0 && gamma_exponent <= 3.0))
+      throw std::invalid_argument("--gamma-exponent must be in [0, 3]");
     core::SoilParameters params;
     if (!params_file.empty()) {
       std::ifstream in(params_file);

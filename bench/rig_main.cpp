@@ -99,26 +99,29 @@ int main(int argc, char** argv) {
       std::string phases;
       for (const AorPhaseCost& ph : b.phases) {
         char buf[256];
-        std::snprintf(buf, sizeof buf,
-                      "%s\"%s\": {\"steps\": %llu, \"cpu_s\": %.3f, \"ns_per_particle_step\": %.1f, "
-                      "\"contacts_per_particle\": %.3f, \"wall_contacts_per_particle\": %.3f, \"neighbor_rebuilds\": %llu}",
-                      phases.empty() ? "" : ", ", ph.name, static_cast<unsigned long long>(ph.steps), ph.cpu_s,
-                      ph.ns_per_particle_step(r.sphere_count), ph.contacts_per_particle, ph.wall_contacts_per_particle,
-                      static_cast<unsigned long long>(ph.neighbor_rebuilds));
+        std::snprintf(
+            buf, sizeof buf,
+            "%s\"%s\": {\"steps\": %llu, \"cpu_s\": %.3f, \"ns_per_particle_step\": %.1f, "
+            "\"contacts_per_particle\": %.3f, \"wall_contacts_per_particle\": %.3f, \"neighbor_rebuilds\": %llu}",
+            phases.empty() ? "" : ", ", ph.name, static_cast<unsigned long long>(ph.steps), ph.cpu_s,
+            ph.ns_per_particle_step(r.sphere_count), ph.contacts_per_particle, ph.wall_contacts_per_particle,
+            static_cast<unsigned long long>(ph.neighbor_rebuilds));
         phases += buf;
       }
-      std::printf("{\"rig\": \"aor\", \"preset\": \"%s\", \"shapes\": \"%s\", \"seed\": %llu, \"threads\": %d, "
-                  "\"ke_scale\": %g, \"dt_fraction\": %g, \"skin_fraction\": %g, \"ok\": %s, \"particles\": %zu, "
-                  "\"spheres\": %zu, \"steps\": %llu, \"time_step_s\": %.4g, \"sim_time_s\": %.4f, \"fill_time_s\": %.4f, "
-                  "\"lift_time_s\": %.4f, \"settle_time_s\": %.4f, \"fill_settled\": %s, \"final_settled\": %s, "
-                  "\"wall_s\": %.2f, \"cpu_s\": %.2f, \"aor_deg\": %.17g, \"aor_sd_deg\": %.3f, \"silhouette_deg\": %.3f, "
-                  "\"sectors_deg\": [%s], \"silhouette_flanks_deg\": [%s], \"clumps\": %zu, \"phases\": {%s}, \"error\": \"%s\"}\n",
-                  preset.c_str(), shapes.c_str(), static_cast<unsigned long long>(seed), threads, ke_scale,
-                  spec.time_step_fraction, spec.skin_fraction.value_or(0.2), r.ok ? "true" : "false", r.particles,
-                  r.sphere_count, static_cast<unsigned long long>(r.steps), r.time_step_s, r.sim_time_s, r.fill_time_s,
-                  r.lift_time_s, r.settle_time_s, r.fill_settled ? "true" : "false", r.final_settled ? "true" : "false", wall,
-                  cpu_s() - c0, r.aor_deg, r.aor_sd_deg, r.silhouette_deg, list(r.sectors_deg).c_str(),
-                  list(r.silhouette_flanks_deg).c_str(), r.clump_count, phases.c_str(), r.error.c_str());
+      std::printf(
+          "{\"rig\": \"aor\", \"preset\": \"%s\", \"shapes\": \"%s\", \"seed\": %llu, \"threads\": %d, "
+          "\"ke_scale\": %g, \"dt_fraction\": %g, \"skin_fraction\": %g, \"ok\": %s, \"particles\": %zu, "
+          "\"spheres\": %zu, \"steps\": %llu, \"time_step_s\": %.4g, \"sim_time_s\": %.4f, \"fill_time_s\": %.4f, "
+          "\"lift_time_s\": %.4f, \"settle_time_s\": %.4f, \"fill_settled\": %s, \"final_settled\": %s, "
+          "\"wall_s\": %.2f, \"cpu_s\": %.2f, \"aor_deg\": %.17g, \"aor_sd_deg\": %.3f, \"silhouette_deg\": %.3f, "
+          "\"sectors_deg\": [%s], \"silhouette_flanks_deg\": [%s], \"clumps\": %zu, \"phases\": {%s}, \"error\": "
+          "\"%s\"}\n",
+          preset.c_str(), shapes.c_str(), static_cast<unsigned long long>(seed), threads, ke_scale,
+          spec.time_step_fraction, spec.skin_fraction.value_or(0.2), r.ok ? "true" : "false", r.particles,
+          r.sphere_count, static_cast<unsigned long long>(r.steps), r.time_step_s, r.sim_time_s, r.fill_time_s,
+          r.lift_time_s, r.settle_time_s, r.fill_settled ? "true" : "false", r.final_settled ? "true" : "false", wall,
+          cpu_s() - c0, r.aor_deg, r.aor_sd_deg, r.silhouette_deg, list(r.sectors_deg).c_str(),
+          list(r.silhouette_flanks_deg).c_str(), r.clump_count, phases.c_str(), r.error.c_str());
       return r.ok ? 0 : 3;
     }
     if (rig == "shear") {
@@ -128,12 +131,13 @@ int main(int argc, char** argv) {
       if (dt_fraction) spec.time_step_fraction = *dt_fraction;
       const ShearResult r = run_shear(spec, params, 1e3 * sigma_kPa, seed);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("{\"rig\": \"shear\", \"preset\": \"%s\", \"seed\": %llu, \"threads\": %d, \"normal_stress_kPa\": %g, "
-                  "\"ok\": %s, \"particles\": %zu, \"steps\": %llu, \"time_step_s\": %.4g, \"sim_time_s\": %.4f, "
-                  "\"wall_s\": %.2f, \"cpu_s\": %.2f, \"peak_shear_kPa\": %.3f, \"error\": \"%s\"}\n",
-                  preset.c_str(), static_cast<unsigned long long>(seed), threads, sigma_kPa, r.ok ? "true" : "false",
-                  r.particles, static_cast<unsigned long long>(r.steps), r.time_step_s, r.sim_time_s, wall, cpu_s() - c0,
-                  r.peak_shear_Pa / 1e3, r.error.c_str());
+      std::printf(
+          "{\"rig\": \"shear\", \"preset\": \"%s\", \"seed\": %llu, \"threads\": %d, \"normal_stress_kPa\": %g, "
+          "\"ok\": %s, \"particles\": %zu, \"steps\": %llu, \"time_step_s\": %.4g, \"sim_time_s\": %.4f, "
+          "\"wall_s\": %.2f, \"cpu_s\": %.2f, \"peak_shear_kPa\": %.3f, \"error\": \"%s\"}\n",
+          preset.c_str(), static_cast<unsigned long long>(seed), threads, sigma_kPa, r.ok ? "true" : "false",
+          r.particles, static_cast<unsigned long long>(r.steps), r.time_step_s, r.sim_time_s, wall, cpu_s() - c0,
+          r.peak_shear_Pa / 1e3, r.error.c_str());
       return r.ok ? 0 : 3;
     }
     std::fprintf(stderr, "unknown rig '%s' (aor, shear)\n", rig.c_str());

@@ -83,8 +83,8 @@ Dataset dataset_from_csv(const CsvTable& table, const std::string& response, std
       used = 0;
     }
     if (cell.empty() || used != cell.size() || !std::isfinite(v))
-      throw std::invalid_argument("csv row " + std::to_string(row + 1) + ", column '" + table.columns[col] +
-                                  "': '" + cell + "' is not a finite number");
+      throw std::invalid_argument("csv row " + std::to_string(row + 1) + ", column '" + table.columns[col] + "': '" +
+                                  cell + "' is not a finite number");
     return v;
   };
   Dataset d;
@@ -95,7 +95,8 @@ Dataset dataset_from_csv(const CsvTable& table, const std::string& response, std
   d.y.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     d.y(i) = number(static_cast<std::size_t>(i), ycol);
-    for (std::size_t j = 0; j < xcols.size(); ++j) d.x(i, static_cast<Eigen::Index>(j)) = number(static_cast<std::size_t>(i), xcols[j]);
+    for (std::size_t j = 0; j < xcols.size(); ++j)
+      d.x(i, static_cast<Eigen::Index>(j)) = number(static_cast<std::size_t>(i), xcols[j]);
   }
   return d;
 }

@@ -118,7 +118,8 @@ Attribution attribute_residual(const ResidualTarget& t, const std::vector<Effect
     }
     auto misfit = [&](double x) {
       double ss = 0;
-      for (std::size_t j = 0; j < L; ++j) ss += std::pow((t.residual_kPa[j] - interpolate(xs, delta[j], x)) / t.standard_error_kPa[j], 2);
+      for (std::size_t j = 0; j < L; ++j)
+        ss += std::pow((t.residual_kPa[j] - interpolate(xs, delta[j], x)) / t.standard_error_kPa[j], 2);
       return ss;
     };
     auto aor_excess = [&](double x) {
@@ -198,7 +199,8 @@ EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m) {
   auto at = [](const Fit& f, double c) { return f.predict(Eigen::VectorXd::Constant(1, c)); };
   auto misfit = [&](double c) {
     double ss = 0;
-    for (std::size_t j = 0; j < L; ++j) ss += std::pow((m.shear_mean_kPa[j] - at(shear_fits[j], c)) / m.shear_se_kPa[j], 2);
+    for (std::size_t j = 0; j < L; ++j)
+      ss += std::pow((m.shear_mean_kPa[j] - at(shear_fits[j], c)) / m.shear_se_kPa[j], 2);
     return ss + std::pow((m.aor_mean_deg - at(aor_fit, c)) / m.aor_sd_deg, 2);
   };
   auto aor_excess = [&](double c) { return std::abs(at(aor_fit, c) - m.aor_mean_deg) - m.aor_sd_deg; };

@@ -107,7 +107,8 @@ EnvelopeComparison compare_envelopes(const std::vector<StrengthObservation>& mea
   for (const auto& [sigma, s] : sim) {
     auto m = meas.lower_bound(sigma - 1e-6);
     if (m == meas.end() || std::abs(m->first - sigma) > 1e-6)
-      throw std::invalid_argument("envelope comparison: no measurement at normal stress " + std::to_string(sigma) + " kPa");
+      throw std::invalid_argument("envelope comparison: no measurement at normal stress " + std::to_string(sigma) +
+                                  " kPa");
     LevelResidual l;
     l.normal_stress_kPa = sigma;
     l.measured_mean_kPa = m->second.mean;
@@ -127,7 +128,8 @@ EnvelopeComparison compare_envelopes(const std::vector<StrengthObservation>& mea
     } else if (l.measured_n >= 2) {  // one simulation: its seed scatter is unknown here
       l.standard_error_kPa = l.measured_sd_kPa / std::sqrt(l.measured_n);
       const double t = l.standard_error_kPa > 0 ? l.residual_kPa / l.standard_error_kPa : 0.0;
-      l.p = l.standard_error_kPa > 0 ? 2.0 * gsl_cdf_tdist_Q(std::abs(t), l.measured_n - 1) : (l.residual_kPa != 0 ? 0.0 : 1.0);
+      l.p = l.standard_error_kPa > 0 ? 2.0 * gsl_cdf_tdist_Q(std::abs(t), l.measured_n - 1)
+                                     : (l.residual_kPa != 0 ? 0.0 : 1.0);
     }
     l.significant = l.p < alpha / static_cast<double>(sim.size());
     any = any || l.significant;

@@ -100,7 +100,8 @@ TargetSolveResult solve_for_target(const Fit& fit, const Eigen::VectorXd& lower,
   if (lower.size() != static_cast<Eigen::Index>(k) || upper.size() != static_cast<Eigen::Index>(k))
     throw std::invalid_argument("solve_for_target: bounds need " + std::to_string(k) + " values");
   if (!((upper - lower).array() > 0).all()) throw std::invalid_argument("solve_for_target: lower must be < upper");
-  if (options.starts < 1 || options.starts > 10000) throw std::invalid_argument("solve_for_target: starts must be 1..10000");
+  if (options.starts < 1 || options.starts > 10000)
+    throw std::invalid_argument("solve_for_target: starts must be 1..10000");
   if (!options.factor_goals.empty() && options.factor_goals.size() != k)
     throw std::invalid_argument("solve_for_target: factor_goals needs one goal per factor");
 
@@ -126,10 +127,12 @@ TargetSolveResult solve_for_target(const Fit& fit, const Eigen::VectorXd& lower,
       result.predicted_max = std::max(result.predicted_max, y);
     }
   }
-  result.reachable = target >= result.predicted_min - options.tolerance &&
-                     target <= result.predicted_max + options.tolerance;
+  result.reachable =
+      target >= result.predicted_min - options.tolerance && target <= result.predicted_max + options.tolerance;
 
-  Problem pr{&fit, target, {}, &options, options.factor_goals, };
+  Problem pr{
+      &fit, target, {}, &options, options.factor_goals,
+  };
   if (pr.goals.empty())
     for (unsigned j = 0; j < k; ++j) pr.goals.push_back({Goal::in_range, lo[j], hi[j]});
   DesirabilityGoal response = options.response_goal.value_or(
@@ -174,7 +177,8 @@ TargetSolveResult solve_for_target(const Fit& fit, const Eigen::VectorXd& lower,
       return a.desirability > b.desirability;
     return a.distance_to_center < b.distance_to_center;
   });
-  if (static_cast<int>(found.size()) > options.max_solutions) found.resize(static_cast<std::size_t>(options.max_solutions));
+  if (static_cast<int>(found.size()) > options.max_solutions)
+    found.resize(static_cast<std::size_t>(options.max_solutions));
   result.solutions = std::move(found);
   return result;
 }

@@ -22,7 +22,8 @@ SteepestPath steepest_path(const Fit& fit, const std::vector<Factor>& factors, d
   std::vector<bool> moves(static_cast<std::size_t>(k), opt.moving.empty());
   for (const std::string& name : opt.moving) {
     const auto it = std::find(fit.factor_names.begin(), fit.factor_names.end(), name);
-    if (it == fit.factor_names.end()) throw std::invalid_argument("steepest_path: unknown moving factor '" + name + "'");
+    if (it == fit.factor_names.end())
+      throw std::invalid_argument("steepest_path: unknown moving factor '" + name + "'");
     moves[static_cast<std::size_t>(it - fit.factor_names.begin())] = true;
   }
   for (int j = 0; j < k; ++j) {
@@ -36,7 +37,8 @@ SteepestPath steepest_path(const Fit& fit, const std::vector<Factor>& factors, d
       }
     }
     if (!found && !opt.moving.empty())
-      throw std::invalid_argument("steepest_path: the fit has no main effect for '" + fit.factor_names[static_cast<std::size_t>(j)] + "'");
+      throw std::invalid_argument("steepest_path: the fit has no main effect for '" +
+                                  fit.factor_names[static_cast<std::size_t>(j)] + "'");
   }
   const double bmax = path.gradient_coded.cwiseAbs().maxCoeff();
   if (!(bmax > 0)) throw std::invalid_argument("steepest_path: all moving main effects are zero");
@@ -49,8 +51,10 @@ SteepestPath steepest_path(const Fit& fit, const std::vector<Factor>& factors, d
       hi(j) = 1.0;
     } else {
       const auto [a, b] = opt.allowed_natural.at(static_cast<std::size_t>(j));
-      lo(j) = std::min(factors[static_cast<std::size_t>(j)].to_coded(a), factors[static_cast<std::size_t>(j)].to_coded(b));
-      hi(j) = std::max(factors[static_cast<std::size_t>(j)].to_coded(a), factors[static_cast<std::size_t>(j)].to_coded(b));
+      lo(j) =
+          std::min(factors[static_cast<std::size_t>(j)].to_coded(a), factors[static_cast<std::size_t>(j)].to_coded(b));
+      hi(j) =
+          std::max(factors[static_cast<std::size_t>(j)].to_coded(a), factors[static_cast<std::size_t>(j)].to_coded(b));
     }
   }
   const Eigen::VectorXd start = opt.start_coded.value_or(Eigen::VectorXd::Zero(k));
@@ -61,7 +65,10 @@ SteepestPath steepest_path(const Fit& fit, const std::vector<Factor>& factors, d
   for (int j = 0; j < k; ++j) {
     const double b = path.gradient_coded(j);
     delta(j) = opt.rule == StepRule::proportional ? opt.step_coded * b / bmax
-                                                  : (b > 0 ? 1.0 : b < 0 ? -1.0 : 0.0) * opt.step_coded;
+                                                  : (b > 0   ? 1.0
+                                                     : b < 0 ? -1.0
+                                                             : 0.0) *
+                                                        opt.step_coded;
   }
   delta *= path.direction;
 

@@ -62,8 +62,7 @@ Term parse_term(const std::string& raw, const std::vector<std::string>& factor_n
       power = std::stoi(p);
     }
     const auto it = std::find(factor_names.begin(), factor_names.end(), factor);
-    if (it == factor_names.end())
-      throw std::invalid_argument("term '" + raw + "': unknown factor '" + factor + "'");
+    if (it == factor_names.end()) throw std::invalid_argument("term '" + raw + "': unknown factor '" + factor + "'");
     t.exponents[static_cast<std::size_t>(it - factor_names.begin())] += power;
   }
   return t;
@@ -108,8 +107,7 @@ std::vector<Term> model_terms(const std::string& model, const std::vector<std::s
   if (model == "mean") return terms;
   if (model == "linear") append_if(1, [](const Term&) { return true; });
   else if (model == "2fi") append_if(2, [&](const Term& t) { return max_power(t) == 1; });
-  else if (model == "pure_quadratic")
-    append_if(2, [&](const Term& t) { return t.order() == 1 || max_power(t) == 2; });
+  else if (model == "pure_quadratic") append_if(2, [&](const Term& t) { return t.order() == 1 || max_power(t) == 2; });
   else if (model == "quadratic") append_if(2, [](const Term&) { return true; });
   else if (model == "cubic") append_if(3, [](const Term&) { return true; });
   else {
@@ -123,8 +121,8 @@ std::vector<Term> model_terms(const std::string& model, const std::vector<std::s
       terms.push_back(t);
     }
     if (terms.size() == 1)
-      throw std::invalid_argument("model '" + model +
-                                  "': expected mean, linear, 2fi, pure_quadratic, quadratic, cubic or terms like A+B+A*B");
+      throw std::invalid_argument(
+          "model '" + model + "': expected mean, linear, 2fi, pure_quadratic, quadratic, cubic or terms like A+B+A*B");
   }
   return terms;
 }

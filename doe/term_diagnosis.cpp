@@ -30,7 +30,9 @@ Diagnosis diagnose_terms(const Dataset& data, const std::vector<Term>& model, co
   // Columns no declared term uses are held-out factors: candidates, but a new hypothesis.
   std::vector<bool> used(static_cast<std::size_t>(k), false);
   for (const Term& t : terms)
-    for (int j = 0; j < k; ++j) used[static_cast<std::size_t>(j)] = used[static_cast<std::size_t>(j)] || t.exponents[static_cast<std::size_t>(j)] > 0;
+    for (int j = 0; j < k; ++j)
+      used[static_cast<std::size_t>(j)] =
+          used[static_cast<std::size_t>(j)] || t.exponents[static_cast<std::size_t>(j)] > 0;
 
   for (int round = 0; round < opt.max_added; ++round) {
     DiagnosisRound r;
@@ -56,7 +58,8 @@ Diagnosis diagnose_terms(const Dataset& data, const std::vector<Term>& model, co
       const Fit g = fit_least_squares(data, grown);
       if (!g.aliased_terms.empty() || g.df_residual < opt.min_df_residual) continue;  // not estimable here
       Tested t{cand, CandidateTest{cand.name(data.factor_names)}, residualized(cand).normalized(), 0};
-      for (int j = 0; j < k; ++j) t.held_out += cand.exponents[static_cast<std::size_t>(j)] > 0 && !used[static_cast<std::size_t>(j)];
+      for (int j = 0; j < k; ++j)
+        t.held_out += cand.exponents[static_cast<std::size_t>(j)] > 0 && !used[static_cast<std::size_t>(j)];
       t.test.F = (fit.rss - g.rss) / g.sigma2;
       t.test.p = gsl_cdf_fdist_Q(std::max(0.0, t.test.F), 1, g.df_residual);
       tests.push_back(std::move(t));
@@ -68,9 +71,8 @@ Diagnosis diagnose_terms(const Dataset& data, const std::vector<Term>& model, co
     });
     std::vector<Tested> groups;
     for (auto& t : tests) {
-      auto same = std::find_if(groups.begin(), groups.end(), [&](const Tested& g) {
-        return std::abs(g.direction.dot(t.direction)) > 1.0 - 1e-9;
-      });
+      auto same = std::find_if(groups.begin(), groups.end(),
+                               [&](const Tested& g) { return std::abs(g.direction.dot(t.direction)) > 1.0 - 1e-9; });
       if (same != groups.end()) same->test.aliases.push_back(t.test.term);
       else groups.push_back(std::move(t));
     }

@@ -10,6 +10,7 @@ add_library(soilcal_service
   cli/bench_command.cpp
   json/doe_json.cpp
   json/rig_json.cpp
+  json/analysis_json.cpp
   campaign/campaign_spec.cpp
   campaign/measurements.cpp
   campaign/synthetic_measurements.cpp
@@ -18,13 +19,21 @@ add_library(soilcal_service
   exec/subprocess.cpp
   exec/point_job.cpp
   exec/run_provenance.cpp
+  pipeline/stage_kind.cpp
   pipeline/stage_common.cpp
+  pipeline/stage_registry.cpp
+  pipeline/pilot_stage.cpp
   pipeline/screening_stage.cpp
   pipeline/path_stage.cpp
   pipeline/surface_stage.cpp
   pipeline/verify_stage.cpp
   pipeline/effect_catalogue.cpp
-  pipeline/validation_stage.cpp
+  pipeline/validation_common.cpp
+  pipeline/shear_validation_stage.cpp
+  pipeline/effects_stage.cpp
+  pipeline/recalibration_stage.cpp
+  pipeline/confirmation_stage.cpp
+  pipeline/validation_report.cpp
   pipeline/campaign_result.cpp
   pipeline/stage_csv.cpp
   pipeline/verification_diagnosis.cpp

@@ -452,7 +452,7 @@ std::string CampaignStore::fail_run(std::int64_t run_id, const std::string& erro
                       (retry ? " (retrying with seed " + std::to_string(new_seed) + ")" : " (giving up)"))
       .run();
   tx.commit();
-  return retry ? "queued" : "failed";
+  return to_string(retry ? RunState::queued : RunState::failed);
 }
 
 void CampaignStore::set_progress(std::int64_t run_id, double fraction, const std::string& phase) {
@@ -503,13 +503,16 @@ RunCounts CampaignStore::run_counts(std::int64_t campaign_id, std::optional<std:
   if (stage_id) s->bind(":s", *stage_id);
   RunCounts c;
   while (s->step()) {
-    const std::string st = s->column_text("status");
+    const auto st = state_named<RunState>(s->column_text("status"));
     const int n = static_cast<int>(s->column_int("n"));
-    if (st == "queued") c.queued = n;
-    else if (st == "running") c.running = n;
-    else if (st == "done") c.done = n;
-    else if (st == "failed") c.failed = n;
-    else if (st == "cancelled") c.cancelled = n;
+    if (!st) continue;  // the CHECK constraint allows no other
+    switch (*st) {
+      case RunState::queued: c.queued = n; break;
+      case RunState::running: c.running = n; break;
+      case RunState::done: c.done = n; break;
+      case RunState::failed: c.failed = n; break;
+      case RunState::cancelled: c.cancelled = n; break;
+    }
   }
   return c;
 }

@@ -191,7 +191,8 @@ function drawStage(stage, campaign) {
     plot("plot-pareto", [{ type: "bar", x: effects.map((e) => `${e.symbol} ${e.parameter}`), y: effects.map((e) => Math.abs(e.t)),
       marker: { color: effects.map((e) => (e.significant ? "#2d7d46" : "#9aa5b1")) },
       hovertext: effects.map((e) => `effect ${e.effect.toFixed(2)} deg, p = ${e.p?.toFixed(4)}`) }],
-      layout("|t| of each main effect (green: significant)", "", "|t|", { xaxis: { tickangle: -35, automargin: true } }));
+      layout(`|t| of each main effect (green: significant)${a.detectable_effect_deg != null ? `; detects ≥ ${a.detectable_effect_deg.toFixed(1)}° with 80 % power` : ""}`,
+        "", "|t|", { xaxis: { tickangle: -35, automargin: true } }));
   } else if (stage.name === "sa") {
     const steps = a.steps;
     plot("plot-path", [

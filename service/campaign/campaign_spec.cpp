@@ -242,8 +242,14 @@ void read_target(Reader& r, const json& body, CampaignSpec& spec) {
 
 // plan.pb, plan.sa, plan.bb, plan.solve and plan.verify: the calibration's stages.
 void read_calibration_plan(Reader& r, const json& plan, CampaignSpec& spec) {
+  if (const json* pilot = r.object(plan, "pilot", "plan.pilot")) {
+    r.only(*pilot, "plan.pilot", {"replicates"});
+    r.integer(pilot, "replicates", "plan.pilot.replicates", spec.pilot.replicates, 0, 50);
+    if (spec.pilot.replicates == 1) r.error("plan.pilot.replicates", "must be 0 (no pilot) or at least 2 (an sd)");
+  }
+  r.integer(&plan, "max_runs", "plan.max_runs", spec.max_runs, 13, 5000);
   if (const json* pb = r.object(plan, "pb", "plan.pb")) {
-    r.only(*pb, "plan.pb", {"runs", "center_points", "replicates", "max_factors", "alpha"});
+    r.only(*pb, "plan.pb", {"runs", "center_points", "replicates", "max_factors", "alpha", "detectable_deg"});
     r.integer(pb, "runs", "plan.pb.runs", spec.pb.runs, 8, 24);
     if (!std::set<int>{8, 12, 16, 20, 24}.count(spec.pb.runs))
       r.error("plan.pb.runs", "must be one of 8, 12, 16, 20, 24");
@@ -251,6 +257,7 @@ void read_calibration_plan(Reader& r, const json& plan, CampaignSpec& spec) {
     r.integer(pb, "replicates", "plan.pb.replicates", spec.pb.replicates, 1, 10);
     r.integer(pb, "max_factors", "plan.pb.max_factors", spec.pb.max_factors, 2, 7);
     r.number(pb, "alpha", "plan.pb.alpha", spec.pb.alpha, 1e-4, 0.5);
+    r.number(pb, "detectable_deg", "plan.pb.detectable_deg", spec.pb.detectable_deg, 0.05, 45.0);
   }
   if (const json* sa = r.object(plan, "sa", "plan.sa")) {
     r.only(*sa, "plan.sa", {"steps", "replicates", "step_coded", "rule"});
@@ -319,7 +326,7 @@ void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
 void read_plan(Reader& r, const json& body, CampaignSpec& spec) {
   const json* plan = r.object(body, "plan", "plan");
   if (!plan) return;
-  r.only(*plan, "plan", {"pb", "sa", "bb", "solve", "verify", "validate"});
+  r.only(*plan, "plan", {"pilot", "max_runs", "pb", "sa", "bb", "solve", "verify", "validate"});
   read_calibration_plan(r, *plan, spec);
   read_validation_plan(r, *plan, spec);
 }
@@ -407,8 +414,11 @@ json to_json(const CampaignSpec& s) {
       {"target",
        {{"aor_mean_deg", s.target.mean_deg}, {"aor_sd_deg", s.target.sd_deg}, {"replicates", s.target.replicates}}},
       {"plan",
-       {{"pb",
-         {{"runs", s.pb.runs},
+       {{"pilot", {{"replicates", s.pilot.replicates}}},
+        {"max_runs", s.max_runs},
+        {"pb",
+         {{"detectable_deg", s.pb.detectable_deg},
+          {"runs", s.pb.runs},
           {"center_points", s.pb.center_points},
           {"replicates", s.pb.replicates},
           {"max_factors", s.pb.max_factors},

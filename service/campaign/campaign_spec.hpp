@@ -9,12 +9,7 @@
 #include <variant>
 #include <vector>
 
-// Declared, not included: this header is included after httplib.h, whose <resolv.h> defines a
-// macro `_res` that breaks Eigen's headers.
-namespace soilcal::doe {
-enum class StepRule;    // doe/steepest_path.hpp
-enum class Preference;  // doe/solve_target.hpp
-}  // namespace soilcal::doe
+#include "doe/choices.hpp"
 
 namespace soilcal::service {
 
@@ -36,10 +31,17 @@ struct CampaignSpec {
     double mean_deg = 44.32, sd_deg = 2.001;
     int replicates = 5;  ///< physical repetitions behind mean and sd
   } target;
+  /// The pilot before the screening: the centre point with `replicates` seeds; its seed sd sizes
+  /// the screening's replicates (then plan.pb.replicates is not used). 0: no pilot.
+  struct Pilot {
+    int replicates = 0;
+  } pilot;
   struct Screening {
     int runs = 12, center_points = 1, replicates = 1, max_factors = 3;
     double alpha = 0.05;
+    double detectable_deg = 2.0;  ///< the effect the pilot sizes the screening to detect (80 % power)
   } pb;
+  int max_runs = 400;  ///< cap of the screening's runs when the pilot sizes it
   struct Path {
     int steps = 5, replicates = 3;
     double step_coded = 0.5;

@@ -23,7 +23,8 @@ const char* kBenchUsage =
 
 void no_positionals(const Arguments& args, const std::string& verb) {
   if (!args.positionals().empty())
-    throw std::invalid_argument("bench " + verb + ": unexpected argument '" + args.positionals()[0] + "'\n" + kBenchUsage);
+    throw std::invalid_argument("bench " + verb + ": unexpected argument '" + args.positionals()[0] + "'\n" +
+                                kBenchUsage);
 }
 
 int bench_settle(const std::vector<std::string>& argv, std::ostream& out) {
@@ -37,11 +38,20 @@ int bench_settle(const std::vector<std::string>& argv, std::ostream& out) {
   opt.steps = static_cast<std::uint64_t>(args.integer("steps", 20000, 1, 100000000));
   opt.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, 1L << 62));
   const core::SettleResult r = core::run_settle(opt);
-  nlohmann::json j{{"benchmark", "settle"}, {"jkr", opt.jkr}, {"dense", opt.dense}, {"threads", opt.threads},
-                   {"particles", r.particles}, {"steps", r.steps}, {"wall_s", r.wall_s},
-                   {"cpu_s", r.cpu_s}, {"particle_steps_per_s", r.particle_steps_per_s}, {"contacts", r.contacts},
-                   {"pair_contacts", r.pair_contacts}, {"wall_contacts", r.wall_contacts},
-                   {"neighbor_rebuilds", r.neighbor_rebuilds}, {"ok", r.ok}};
+  nlohmann::json j{{"benchmark", "settle"},
+                   {"jkr", opt.jkr},
+                   {"dense", opt.dense},
+                   {"threads", opt.threads},
+                   {"particles", r.particles},
+                   {"steps", r.steps},
+                   {"wall_s", r.wall_s},
+                   {"cpu_s", r.cpu_s},
+                   {"particle_steps_per_s", r.particle_steps_per_s},
+                   {"contacts", r.contacts},
+                   {"pair_contacts", r.pair_contacts},
+                   {"wall_contacts", r.wall_contacts},
+                   {"neighbor_rebuilds", r.neighbor_rebuilds},
+                   {"ok", r.ok}};
   if (!r.ok) j["error"] = r.error;
   out << j.dump() << '\n';
   return r.ok ? 0 : 3;
@@ -61,7 +71,9 @@ int bench_aor(const std::vector<std::string>& argv, std::ostream& out) {
   std::uint64_t phase_steps = 0;
   double phase_cpu = 0.0;
   for (const core::AorPhaseCost& p : b.phases) {
-    phases[p.name] = {{"steps", p.steps}, {"cpu_s", p.cpu_s}, {"wall_s", p.wall_s},
+    phases[p.name] = {{"steps", p.steps},
+                      {"cpu_s", p.cpu_s},
+                      {"wall_s", p.wall_s},
                       {"ns_per_particle_step", p.ns_per_particle_step(r.sphere_count)},
                       {"contacts_per_particle", p.contacts_per_particle},
                       {"wall_contacts_per_particle", p.wall_contacts_per_particle},
@@ -72,11 +84,22 @@ int bench_aor(const std::vector<std::string>& argv, std::ostream& out) {
   const double ns = phase_steps > 0 && r.sphere_count > 0
                         ? 1e9 * phase_cpu / (static_cast<double>(phase_steps) * static_cast<double>(r.sphere_count))
                         : 0.0;
-  nlohmann::json j{{"benchmark", "aor"}, {"preset", preset}, {"shapes", shapes}, {"seed", seed},
-                   {"threads", spec.threads}, {"ok", r.ok}, {"particles", r.sphere_count},
-                   {"bodies", r.particles}, {"steps", r.steps}, {"time_step_s", r.time_step_s},
-                   {"cpu_s", b.cpu_s}, {"wall_s", b.wall_s}, {"ns_per_particle_step", ns},
-                   {"phases", phases}, {"aor_deg", r.aor_deg}, {"aor_sd_deg", r.aor_sd_deg}};
+  nlohmann::json j{{"benchmark", "aor"},
+                   {"preset", preset},
+                   {"shapes", shapes},
+                   {"seed", seed},
+                   {"threads", spec.threads},
+                   {"ok", r.ok},
+                   {"particles", r.sphere_count},
+                   {"bodies", r.particles},
+                   {"steps", r.steps},
+                   {"time_step_s", r.time_step_s},
+                   {"cpu_s", b.cpu_s},
+                   {"wall_s", b.wall_s},
+                   {"ns_per_particle_step", ns},
+                   {"phases", phases},
+                   {"aor_deg", r.aor_deg},
+                   {"aor_sd_deg", r.aor_sd_deg}};
   if (!r.ok) j["error"] = r.error;
   out << j.dump() << '\n';
   return r.ok ? 0 : 3;

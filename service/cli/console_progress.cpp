@@ -1,9 +1,9 @@
 #include "service/cli/console_progress.hpp"
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <unistd.h>
 
 namespace soilcal::service {
 namespace {
@@ -26,8 +26,8 @@ std::string ConsoleProgress::line(std::string_view phase, double fraction) const
   char buf[160];
   // the fractions of the phases are planned shares of the run, so the estimate is rough
   const std::string eta = fraction > 0.02 ? minutes_seconds(elapsed_s * (1.0 - fraction) / fraction) : std::string("?");
-  std::snprintf(buf, sizeof buf, "soilcal: %-13.*s %3d %%  elapsed %s  ETA %s", static_cast<int>(phase.size()), phase.data(),
-                static_cast<int>(100.0 * fraction), minutes_seconds(elapsed_s).c_str(), eta.c_str());
+  std::snprintf(buf, sizeof buf, "soilcal: %-13.*s %3d %%  elapsed %s  ETA %s", static_cast<int>(phase.size()),
+                phase.data(), static_cast<int>(100.0 * fraction), minutes_seconds(elapsed_s).c_str(), eta.c_str());
   return buf;
 }
 

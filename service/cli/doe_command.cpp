@@ -93,18 +93,24 @@ int design(const std::vector<std::string>& argv, std::ostream& out) {
   const Arguments args(argv, {"factors", "runs", "center", "seed"}, {"json"}, kDesignUsage);
   if (args.positionals().size() != 1) throw std::invalid_argument(std::string("doe design: which design?\n") + kUsage);
   const std::string kind = args.positionals()[0];
-  if (!args.value("factors")) throw std::invalid_argument("doe design: --factors is required (e.g. D:0.45:0.75,E:0.15:0.25)");
+  if (!args.value("factors"))
+    throw std::invalid_argument("doe design: --factors is required (e.g. D:0.45:0.75,E:0.15:0.25)");
   const auto factors = doe::parse_factor_list(*args.value("factors"));
   const auto names = names_of(factors);
   const int center = static_cast<int>(args.integer("center", -1, 0, 100));
   doe::Design d;
-  if (kind == "pb") d = doe::plackett_burman(names, static_cast<int>(args.integer("runs", 12, 8, 24)), std::max(center, 0));
+  if (kind == "pb")
+    d = doe::plackett_burman(names, static_cast<int>(args.integer("runs", 12, 8, 24)), std::max(center, 0));
   else if (kind == "bb") d = center >= 0 ? doe::box_behnken(names, center) : doe::box_behnken(names);
-  else if (kind == "ccd-face") d = doe::central_composite(names, doe::CcdAlpha::face_centered, center >= 0 ? center : 6);
-  else if (kind == "ccd-rotatable") d = doe::central_composite(names, doe::CcdAlpha::rotatable, center >= 0 ? center : 6);
+  else if (kind == "ccd-face")
+    d = doe::central_composite(names, doe::CcdAlpha::face_centered, center >= 0 ? center : 6);
+  else if (kind == "ccd-rotatable")
+    d = doe::central_composite(names, doe::CcdAlpha::rotatable, center >= 0 ? center : 6);
   else if (kind == "ff2") d = doe::full_factorial_2level(names, std::max(center, 0));
   else if (kind == "ff3") d = doe::full_factorial_3level(names);
-  else throw std::invalid_argument("doe design: unknown design '" + kind + "' (allowed: pb, bb, ccd-face, ccd-rotatable, ff2, ff3)");
+  else
+    throw std::invalid_argument("doe design: unknown design '" + kind +
+                                "' (allowed: pb, bb, ccd-face, ccd-rotatable, ff2, ff3)");
   if (args.value("seed")) doe::randomize_run_order(d, static_cast<std::uint64_t>(args.integer("seed", 0, 0, 1L << 62)));
   if (args.has("json")) out << design_to_json(d, factors).dump(2) << '\n';
   else out << doe::to_csv(d, factors);
@@ -180,7 +186,8 @@ std::vector<doe::Factor> levels_for(const doe::Dataset& d, const Arguments& args
 int analyze(const std::vector<std::string>& argv, std::ostream& out) {
   const Arguments args(argv, {"model", "response", "factors", "target", "levels", "reduce"},
                        {"diagnose", "json", "skip-center"}, kAnalyzeUsage);
-  if (args.positionals().size() != 1) throw std::invalid_argument(std::string("doe analyze: one CSV file expected\n") + kUsage);
+  if (args.positionals().size() != 1)
+    throw std::invalid_argument(std::string("doe analyze: one CSV file expected\n") + kUsage);
   RowsLeftOut left_out;
   const doe::Dataset data = read_dataset(args.positionals()[0], args, &left_out);
   const auto levels = levels_for(data, args);
@@ -231,7 +238,8 @@ int analyze(const std::vector<std::string>& argv, std::ostream& out) {
 int path(const std::vector<std::string>& argv, std::ostream& out) {
   const Arguments args(argv, {"response", "factors", "target", "levels", "moving", "step", "steps", "rule"}, {"json"},
                        kPathUsage);
-  if (args.positionals().size() != 1) throw std::invalid_argument(std::string("doe path: one CSV file expected\n") + kUsage);
+  if (args.positionals().size() != 1)
+    throw std::invalid_argument(std::string("doe path: one CSV file expected\n") + kUsage);
   if (!args.value("target")) throw std::invalid_argument("doe path: --target is required");
   const doe::Dataset data = read_dataset(args.positionals()[0], args);
   std::vector<doe::Factor> levels = levels_for(data, args);

@@ -71,7 +71,8 @@ std::vector<double> normal_stresses_Pa(const Arguments& args) {
     } catch (const std::exception&) {
       kPa = -1;
     }
-    if (!(kPa > 0 && kPa <= 5000)) throw std::invalid_argument("--normal-stress: '" + item + "' must be a stress in (0, 5000] kPa");
+    if (!(kPa > 0 && kPa <= 5000))
+      throw std::invalid_argument("--normal-stress: '" + item + "' must be a stress in (0, 5000] kPa");
     sigma_Pa.push_back(1e3 * kPa);
   }
   return sigma_Pa;
@@ -92,7 +93,8 @@ class VtkRecorder {
     every_s_ = args.number("vtk-every", 0.0, 1e-6, 1e3);
     std::error_code ec;
     std::filesystem::create_directories(dir_, ec);
-    if (ec || !std::filesystem::is_directory(dir_)) throw std::invalid_argument("--vtk: cannot create the directory '" + dir_ + "'");
+    if (ec || !std::filesystem::is_directory(dir_))
+      throw std::invalid_argument("--vtk: cannot create the directory '" + dir_ + "'");
   }
   void attach(core::RunControl& control) {
     if (dir_.empty()) return;
@@ -113,13 +115,16 @@ class VtkRecorder {
 }  // namespace
 
 int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"preset", "params", "seed", "svg", "normal-stress", "shapes", "threads", "vtk", "vtk-every"},
+  const Arguments args(argv,
+                       {"preset", "params", "seed", "svg", "normal-stress", "shapes", "threads", "vtk", "vtk-every"},
                        {"points", "describe"}, kRunUsage);
   const std::string rig = args.positionals().size() == 1 ? args.positionals()[0] : "";
-  if (rig != "aor" && rig != "shear") throw std::invalid_argument("run: which rig? (available: aor, shear; --help for the usage)");
+  if (rig != "aor" && rig != "shear")
+    throw std::invalid_argument("run: which rig? (available: aor, shear; --help for the usage)");
   if (args.value("vtk-every") && !args.value("vtk")) throw std::invalid_argument("--vtk-every needs --vtk DIR");
-  const core::SoilParameters params =
-      args.value("params") ? soil_parameters_from_json(read_json_file(*args.value("params"), "--params")) : core::SoilParameters{};
+  const core::SoilParameters params = args.value("params")
+                                          ? soil_parameters_from_json(read_json_file(*args.value("params"), "--params"))
+                                          : core::SoilParameters{};
   const core::Preset preset = core::preset_from_name(args.value_or("preset", "quick"));
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, (1L << 62)));
   const int threads = static_cast<int>(args.integer("threads", 1, 1, 256));
@@ -135,9 +140,13 @@ int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
   auto describe = [&](const core::PresetReport& report) {
     std::cerr << "soilcal: " << report.notes << std::endl;
     if (args.has("describe"))
-      out << json{{"preset", report.preset}, {"particles", report.particles}, {"mean_radius_m", report.mean_radius_m},
-                  {"time_step_s", report.time_step_s}, {"rayleigh_time_step_s", report.rayleigh_time_step_s},
-                  {"steps_estimate", report.steps_estimate}, {"expected_wall_s", report.expected_wall_s},
+      out << json{{"preset", report.preset},
+                  {"particles", report.particles},
+                  {"mean_radius_m", report.mean_radius_m},
+                  {"time_step_s", report.time_step_s},
+                  {"rayleigh_time_step_s", report.rayleigh_time_step_s},
+                  {"steps_estimate", report.steps_estimate},
+                  {"expected_wall_s", report.expected_wall_s},
                   {"surface_energy_scale", report.surface_energy_scale}}
                  .dump(2)
           << '\n';
@@ -179,7 +188,8 @@ int run_point_command(const std::vector<std::string>& argv) {
                        "  point's job (rig, preset, parameters, seed), OUT.json receives its result, written\n"
                        "  atomically (exit 0: ok, 3: the run failed)\n"
                        "  -h, --help   this text\n");
-  if (!args.value("spec") || !args.value("out")) throw std::invalid_argument("run-point: --spec and --out are required");
+  if (!args.value("spec") || !args.value("out"))
+    throw std::invalid_argument("run-point: --spec and --out are required");
   const PointJob job = point_job_from_json(read_json_file(*args.value("spec"), "--spec"));
   const std::atomic<bool> never{false};
   const PointResult r = run_point(job, {}, never);

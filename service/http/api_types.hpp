@@ -26,7 +26,10 @@ struct ApiResponse {
 struct ApiError : std::runtime_error {
   ApiError(int status, std::string code, const std::string& message, std::optional<std::string> field = std::nullopt,
            nlohmann::json details = nullptr)
-      : std::runtime_error(message), status(status), code(std::move(code)), field(std::move(field)),
+      : std::runtime_error(message),
+        status(status),
+        code(std::move(code)),
+        field(std::move(field)),
         details(std::move(details)) {}
   int status;
   std::string code;
@@ -36,6 +39,7 @@ struct ApiError : std::runtime_error {
 
 /// The one error shape of the API.
 nlohmann::json error_body(const std::string& code, const std::string& message,
-                          const std::optional<std::string>& field = std::nullopt, const nlohmann::json& details = nullptr);
+                          const std::optional<std::string>& field = std::nullopt,
+                          const nlohmann::json& details = nullptr);
 
 }  // namespace soilcal::service

@@ -2,11 +2,11 @@
 
 #include "service/campaign/campaign_spec.hpp"
 #include "service/campaign/measurements.hpp"
+#include "service/pipeline/progress.hpp"
 #include "service/pipeline/stage_csv.hpp"
 #include "service/pipeline/stage_kind.hpp"
 #include "service/pipeline/stage_plan.hpp"
-#include "service/pipeline/validation_stage.hpp"
-#include "service/pipeline/progress.hpp"
+#include "service/pipeline/stages.hpp"
 #include "store/schema.hpp"
 
 #include <algorithm>
@@ -72,7 +72,8 @@ std::shared_ptr<const CampaignApi::ParsedSpec> CampaignApi::spec_of(const store:
     if (const auto it = specs_.find(c.id); it != specs_.end()) return it->second;
   }
   json document = json::parse(c.spec_json);
-  auto spec = std::make_shared<const ParsedSpec>(ParsedSpec{std::get<CampaignSpec>(parse_campaign_spec(document)), document});
+  auto spec =
+      std::make_shared<const ParsedSpec>(ParsedSpec{std::get<CampaignSpec>(parse_campaign_spec(document)), document});
   std::lock_guard lock(specs_mutex_);
   return specs_.emplace(c.id, std::move(spec)).first->second;
 }
@@ -95,11 +96,13 @@ json CampaignApi::summary(store::CampaignStore& store, const store::CampaignReco
 
 ApiResponse CampaignApi::create_campaign(const ApiRequest& req) {
   const auto parsed = parse_campaign_spec(parse_body(req));
-  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) reject("invalid_spec", "campaign spec", *errors);
+  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed))
+    reject("invalid_spec", "campaign spec", *errors);
   const CampaignSpec& spec = std::get<CampaignSpec>(parsed);
   const std::int64_t id = session().store.create_campaign(spec.name, to_json(spec).dump());
   wake_();
-  ApiResponse r{201, {{"id", id}, {"state", "queued"}, {"spec", to_json(spec)}}, {}};
+  ApiResponse r{
+      201, {{"id", id}, {"state", store::to_string(store::CampaignState::queued)}, {"spec", to_json(spec)}}, {}};
   r.headers["Location"] = "/api/campaigns/" + std::to_string(id);
   return r;
 }
@@ -117,7 +120,8 @@ ApiResponse CampaignApi::get_campaign(const ApiRequest& req) {
   json j = summary(db.store, c);
   j["spec"] = spec_of(c)->document;
   json events = json::array();
-  for (const auto& e : db.store.events(c.id, 50)) events.push_back({{"at", e.at}, {"kind", e.kind}, {"message", e.message}});
+  for (const auto& e : db.store.events(c.id, 50))
+    events.push_back({{"at", e.at}, {"kind", e.kind}, {"message", e.message}});
   j["events"] = events;
   return {200, j, {}};
 }
@@ -127,12 +131,19 @@ ApiResponse CampaignApi::get_points(const ApiRequest& req) {
   const auto c = campaign_or_404(db.store, req);
   json runs = json::array();
   for (const auto& r : db.store.runs_of_campaign(c.id))
-    runs.push_back({{"run_id", r.id}, {"stage", r.stage_name}, {"point", r.point_index}, {"replicate", r.replicate},
-                    {"seed", r.seed}, {"status", r.status}, {"attempts", r.attempts}, {"progress", r.progress},
+    runs.push_back({{"run_id", r.id},
+                    {"stage", r.stage_name},
+                    {"point", r.point_index},
+                    {"replicate", r.replicate},
+                    {"seed", r.seed},
+                    {"status", r.status},
+                    {"attempts", r.attempts},
+                    {"progress", r.progress},
                     {"phase", r.phase ? json(*r.phase) : json(nullptr)},
                     {"response", r.response ? json(*r.response) : json(nullptr)},
                     {"wall_s", r.wall_s ? json(*r.wall_s) : json(nullptr)},
-                    {"error", r.error ? json(*r.error) : json(nullptr)}, {"coded", json::parse(r.coded_json)},
+                    {"error", r.error ? json(*r.error) : json(nullptr)},
+                    {"coded", json::parse(r.coded_json)},
                     {"parameters", json::parse(r.params_json)}});
   return {200, {{"campaign_id", c.id}, {"points", runs}}, {}};
 }
@@ -149,8 +160,10 @@ store::StageRecord CampaignApi::stage_or_404(store::CampaignStore& store, const 
   if (s) return *s;
   std::string have;
   for (const auto& st : store.stages(c.id)) have += (have.empty() ? "" : ", ") + st.name;
-  throw ApiError(404, "not_found", "campaign " + std::to_string(c.id) + " has no stage '" + name + "' (has: " +
-                                       (have.empty() ? "none yet" : have) + ")", "stage");
+  throw ApiError(404, "not_found",
+                 "campaign " + std::to_string(c.id) + " has no stage '" + name +
+                     "' (has: " + (have.empty() ? "none yet" : have) + ")",
+                 "stage");
 }
 
 ApiResponse CampaignApi::get_stage(const ApiRequest& req) {
@@ -159,12 +172,21 @@ ApiResponse CampaignApi::get_stage(const ApiRequest& req) {
   const auto s = stage_or_404(db.store, c, req);
   json results = json::array();
   for (const auto& r : db.store.runs_of_stage(s.id))
-    results.push_back({{"run_id", r.id}, {"point", r.point_index}, {"replicate", r.replicate}, {"status", r.status},
-                       {"response", r.response ? json(*r.response) : json(nullptr)}, {"coded", json::parse(r.coded_json)}});
+    results.push_back({{"run_id", r.id},
+                       {"point", r.point_index},
+                       {"replicate", r.replicate},
+                       {"status", r.status},
+                       {"response", r.response ? json(*r.response) : json(nullptr)},
+                       {"coded", json::parse(r.coded_json)}});
   return {200,
-          {{"campaign_id", c.id}, {"name", s.name}, {"state", s.state}, {"design", json::parse(s.design_json)},
-           {"results", results}, {"analysis", s.analysis_json.empty() ? json(nullptr) : json::parse(s.analysis_json)},
-           {"started_at", s.started_at}, {"finished_at", s.finished_at ? json(*s.finished_at) : json(nullptr)}},
+          {{"campaign_id", c.id},
+           {"name", s.name},
+           {"state", s.state},
+           {"design", json::parse(s.design_json)},
+           {"results", results},
+           {"analysis", s.analysis_json.empty() ? json(nullptr) : json::parse(s.analysis_json)},
+           {"started_at", s.started_at},
+           {"finished_at", s.finished_at ? json(*s.finished_at) : json(nullptr)}},
           {}};
 }
 
@@ -173,35 +195,34 @@ ApiResponse CampaignApi::get_stage_csv(const ApiRequest& req) {
   const auto c = campaign_or_404(db.store, req);
   const auto s = stage_or_404(db.store, c, req);
   const std::string file = "soilcal_campaign_" + std::to_string(c.id) + "_" + s.name + ".csv";
-  return {200,
-          nullptr,
-          {{"Content-Type", "text/csv; charset=utf-8"},
-           {"Content-Disposition", "attachment; filename=\"" + file + "\""}},
-          stage_csv(spec_of(c)->spec, s, db.store.runs_of_stage(s.id))};
+  return {
+      200,
+      nullptr,
+      {{"Content-Type", "text/csv; charset=utf-8"}, {"Content-Disposition", "attachment; filename=\"" + file + "\""}},
+      stage_csv(spec_of(c)->spec, s, db.store.runs_of_stage(s.id))};
 }
 
 ApiResponse CampaignApi::get_parameters(const ApiRequest& req) {
   Session db = session();
   const auto c = campaign_or_404(db.store, req);
   if (!c.result_json)
-    throw ApiError(409, "not_ready", "campaign " + std::to_string(c.id) + " has no fitted parameter set yet (state: " +
-                                         c.state + ")");
+    throw ApiError(409, "not_ready",
+                   "campaign " + std::to_string(c.id) + " has no fitted parameter set yet (state: " + c.state + ")");
   return {200, json::parse(*c.result_json), {}};
 }
 
 ApiResponse CampaignApi::get_report(const ApiRequest& req) {
   Session db = session();
   const auto c = campaign_or_404(db.store, req);
-  const auto stages = db.store.stages(c.id);
-  const json report = validation_report(analysis_named(stages, "ds"), analysis_named(stages, "effects"),
-                                        analysis_named(stages, "recal"), analysis_named(stages, "confirm"));
+  const json report = validation_report(CampaignHistory(db.store.stages(c.id)));
   if (report.is_null())
-    throw ApiError(409, "not_ready", "campaign " + std::to_string(c.id) + " has no direct shear validation yet (state: " +
-                                         c.state + (c.current_stage ? ", stage: " + *c.current_stage : std::string()) + ")");
+    throw ApiError(409, "not_ready",
+                   "campaign " + std::to_string(c.id) + " has no direct shear validation yet (state: " + c.state +
+                       (c.current_stage ? ", stage: " + *c.current_stage : std::string()) + ")");
   json out = report;
   out["campaign_id"] = c.id;
   out["state"] = c.state;
-  out["complete"] = c.state == "done";
+  out["complete"] = c.state == store::to_string(store::CampaignState::done);
   return {200, out, {}};
 }
 
@@ -211,24 +232,32 @@ ApiResponse CampaignApi::get_run(const ApiRequest& req) {
   const std::int64_t run_id = id_param(req, "run");
   const auto r = db.store.run(run_id);
   if (!r || r->campaign_id != c.id)
-    throw ApiError(404, "not_found", "no run " + std::to_string(run_id) + " in campaign " + std::to_string(c.id), "run");
+    throw ApiError(404, "not_found", "no run " + std::to_string(run_id) + " in campaign " + std::to_string(c.id),
+                   "run");
   return {200,
-          {{"run_id", r->id}, {"stage", r->stage_name}, {"point", r->point_index}, {"status", r->status},
-           {"response", r->response ? json(*r->response) : json(nullptr)}, {"result", parse_or_null(r->result_json)},
-           {"parameters", json::parse(r->params_json)}, {"seed", r->seed}},
+          {{"run_id", r->id},
+           {"stage", r->stage_name},
+           {"point", r->point_index},
+           {"status", r->status},
+           {"response", r->response ? json(*r->response) : json(nullptr)},
+           {"result", parse_or_null(r->result_json)},
+           {"parameters", json::parse(r->params_json)},
+           {"seed", r->seed}},
           {}};
 }
 
 ApiResponse CampaignApi::post_measurements(const ApiRequest& req) {
   const auto parsed = parse_measurements(parse_body(req));
-  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) reject("invalid_measurements", "measurements", *errors);
+  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed))
+    reject("invalid_measurements", "measurements", *errors);
   const json normalised = to_json(std::get<Measurements>(parsed));
   Session db = session();
   const auto c = campaign_or_404(db.store, req);
   for (const auto& [test, data] : normalised.items()) db.store.add_measurement(c.id, test, data.dump());
   // A finished campaign that had nothing to validate against goes on to the validation now.
   bool validating = false;
-  if (c.state == store::to_string(store::CampaignState::done) && !db.store.stage(c.id, "ds")) {
+  if (c.state == store::to_string(store::CampaignState::done) &&
+      !db.store.stage(c.id, stage_name(StageKind::shear_validation))) {
     if (can_validate(spec_of(c)->spec, measurements_from_documents(db.store.measurements(c.id))) &&
         db.store.transition_campaign(c.id, store::CampaignState::running, c.current_stage).applied) {
       db.store.add_event(c.id, "validation", "direct shear measurements arrived: validating the parameters on them");
@@ -257,7 +286,9 @@ ApiResponse CampaignApi::cancel_campaign(const ApiRequest& req) {
   if (!t.applied)
     throw ApiError(409, "finished", "campaign " + std::to_string(id) + " is already " + store::to_string(*t.from));
   wake_();
-  return {200, {{"id", id}, {"state", "cancelled"}, {"runs_cancelled", t.runs_ended}}, {}};
+  return {200,
+          {{"id", id}, {"state", store::to_string(store::CampaignState::cancelled)}, {"runs_cancelled", t.runs_ended}},
+          {}};
 }
 
 ApiResponse CampaignApi::delete_campaign(const ApiRequest& req) {
@@ -272,8 +303,12 @@ ApiResponse CampaignApi::delete_campaign(const ApiRequest& req) {
 }
 
 ApiResponse CampaignApi::health(const ApiRequest&) {
-  return {200, {{"status", "ok"}, {"workers", workers_}, {"uptime_s", store::now_s() - started_at_},
-                {"campaigns", session().store.campaigns().size()}}, {}};
+  return {200,
+          {{"status", "ok"},
+           {"workers", workers_},
+           {"uptime_s", store::now_s() - started_at_},
+           {"campaigns", session().store.campaigns().size()}},
+          {}};
 }
 
 ApiResponse CampaignApi::defaults(const ApiRequest&) {

@@ -33,22 +33,30 @@ struct Route {
 // The API. One table: the server registers these routes and the OpenAPI document lists them.
 const std::vector<Route>& routes() {
   static const std::vector<Route> r{
-      {"GET",    "/api/health",                              &CampaignApi::health,          "Service health"},
-      {"GET",    "/api/defaults",                            &CampaignApi::defaults,        "The default campaign spec (the paper's plan)"},
-      {"POST",   "/api/campaigns",                           &CampaignApi::create_campaign, "Submit a campaign (201 + Location; 422 lists {field, problem})"},
-      {"GET",    "/api/campaigns",                           &CampaignApi::list_campaigns,  "All campaigns with state and progress"},
-      {"GET",    "/api/campaigns/{id}",                      &CampaignApi::get_campaign,    "State, current stage, progress fraction, ETA, events"},
-      {"GET",    "/api/campaigns/{id}/points",               &CampaignApi::get_points,      "Every run of every design point"},
+      {"GET", "/api/health", &CampaignApi::health, "Service health"},
+      {"GET", "/api/defaults", &CampaignApi::defaults, "The default campaign spec (the paper's plan)"},
+      {"POST", "/api/campaigns", &CampaignApi::create_campaign,
+       "Submit a campaign (201 + Location; 422 lists {field, problem})"},
+      {"GET", "/api/campaigns", &CampaignApi::list_campaigns, "All campaigns with state and progress"},
+      {"GET", "/api/campaigns/{id}", &CampaignApi::get_campaign,
+       "State, current stage, progress fraction, ETA, events"},
+      {"GET", "/api/campaigns/{id}/points", &CampaignApi::get_points, "Every run of every design point"},
       // Before the JSON stage route, whose pattern also matches "pb.csv".
-      {"GET",    "/api/campaigns/{id}/stages/{stage}.csv",   &CampaignApi::get_stage_csv,   "A stage's runs as CSV (Design-Expert, soilcal doe analyze)"},
-      {"GET",    "/api/campaigns/{id}/stages/{stage}",       &CampaignApi::get_stage,       "A stage's design, results and analysis (pb, sa, bb, verify, ds, effects, recal, confirm)"},
-      {"GET",    "/api/campaigns/{id}/runs/{run}",           &CampaignApi::get_run,         "One run with its full rig result"},
-      {"GET",    "/api/campaigns/{id}/parameters",           &CampaignApi::get_parameters,  "The fitted DEM parameter set with provenance"},
-      {"GET",    "/api/campaigns/{id}/report",               &CampaignApi::get_report,      "Direct shear validation: errors before and after, the effect added and its evidence"},
-      {"POST",   "/api/campaigns/{id}/measurements",         &CampaignApi::post_measurements, "Physical test data: AoR replicates, direct shear strengths per normal stress"},
-      {"GET",    "/api/campaigns/{id}/measurements",         &CampaignApi::get_measurements, "The latest measured data per test"},
-      {"POST",   "/api/campaigns/{id}/cancel",               &CampaignApi::cancel_campaign, "Cancel a queued or running campaign (ends its queued runs)"},
-      {"DELETE", "/api/campaigns/{id}",                      &CampaignApi::delete_campaign, "Delete a campaign and everything it stored"},
+      {"GET", "/api/campaigns/{id}/stages/{stage}.csv", &CampaignApi::get_stage_csv,
+       "A stage's runs as CSV (Design-Expert, soilcal doe analyze)"},
+      {"GET", "/api/campaigns/{id}/stages/{stage}", &CampaignApi::get_stage,
+       "A stage's design, results and analysis (pb, sa, bb, verify, ds, effects, recal, confirm)"},
+      {"GET", "/api/campaigns/{id}/runs/{run}", &CampaignApi::get_run, "One run with its full rig result"},
+      {"GET", "/api/campaigns/{id}/parameters", &CampaignApi::get_parameters,
+       "The fitted DEM parameter set with provenance"},
+      {"GET", "/api/campaigns/{id}/report", &CampaignApi::get_report,
+       "Direct shear validation: errors before and after, the effect added and its evidence"},
+      {"POST", "/api/campaigns/{id}/measurements", &CampaignApi::post_measurements,
+       "Physical test data: AoR replicates, direct shear strengths per normal stress"},
+      {"GET", "/api/campaigns/{id}/measurements", &CampaignApi::get_measurements, "The latest measured data per test"},
+      {"POST", "/api/campaigns/{id}/cancel", &CampaignApi::cancel_campaign,
+       "Cancel a queued or running campaign (ends its queued runs)"},
+      {"DELETE", "/api/campaigns/{id}", &CampaignApi::delete_campaign, "Delete a campaign and everything it stored"},
   };
   return r;
 }
@@ -145,8 +153,9 @@ std::string read_body(const httplib::ContentReader& reader, httplib::Response& r
     return true;
   });
   if (too_big || (!ok && res.status == 413))
-    throw ApiError(413, "payload_too_large", "the body is larger than the server accepts (" + std::to_string(max_bytes) +
-                                                 " bytes, counted after inflating gzip)");
+    throw ApiError(413, "payload_too_large",
+                   "the body is larger than the server accepts (" + std::to_string(max_bytes) +
+                       " bytes, counted after inflating gzip)");
   if (!ok) throw ApiError(400, "bad_body", "the body could not be read (cut short, or not valid gzip)");
   return body;
 }
@@ -173,11 +182,14 @@ std::optional<ApiResponse> refuse_early(const httplib::Request& req) {
   if (lower(req.get_header_value("Content-Type")).rfind("multipart/", 0) == 0)
     return ApiResponse{400, error_body("bad_json", "the body must be a JSON document, not multipart"), {}};
   const bool api = req.path.rfind("/api/", 0) == 0;
-  const std::vector<std::string> allow =
-      api ? allowed_methods(req.path) : kPageFiles.count(req.path) ? std::vector<std::string>{"GET", "HEAD"} : std::vector<std::string>{};
+  const std::vector<std::string> allow = api                          ? allowed_methods(req.path)
+                                         : kPageFiles.count(req.path) ? std::vector<std::string>{"GET", "HEAD"}
+                                                                      : std::vector<std::string>{};
   if (allow.empty()) return ApiResponse{404, error_body("not_found", "no route " + req.method + " " + req.path), {}};
   if (std::find(allow.begin(), allow.end(), req.method) != allow.end()) return std::nullopt;
-  return ApiResponse{405, error_body("method_not_allowed", req.method + " is not allowed on " + req.path + " (allowed: " + joined(allow) + ")"),
+  return ApiResponse{405,
+                     error_body("method_not_allowed",
+                                req.method + " is not allowed on " + req.path + " (allowed: " + joined(allow) + ")"),
                      {{"Allow", joined(allow)}}};
 }
 
@@ -187,7 +199,8 @@ json openapi_document() {
   json paths = json::object();
   for (const auto& r : routes()) {
     const bool mutating = std::string(r.method) != "GET";
-    json op{{"summary", r.summary}, {"responses", {{"200", {{"description", "OK"}}}, {"4XX", {{"description", "error"}}}}}};
+    json op{{"summary", r.summary},
+            {"responses", {{"200", {{"description", "OK"}}}, {"4XX", {{"description", "error"}}}}}};
     json params = json::array();
     for (const auto& name : to_regex(r.path).second)
       params.push_back({{"name", name}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}});
@@ -209,17 +222,24 @@ json openapi_document() {
             {"description", "A campaign spec; {} takes every default (GET /api/defaults lists them)"},
             {"properties",
              {{"seed",
-               {{"type", "integer"}, {"minimum", 0},
+               {{"type", "integer"},
+                {"minimum", 0},
                 {"description",
                  "Master seed of every run of the campaign. The same spec and seed give the same campaign bit for bit "
                  "on any x86-64 machine with AVX2 and FMA running a binary of the same commit, compiler and libraries "
                  "(built for -march=x86-64-v3, the default); across other builds, compilers or library versions "
-                 "only statistically. Each run records its provenance (commit, compiler, ISA, CPU, threads, attempt)."}}},
-              {"preset", {{"type", "string"}, {"enum", {"quick", "paper"}},
-                          {"description", "quick: a smoke test, not a calibration (seed sd ~7 deg); paper: 1.5 mm particles"}}}}}}}}}}}};
+                 "only statistically. Each run records its provenance (commit, compiler, ISA, CPU, threads, "
+                 "attempt)."}}},
+              {"preset",
+               {{"type", "string"},
+                {"enum", {"quick", "paper"}},
+                {"description",
+                 "quick: a smoke test, not a calibration (seed sd ~7 deg); paper: 1.5 mm particles"}}}}}}}}}}}};
   return {{"openapi", "3.0.3"},
-          {"info", {{"title", "soilcal"}, {"version", "0.1.0"},
-                    {"description", "Calibration campaigns for DEM soil models (PB -> SA -> BB -> solve -> verify)"}}},
+          {"info",
+           {{"title", "soilcal"},
+            {"version", "0.1.0"},
+            {"description", "Calibration campaigns for DEM soil models (PB -> SA -> BB -> solve -> verify)"}}},
           {"components", {{"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}},
           {"paths", paths}};
 }
@@ -323,7 +343,7 @@ void HttpServer::Impl::register_routes() {
     // Routes with a body read it through a content reader: httplib would otherwise inflate a
     // gzip body into memory with no limit before any handler sees it.
     auto with_body = [this, &route, names = names](const httplib::Request& req, httplib::Response& res,
-                                                     const httplib::ContentReader& reader) {
+                                                   const httplib::ContentReader& reader) {
       handle(route, names, req, res, &reader);
     };
     if (m == "POST") server.Post(pattern, with_body);
@@ -342,7 +362,8 @@ void HttpServer::Impl::register_hooks() {
       if (const auto r = refuse_early(req)) {
         send(res, *r);
         // The body was not read: what follows on this connection is not the next request.
-        if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) res.set_header("Connection", "close");
+        if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding"))
+          res.set_header("Connection", "close");
         refused = true;
       }
     });
@@ -359,7 +380,7 @@ void HttpServer::Impl::register_hooks() {
     if (!res.body.empty()) return;
     guarded(req, res, [&] {
       const std::string code = res.status == 404 ? "not_found" : res.status == 413 ? "payload_too_large" : "http_error";
-      const std::string msg = res.status == 404 ? "no route " + req.method + " " + req.path
+      const std::string msg = res.status == 404   ? "no route " + req.method + " " + req.path
                               : res.status == 413 ? "the body is larger than the server accepts"
                                                   : "HTTP error " + std::to_string(res.status);
       res.set_content(dump_safe(error_body(code, msg)), kJson);

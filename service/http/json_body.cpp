@@ -36,9 +36,10 @@ class StrictDom final : public nlohmann::json_sax<json> {
     // 406: a number the lexer read but a double cannot hold (nlohmann's out_of_range.406).
     if (e.id == 406) return fail("is a number outside the range of a double");
     const std::string where = path();
-    error = ApiError(400, "bad_json", std::string("the body is not valid JSON") + (where.empty() ? "" : " (at " + where + ")") +
-                                          ": " + e.what(),
-                     where.empty() ? std::nullopt : std::optional<std::string>(where));
+    error = ApiError(
+        400, "bad_json",
+        std::string("the body is not valid JSON") + (where.empty() ? "" : " (at " + where + ")") + ": " + e.what(),
+        where.empty() ? std::nullopt : std::optional<std::string>(where));
     return false;
   }
 

@@ -161,6 +161,37 @@ void from_json(const json& j, SampleStats& s) {
   s.values = j.value("values", std::vector<double>{});
 }
 
+// ---- pilot ----
+
+void to_json(json& j, const ScreeningSizing& z) {
+  j = {{"sigma_deg", z.sigma_deg},
+       {"wanted_deg", z.wanted_deg},
+       {"alpha", z.alpha},
+       {"power", z.power},
+       {"replicates", z.replicates},
+       {"runs", z.runs},
+       {"capped", z.capped},
+       {"detectable_deg", z.detectable_deg},
+       {"warning", z.warning ? json(*z.warning) : json(nullptr)}};
+}
+void from_json(const json& j, ScreeningSizing& z) {
+  z.sigma_deg = number_at(j, "sigma_deg");
+  z.wanted_deg = number_at(j, "wanted_deg");
+  z.alpha = number_at(j, "alpha");
+  z.power = number_at(j, "power");
+  read(j, "replicates", z.replicates);
+  read(j, "runs", z.runs);
+  read(j, "capped", z.capped);
+  z.detectable_deg = number_at(j, "detectable_deg");
+  z.warning = j.at("warning").is_null() ? std::nullopt : std::optional<std::string>(j.at("warning").get<std::string>());
+}
+
+void to_json(json& j, const PilotAnalysis& a) { j = {{"response", a.response}, {"sizing", a.sizing}}; }
+void from_json(const json& j, PilotAnalysis& a) {
+  read(j, "response", a.response);
+  read(j, "sizing", a.sizing);
+}
+
 // ---- pb ----
 
 void to_json(json& j, const ScreeningEffect& e) {
@@ -196,9 +227,10 @@ void to_json(json& j, const ScreeningAnalysis& a) {
   j["significant_count"] = a.significant_count;
   if (a.note) j["note"] = *a.note;
   if (a.curvature) j["curvature"] = *a.curvature;
+  if (a.detectable_effect_deg) j["detectable_effect_deg"] = *a.detectable_effect_deg;
 }
 void from_json(const json& j, ScreeningAnalysis& a) {
-  a.regression = without(j, {"effects", "selected", "significant_count", "note", "curvature"});
+  a.regression = without(j, {"effects", "selected", "significant_count", "note", "curvature", "detectable_effect_deg"});
   a.residual_sd = number_at(j, "std_dev");
   read(j, "runs", a.runs);
   read(j, "effects", a.effects);
@@ -206,6 +238,9 @@ void from_json(const json& j, ScreeningAnalysis& a) {
   read(j, "significant_count", a.significant_count);
   a.note = j.contains("note") ? std::optional<std::string>(j.at("note").get<std::string>()) : std::nullopt;
   a.curvature = j.contains("curvature") ? std::optional<Curvature>(j.at("curvature").get<Curvature>()) : std::nullopt;
+  a.detectable_effect_deg = j.contains("detectable_effect_deg") && !j.at("detectable_effect_deg").is_null()
+                                ? std::optional<double>(j.at("detectable_effect_deg").get<double>())
+                                : std::nullopt;
 }
 
 // ---- sa ----

@@ -26,6 +26,8 @@ namespace soilcal::service {
   void to_json(nlohmann::json& j, const T& v); \
   void from_json(const nlohmann::json& j, T& v);
 SOILCAL_JSON_PAIR(SampleStats)
+SOILCAL_JSON_PAIR(ScreeningSizing)
+SOILCAL_JSON_PAIR(PilotAnalysis)
 SOILCAL_JSON_PAIR(ScreeningEffect)
 SOILCAL_JSON_PAIR(Curvature)
 SOILCAL_JSON_PAIR(ScreeningAnalysis)

@@ -32,9 +32,12 @@ json optional_list(const std::vector<std::optional<double>>& v) {
 double round_to(double v, double unit) { return std::round(v / unit) * unit; }
 // bonds of one direct shear test (core/rigs/bonding.hpp): formed after consolidation, broken while shearing
 json bond_json(const core::ShearResult& r) {
-  return {{"enabled", r.bonds_enabled},           {"formed", r.bonds_formed},
-          {"broken", r.bonds_broken},             {"broken_normal", r.bonds_broken_normal},
-          {"broken_shear", r.bonds_broken_shear}, {"disk_radius_mm", 1e3 * r.bond_disk_radius_m}};
+  return {{"enabled", r.bonds_enabled},
+          {"formed", r.bonds_formed},
+          {"broken", r.bonds_broken},
+          {"broken_normal", r.bonds_broken_normal},
+          {"broken_shear", r.bonds_broken_shear},
+          {"disk_radius_mm", 1e3 * r.bond_disk_radius_m}};
 }
 }  // namespace
 
@@ -59,9 +62,10 @@ json to_json(const core::AorResult& r, bool heap_points) {
          {"settled", r.final_settled}};
   json est = json::object();
   for (const core::HeapEstimate& e : r.estimates)
-    est[std::string(core::heap_estimator_name(e.estimator))] = {
-        {"deg", e.deg ? json(*e.deg) : json()}, {"spread_deg", e.spread_deg}, {"count", e.count},
-        {"parts_deg", optional_list(e.parts_deg)}};
+    est[std::string(core::heap_estimator_name(e.estimator))] = {{"deg", e.deg ? json(*e.deg) : json()},
+                                                                {"spread_deg", e.spread_deg},
+                                                                {"count", e.count},
+                                                                {"parts_deg", optional_list(e.parts_deg)}};
   j["estimators"] = est;
   if (!r.ok) j["error"] = r.error;
   if (heap_points) {
@@ -75,18 +79,27 @@ json to_json(const core::AorResult& r, bool heap_points) {
 }
 
 json to_json(const core::ShearResult& r, bool curve) {
-  json j{{"ok", r.ok}, {"normal_stress_kPa", r.normal_stress_target_Pa / 1e3},
-         {"normal_stress_measured_kPa", r.normal_stress_mean_Pa / 1e3}, {"peak_shear_kPa", r.peak_shear_Pa / 1e3},
-         {"residual_shear_kPa", r.residual_shear_Pa / 1e3}, {"peak_displacement_mm", 1e3 * r.peak_displacement_m},
-         {"inertial_number", r.inertial_number}, {"warnings", r.warnings}, {"particles", r.particles},
-         {"consolidated", r.consolidated}, {"specimen_height_mm", 1e3 * r.specimen_height_m},
-         {"sim_time_s", r.sim_time_s}, {"wall_s", r.wall_s}, {"steps", r.steps}, {"seed", r.seed},
+  json j{{"ok", r.ok},
+         {"normal_stress_kPa", r.normal_stress_target_Pa / 1e3},
+         {"normal_stress_measured_kPa", r.normal_stress_mean_Pa / 1e3},
+         {"peak_shear_kPa", r.peak_shear_Pa / 1e3},
+         {"residual_shear_kPa", r.residual_shear_Pa / 1e3},
+         {"peak_displacement_mm", 1e3 * r.peak_displacement_m},
+         {"inertial_number", r.inertial_number},
+         {"warnings", r.warnings},
+         {"particles", r.particles},
+         {"consolidated", r.consolidated},
+         {"specimen_height_mm", 1e3 * r.specimen_height_m},
+         {"sim_time_s", r.sim_time_s},
+         {"wall_s", r.wall_s},
+         {"steps", r.steps},
+         {"seed", r.seed},
          {"bonds", bond_json(r)}};
   if (!r.ok) j["error"] = r.error;
   if (curve) {
     json d = json::array(), tau = json::array();
     for (const auto& c : r.curve) {
-      d.push_back(std::round(1e4 * c.displacement_m) / 10.0);       // mm, 0.1 mm
+      d.push_back(std::round(1e4 * c.displacement_m) / 10.0);            // mm, 0.1 mm
       tau.push_back(std::round(10.0 * c.shear_stress_Pa / 1e3) / 10.0);  // kPa, 0.1 kPa
     }
     j["curve"] = {{"displacement_mm", d}, {"shear_kPa", tau}};
@@ -98,18 +111,26 @@ json to_json(const core::ShearResult& r, bool curve) {
 json to_json(const core::ShearSeriesResult& r) {
   json points = json::array();
   for (const auto& p : r.points)
-    points.push_back({{"normal_stress_kPa", p.normal_stress_target_Pa / 1e3}, {"normal_stress_measured_kPa", p.normal_stress_mean_Pa / 1e3},
-                      {"peak_shear_kPa", p.peak_shear_Pa / 1e3}, {"residual_shear_kPa", p.residual_shear_Pa / 1e3},
-                      {"peak_displacement_mm", 1e3 * p.peak_displacement_m}, {"inertial_number", p.inertial_number},
-                      {"warnings", p.warnings}, {"particles", p.particles}, {"ok", p.ok}, {"error", p.error},
+    points.push_back({{"normal_stress_kPa", p.normal_stress_target_Pa / 1e3},
+                      {"normal_stress_measured_kPa", p.normal_stress_mean_Pa / 1e3},
+                      {"peak_shear_kPa", p.peak_shear_Pa / 1e3},
+                      {"residual_shear_kPa", p.residual_shear_Pa / 1e3},
+                      {"peak_displacement_mm", 1e3 * p.peak_displacement_m},
+                      {"inertial_number", p.inertial_number},
+                      {"warnings", p.warnings},
+                      {"particles", p.particles},
+                      {"ok", p.ok},
+                      {"error", p.error},
                       {"bonds", bond_json(p)}});
   json j{{"ok", r.ok},
          {"points", points},
          {"cohesion_kPa", r.peak_fit.cohesion_Pa / 1e3},
          {"friction_angle_deg", r.peak_fit.friction_angle_deg},
          {"r2", r.peak_fit.r2},
-         {"residual", {{"cohesion_kPa", r.residual_fit.cohesion_Pa / 1e3}, {"friction_angle_deg", r.residual_fit.friction_angle_deg},
-                       {"r2", r.residual_fit.r2}}},
+         {"residual",
+          {{"cohesion_kPa", r.residual_fit.cohesion_Pa / 1e3},
+           {"friction_angle_deg", r.residual_fit.friction_angle_deg},
+           {"r2", r.residual_fit.r2}}},
          {"wall_s", r.wall_s}};
   if (!r.ok) j["error"] = r.error;
   return j;

@@ -30,6 +30,23 @@ struct SampleStats {
 };
 SampleStats sample_stats(const std::vector<double>& values);
 
+// ---- pilot ----
+/// The screening's replicates sized by power from the pilot's seed sd (doe/power.hpp).
+struct ScreeningSizing {
+  double sigma_deg = 0;   ///< the seed sd it is sized for
+  double wanted_deg = 0;  ///< plan.pb.detectable_deg
+  double alpha = 0.05, power = 0.8;
+  int replicates = 1;                  ///< of every screening run
+  int runs = 0;                        ///< of the screening stage (factorial and centre points, replicated)
+  bool capped = false;                 ///< plan.max_runs stopped it short of the power
+  double detectable_deg = 0;           ///< the smallest effect detected with `power` at these replicates
+  std::optional<std::string> warning;  ///< the detectable effect exceeds the physical test's sd
+};
+struct PilotAnalysis {
+  SampleStats response;  ///< the centre point's replicates
+  ScreeningSizing sizing;
+};
+
 // ---- pb ----
 struct ScreeningEffect {
   std::string symbol, parameter;
@@ -50,6 +67,9 @@ struct ScreeningAnalysis {
   int significant_count = 0;
   std::optional<std::string> note;
   std::optional<Curvature> curvature;
+  /// The smallest main effect this screening detects with 80 % power at its alpha, from its
+  /// residual sd (none without residual degrees of freedom).
+  std::optional<double> detectable_effect_deg;
 };
 
 // ---- sa ----

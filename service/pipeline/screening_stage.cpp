@@ -5,6 +5,7 @@
 
 #include "doe/anova.hpp"
 #include "doe/designs/plackett_burman.hpp"
+#include "doe/power.hpp"
 #include "service/json/doe_json.hpp"
 #include "service/pipeline/screening_dataset.hpp"
 
@@ -17,7 +18,7 @@ std::vector<doe::Factor> doe_factors(const CampaignSpec& spec) {
   return f;
 }
 
-StagePlan plan_screening(const CampaignSpec& spec) {
+StagePlan plan_screening(const CampaignSpec& spec, std::optional<int> replicates) {
   const auto factors = doe_factors(spec);
   std::vector<std::string> symbols;
   for (const auto& f : factors) symbols.push_back(f.name);
@@ -33,7 +34,7 @@ StagePlan plan_screening(const CampaignSpec& spec) {
       natural[spec.factors[j].parameter] = factors[j].to_natural(c);
     }
     plan.points.push_back({coded.dump(), parameter_set(spec, natural).dump(),
-                           replicate_seeds(spec.seed, seed_key(id), i, spec.pb.replicates)});
+                           replicate_seeds(spec.seed, seed_key(id), i, replicates.value_or(spec.pb.replicates))});
   }
   return plan;
 }
@@ -112,6 +113,9 @@ Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Ru
       a.note = "fewer than 2 factors significant at alpha = " + std::to_string(spec.pb.alpha) +
                "; the 2 strongest go forward";
     a.curvature = curvature_of(center, data);
+    if (fit.df_residual >= 1 && std::isfinite(a.residual_sd))
+      a.detectable_effect_deg =
+          doe::minimum_detectable_effect(a.residual_sd, fit.n, fit.df_residual, spec.pb.alpha, 0.8);
     std::string names;
     for (const auto& s : a.selected) names += (names.empty() ? "" : ", ") + s;
     const std::string message =

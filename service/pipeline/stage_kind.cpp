@@ -10,7 +10,8 @@ struct KindName {
   StageKind kind;
   std::string_view name;
 };
-constexpr std::array<KindName, 8> kNames{{{StageKind::screening, "pb"},
+constexpr std::array<KindName, 9> kNames{{{StageKind::pilot, "pilot"},
+                                          {StageKind::screening, "pb"},
                                           {StageKind::path, "sa"},
                                           {StageKind::surface, "bb"},
                                           {StageKind::verification, "verify"},

@@ -9,6 +9,7 @@
 namespace soilcal::service {
 
 enum class StageKind {
+  pilot,             ///< pilot: the centre point with replicate seeds, its seed sd sizes the screening
   screening,         ///< pb: Plackett-Burman screening (Liu et al. 2023, Sec. 2.6, Table 2)
   path,              ///< sa: steepest ascent/descent toward the target (Table 3)
   surface,           ///< bb: Box-Behnken, quadratic fit, ANOVA, solve (Tables 4-5)

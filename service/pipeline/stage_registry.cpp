@@ -34,6 +34,16 @@ bool only_on_finding(const CampaignSpec&) { return false; }
 
 // ---- the calibration ----
 
+bool pilots(const CampaignSpec& spec) { return calibrates(spec) && spec.pilot.replicates > 0; }
+
+StageDefinition pilot() {
+  return {StageKind::pilot, [](const StageContext& c) { return stored(analyse_pilot(c.spec, c.runs)); },
+          [](const StageContext& c) {
+            return then(plan_screening(c.spec, analysis_of<PilotAnalysis>(c).sizing.replicates));
+          },
+          [](const CampaignSpec& s) { return s.pilot.replicates; }, pilots};
+}
+
 StageDefinition screening() {
   return {StageKind::screening, [](const StageContext& c) { return stored(analyse_screening(c.spec, c.runs)); },
           [](const StageContext& c) { return then(plan_path(c.spec, c.runs, analysis_of<ScreeningAnalysis>(c))); },
@@ -155,8 +165,9 @@ StageDefinition confirmation() {
 }  // namespace
 
 const std::vector<StageDefinition>& stage_table() {
-  static const std::vector<StageDefinition> table{screening(),        path(),    surface(),       verification(),
-                                                  shear_validation(), effects(), recalibration(), confirmation()};
+  static const std::vector<StageDefinition> table{pilot(),   screening(),     path(),
+                                                  surface(), verification(),  shear_validation(),
+                                                  effects(), recalibration(), confirmation()};
   return table;
 }
 
@@ -173,6 +184,7 @@ const StageDefinition& stage_definition(const store::StageRecord& stage) {
 }
 
 std::variant<StagePlan, std::string> first_stage(const CampaignSpec& spec, const Measurements& measured) {
+  if (pilots(spec)) return plan_pilot(spec);
   if (spec.calibrated.empty()) return plan_screening(spec);
   // Validate a given parameter set: no AoR calibration.
   if (!can_validate(spec, measured))

@@ -23,8 +23,18 @@ namespace soilcal::service {
 
 using Runs = std::vector<store::RunRecord>;
 
+// ---- pilot ----
+/// The centre of the screening ranges with plan.pilot.replicates seeds.
+StagePlan plan_pilot(const CampaignSpec& spec);
+/// The seed sd and the screening's replicates sized from it.
+Analysed<PilotAnalysis> analyse_pilot(const CampaignSpec& spec, const Runs& runs);
+/// Replicates of the screening so that an effect of plan.pb.detectable_deg is detected with 80 %
+/// power at plan.pb.alpha against noise `sigma_deg`, capped by plan.max_runs.
+ScreeningSizing size_screening(const CampaignSpec& spec, double sigma_deg);
+
 // ---- pb ----
-StagePlan plan_screening(const CampaignSpec& spec);
+/// The screening with plan.pb.replicates, or `replicates` (sized by the pilot).
+StagePlan plan_screening(const CampaignSpec& spec, std::optional<int> replicates = std::nullopt);
 Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Runs& runs);
 
 // ---- sa ----

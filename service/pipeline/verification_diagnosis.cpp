@@ -54,6 +54,10 @@ int screening_terms(const CampaignSpec& spec) { return static_cast<int>(spec.fac
 
 json noise_seen(const CampaignSpec& spec, const CampaignHistory& history, double seed_sd, int seed_df) {
   json noise{{"seed_sd_deg", seed_sd}, {"seed_sd_df", seed_df}};
+  if (const auto pilot = history.analysis_if<PilotAnalysis>(StageKind::pilot)) {
+    noise["pilot_seed_sd_deg"] = pilot->response.sd;
+    noise["pilot_n"] = pilot->response.n;
+  }
   const auto pb = history.analysis_if<ScreeningAnalysis>(StageKind::screening);
   if (!pb) return noise;
   noise["screening_residual_sd_deg"] = pb->residual_sd;
@@ -79,11 +83,12 @@ json suggestions(const CampaignSpec& spec, const json& noise, double seed_sd) {
                                fixed(seed_sd / std::sqrt(spec.verify.replicates)) + " deg against a band of +-" +
                                fixed(target_sd) + " deg; " + std::to_string(n_verify) + " replicates bring it to " +
                                fixed(target_sd / 3.0) + " deg"}});
-  // Screening: replicates that detect a 2 deg effect (the paper's Box-Behnken effects are 1-3 deg).
+  // Screening: replicates that detect plan.pb.detectable_deg (default 2 deg: the paper's
+  // Box-Behnken effects are 1-3 deg).
   if (noise.contains("screening_runs")) {
     const int runs = noise.at("screening_runs").get<int>() / std::max(1, spec.pb.replicates);
     const int terms = screening_terms(spec);
-    const double wanted_deg = 2.0;
+    const double wanted_deg = spec.pb.detectable_deg;
     const int r = doe::replicates_for_effect(seed_sd, runs, terms, wanted_deg, spec.pb.alpha, 0.8);
     if (r > spec.pb.replicates)
       out.push_back(
@@ -91,7 +96,7 @@ json suggestions(const CampaignSpec& spec, const json& noise, double seed_sd) {
            {"value", r},
            {"why", "the screening detects effects of " + fixed(noise.value("screening_detectable_effect_deg", 0.0)) +
                        " deg or more (80 % power); " + std::to_string(r) + " replicates of each of its " +
-                       std::to_string(runs) + " runs detect " + fixed(wanted_deg, 0) + " deg"}});
+                       std::to_string(runs) + " runs detect " + fixed(wanted_deg, 1) + " deg"}});
   }
   if (spec.preset == "quick")
     out.push_back(

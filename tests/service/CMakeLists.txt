@@ -6,6 +6,8 @@ soilcal_test(service_tests
   http_api_test.cpp
   stage_csv_test.cpp
   validation_stage_test.cpp
+  stage_registry_test.cpp
+  pilot_stage_test.cpp
   ../doe/paper_tables.cpp
 )
 target_link_libraries(service_tests PRIVATE soilcal_service PkgConfig::HTTPLIB)
@@ -44,3 +46,6 @@ soilcal_test(reproducibility_tests reproducibility_test.cpp)
 target_link_libraries(reproducibility_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(reproducibility_tests PRIVATE SOILCAL_BINARY="$<TARGET_FILE:soilcal>" SOILCAL_ARCH="${SOILCAL_ARCH}")
 add_dependencies(reproducibility_tests soilcal)
+
+# Stage and state names spelled only in the registry and the state mapping (issue 12).
+soilcal_test(pipeline_literals_tests pipeline_literals_test.cpp)

@@ -23,8 +23,8 @@ const std::set<std::string> kAllowed{
 // the executors' error text of a cancelled job (executors know no campaign or stage).
 const std::set<std::string> kAllowedDirs{"service/json/", "service/exec/"};
 
-const std::regex kLiteral(
-    R"re("(pb|sa|bb|ds|effects|recal|confirm|verify(_[0-9]+)?|ds_aor|queued|running|done|failed|cancelled|planned)")re");
+const std::regex kLiteral(R"re("(pilot|pb|sa|bb|ds|effects|recal|confirm|verify(_[0-9]+)?|ds_aor)")re"
+                          R"re(|"(queued|running|done|failed|cancelled|planned)")re");
 
 TEST(PipelineLiterals, StageAndStateNamesLiveInTheRegistryAndTheStateMapping) {
   const fs::path root = SOILCAL_SOURCE_DIR;

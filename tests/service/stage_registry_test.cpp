@@ -18,7 +18,7 @@ TEST(StageRegistry, EveryKindHasOneRowAndANameThatParsesBack) {
     EXPECT_EQ(parsed->kind, row.kind);
     EXPECT_EQ(&stage_definition(row.kind), &row);
   }
-  EXPECT_EQ(kinds.size(), 8u);
+  EXPECT_EQ(kinds.size(), 9u);
   EXPECT_EQ(stage_name(StageId{StageKind::verification, 3}), "verify_3");
   EXPECT_EQ(parse_stage_name("verify_3"), (StageId{StageKind::verification, 3}));
   for (const char* bad : {"", "verify_", "verify_1", "verify_0", "verify_02", "verify_x", "PB", "pb ", "verify_2a"})
