@@ -10,10 +10,10 @@ target_link_libraries(soilcal_bench_rig PRIVATE soilcal_core)
 # Resolution study of issue 14: the quick AoR preset rescaled to a particle radius
 # (bench/aor_resolution.sh, docs/RESOLUTION.md).
 # It prints the result through service/json/rig_json.cpp (compiled in: that file needs only
-# core and nlohmann-json, not the whole service library).
+# core, doe (the shear envelopes) and nlohmann-json, not the whole service library).
 add_executable(soilcal_bench_aor_resolution aor_resolution_main.cpp ${PROJECT_SOURCE_DIR}/service/json/rig_json.cpp)
 target_include_directories(soilcal_bench_aor_resolution PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(soilcal_bench_aor_resolution PRIVATE soilcal_core nlohmann_json::nlohmann_json)
+target_link_libraries(soilcal_bench_aor_resolution PRIVATE soilcal_core soilcal_doe nlohmann_json::nlohmann_json)
 
 # Reproducibility (issue 11): the surface fit and target solve as hex floats, compared between
 # builds for different ISAs by bench/reproducibility.sh.

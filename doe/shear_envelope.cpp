@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -51,12 +52,29 @@ std::map<double, Level> by_level(const std::vector<StrengthObservation>& obs) {
 
 }  // namespace
 
+namespace {
+
+// Two points leave no residual: the line through them, with no standard errors.
+MohrCoulombEstimate line_through(const StrengthObservation& a, const StrengthObservation& b) {
+  MohrCoulombEstimate m;
+  m.tan_phi = (b.shear_kPa - a.shear_kPa) / (b.normal_stress_kPa - a.normal_stress_kPa);
+  m.cohesion_kPa = a.shear_kPa - m.tan_phi * a.normal_stress_kPa;
+  m.cohesion_se_kPa = m.tan_phi_se = std::numeric_limits<double>::quiet_NaN();
+  m.friction_angle_deg = std::atan(m.tan_phi) * 180.0 / std::numbers::pi;
+  m.r2 = 1.0;
+  m.n = 2;
+  return m;
+}
+
+}  // namespace
+
 MohrCoulombEstimate fit_envelope(const std::vector<StrengthObservation>& obs) {
   std::set<double> levels;
   for (const auto& o : obs) levels.insert(o.normal_stress_kPa);
-  if (obs.size() < 3 || levels.size() < 2)
-    throw std::invalid_argument("Mohr-Coulomb fit: needs >= 3 observations at >= 2 normal stresses (got " +
+  if (obs.size() < 2 || levels.size() < 2)
+    throw std::invalid_argument("Mohr-Coulomb fit: needs >= 2 observations at >= 2 normal stresses (got " +
                                 std::to_string(obs.size()) + " at " + std::to_string(levels.size()) + ")");
+  if (obs.size() == 2) return line_through(obs[0], obs[1]);
   const Dataset d = dataset(obs, {"sigma"});
   const Fit f = fit_least_squares(d, model_terms("linear", d.factor_names));
   MohrCoulombEstimate m;
@@ -77,6 +95,11 @@ EnvelopeComparison compare_envelopes(const std::vector<StrengthObservation>& mea
   if (!(alpha > 0 && alpha < 1)) throw std::invalid_argument("alpha must be in (0, 1)");
   EnvelopeComparison out;
   out.alpha = alpha;
+  // Each side needs a residual of its own (its standard errors enter the comparison).
+  if (measured.size() < 3 || simulated.size() < 3)
+    throw std::invalid_argument("envelope comparison: needs >= 3 observations on each side (got " +
+                                std::to_string(measured.size()) + " measured, " + std::to_string(simulated.size()) +
+                                " simulated)");
   out.measured = fit_envelope(measured);
   out.simulated = fit_envelope(simulated);
 

@@ -27,8 +27,10 @@ struct MohrCoulombEstimate {
   int n = 0;
 };
 
-/// Least-squares envelope with standard errors; throws std::invalid_argument with fewer than 3
-/// observations or fewer than 2 distinct normal stresses.
+/// Least-squares envelope tau = c + sigma tan(phi) with standard errors: the one Mohr-Coulomb fit
+/// (the validation here, `soilcal run shear` and its picture through service/json). Two
+/// observations at two stresses give the line through them (standard errors NaN, R^2 = 1).
+/// Throws std::invalid_argument with fewer than 2 observations or 2 distinct normal stresses.
 MohrCoulombEstimate fit_envelope(const std::vector<StrengthObservation>& obs);
 
 /// One normal stress level: measured mean +- sd (n) against the simulated mean +- sd (m).
@@ -38,23 +40,23 @@ struct LevelResidual {
   int measured_n = 0;
   double simulated_mean_kPa = 0, simulated_sd_kPa = 0;
   int simulated_n = 0;
-  double residual_kPa = 0;       ///< measured - simulated
-  double standard_error_kPa = 0; ///< of the residual
-  double relative_error = 0;     ///< (simulated - measured) / measured
-  double p = 1;                  ///< two-sided, t with the measured df (Welch when m > 1)
-  bool significant = false;      ///< p below alpha / levels (Bonferroni)
+  double residual_kPa = 0;        ///< measured - simulated
+  double standard_error_kPa = 0;  ///< of the residual
+  double relative_error = 0;      ///< (simulated - measured) / measured
+  double p = 1;                   ///< two-sided, t with the measured df (Welch when m > 1)
+  bool significant = false;       ///< p below alpha / levels (Bonferroni)
 };
 
 struct EnvelopeComparison {
   MohrCoulombEstimate measured, simulated;
   double cohesion_offset_kPa = 0, cohesion_offset_se_kPa = 0, cohesion_offset_p = 1;
   double slope_offset = 0, slope_offset_se = 0, slope_offset_p = 1;  ///< in tan(phi)
-  double joint_F = 0, joint_p = 1;  ///< H0: b2 = b3 = 0
+  double joint_F = 0, joint_p = 1;                                   ///< H0: b2 = b3 = 0
   int df_residual = 0;
   std::vector<LevelResidual> levels;
-  double rmse_kPa = 0;              ///< of the level residuals
-  double max_relative_error = 0;    ///< max |relative_error| over the levels
-  bool significant = false;         ///< joint_p < alpha or any level significant
+  double rmse_kPa = 0;            ///< of the level residuals
+  double max_relative_error = 0;  ///< max |relative_error| over the levels
+  bool significant = false;       ///< joint_p < alpha or any level significant
   double alpha = 0.05;
 };
 

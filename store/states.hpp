@@ -1,6 +1,6 @@
 #pragma once
 /// The one state machine of campaigns and runs: their states, the names stored in SQL (the CHECK
-/// constraints of schema.cpp list exactly these names; tests/store/states_test.cpp holds them to
+/// constraints of schema.cpp list exactly these names; tests/service/campaign_store_test.cpp holds them to
 /// it) and the allowed transitions. The store refuses any other transition inside the same
 /// transaction that reads the current state, so a cancel, once acknowledged, stays.
 

@@ -99,31 +99,6 @@ void ShearSpec::validate() const {
     fail("bond_length_scale", bond_length_scale, "(0, 100], or < 0 for mean radius / 1.5 mm");
 }
 
-MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma, const std::vector<double>& tau) {
-  if (sigma.size() != tau.size())
-    throw std::invalid_argument("fit_mohr_coulomb: " + std::to_string(sigma.size()) + " normal stresses but " +
-                                std::to_string(tau.size()) + " shear stresses");
-  if (sigma.size() < 2)
-    throw std::invalid_argument("fit_mohr_coulomb: needs at least 2 points, got " + std::to_string(sigma.size()));
-  const double n = static_cast<double>(sigma.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-  for (std::size_t i = 0; i < sigma.size(); ++i) {
-    sx += sigma[i];
-    sy += tau[i];
-    sxx += sigma[i] * sigma[i];
-    sxy += sigma[i] * tau[i];
-    syy += tau[i] * tau[i];
-  }
-  const double vxx = sxx - sx * sx / n, vxy = sxy - sx * sy / n, vyy = syy - sy * sy / n;
-  if (!(vxx > 0.0)) throw std::invalid_argument("fit_mohr_coulomb: the normal stresses are all equal");
-  MohrCoulombFit f;
-  const double slope = vxy / vxx;  // tau = c + sigma tan(phi)
-  f.cohesion_Pa = (sy - slope * sx) / n;
-  f.friction_angle_deg = std::atan(slope) * 180.0 / std::numbers::pi;
-  f.r2 = vyy > 0.0 ? vxy * vxy / (vxx * vyy) : 1.0;
-  return f;
-}
-
 namespace {
 
 // Inertial number (GDR MiDi 2004) of the planned shear: speed / band x 2 r_mean x sqrt(rho / sigma).
@@ -455,14 +430,6 @@ ShearSeriesResult run_shear_series(const ShearSpec& spec, const SoilParameters& 
       return out;
     }
   }
-  std::vector<double> s, peak, resid;
-  for (const ShearResult& r : out.points) {
-    s.push_back(r.normal_stress_target_Pa);
-    peak.push_back(r.peak_shear_Pa);
-    resid.push_back(r.residual_shear_Pa);
-  }
-  out.peak_fit = fit_mohr_coulomb(s, peak);
-  out.residual_fit = fit_mohr_coulomb(s, resid);
   out.ok = true;
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

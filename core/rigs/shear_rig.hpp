@@ -124,28 +124,17 @@ struct ShearResult {
 ShearResult run_shear(const ShearSpec& spec, const SoilParameters& params, double normal_stress_Pa, std::uint64_t seed,
                       const RunControl& control = {});
 
-/// Mohr-Coulomb line tau = c + sigma tan(phi) by least squares.
-struct MohrCoulombFit {
-  double cohesion_Pa = 0.0;
-  double friction_angle_deg = 0.0;
-  double r2 = 0.0;
-};
-/// Throws std::invalid_argument with fewer than 2 points or mismatched sizes.
-MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& normal_stress_Pa,
-                                const std::vector<double>& shear_stress_Pa);
-
 struct ShearSeriesResult {
   bool ok = false;
   bool cancelled = false;
   std::string error;
   std::vector<ShearResult> points;  ///< one per normal stress, in the given order
-  MohrCoulombFit peak_fit;          ///< on the peak strengths
-  MohrCoulombFit residual_fit;      ///< on the residual strengths
   double wall_s = 0.0;
 };
 
-/// Runs one test per normal stress (same seed: the same packing before loading) and fits
-/// Mohr-Coulomb. Progress fractions are spread over the points.
+/// Runs one test per normal stress (same seed: the same packing before loading). Progress
+/// fractions are spread over the points. The Mohr-Coulomb fit is doe::fit_envelope's (the
+/// service fits the points; core/ knows no statistics).
 ShearSeriesResult run_shear_series(const ShearSpec& spec, const SoilParameters& params,
                                    const std::vector<double>& normal_stresses_Pa, std::uint64_t seed,
                                    const RunControl& control = {});

@@ -131,7 +131,7 @@ std::string aor_svg(const AorResult& r) {
                   "AoR rig (" + r.preset + ", seed " + std::to_string(r.seed) + "):");
 }
 
-std::string shear_svg(const ShearSeriesResult& r) {
+std::string shear_svg(const ShearSeriesResult& r, const EnvelopeLine& peak, const EnvelopeLine& residual) {
   std::ostringstream o;
   const double W = 900, H = 380;
   o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' viewBox='0 0 " << W << " " << H
@@ -145,10 +145,10 @@ std::string shear_svg(const ShearSeriesResult& r) {
     }
   }
   tmax *= 1.1;
-  o << "<text x='10' y='18' font-size='13'>Direct shear: peak c = " << f2(r.peak_fit.cohesion_Pa / 1e3)
-    << " kPa, phi = " << f1(r.peak_fit.friction_angle_deg) << " deg, R^2 = " << f2(r.peak_fit.r2)
-    << "; residual c = " << f2(r.residual_fit.cohesion_Pa / 1e3)
-    << " kPa, phi = " << f1(r.residual_fit.friction_angle_deg) << " deg</text>\n";
+  o << "<text x='10' y='18' font-size='13'>Direct shear: peak c = " << f2(peak.cohesion_Pa / 1e3)
+    << " kPa, phi = " << f1(peak.friction_angle_deg) << " deg, R^2 = " << f2(peak.r2)
+    << "; residual c = " << f2(residual.cohesion_Pa / 1e3) << " kPa, phi = " << f1(residual.friction_angle_deg)
+    << " deg</text>\n";
   const Panel curve{60, 40, 360, 280, 0, dmax * 1e3, 0, tmax};
   axes(o, curve, "shear displacement [mm]", "shear stress [kPa]");
   for (std::size_t k = 0; k < r.points.size(); ++k) {
@@ -180,15 +180,15 @@ std::string shear_svg(const ShearSeriesResult& r) {
     o << "<rect x='" << f1(ts.px(p.normal_stress_target_Pa / 1e3) - 3) << "' y='"
       << f1(ts.py(p.residual_shear_Pa / 1e3) - 3) << "' width='6' height='6' fill='#1f77b4'/>\n";
   }
-  auto line = [&](const MohrCoulombFit& f, const char* color) {
+  auto line = [&](const EnvelopeLine& f, const char* color) {
     const double t = std::tan(f.friction_angle_deg * std::numbers::pi / 180.0);
     const double s1 = smax * 1.1;
     o << "<line x1='" << f1(ts.px(0)) << "' y1='" << f1(ts.py(f.cohesion_Pa / 1e3)) << "' x2='" << f1(ts.px(s1))
       << "' y2='" << f1(ts.py(f.cohesion_Pa / 1e3 + t * s1)) << "' stroke='" << color << "' stroke-width='1.5'/>\n";
   };
   if (r.ok) {
-    line(r.peak_fit, "#d62728");
-    line(r.residual_fit, "#1f77b4");
+    line(peak, "#d62728");
+    line(residual, "#1f77b4");
   }
   bool bonded = false;
   for (const ShearResult& p : r.points) bonded = bonded || p.bonds_formed > 0;

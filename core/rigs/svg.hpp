@@ -18,8 +18,15 @@ std::string heap_svg(const std::vector<Vec3>& centers_m, const std::vector<doubl
 /// heap_svg of a finished AoR run.
 std::string aor_svg(const AorResult& r);
 
+/// A fitted Mohr-Coulomb line tau = c + sigma tan(phi), to draw (the fit is the caller's).
+struct EnvelopeLine {
+  double cohesion_Pa = 0.0;
+  double friction_angle_deg = 0.0;
+  double r2 = 0.0;
+};
+
 /// Shear stress against displacement (one curve per normal stress) and the tau-sigma plane with
-/// the peak and residual points and the Mohr-Coulomb line (c, phi, R^2).
-std::string shear_svg(const ShearSeriesResult& r);
+/// the peak and residual points and their Mohr-Coulomb lines (c, phi, R^2).
+std::string shear_svg(const ShearSeriesResult& r, const EnvelopeLine& peak, const EnvelopeLine& residual);
 
 }  // namespace soilcal::core

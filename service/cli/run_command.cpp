@@ -176,7 +176,8 @@ int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
   vtk.attach(control);
   const core::ShearSeriesResult r = core::run_shear_series(spec, params, sigma_Pa, seed, control);
   progress.finish();
-  if (r.ok) write_svg(core::shear_svg(r));
+  if (const auto envelopes = shear_envelopes(r))
+    write_svg(core::shear_svg(r, envelope_line(envelopes->peak), envelope_line(envelopes->residual)));
   out << to_json(r).dump(2) << '\n';
   return r.ok ? 0 : 3;
 }

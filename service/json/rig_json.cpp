@@ -108,6 +108,20 @@ json to_json(const core::ShearResult& r, bool curve) {
   return j;
 }
 
+std::optional<ShearEnvelopes> shear_envelopes(const core::ShearSeriesResult& r) {
+  if (!r.ok) return std::nullopt;
+  std::vector<doe::StrengthObservation> peak, residual;
+  for (const auto& p : r.points) {
+    peak.push_back({p.normal_stress_target_Pa / 1e3, p.peak_shear_Pa / 1e3});
+    residual.push_back({p.normal_stress_target_Pa / 1e3, p.residual_shear_Pa / 1e3});
+  }
+  return ShearEnvelopes{doe::fit_envelope(peak), doe::fit_envelope(residual)};
+}
+
+core::EnvelopeLine envelope_line(const doe::MohrCoulombEstimate& m) {
+  return {m.cohesion_kPa * 1e3, m.friction_angle_deg, m.r2};
+}
+
 json to_json(const core::ShearSeriesResult& r) {
   json points = json::array();
   for (const auto& p : r.points)
@@ -122,16 +136,20 @@ json to_json(const core::ShearSeriesResult& r) {
                       {"ok", p.ok},
                       {"error", p.error},
                       {"bonds", bond_json(p)}});
-  json j{{"ok", r.ok},
-         {"points", points},
-         {"cohesion_kPa", r.peak_fit.cohesion_Pa / 1e3},
-         {"friction_angle_deg", r.peak_fit.friction_angle_deg},
-         {"r2", r.peak_fit.r2},
-         {"residual",
-          {{"cohesion_kPa", r.residual_fit.cohesion_Pa / 1e3},
-           {"friction_angle_deg", r.residual_fit.friction_angle_deg},
-           {"r2", r.residual_fit.r2}}},
-         {"wall_s", r.wall_s}};
+  const auto envelopes = shear_envelopes(r);
+  auto envelope = [&](const doe::MohrCoulombEstimate& m) {
+    return json{{"cohesion_kPa", m.cohesion_kPa},
+                {"cohesion_se_kPa", m.cohesion_se_kPa},
+                {"friction_angle_deg", m.friction_angle_deg},
+                {"r2", m.r2}};
+  };
+  json j{{"ok", r.ok}, {"points", points}, {"wall_s", r.wall_s}};
+  if (envelopes) {
+    j.update(envelope(envelopes->peak));
+    j["residual"] = envelope(envelopes->residual);
+  } else {
+    for (const char* k : {"cohesion_kPa", "friction_angle_deg", "r2", "residual"}) j[k] = nullptr;
+  }
   if (!r.ok) j["error"] = r.error;
   return j;
 }

@@ -15,8 +15,8 @@ namespace {
 
 const std::vector<double> kStress{50, 100, 200, 300};
 
-std::vector<StrengthObservation> specimens(double c, double tan_phi, double noise_sd, int per_level, std::mt19937_64& rng,
-                                           double curvature = 0.0) {
+std::vector<StrengthObservation> specimens(double c, double tan_phi, double noise_sd, int per_level,
+                                           std::mt19937_64& rng, double curvature = 0.0) {
   std::normal_distribution<double> noise(0.0, noise_sd);
   std::vector<StrengthObservation> out;
   for (double s : kStress)
@@ -31,6 +31,21 @@ TEST(ShearEnvelope, RecoversAnExactLine) {
   EXPECT_NEAR(m.friction_angle_deg, std::atan(0.5) * 180 / std::numbers::pi, 1e-9);
   EXPECT_NEAR(m.r2, 1.0, 1e-12);
   EXPECT_THROW(fit_envelope({{50, 1}, {50, 2}, {50, 3}}), std::invalid_argument);
+}
+
+// Two points (`soilcal run shear` at two normal stresses): the line through them, no SEs.
+TEST(ShearEnvelope, TwoPointsGiveTheLineThroughThem) {
+  const MohrCoulombEstimate m = fit_envelope({{100, 12 + 0.6 * 100}, {300, 12 + 0.6 * 300}});
+  EXPECT_NEAR(m.cohesion_kPa, 12.0, 1e-12);
+  EXPECT_NEAR(m.tan_phi, 0.6, 1e-15);
+  EXPECT_NEAR(m.friction_angle_deg, std::atan(0.6) * 180 / std::numbers::pi, 1e-12);
+  EXPECT_EQ(m.r2, 1.0);
+  EXPECT_EQ(m.n, 2);
+  EXPECT_TRUE(std::isnan(m.cohesion_se_kPa));
+  EXPECT_THROW(fit_envelope({{100, 1}}), std::invalid_argument);
+  EXPECT_THROW(fit_envelope({{100, 1}, {100, 2}}), std::invalid_argument);
+  // A comparison still needs a residual on each side.
+  EXPECT_THROW(compare_envelopes({{100, 72}, {300, 192}}, {{100, 70}, {200, 130}, {300, 190}}), std::invalid_argument);
 }
 
 TEST(ShearEnvelope, IndicatorRegressionEqualsSeparateFits) {

@@ -11,4 +11,5 @@ soilcal_test(rigs_tests
   bonding_test.cpp
   vtk_output_test.cpp
 )
-target_link_libraries(rigs_tests PRIVATE soilcal_core nlohmann_json::nlohmann_json)
+# soilcal_doe: the shear rig's envelope is doe::fit_envelope's (the one Mohr-Coulomb fit)
+target_link_libraries(rigs_tests PRIVATE soilcal_core soilcal_doe nlohmann_json::nlohmann_json)

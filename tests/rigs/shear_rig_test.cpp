@@ -19,12 +19,24 @@
 
 #include "core/rigs/presets.hpp"
 #include "core/rigs/shear_rig.hpp"
+#include "doe/shear_envelope.hpp"
 
 namespace soilcal::core {
 namespace {
 
 ShearSeriesResult quick_series(const SoilParameters& p, std::uint64_t seed) {
   return run_shear_series(shear_preset(Preset::quick), p, {100e3, 300e3}, seed);
+}
+
+// The peak envelope by the one Mohr-Coulomb fit (doe::fit_envelope), cohesion in Pa.
+struct PeakEnvelope {
+  double cohesion_Pa = 0, friction_angle_deg = 0;
+};
+PeakEnvelope peak_fit(const ShearSeriesResult& r) {
+  std::vector<doe::StrengthObservation> obs;
+  for (const auto& p : r.points) obs.push_back({p.normal_stress_target_Pa / 1e3, p.peak_shear_Pa / 1e3});
+  const doe::MohrCoulombEstimate m = doe::fit_envelope(obs);
+  return {m.cohesion_kPa * 1e3, m.friction_angle_deg};
 }
 
 // Cohesionless frictional spheres: tau rises with sigma, the apparent cohesion stays below 20 %
@@ -42,9 +54,10 @@ TEST(ShearRig, CohesionlessSpheresStrengthRisesWithNormalStress) {
     EXPECT_NEAR(lo.normal_stress_mean_Pa, 100e3, 5e3) << seed;  // the servo holds the normal stress
     EXPECT_NEAR(hi.normal_stress_mean_Pa, 300e3, 15e3) << seed;
     EXPECT_GT(hi.peak_shear_Pa, 2.0 * lo.peak_shear_Pa) << seed;
-    EXPECT_LT(std::abs(r.peak_fit.cohesion_Pa), 0.2 * hi.peak_shear_Pa) << seed << ": c = " << r.peak_fit.cohesion_Pa;
-    EXPECT_GT(r.peak_fit.friction_angle_deg, 18.0) << seed;
-    EXPECT_LT(r.peak_fit.friction_angle_deg, 35.0) << seed;
+    const PeakEnvelope fit = peak_fit(r);
+    EXPECT_LT(std::abs(fit.cohesion_Pa), 0.2 * hi.peak_shear_Pa) << seed << ": c = " << fit.cohesion_Pa;
+    EXPECT_GT(fit.friction_angle_deg, 18.0) << seed;
+    EXPECT_LT(fit.friction_angle_deg, 35.0) << seed;
     EXPECT_LT(lo.inertial_number, 1e-3);
     EXPECT_TRUE(lo.warnings.empty()) << lo.warnings.front();
     EXPECT_GT(lo.curve.size(), 50u);
@@ -63,9 +76,9 @@ TEST(ShearRig, JkrSurfaceEnergyRaisesCohesion) {
   const ShearSeriesResult jkr = quick_series(sticky, 1);
   ASSERT_TRUE(base.ok) << base.error;
   ASSERT_TRUE(jkr.ok) << jkr.error;
-  EXPECT_GT(jkr.peak_fit.cohesion_Pa, base.peak_fit.cohesion_Pa + 5e3)
-      << base.peak_fit.cohesion_Pa << " -> " << jkr.peak_fit.cohesion_Pa;
-  EXPECT_LT(jkr.peak_fit.cohesion_Pa, 60e3);  // the pull-off bound's order, not more
+  EXPECT_GT(peak_fit(jkr).cohesion_Pa, peak_fit(base).cohesion_Pa + 5e3)
+      << peak_fit(base).cohesion_Pa << " -> " << peak_fit(jkr).cohesion_Pa;
+  EXPECT_LT(peak_fit(jkr).cohesion_Pa, 60e3);  // the pull-off bound's order, not more
 }
 
 TEST(ShearRig, QuasiStaticGuard) {

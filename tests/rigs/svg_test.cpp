@@ -47,25 +47,16 @@ TEST(Svg, ShearPictureHasCurvesPointsAndTheMohrCoulombLine) {
     p.residual_shear_Pa = 8e3 + 0.45 * s;
     r.points.push_back(p);
   }
-  r.peak_fit = fit_mohr_coulomb({50e3, 100e3, 200e3}, {35e3, 60e3, 110e3});
-  r.residual_fit = fit_mohr_coulomb({50e3, 100e3, 200e3}, {30.5e3, 53e3, 98e3});
   r.ok = true;
-  const std::string svg = shear_svg(r);
+  // The lines through the peaks (10 kPa + 0.5 sigma) and the residuals (8 kPa + 0.45 sigma).
+  const EnvelopeLine peak{10e3, std::atan(0.5) * 180 / std::numbers::pi, 1.0};
+  const EnvelopeLine residual{8e3, std::atan(0.45) * 180 / std::numbers::pi, 1.0};
+  const std::string svg = shear_svg(r, peak, residual);
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_EQ(count(svg, "<polyline"), 3u);
   EXPECT_NE(svg.find("c = 10.00 kPa"), std::string::npos) << svg.substr(0, 400);
   EXPECT_NE(svg.find("phi = 26.6 deg"), std::string::npos);
   EXPECT_EQ(count(svg, "'") % 2, 0u);
-}
-
-TEST(ShearRig, MohrCoulombFitRecoversALine) {
-  const MohrCoulombFit f = fit_mohr_coulomb({50e3, 100e3, 200e3, 300e3}, {12e3 + 0.6 * 50e3, 12e3 + 0.6 * 100e3,
-                                                                          12e3 + 0.6 * 200e3, 12e3 + 0.6 * 300e3});
-  EXPECT_NEAR(f.cohesion_Pa, 12e3, 1e-6);
-  EXPECT_NEAR(f.friction_angle_deg, std::atan(0.6) * 180 / std::numbers::pi, 1e-9);
-  EXPECT_NEAR(f.r2, 1.0, 1e-12);
-  EXPECT_THROW(fit_mohr_coulomb({1.0}, {1.0}), std::invalid_argument);
-  EXPECT_THROW(fit_mohr_coulomb({1.0, 1.0}, {1.0, 2.0}), std::invalid_argument);
 }
 
 }  // namespace
