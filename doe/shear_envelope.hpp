@@ -1,6 +1,6 @@
 #pragma once
 /// Comparison of two Mohr-Coulomb envelopes tau = c + sigma tan(phi): the measured direct shear
-/// strengths against the simulated ones (paper Sec. 3.4, Fig. 16). The residual is decomposed
+/// strengths against the simulated ones (Liu et al. 2023, Sec. 3.4, Fig. 16). The residual is decomposed
 /// physically: a pooled regression with an indicator I (1 = measured, 0 = simulated),
 ///   tau = b0 + b1 sigma + b2 I + b3 I sigma,
 /// tests the cohesion offset (b2, kPa) and the friction slope offset (b3, in tan phi) separately,

@@ -1,5 +1,5 @@
 #pragma once
-/// Factor settings whose predicted response equals a target (the paper's Eq. 9: AoR = 44.32 deg).
+/// Factor settings whose predicted response equals a target (Liu et al. 2023, Eq. 9: AoR = 44.32 deg).
 /// The target is a level surface of the fitted model, so several distinct points are returned.
 
 #include <cstdint>
@@ -14,7 +14,7 @@
 namespace soilcal::doe {
 
 struct SolveTargetOptions {
-  int starts = 40;          ///< multi-start points (the centre, then seeded uniform points in the box)
+  int starts = 40;  ///< multi-start points (the centre, then seeded uniform points in the box)
   std::uint64_t seed = 1;
   Preference preference = Preference::nearest_center;
   /// Per-factor goals for Preference::desirability (empty = every factor in range).
@@ -35,7 +35,7 @@ struct TargetSolution {
 };
 
 struct TargetSolveResult {
-  std::vector<TargetSolution> solutions;  ///< ranked best first; empty when not reachable
+  std::vector<TargetSolution> solutions;        ///< ranked best first; empty when not reachable
   double predicted_min = 0, predicted_max = 0;  ///< the model's range over the bounds
   bool reachable = false;
 };

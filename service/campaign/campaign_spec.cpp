@@ -115,7 +115,7 @@ std::string name_in(const std::array<std::pair<std::string_view, E>, N>& names, 
   return "unknown";
 }
 
-// The paper's Table 1: the nine screening factors A..I with their levels.
+// Liu et al. 2023, Table 1: the nine screening factors A..I with their levels.
 std::vector<FactorSpec> default_factors() {
   std::vector<FactorSpec> f;
   for (const auto& p : parameter_table())

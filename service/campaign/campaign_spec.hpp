@@ -25,7 +25,7 @@ struct CampaignSpec {
   std::string rig = "aor";
   std::string preset = "quick";
   std::uint64_t seed = 1;
-  std::vector<FactorSpec> factors;      ///< default: the paper's Table 1
+  std::vector<FactorSpec> factors;      ///< default: Liu et al. 2023, Table 1
   std::map<std::string, double> fixed;  ///< values of parameters that are not factors (default Table 6)
   struct Target {
     double mean_deg = 44.32, sd_deg = 2.001;
@@ -45,7 +45,7 @@ struct CampaignSpec {
   struct Path {
     int steps = 5, replicates = 3;
     double step_coded = 0.5;
-    doe::StepRule rule;  ///< "sign" (sign_only, the paper's Table 3; the default) or "proportional"
+    doe::StepRule rule;  ///< "sign" (sign_only, Liu et al. 2023, Table 3; the default) or "proportional"
     Path();
   } sa;
   struct Surface {
@@ -60,7 +60,7 @@ struct CampaignSpec {
     int replicates = 5, max_attempts = 2;
     double alpha = 0.05;
   } verify;
-  /// Validation on the direct shear test and the trace of its residual (issue 6, paper Sec. 3.4-3.5).
+  /// Validation on the direct shear test and the trace of its residual (issue 6, Liu et al. 2023, Sec. 3.4-3.5).
   struct Validate {
     bool enabled = true;                  ///< runs when direct shear measurements exist
     int replicates = 2;                   ///< simulated specimens (seeds) per normal stress

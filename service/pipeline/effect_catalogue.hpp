@@ -47,7 +47,7 @@ std::vector<std::string> effect_candidate_names();
 const EffectCandidate& effect_candidate(const std::string& name);
 
 /// The bonds candidate's fixed bond geometry and stiffness; its parameter is the critical stress.
-/// The paper's Table 6 bonds (S = 1e5 N/m^3, R_b = 5 mm on 1.5 mm particles) are ~1e-4 as stiff
+/// Liu et al. 2023's Table 6 bonds (S = 1e5 N/m^3, R_b = 5 mm on 1.5 mm particles) are ~1e-4 as stiff
 /// as the Hertz contacts: they stretch centimetres before breaking, so in a 6 mm shear their
 /// strength never matters (measured: critical stresses 1.5e4 and 6e4 Pa give the same envelope).
 /// A disk of 1 mm (2/3 of the paper's particle radius, scaled with the preset's particles) with
