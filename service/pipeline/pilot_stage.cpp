@@ -27,9 +27,11 @@ StagePlan plan_pilot(const CampaignSpec& spec) {
   const StageId id{StageKind::pilot};
   json coded = json::object();
   std::map<std::string, double> natural;
-  for (const auto& f : doe_factors(spec)) coded[f.name] = 0.0;
-  for (std::size_t j = 0; j < spec.factors.size(); ++j)
-    natural[spec.factors[j].parameter] = doe_factors(spec)[j].to_natural(0.0);
+  const auto factors = doe_factors(spec);
+  for (std::size_t j = 0; j < factors.size(); ++j) {
+    coded[factors[j].name] = 0.0;
+    natural[spec.factors[j].parameter] = factors[j].to_natural(0.0);
+  }
   StagePlan plan{id, json{{"replicates", spec.pilot.replicates}, {"coded", coded}}, {}};
   plan.points.push_back({coded.dump(), parameter_set(spec, natural).dump(),
                          replicate_seeds(spec.seed, seed_key(id), 0, spec.pilot.replicates)});
