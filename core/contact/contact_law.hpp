@@ -89,24 +89,12 @@ struct ContactOutput {
   double normal_force_N = 0.0;  ///< elastic normal force (> 0 repulsive)
 };
 
-/// One contact through the whole pipeline. `h` is read and updated (reset when out of contact).
-template <NormalModel Normal, RollingModel Rolling>
-[[gnu::always_inline]] inline ContactOutput resolve_contact(const PairLaw& law, const ContactInput& in,
-                                                            ContactHistory& h) {
+/// The parts after the normal force (damping, tangential spring, rolling) of a contact whose
+/// normal result `nr` is in contact; `h` is read and updated.
+template <RollingModel Rolling>
+[[gnu::always_inline]] inline ContactOutput contact_forces(const PairLaw& law, const ContactInput& in,
+                                                           const NormalResult& nr, ContactHistory& h) {
   ContactOutput out;
-  const ContactGeometry g{in.overlap_m, in.effective_radius_m};
-  NormalResult nr;
-  if constexpr (Normal == NormalModel::hertz) {
-    nr = hertz_normal(law.hertz, g);
-  } else {
-    nr = jkr_normal(
-        law.jkr, g, h,
-        in.jkr_repulsion_factor > 0.0 ? in.jkr_repulsion_factor : jkr_repulsion_factor(law.jkr, in.effective_radius_m));
-  }
-  if (!nr.in_contact) {
-    if (h.active) h = ContactHistory{};
-    return out;
-  }
   out.in_contact = true;
   out.normal_force_N = nr.force_N;
   const Vec3& n = in.normal;
@@ -140,6 +128,37 @@ template <NormalModel Normal, RollingModel Rolling>
     h.roll_torque_Nm = r.spring_Nm;
   }
   return out;
+}
+
+/// Whether the normal law acts at this geometry (Hertz: overlap; JKR: jkr_in_reach).
+template <NormalModel Normal>
+[[gnu::always_inline]] inline bool normal_in_reach(const PairLaw& law, const ContactGeometry& g,
+                                                   const ContactHistory& h) {
+  if constexpr (Normal == NormalModel::hertz) {
+    return g.overlap_m > 0.0;
+  } else {
+    return jkr_in_reach(law.jkr, g, h);
+  }
+}
+
+/// One contact through the whole pipeline. `h` is read and updated (reset when out of contact).
+template <NormalModel Normal, RollingModel Rolling>
+[[gnu::always_inline]] inline ContactOutput resolve_contact(const PairLaw& law, const ContactInput& in,
+                                                            ContactHistory& h) {
+  const ContactGeometry g{in.overlap_m, in.effective_radius_m};
+  NormalResult nr;
+  if constexpr (Normal == NormalModel::hertz) {
+    nr = hertz_normal(law.hertz, g);
+  } else {
+    nr = jkr_normal(
+        law.jkr, g, h,
+        in.jkr_repulsion_factor > 0.0 ? in.jkr_repulsion_factor : jkr_repulsion_factor(law.jkr, in.effective_radius_m));
+  }
+  if (!nr.in_contact) {
+    if (h.active) h = ContactHistory{};
+    return {};
+  }
+  return contact_forces<Rolling>(law, in, nr, h);
 }
 
 }  // namespace soilcal::core

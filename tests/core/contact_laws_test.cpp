@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "core/contact/contact_law.hpp"
 #include "core/contact/jkr_normal.hpp"
@@ -103,8 +104,8 @@ TEST(JkrNormal, PullOffForceIs3PiGammaR) {
   double f_min = 0.0;
   ContactHistory h;
   for (int k = 0; k <= 200000; ++k) {  // retract from 2 delta_0 down to delta_c
-    const double delta = 2 * jkr_zero_load_overlap_m(c.gamma, c.r_star, c.e_star) * (1 - k / 200000.0) +
-                         delta_c * (k / 200000.0);
+    const double delta =
+        2 * jkr_zero_load_overlap_m(c.gamma, c.r_star, c.e_star) * (1 - k / 200000.0) + delta_c * (k / 200000.0);
     const NormalResult r = jkr_normal(p, {delta, c.r_star}, h);
     ASSERT_TRUE(r.in_contact);
     h.sqrt_contact_radius = r.sqrt_contact_radius;
@@ -121,7 +122,8 @@ TEST(JkrNormal, ZeroLoadOverlapAndCriticalSeparation) {
   const double d0 = jkr_zero_load_overlap_m(c.gamma, c.r_star, c.e_star);
   const NormalResult r0 = jkr_normal(p, {d0, c.r_star}, {});
   EXPECT_NEAR(r0.force_N, 0.0, 1e-9 * jkr_pull_off_force_N(c.gamma, c.r_star));
-  EXPECT_NEAR(r0.contact_radius_m, std::cbrt(9 * pi * c.gamma * c.r_star * c.r_star / c.e_star), 1e-9 * r0.contact_radius_m);
+  EXPECT_NEAR(r0.contact_radius_m, std::cbrt(9 * pi * c.gamma * c.r_star * c.r_star / c.e_star),
+              1e-9 * r0.contact_radius_m);
   const double dc = jkr_critical_overlap_m(c.gamma, c.r_star, c.e_star);
   // just inside delta_c Eq. 2 has a root at a_c = (pi gamma R*^2 / (4 E*))^(1/3); just outside none
   const NormalResult rc = jkr_normal(p, {dc * (1 - 1e-9), c.r_star}, {});
@@ -144,6 +146,55 @@ TEST(JkrNormal, HystereticVariantLikeLammps) {
   // the LAMMPS break point is the force minimum: F = -3 pi gamma R*
   EXPECT_NEAR(r.force_N, -jkr_pull_off_force_N(c.gamma, c.r_star), 1e-6 * jkr_pull_off_force_N(c.gamma, c.r_star));
   EXPECT_FALSE(jkr_normal(p, {db * (1 + 1e-9), c.r_star}, touched).in_contact);
+}
+
+// The engine's former root finder (Newton on the same quartic until the step is below 1e-8 s),
+// run in long double as the reference for the Halley iteration of jkr_normal.hpp.
+long double newton_reference_root(long double q, long double p) {
+  long double s = std::cbrt(q) + (p > 0 ? std::sqrt(std::sqrt(p)) : 0.0L);
+  for (int k = 0; k < 200; ++k) {
+    const long double s2 = s * s, f = s2 * s2 - q * s - p, fp = 4 * s2 * s - q;
+    if (!(fp > 0)) break;
+    const long double ds = f / fp;
+    s -= ds;
+    if (std::abs(ds) <= 1e-19L * s) break;
+  }
+  return s;
+}
+
+TEST(JkrNormal, HalleyRootMatchesNewtonOverTheWholeCurve) {
+  const JkrCase c;
+  const JkrNormalParams p = make_jkr_params(c.e_star, c.gamma, JkrVariant::edem);
+  const double q = p.c * c.r_star, dc = jkr_critical_overlap_m(c.gamma, c.r_star, c.e_star);
+  const double d0 = jkr_zero_load_overlap_m(c.gamma, c.r_star, c.e_star);
+  // the curve from just inside delta_c (-0.825 delta_0) through the pull-off point (s^3 = 3 q / 4) and zero load
+  // to 100 delta_0; cold starts and warm starts 1e-1 .. 1e-7 off on either side
+  std::vector<double> deltas;
+  for (double rel : {1e-8, 1e-7, 1e-6, 1e-4, 1e-2, 0.3, 0.7}) deltas.push_back(dc * (1 - rel));
+  for (double x = -0.8; x <= 100.0; x += 0.37) deltas.push_back(x * d0);
+  const long double pull_off_s = std::cbrt(0.75L * q);
+  deltas.push_back(
+      static_cast<double>((pull_off_s * pull_off_s * pull_off_s * pull_off_s - q * pull_off_s) / c.r_star));
+  int checked = 0;
+  for (double delta : deltas) {
+    const double pr = delta * c.r_star;
+    const long double ref = newton_reference_root(q, pr);
+    const auto rel = [&](double s) { return static_cast<double>(std::abs((s - ref) / ref)); };
+    EXPECT_LT(rel(jkr_sqrt_contact_radius(q, pr, 0.0)), 1e-12) << "cold, delta/d0 " << delta / d0;
+    for (double off : {1e-1, 1e-3, 1e-5, 1e-7})
+      for (double sign : {-1.0, 1.0}) {
+        const double warm = static_cast<double>(ref) * (1 + sign * off);
+        EXPECT_LT(rel(jkr_sqrt_contact_radius(q, pr, warm)), 1e-12)
+            << "warm " << sign * off << ", delta/d0 " << delta / d0;
+        ++checked;
+      }
+  }
+  EXPECT_GT(checked, 2000);
+  // at the end of the curve (the double root) both methods are limited by the conditioning,
+  // ~sqrt(eps (delta - delta_c) / delta_c): still below 1e-9 at 1e-10 relative from it
+  const double near_end = dc * (1 - 1e-10);
+  const long double ref = newton_reference_root(q, near_end * c.r_star);
+  EXPECT_LT(std::abs((jkr_sqrt_contact_radius(q, near_end * c.r_star, 0.0) - ref) / ref), 1e-9);
 }
 
 TEST(MindlinTangential, CoulombCapAndRotation) {
