@@ -11,6 +11,7 @@ add_library(soilcal_service
   json/doe_json.cpp
   json/rig_json.cpp
   json/analysis_json.cpp
+  json/evidence_json.cpp
   campaign/campaign_spec.cpp
   campaign/measurements.cpp
   campaign/synthetic_measurements.cpp

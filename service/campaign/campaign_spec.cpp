@@ -309,7 +309,7 @@ void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   if (!v) return;
   r.only(*v, "plan.validate",
          {"enabled", "replicates", "aor_replicates", "alpha", "min_explained_fraction", "candidates",
-          "confirm_replicates"});
+          "confirm_replicates", "effect_seeds"});
   if (v->contains("enabled")) {
     if (!(*v)["enabled"].is_boolean()) r.error("plan.validate.enabled", "must be true or false");
     else spec.validate.enabled = (*v)["enabled"].get<bool>();
@@ -317,6 +317,7 @@ void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   r.integer(v, "replicates", "plan.validate.replicates", spec.validate.replicates, 1, 10);
   r.integer(v, "aor_replicates", "plan.validate.aor_replicates", spec.validate.aor_replicates, 2, 20);
   r.integer(v, "confirm_replicates", "plan.validate.confirm_replicates", spec.validate.confirm_replicates, 1, 10);
+  r.integer(v, "effect_seeds", "plan.validate.effect_seeds", spec.validate.effect_seeds, 1, 10);
   r.number(v, "alpha", "plan.validate.alpha", spec.validate.alpha, 1e-4, 0.5);
   r.number(v, "min_explained_fraction", "plan.validate.min_explained_fraction", spec.validate.min_explained_fraction,
            0.05, 1.0);
@@ -442,7 +443,8 @@ json to_json(const CampaignSpec& s) {
                              {"alpha", s.validate.alpha},
                              {"min_explained_fraction", s.validate.min_explained_fraction},
                              {"candidates", s.validate.candidates},
-                             {"confirm_replicates", s.validate.confirm_replicates}};
+                             {"confirm_replicates", s.validate.confirm_replicates},
+                             {"effect_seeds", s.validate.effect_seeds}};
   if (!s.calibrated.empty()) out["calibrated_parameters"] = s.calibrated;
   if (!s.measurements.is_null()) out["measurements"] = s.measurements;
   return out;

@@ -70,6 +70,9 @@ struct CampaignSpec {
     std::vector<std::string> candidates{"bonds", "surface_energy", "sliding_friction", "rolling_friction",
                                         "shear_modulus"};
     int confirm_replicates = 2;  ///< per normal stress (and AoR: aor_replicates) after recalibration
+    /// Seeds of each candidate's signature runs, the ds stage's first ones (common random numbers);
+    /// >= 2 gives the seed-paired SE of each change (docs/EVIDENCE.md, Sec. 4).
+    int effect_seeds = 1;
   } validate;
   /// A calibrated parameter set to validate directly (the AoR stages are skipped); empty: calibrate.
   std::map<std::string, double> calibrated;

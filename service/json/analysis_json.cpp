@@ -1,17 +1,13 @@
 #include "service/json/analysis_json.hpp"
 
 #include <cmath>
-#include <limits>
 #include <stdexcept>
+
+#include "service/json/json_read.hpp"
 
 namespace {
 using nlohmann::json;
-
-// A number the store may hold as null (NaN and infinities are written as null).
-double number_at(const json& j, const char* key) {
-  const json& v = j.at(key);
-  return v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>();
-}
+using soilcal::service::number_at;
 
 template <class T>
 void read(const json& j, const char* key, T& out) {
@@ -410,6 +406,8 @@ void to_json(json& j, const ShearValidation& v) {
   j["before"] = v.before;
   j["simulated_points"] = v.simulated_points;
   j["significant"] = v.significant;
+  j["residual"] = v.residual;
+  j["unchecked"] = v.unchecked;
 }
 void from_json(const json& j, ShearValidation& v) {
   j.get_to(v.design);
@@ -417,6 +415,8 @@ void from_json(const json& j, ShearValidation& v) {
   read(j, "before", v.before);
   read(j, "simulated_points", v.simulated_points);
   read(j, "significant", v.significant);
+  if (j.contains("residual")) read(j, "residual", v.residual);  // not stored before issue 16
+  v.unchecked = j.value("unchecked", std::vector<std::string>{});
 }
 
 // ---- effects ----
@@ -435,7 +435,9 @@ void to_json(json& j, const EffectsAnalysis& a) {
   for (const auto& [name, s] : a.signatures)
     table[name] = {{"parameter", s.parameter},   {"log_scale", s.log_scale}, {"values", s.values},
                    {"base_index", s.base_index}, {"shear_kPa", s.shear_kPa}, {"aor_deg", s.aor_deg}};
-  j = {{"candidates", a.candidates},
+  j = {{"outcome", doe::to_string(a.outcome)},
+       {"contenders", a.contenders},
+       {"evidence", a.evidence},
        {"signatures", table},
        {"skipped", a.skipped},
        {"reason", a.reason},
@@ -444,7 +446,9 @@ void to_json(json& j, const EffectsAnalysis& a) {
   if (a.chosen_value) j["chosen_value"] = *a.chosen_value;
 }
 void from_json(const json& j, EffectsAnalysis& a) {
-  read(j, "candidates", a.candidates);
+  a.outcome = doe::evidence_outcome(j.at("outcome").get<std::string>());
+  read(j, "contenders", a.contenders);
+  a.evidence = j.at("evidence");
   a.signatures.clear();
   for (const auto& [name, s] : j.at("signatures").items()) {
     doe::EffectSignature sig{name, s.at("parameter"), s.at("log_scale"), {}, 0, {}, {}};
@@ -511,7 +515,8 @@ void to_json(json& j, const Confirmation& c) {
        {"simulated_points", c.simulated_points},
        {"aor", c.aor},
        {"parameters", c.parameters},
-       {"aor_within_sd", c.aor_within_sd}};
+       {"aor_within_sd", c.aor_within_sd},
+       {"residual", c.residual}};
 }
 void from_json(const json& j, Confirmation& c) {
   read(j, "after", c.after);
@@ -519,6 +524,7 @@ void from_json(const json& j, Confirmation& c) {
   read(j, "aor", c.aor);
   c.parameters = j.at("parameters");
   read(j, "aor_within_sd", c.aor_within_sd);
+  if (j.contains("residual")) read(j, "residual", c.residual);  // not stored before issue 16
 }
 
 }  // namespace soilcal::service

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "service/json/evidence_json.hpp"
 #include "service/pipeline/analyses.hpp"
 
 namespace soilcal::doe {

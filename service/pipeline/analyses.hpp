@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "doe/effect_attribution.hpp"
+#include "doe/effect_evidence.hpp"
+#include "doe/residual_check.hpp"
 #include "doe/shear_envelope.hpp"
 
 namespace soilcal::service {
@@ -152,7 +154,10 @@ struct ShearValidation {
   ShearValidationDesign design;  ///< aor_base always set here
   doe::EnvelopeComparison before;
   std::vector<doe::StrengthObservation> simulated_points;
-  bool significant = false;
+  bool significant = false;  ///< residual.significant: a measured test fails, or the joint test
+  /// Every measured test (AoR and each normal stress), per test and jointly (doe/residual_check).
+  doe::ResidualCheck residual;
+  std::vector<std::string> unchecked;  ///< observables left out of the check, and why
   const SampleStats& aor_base() const { return *design.aor_base; }
 };
 
@@ -162,12 +167,17 @@ struct EffectsDesign {
   std::map<std::string, std::vector<double>> values;  ///< candidate -> signature values
 };
 struct EffectsAnalysis {
-  std::vector<doe::CandidateExplanation> candidates;  ///< best explanation first
+  doe::EvidenceOutcome outcome = doe::EvidenceOutcome::nothing_to_add;  ///< doe::weigh_evidence
+  std::vector<std::string> contenders;                                   ///< when undetermined
+  /// The doe::EvidenceReport as JSON (criterion, intervals, bound flags, signature precision,
+  /// separations), for the page and the API; later stages read only the typed fields.
+  nlohmann::json evidence;
+  /// First-seed signatures (the recalibration fits them with its own first-seed runs).
   std::map<std::string, doe::EffectSignature> signatures;
   std::vector<std::string> skipped;  ///< candidates whose signature runs did not all finish
   std::string reason;
   double base_aor_seed0_deg = 0;  ///< AoR of the base set with the first seed
-  std::optional<std::string> chosen;
+  std::optional<std::string> chosen;  ///< only when identified: it goes on to the recalibration
   std::optional<double> chosen_value;
 };
 
@@ -197,6 +207,7 @@ struct Confirmation {
   SampleStats aor;
   ParameterSet parameters;
   bool aor_within_sd = false;
+  doe::ResidualCheck residual;  ///< every measured test after, on seeds the recalibration never saw
 };
 
 }  // namespace soilcal::service

@@ -1,5 +1,6 @@
-// Stage 8 (confirm): the recalibrated set on both tests with the ds stage's seeds, and the
-// errors after (Liu et al. 2023, Sec. 3.5: the error before and after the bonds).
+// Stage 8 (confirm): the recalibrated set on both tests with seeds of its own, and the errors
+// after (Liu et al. 2023, Sec. 3.5: the error before and after the bonds). The recalibration was
+// fitted on the ds stage's first seeds; a set confirmed on those would be judged on its own fit.
 #include <cmath>
 #include <cstdio>
 
@@ -14,10 +15,14 @@ StagePlan plan_confirmation(const CampaignSpec& spec, const ShearValidation& ds,
   const auto& levels = ds.design.levels_kPa;
   StagePlan plan{StageId{StageKind::confirmation}, design, {}};
   for (std::size_t j = 0; j < levels.size(); ++j)
-    plan.points.push_back(point({{"level", j}}, design.parameters,
-                                shear_seeds(spec, j, spec.validate.confirm_replicates), shear_test(spec, levels[j])));
+    plan.points.push_back(
+        point({{"level", j}}, design.parameters,
+              fresh_seeds(spec, StageKind::confirmation, static_cast<int>(j), spec.validate.confirm_replicates),
+              shear_test(spec, levels[j])));
   plan.points.push_back(
-      point({{"level", -1}}, design.parameters, aor_seeds(spec, spec.validate.aor_replicates), aor_test(spec)));
+      point({{"level", -1}}, design.parameters,
+            fresh_seeds(spec, StageKind::confirmation, static_cast<int>(levels.size()), spec.validate.aor_replicates),
+            aor_test(spec)));
   return plan;
 }
 
@@ -26,22 +31,25 @@ Analysed<Confirmation> analyse_confirmation(const CampaignSpec& spec, const Runs
   const Responses r = all_responses(runs);
   if (r.shear.size() < 2 || r.aor.empty()) return analysis_failed<Confirmation>("confirmation: too few runs finished");
   Confirmation c;
+  c.aor = sample_stats(r.aor);
   try {
     ShearComparison cmp = compare(spec, ds.design, r);
     c.after = cmp.comparison;
     c.simulated_points = std::move(cmp.simulated);
+    const ObservableSet set = observables(ds.design, r.shear, c.aor);
+    if (!set.observables.empty()) c.residual = doe::check_residual(set.observables, spec.validate.alpha);
   } catch (const std::exception& e) {
     return analysis_failed<Confirmation>(std::string("confirmation: ") + e.what());
   }
-  c.aor = sample_stats(r.aor);
   c.parameters = design.parameters;
   const SampleStats& target = ds.design.aor_target;
   c.aor_within_sd = std::abs(c.aor.mean - target.mean) <= target.sd;
   char line[200];
   std::snprintf(line, sizeof line,
-                "confirmation: direct shear RMSE %.2f -> %.2f kPa, AoR %.2f deg (target %.2f +- %.2f)",
+                "confirmation (fresh seeds): direct shear RMSE %.2f -> %.2f kPa, AoR %.2f deg (target %.2f +- %.2f); ",
                 ds.before.rmse_kPa, c.after.rmse_kPa, c.aor.mean, target.mean, target.sd);
-  return {std::move(c), false, line};
+  const std::string message = line + residual_summary(c.residual);
+  return {std::move(c), false, message};
 }
 
 }  // namespace soilcal::service

@@ -1,6 +1,9 @@
 // Stage 6 (effects): every candidate effect of the catalogue at its signature values, and the
-// attribution of the ds residual to them (Liu et al. 2023, Sec. 3.5: the missing bonds).
-#include "doe/effect_attribution.hpp"
+// evidence for each in the residual of every measured test (Liu et al. 2023, Sec. 3.5: the
+// missing bonds; doe/effect_evidence.hpp and docs/EVIDENCE.md: the model and the decision).
+#include <cmath>
+
+#include "doe/effect_evidence.hpp"
 #include "service/pipeline/effect_catalogue.hpp"
 #include "service/pipeline/validation_common.hpp"
 
@@ -12,35 +15,99 @@ namespace {
 
 constexpr const char* kBase = "base";  // the coded name of the calibrated set's own runs
 
-// One candidate's signature from the runs; nullopt when a value's runs did not all finish.
-std::optional<doe::EffectSignature> signature_of(const EffectCandidate& c, const ShearValidation& ds, const Runs& runs,
+// A candidate's runs at one of its signature values.
+struct ValueRuns {
+  double value = 0;
+  Responses responses;
+};
+
+// The candidate's runs at each signature value (the base value: the base runs); nullopt when a
+// value's runs did not all finish.
+std::optional<std::vector<ValueRuns>> value_runs(const EffectCandidate& c, const ShearValidation& ds, const Runs& runs,
                                                  const Responses& base_r) {
   const std::size_t levels = ds.design.levels_kPa.size();
-  doe::EffectSignature s{c.name, c.parameter, c.log_scale, {}, 0, {}, {}};
   const double b = c.value_in(ds.design.parameters);
+  std::vector<ValueRuns> out;
   for (double v : c.signature_values(ds.design.parameters)) {
-    const Responses r = v == b ? base_r : responses(runs, [&](const json& k) {
+    Responses r = v == b ? base_r : responses(runs, [&](const json& k) {
       return k.at("candidate") == c.name && same_value(k.at("value").get<double>(), v);
     });
-    const std::vector<double> row = r.first_shear(levels);
-    if (r.shear.size() != levels || row.empty() || r.aor.empty()) return std::nullopt;
-    if (v == b) s.base_index = s.values.size();
+    if (r.shear.size() != levels || r.first_shear(levels).empty() || r.aor.empty()) return std::nullopt;
+    out.push_back({v, std::move(r)});
+  }
+  return out;
+}
+
+std::size_t base_index(const EffectCandidate& c, const ShearValidation& ds, const std::vector<ValueRuns>& vr) {
+  const double b = c.value_in(ds.design.parameters);
+  for (std::size_t k = 0; k < vr.size(); ++k)
+    if (vr[k].value == b) return k;
+  return 0;
+}
+
+// The first-seed signature the recalibration fits beside its own first-seed runs.
+doe::EffectSignature first_seed_signature(const EffectCandidate& c, const ShearValidation& ds,
+                                          const std::vector<ValueRuns>& vr) {
+  doe::EffectSignature s{c.name, c.parameter, c.log_scale, {}, base_index(c, ds, vr), {}, {}};
+  for (const auto& [v, r] : vr) {
     s.values.push_back(v);
-    s.shear_kPa.push_back(row);
+    s.shear_kPa.push_back(r.first_shear(ds.design.levels_kPa.size()));
     s.aor_deg.push_back(r.aor.front());
   }
   return s;
 }
 
-doe::ResidualTarget residual_target(const ShearValidation& ds) {
-  doe::ResidualTarget t;
-  t.normal_stress_kPa = ds.design.levels_kPa;
-  for (const auto& l : ds.before.levels) t.residual_kPa.push_back(l.residual_kPa);
-  t.standard_error_kPa = level_errors(ds.before);
-  t.aor_base_deg = ds.aor_base().mean;
-  t.aor_target_deg = ds.design.aor_target.mean;
-  t.aor_sd_deg = aor_sd_floor(ds.design.aor_target);
-  return t;
+// The signature the evidence weighs: every seed on every observable, seed j of each value paired
+// with seed j of the base runs; a one-seed mean takes the calibrated set's seed sd there.
+doe::CandidateSignature evidence_signature(const EffectCandidate& c, const ShearValidation& ds,
+                                           const ObservableSet& set, const std::vector<ValueRuns>& vr) {
+  std::vector<double> values, fallback_sd;
+  std::vector<std::vector<std::vector<double>>> replicates;
+  for (const auto& [v, r] : vr) {
+    values.push_back(v);
+    replicates.push_back(replicates_on(set, r));
+  }
+  for (const auto& o : set.observables)
+    fallback_sd.push_back(o.simulated.n >= 2 && o.simulated.sd > 0 ? o.simulated.sd : o.measured.sd);
+  return doe::signature_from_replicates(c.name, c.parameter, c.log_scale, values, base_index(c, ds, vr), replicates,
+                                        fallback_sd, true);
+}
+
+// The spec's level, the campaign's seed for the bootstrap, and the midpoints between measured
+// normal stresses as the extra stresses a separation may propose.
+doe::EvidenceOptions evidence_options(const CampaignSpec& spec, const ObservableSet& set) {
+  doe::EvidenceOptions o;
+  o.alpha = spec.validate.alpha;
+  o.seed = spec.seed;
+  o.separation.shear_test = kShearTest;
+  std::vector<double> sigma;
+  for (const auto& obs : set.observables)
+    if (obs.test == kShearTest) sigma.push_back(obs.normal_stress_kPa);
+  for (std::size_t j = 1; j < sigma.size(); ++j)
+    o.separation.extra_normal_stresses_kPa.push_back(0.5 * (sigma[j - 1] + sigma[j]));
+  return o;
+}
+
+// The report for the page: the observables it refers to, the signatures, and per candidate the
+// AoR it predicts against the measured one.
+json evidence_json(const doe::EvidenceReport& report, const ObservableSet& set, const ShearValidation& ds,
+                   const std::vector<doe::CandidateSignature>& signatures) {
+  json e = report;
+  e["observables"] = json::array();
+  for (const auto& o : set.observables)
+    e["observables"].push_back({{"test", o.test}, {"normal_stress_kPa", o.normal_stress_kPa}});
+  e["signatures"] = json::object();
+  for (const auto& s : signatures) e["signatures"][s.name] = s;
+  const SampleStats& target = ds.design.aor_target;
+  for (std::size_t i = 0; i < set.level.size(); ++i) {
+    if (set.level[i] >= 0) continue;
+    for (std::size_t c = 0; c < report.candidates.size(); ++c) {
+      const double aor = ds.aor_base().mean + report.candidates[c].predicted_change.at(i);
+      e["candidates"][c]["aor_predicted_deg"] = aor;
+      e["candidates"][c]["aor_within_sd"] = std::abs(aor - target.mean) <= target.sd;
+    }
+  }
+  return e;
 }
 
 }  // namespace
@@ -48,14 +115,15 @@ doe::ResidualTarget residual_target(const ShearValidation& ds) {
 StagePlan plan_effects(const CampaignSpec& spec, const ShearValidation& ds) {
   const ParameterSet& base = ds.design.parameters;
   const auto& levels = ds.design.levels_kPa;
+  const int seeds = spec.validate.effect_seeds;
   EffectsDesign design{spec.validate.candidates, {}};
   StagePlan plan{StageId{StageKind::effects}, json(), {}};
   auto add_set = [&](const std::string& candidate, double value, const ParameterSet& params) {
     for (std::size_t j = 0; j < levels.size(); ++j)
       plan.points.push_back(point({{"candidate", candidate}, {"value", value}, {"level", j}}, params,
-                                  {shear_seed(spec, j, 0)}, shear_test(spec, levels[j])));
+                                  shear_seeds(spec, j, seeds), shear_test(spec, levels[j])));
     plan.points.push_back(point({{"candidate", candidate}, {"value", value}, {"level", -1}}, params,
-                                {aor_seed(spec, 0)}, aor_test(spec)));
+                                aor_seeds(spec, seeds), aor_test(spec)));
   };
   add_set(kBase, 0.0, base);  // the ds runs with the first seeds: reused from the cache
   for (const auto& name : spec.validate.candidates) {
@@ -74,29 +142,37 @@ Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& 
   const Responses base_r = responses(runs, [](const json& c) { return c.at("candidate") == kBase; });
   if (base_r.shear.size() != ds.design.levels_kPa.size() || base_r.aor.empty())
     return analysis_failed<EffectsAnalysis>("effects: the base runs did not all finish");
+  const ObservableSet set = observables(ds);
   EffectsAnalysis a;
-  std::vector<doe::EffectSignature> signatures;
-  for (const auto& name : spec.validate.candidates) {
-    const auto s = signature_of(effect_candidate(name), ds, runs, base_r);
-    if (!s) {
-      a.skipped.push_back(name);
-      continue;
+  std::vector<doe::CandidateSignature> signatures;
+  try {
+    for (const auto& name : spec.validate.candidates) {
+      const EffectCandidate& c = effect_candidate(name);
+      const auto vr = value_runs(c, ds, runs, base_r);
+      if (!vr) {
+        a.skipped.push_back(name);
+        continue;
+      }
+      a.signatures.emplace(name, first_seed_signature(c, ds, *vr));
+      signatures.push_back(evidence_signature(c, ds, set, *vr));
     }
-    a.signatures.emplace(name, *s);
-    signatures.push_back(*s);
+    if (signatures.empty()) return analysis_failed<EffectsAnalysis>("effects: no candidate's signature finished");
+    const doe::EvidenceReport report = doe::weigh_evidence(set.observables, signatures, evidence_options(spec, set));
+    a.outcome = report.outcome;
+    a.contenders = report.contenders;
+    a.reason = report.reason;
+    a.evidence = evidence_json(report, set, ds, signatures);
+    if (report.winner >= 0) {
+      const auto& winner = report.candidates[static_cast<std::size_t>(report.winner)];
+      a.chosen = winner.name;
+      a.chosen_value = winner.value;
+    }
+  } catch (const std::exception& e) {
+    return analysis_failed<EffectsAnalysis>(std::string("effects: ") + e.what());
   }
-  if (signatures.empty()) return analysis_failed<EffectsAnalysis>("effects: no candidate's signature finished");
-  const doe::Attribution attribution =
-      doe::attribute_residual(residual_target(ds), signatures, spec.validate.min_explained_fraction);
-  a.candidates = attribution.candidates;
-  a.reason = attribution.reason;
   a.base_aor_seed0_deg = base_r.aor.front();
-  if (attribution.chosen >= 0) {
-    const auto& chosen = attribution.candidates[static_cast<std::size_t>(attribution.chosen)];
-    a.chosen = chosen.name;
-    a.chosen_value = chosen.value;
-  }
-  return {std::move(a), false, "attribution: " + attribution.reason};
+  const std::string message = std::string("evidence: ") + doe::to_string(a.outcome) + ": " + a.reason;
+  return {std::move(a), false, message};
 }
 
 }  // namespace soilcal::service

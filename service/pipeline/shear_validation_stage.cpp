@@ -73,26 +73,32 @@ Analysed<ShearValidation> analyse_shear_validation(const CampaignSpec& spec, con
   if (r.shear.size() < 2) return analysis_failed<ShearValidation>(failed_levels_message(runs));
   ShearValidation v;
   v.design = design;
-  try {
-    ShearComparison c = compare(spec, design, r);
-    v.before = c.comparison;
-    v.simulated_points = std::move(c.simulated);
-  } catch (const std::exception& e) {
-    return analysis_failed<ShearValidation>(std::string("direct shear validation: ") + e.what());
-  }
   if (!v.design.aor_base) {
     if (r.aor.empty())
       return analysis_failed<ShearValidation>("direct shear validation: no AoR run of the calibrated set finished");
     v.design.aor_base = sample_stats(r.aor);
   }
-  v.significant = v.before.significant;
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "direct shear validation: RMSE %.2f kPa, cohesion offset %.2f kPa (p = %.3g), slope offset %.3f (p = "
-                "%.3g): %s",
-                v.before.rmse_kPa, v.before.cohesion_offset_kPa, v.before.cohesion_offset_p, v.before.slope_offset,
-                v.before.slope_offset_p, v.significant ? "significant residual" : "no significant residual");
-  return {std::move(v), false, line};
+  try {
+    ShearComparison c = compare(spec, design, r);
+    v.before = c.comparison;
+    v.simulated_points = std::move(c.simulated);
+    // Every measured test, not only the shear envelope: a wrong AoR is a residual too (issue 16).
+    const ObservableSet set = observables(v.design, r.shear, v.aor_base());
+    if (set.observables.empty())
+      return analysis_failed<ShearValidation>("direct shear validation: no measured test can be checked (" +
+                                              set.left_out.front() + ")");
+    v.residual = doe::check_residual(set.observables, spec.validate.alpha);
+    v.unchecked = set.left_out;
+  } catch (const std::exception& e) {
+    return analysis_failed<ShearValidation>(std::string("direct shear validation: ") + e.what());
+  }
+  v.significant = v.residual.significant;
+  char line[160];
+  std::snprintf(line, sizeof line, "direct shear validation: RMSE %.2f kPa, cohesion offset %.2f kPa; ",
+                v.before.rmse_kPa, v.before.cohesion_offset_kPa);
+  const std::string message = line + residual_summary(v.residual) +
+                              (v.significant ? ": significant residual" : ": no significant residual on any test");
+  return {std::move(v), false, message};
 }
 
 }  // namespace soilcal::service

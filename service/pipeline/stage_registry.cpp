@@ -131,7 +131,8 @@ StageDefinition effects() {
         return then(plan_recalibration(c.spec, c.history.analysis<ShearValidation>(StageKind::shear_validation), e));
       },
       [](const CampaignSpec& s) {
-        return (1 + 2 * static_cast<int>(s.validate.candidates.size())) * (shear_levels(s) + 1);
+        return (1 + 2 * static_cast<int>(s.validate.candidates.size())) * (shear_levels(s) + 1) *
+               s.validate.effect_seeds;
       },
       only_on_finding};
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace soilcal::service::validation {
 using nlohmann::json;
@@ -52,6 +53,84 @@ ShearComparison compare(const CampaignSpec& spec, const ShearValidationDesign& d
     for (double v : values) out.simulated.push_back({ds.levels_kPa.at(static_cast<std::size_t>(j)), v});
   out.comparison = doe::compare_envelopes(ds.measured_points, out.simulated, spec.validate.alpha);
   return out;
+}
+
+namespace {
+
+doe::SampleSummary summary_of(const SampleStats& s) { return {s.mean, s.sd, s.n}; }
+
+// Why a measured sample cannot be tested, or empty.
+std::string untestable(const SampleStats& measured, std::size_t simulated_n) {
+  if (measured.n < 2) return "fewer than 2 specimens measured";
+  if (!(measured.sd > 0)) return "the specimens measured show no scatter";
+  if (simulated_n == 0) return "no simulated run finished";
+  return "";
+}
+
+}  // namespace
+
+ObservableSet observables(const ShearValidationDesign& ds, const std::map<int, std::vector<double>>& shear,
+                          const SampleStats& aor) {
+  ObservableSet set;
+  auto add = [&](const std::string& name, double sigma_kPa, int level, const SampleStats& measured,
+                 const SampleStats& simulated) {
+    const std::string why = untestable(measured, static_cast<std::size_t>(simulated.n));
+    if (!why.empty()) {
+      set.left_out.push_back(name + ": " + why);
+      return;
+    }
+    set.observables.push_back(
+        {level < 0 ? kAorTest : kShearTest, sigma_kPa, summary_of(measured), summary_of(simulated)});
+    set.level.push_back(level);
+  };
+  for (std::size_t j = 0; j < ds.levels_kPa.size(); ++j) {
+    const double sigma = ds.levels_kPa[j];
+    std::vector<double> specimens;
+    for (const auto& p : ds.measured_points)
+      if (same_value(p.normal_stress_kPa, sigma)) specimens.push_back(p.shear_kPa);
+    const auto it = shear.find(static_cast<int>(j));
+    const SampleStats simulated = it == shear.end() || it->second.empty() ? SampleStats{} : sample_stats(it->second);
+    add(std::string(kShearTest) + " at " + std::to_string(static_cast<int>(sigma)) + " kPa", sigma, static_cast<int>(j),
+        sample_stats(specimens), simulated);
+  }
+  add(kAorTest, 0.0, -1, ds.aor_target, aor);
+  return set;
+}
+
+ObservableSet observables(const ShearValidation& ds) {
+  std::map<int, std::vector<double>> shear;
+  for (const auto& p : ds.simulated_points)
+    for (std::size_t j = 0; j < ds.design.levels_kPa.size(); ++j)
+      if (same_value(p.normal_stress_kPa, ds.design.levels_kPa[j])) shear[static_cast<int>(j)].push_back(p.shear_kPa);
+  return observables(ds.design, shear, ds.aor_base());
+}
+
+std::vector<std::vector<double>> replicates_on(const ObservableSet& set, const Responses& r) {
+  std::vector<std::vector<double>> out;
+  for (int level : set.level) {
+    const auto it = r.shear.find(level);
+    out.push_back(level < 0 ? r.aor : it == r.shear.end() ? std::vector<double>{} : it->second);
+  }
+  return out;
+}
+
+std::string residual_summary(const doe::ResidualCheck& check) {
+  std::string line;
+  char buf[96];
+  for (const auto& t : check.tests) {
+    std::snprintf(buf, sizeof buf, "%s%s p = %.3g%s", line.empty() ? "" : ", ", t.test.c_str(), t.p,
+                  t.significant ? " (fails)" : "");
+    line += buf;
+  }
+  std::snprintf(buf, sizeof buf, "; joint p = %.3g", check.joint_p);
+  return line + buf;
+}
+
+std::vector<std::int64_t> fresh_seeds(const CampaignSpec& spec, StageKind stage, int point, int n) {
+  std::vector<std::int64_t> seeds;
+  for (int r = 0; r < n; ++r)
+    seeds.push_back(static_cast<std::int64_t>(run_seed(spec.seed, seed_key(StageId{stage}), point, r)));
+  return seeds;
 }
 
 std::vector<double> level_errors(const doe::EnvelopeComparison& comparison) {

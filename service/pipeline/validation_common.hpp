@@ -3,6 +3,7 @@
 /// responses of their runs, and the envelope comparison with the measured specimens.
 
 #include <map>
+#include <string>
 #include <vector>
 
 #include "service/pipeline/stages.hpp"
@@ -53,6 +54,32 @@ struct ShearComparison {
   std::vector<doe::StrengthObservation> simulated;
 };
 ShearComparison compare(const CampaignSpec& spec, const ShearValidationDesign& ds, const Responses& r);
+
+/// The names of the measured tests in the residual check and the evidence (doe/residual_check.hpp).
+inline constexpr const char* kShearTest = "direct_shear";
+inline constexpr const char* kAorTest = "aor";
+
+/// The validation's observables: each measured normal stress in level order, then the AoR; the
+/// simulated side from `shear` (responses by level index) and `aor`. A level or AoR that cannot
+/// be tested (fewer than 2 specimens or no scatter measured, no finished run) is left out and
+/// named in `left_out`.
+struct ObservableSet {
+  std::vector<doe::Observable> observables;
+  std::vector<int> level;  ///< per observable: the level index, -1 for the AoR
+  std::vector<std::string> left_out;
+};
+ObservableSet observables(const ShearValidationDesign& ds, const std::map<int, std::vector<double>>& shear,
+                          const SampleStats& aor);
+/// The ds stage's observables: its simulated points and the calibrated set's AoR.
+ObservableSet observables(const ShearValidation& ds);
+/// The responses of `r` on each observable of `set` (level replicates, or the AoR's).
+std::vector<std::vector<double>> replicates_on(const ObservableSet& set, const Responses& r);
+/// One line: each test's p, which fail, the joint p.
+std::string residual_summary(const doe::ResidualCheck& check);
+
+/// Seeds no earlier stage used (the confirmation's: a set is not confirmed on the seeds it was
+/// fitted on): keyed by the stage's seed key, the AoR as point `levels`.
+std::vector<std::int64_t> fresh_seeds(const CampaignSpec& spec, StageKind stage, int point, int n);
 
 /// Standard error of each level's residual; never 0 (a level without scatter gets 1 % of its mean).
 std::vector<double> level_errors(const doe::EnvelopeComparison& comparison);

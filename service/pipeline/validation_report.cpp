@@ -47,6 +47,29 @@ json added_effect(const ShearValidation& ds, const Recalibration& recal) {
           {"at_design_edge", recal.at_bound}};
 }
 
+// What the loop concluded: validated when the set it ends with passes every measured test.
+json conclusion(const ShearValidation& ds, const std::optional<EffectsAnalysis>& effects,
+                const std::optional<Confirmation>& confirm) {
+  json c{{"validated", false}, {"outcome", nullptr}, {"failed_tests", ds.residual.failed_tests}};
+  if (!ds.significant) return {{"validated", true}, {"outcome", "nothing_to_add"}, {"failed_tests", json::array()}};
+  if (effects) c["outcome"] = doe::to_string(effects->outcome);
+  if (confirm) {
+    c["validated"] = !confirm->residual.significant;
+    c["failed_tests_after"] = confirm->residual.failed_tests;
+  }
+  return c;
+}
+
+// The evidence (doe/effect_evidence) and, for the page's bars, the candidates as it reads them.
+json attribution(const EffectsAnalysis& e) {
+  return {{"outcome", doe::to_string(e.outcome)},
+          {"candidates", e.evidence.value("candidates", json::array())},
+          {"chosen", e.chosen ? json(*e.chosen) : json(nullptr)},
+          {"contenders", e.contenders},
+          {"reason", e.reason},
+          {"skipped", e.skipped}};
+}
+
 }  // namespace
 
 json validation_report(const std::optional<ShearValidation>& ds, const std::optional<EffectsAnalysis>& effects,
@@ -62,21 +85,24 @@ json validation_report(const std::optional<ShearValidation>& ds, const std::opti
                 {"direct_shear", test_errors(ds->before)},
                 {"angle_of_repose", aor_errors(ds->aor_base(), target)},
                 {"simulated_points", ds->simulated_points},
-                {"envelope_comparison", ds->before}}},
+                {"envelope_comparison", ds->before},
+                {"residual", ds->residual},
+                {"unchecked", ds->unchecked}}},
               {"residual_significant", ds->significant},
               {"added_effect", nullptr}};
-  if (effects)
-    report["attribution"] = {{"candidates", effects->candidates},
-                             {"chosen", effects->chosen ? json(*effects->chosen) : json(nullptr)},
-                             {"reason", effects->reason},
-                             {"skipped", effects->skipped}};
+  report.update(conclusion(*ds, effects, confirm));
+  if (effects) {
+    report["attribution"] = attribution(*effects);
+    report["evidence"] = effects->evidence;
+  }
   if (recal) report["added_effect"] = added_effect(*ds, *recal);
   if (confirm) {
     report["after"] = {{"parameters", confirm->parameters},
                        {"direct_shear", test_errors(confirm->after)},
                        {"angle_of_repose", aor_errors(confirm->aor, target)},
                        {"simulated_points", confirm->simulated_points},
-                       {"envelope_comparison", confirm->after}};
+                       {"envelope_comparison", confirm->after},
+                       {"residual", confirm->residual}};
     const double before = ds->before.rmse_kPa, after = confirm->after.rmse_kPa;
     report["direct_shear_rmse_ratio"] = after > 0 ? before / after : 0.0;
   }

@@ -90,12 +90,18 @@ TEST(StageDocuments, SurviveTheirJsonRoundTrip) {
   cmp.measured.n = 6;
   ShearValidationDesign d{{{"x", 1}}, {100, 200}, {{100, 60}, {200, 110}}, {44.32, 2, 3, {}}, std::nullopt};
   expect_round_trip(d);
-  ShearValidation v{d, cmp, {{100, 50}}, true};
+  doe::ResidualCheck check;
+  check.observables.push_back({"aor", 0, 8.5, 1.2, 7.1, 2.0, 0.02, 5.4, true});
+  check.tests.push_back({"aor", 1, 5.4, 0.02, true});
+  check.failed_tests = {"aor"};
+  check.significant = true;
+  ShearValidation v{d, cmp, {{100, 50}}, true, check, {"direct_shear at 50 kPa: fewer than 2 specimens measured"}};
   v.design.aor_base = SampleStats{44, 1, 3, {43, 44, 45}};
   expect_round_trip(v);
 
   EffectsAnalysis e;
-  e.candidates.push_back({"bonds", "p", 2e5, 0, 0.9, 10, 1, 44, true, {0.5, -0.5}});
+  e.outcome = doe::EvidenceOutcome::identified;
+  e.evidence = {{"outcome", "identified"}, {"candidates", {{{"name", "bonds"}, {"explained_fraction", 0.9}}}}};
   e.signatures.emplace("bonds",
                        doe::EffectSignature{"bonds", "p", false, {0, 1e5}, 0, {{50, 100}, {60, 110}}, {44, 44}});
   e.reason = "bonds explain 90 %";
@@ -108,7 +114,7 @@ TEST(StageDocuments, SurviveTheirJsonRoundTrip) {
   expect_round_trip(Recalibration{
       "bonds", "p", 2, {1, 2}, 44, 0.1, true, false, {1, 2, 3}, {44, 44, 44}, {{1, 2}, {1, 2}, {1, 2}}, {{"p", 2}}});
   expect_round_trip(ConfirmationDesign{{{"p", 2}}});
-  expect_round_trip(Confirmation{cmp, {{100, 59}}, {44, 1, 2, {43, 45}}, {{"p", 2}}, true});
+  expect_round_trip(Confirmation{cmp, {{100, 59}}, {44, 1, 2, {43, 45}}, {{"p", 2}}, true, check});
 }
 
 TEST(StageDocuments, AMissingFieldIsNamed) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "service/pipeline/effect_catalogue.hpp"
 #include "service/pipeline/stages.hpp"
@@ -13,6 +14,7 @@ using nlohmann::json;
 
 CampaignSpec spec_with(std::vector<std::string> candidates) {
   CampaignSpec s;
+  s.preset = "quick";
   s.calibrated = {{"soil_soil_static_friction", 0.734}};
   s.validate.candidates = std::move(candidates);
   return s;
@@ -91,10 +93,22 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   EXPECT_TRUE(a.analysis->significant);
   EXPECT_NEAR(a.analysis->before.cohesion_offset_kPa, 20.0, 1.0);
 
+  EXPECT_EQ(a.analysis->residual.failed_tests, std::vector<std::string>{"direct_shear"});
+
   const StagePlan effects = plan_effects(spec, *a.analysis);
   const auto e = analyse_effects(spec, runs_of(effects, tau, aor), *a.analysis);
   ASSERT_FALSE(e.failed) << e.message;
+  EXPECT_EQ(e.analysis->outcome, doe::EvidenceOutcome::identified) << e.message;
   EXPECT_EQ(e.analysis->chosen.value_or(""), "bonds") << json(*e.analysis).dump(2);
+  // The evidence the page shows: criterion, intervals, bound flag and signature precision.
+  const json& best = e.analysis->evidence.at("candidates").at(0);
+  EXPECT_EQ(best["name"], "bonds");
+  EXPECT_GT(best["gain_over_base"].get<double>(), 10.0);
+  EXPECT_GT(e.analysis->evidence["candidates"][1]["delta_aicc"].get<double>(), 6.0);
+  EXPECT_GT(best["explained_interval"][0].get<double>(), 0.8);
+  EXPECT_FALSE(best["at_bound"].get<bool>());
+  EXPECT_GT(best["precision"]["worst_ratio"].get<double>(), 0.0);
+  EXPECT_EQ(e.analysis->evidence["observables"].size(), 5u);  // 4 normal stresses and the AoR
   // truth: 30 s / (s + 1e5) = 20 at s = 2e5; the signature is piecewise linear between probes
   EXPECT_NEAR(e.analysis->chosen_value.value(), 2e5, 0.35 * 2e5);
 
@@ -106,6 +120,12 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   EXPECT_EQ(rc.analysis->parameters["bonds_enabled"].get<double>(), 1.0);
 
   const StagePlan confirm = plan_confirmation(spec, *a.analysis, *rc.analysis);
+  // Confirmed on seeds neither the ds stage nor the recalibration ran.
+  std::set<std::int64_t> used;
+  for (const StagePlan* p : {&ds, &effects, &recal})
+    for (const auto& pt : p->points) used.insert(pt.replicate_seeds.begin(), pt.replicate_seeds.end());
+  for (const auto& pt : confirm.points)
+    for (auto seed : pt.replicate_seeds) EXPECT_FALSE(used.count(seed)) << "confirmation reuses seed " << seed;
   const auto cf =
       analyse_confirmation(spec, runs_of(confirm, tau, aor), confirm.design.get<ConfirmationDesign>(), *a.analysis);
   ASSERT_FALSE(cf.failed) << cf.message;
@@ -113,6 +133,56 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   EXPECT_GT(report["direct_shear_rmse_ratio"].get<double>(), 3.0);
   EXPECT_EQ(report["added_effect"]["name"], "bonds");
   EXPECT_TRUE(report["after"]["angle_of_repose"]["within_measured_sd"].get<bool>());
+  EXPECT_EQ(report["outcome"], "identified");
+  EXPECT_TRUE(report["validated"].get<bool>()) << report["after"]["residual"].dump(2);
+  EXPECT_EQ(report["attribution"]["chosen"], "bonds");
+}
+
+// Shear agrees, the AoR does not: the ds stage fails the AoR test and names it, and the report
+// does not call the set validated (issue 16: a wrong AoR reported as validated).
+TEST(ValidationStages, AWrongAorIsASignificantResidualNamedByItsTest) {
+  const CampaignSpec spec = spec_with({"bonds"});
+  Measurements m = offset_measurements(0.0);
+  m.aor_deg = {50, 51, 52};
+  const StagePlan ds = plan_shear_validation(spec, {parameter_set(spec, spec.calibrated), m, std::nullopt});
+  const auto a =
+      analyse_shear_validation(spec,
+                               runs_of(
+                                   ds, [](const json&, double s) { return 0.5 * s; }, [](const json&) { return 42.0; }),
+                               ds.design.get<ShearValidationDesign>());
+  ASSERT_FALSE(a.failed) << a.message;
+  EXPECT_FALSE(a.analysis->before.significant);  // the envelope alone sees nothing
+  EXPECT_TRUE(a.analysis->significant);
+  EXPECT_EQ(a.analysis->residual.failed_tests, std::vector<std::string>{"aor"});
+  EXPECT_NE(a.message.find("aor p = "), std::string::npos) << a.message;
+  const json report = validation_report(a.analysis, std::nullopt, std::nullopt, std::nullopt);
+  EXPECT_FALSE(report["validated"].get<bool>());
+  EXPECT_EQ(report["failed_tests"], json::array({"aor"}));
+}
+
+// Two candidates that shift the envelope alike: undetermined, both named, none recalibrated.
+TEST(ValidationStages, TwoCandidatesThatExplainAlikeAreUndetermined) {
+  const CampaignSpec spec = spec_with({"bonds", "surface_energy"});
+  const StagePlan ds =
+      plan_shear_validation(spec, {parameter_set(spec, spec.calibrated), offset_measurements(20.0), std::nullopt});
+  auto tau = [](const json& p, double s) {
+    return 0.5 * s + bonds_cohesion(p) + 40.0 * (p["jkr_surface_energy_J_m2"].get<double>() - 0.33);
+  };
+  auto aor = [](const json&) { return 42.0; };
+  const auto a = analyse_shear_validation(spec, runs_of(ds, tau, aor), ds.design.get<ShearValidationDesign>());
+  ASSERT_FALSE(a.failed) << a.message;
+  const StagePlan effects = plan_effects(spec, *a.analysis);
+  const auto e = analyse_effects(spec, runs_of(effects, tau, aor), *a.analysis);
+  ASSERT_FALSE(e.failed) << e.message;
+  EXPECT_EQ(e.analysis->outcome, doe::EvidenceOutcome::undetermined) << e.analysis->evidence.dump(2);
+  EXPECT_EQ(std::set<std::string>(e.analysis->contenders.begin(), e.analysis->contenders.end()),
+            (std::set<std::string>{"bonds", "surface_energy"}));
+  EXPECT_FALSE(e.analysis->chosen);  // only an identified effect goes on to the recalibration
+  EXPECT_EQ(e.analysis->evidence["separations"].size(), 1u);
+  const json report = validation_report(a.analysis, e.analysis, std::nullopt, std::nullopt);
+  EXPECT_EQ(report["outcome"], "undetermined");
+  EXPECT_FALSE(report["validated"].get<bool>());
+  EXPECT_TRUE(report["added_effect"].is_null());
 }
 
 TEST(ValidationStages, NoResidualAddsNothing) {
@@ -128,6 +198,8 @@ TEST(ValidationStages, NoResidualAddsNothing) {
   EXPECT_FALSE(a.analysis->significant);
   const json report = validation_report(a.analysis, std::nullopt, std::nullopt, std::nullopt);
   EXPECT_TRUE(report["added_effect"].is_null());
+  EXPECT_EQ(report["outcome"], "nothing_to_add");
+  EXPECT_TRUE(report["validated"].get<bool>());
 }
 
 TEST(ValidationStages, DivergingHighStressRunsAreExplained) {

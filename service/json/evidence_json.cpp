@@ -1,0 +1,136 @@
+#include "service/json/evidence_json.hpp"
+
+#include <stdexcept>
+
+#include "service/json/json_read.hpp"
+
+namespace soilcal::doe {
+using nlohmann::json;
+using service::number_at;
+
+void to_json(json& j, const ObservableResidual& o) {
+  j = {{"test", o.test},
+       {"normal_stress_kPa", o.normal_stress_kPa},
+       {"residual", o.residual},
+       {"standard_error", o.standard_error},
+       {"t", o.t},
+       {"df", o.df},
+       {"p", o.p},
+       {"chi2", o.chi2},
+       {"significant", o.significant}};
+}
+void from_json(const json& j, ObservableResidual& o) {
+  j.at("test").get_to(o.test);
+  o.normal_stress_kPa = number_at(j, "normal_stress_kPa");
+  o.residual = number_at(j, "residual");
+  o.standard_error = number_at(j, "standard_error");
+  o.t = number_at(j, "t");
+  o.df = number_at(j, "df");
+  o.p = number_at(j, "p");
+  o.chi2 = number_at(j, "chi2");
+  j.at("significant").get_to(o.significant);
+}
+
+void to_json(json& j, const TestResidual& t) {
+  j = {{"test", t.test}, {"levels", t.levels}, {"chi2", t.chi2}, {"p", t.p}, {"significant", t.significant}};
+}
+void from_json(const json& j, TestResidual& t) {
+  j.at("test").get_to(t.test);
+  j.at("levels").get_to(t.levels);
+  t.chi2 = number_at(j, "chi2");
+  t.p = number_at(j, "p");
+  j.at("significant").get_to(t.significant);
+}
+
+void to_json(json& j, const ResidualCheck& c) {
+  j = {{"observables", c.observables},   {"tests", c.tests},       {"joint_chi2", c.joint_chi2},
+       {"joint_p", c.joint_p},           {"joint_df", c.joint_df}, {"significant", c.significant},
+       {"failed_tests", c.failed_tests}, {"alpha", c.alpha}};
+}
+void from_json(const json& j, ResidualCheck& c) {
+  j.at("observables").get_to(c.observables);
+  j.at("tests").get_to(c.tests);
+  c.joint_chi2 = number_at(j, "joint_chi2");
+  c.joint_p = number_at(j, "joint_p");
+  j.at("joint_df").get_to(c.joint_df);
+  j.at("significant").get_to(c.significant);
+  j.at("failed_tests").get_to(c.failed_tests);
+  c.alpha = number_at(j, "alpha");
+}
+
+void to_json(json& j, const Interval& i) { j = json::array({i.low, i.high}); }
+
+void to_json(json& j, const SignaturePrecision& p) {
+  j = {{"worst_ratio", p.worst_ratio},
+       {"worst_test", p.worst_test},
+       {"worst_normal_stress_kPa", p.worst_normal_stress_kPa},
+       {"too_noisy", p.too_noisy},
+       {"seeds_needed", p.seeds_needed}};
+}
+
+void to_json(json& j, const SeparationPoint& p) {
+  j = {{"test", p.test},
+       {"normal_stress_kPa", p.normal_stress_kPa},
+       {"measured", p.measured},
+       {"predicted_difference", p.predicted_difference},
+       {"standard_error", p.standard_error},
+       {"z", p.z},
+       {"replicates_for_power", p.replicates_for_power},
+       {"reachable", p.reachable}};
+}
+
+void to_json(json& j, const Separation& s) { j = {{"a", s.a}, {"b", s.b}, {"points", s.points}}; }
+
+void to_json(json& j, const CandidateEvidence& c) {
+  j = {{"name", c.name},
+       {"parameter", c.parameter},
+       {"value", c.value},
+       {"base_value", c.base_value},
+       {"at_bound", c.at_bound},
+       {"log_likelihood", c.log_likelihood},
+       {"aicc", c.aicc},
+       {"delta_aicc", c.delta_aicc},
+       {"gain_over_base", c.gain_over_base},
+       {"likelihood_ratio", c.likelihood_ratio},
+       {"likelihood_ratio_p", c.likelihood_ratio_p},
+       {"explained_fraction", c.explained_fraction},
+       {"explained_interval", c.explained_interval},
+       {"value_interval", c.value_interval},
+       {"selection_frequency", c.selection_frequency},
+       {"explains", c.explains},
+       {"predicted_change", c.predicted_change},
+       {"precision", c.precision}};
+}
+
+void to_json(json& j, const EvidenceReport& r) {
+  j = {{"outcome", to_string(r.outcome)},
+       {"reason", r.reason},
+       {"observations", r.observations},
+       {"base_log_likelihood", r.base_log_likelihood},
+       {"base_aicc", r.base_aicc},
+       {"candidates", r.candidates},
+       {"winner", r.winner >= 0 ? json(r.candidates.at(static_cast<std::size_t>(r.winner)).name) : json(nullptr)},
+       {"contenders", r.contenders},
+       {"winner_margin", r.winner_margin},
+       {"separations", r.separations}};
+}
+
+void to_json(json& j, const CandidateSignature& s) {
+  j = {{"parameter", s.parameter},
+       {"log_scale", s.log_scale},
+       {"values", s.values},
+       {"base_index", s.base_index},
+       {"mean", s.mean},
+       {"standard_error", s.standard_error},
+       {"change_standard_error", s.change_standard_error},
+       {"seeds", s.seeds}};
+}
+
+EvidenceOutcome evidence_outcome(const std::string& name) {
+  for (EvidenceOutcome o : {EvidenceOutcome::identified, EvidenceOutcome::nothing_to_add, EvidenceOutcome::undetermined,
+                            EvidenceOutcome::unexplained})
+    if (name == to_string(o)) return o;
+  throw std::invalid_argument("no evidence outcome is called '" + name + "'");
+}
+
+}  // namespace soilcal::doe

@@ -1,0 +1,31 @@
+#pragma once
+/// JSON of the validation's evidence (doe/residual_check.hpp, doe/effect_evidence.hpp): the
+/// residual check both ways (later stages read it back), the evidence report one way (stored for
+/// the page and the API; the stages keep its outcome as typed fields).
+
+#include <nlohmann/json.hpp>
+
+#include "doe/effect_evidence.hpp"
+#include "doe/residual_check.hpp"
+
+namespace soilcal::doe {
+
+void to_json(nlohmann::json& j, const ObservableResidual& o);
+void from_json(const nlohmann::json& j, ObservableResidual& o);
+void to_json(nlohmann::json& j, const TestResidual& t);
+void from_json(const nlohmann::json& j, TestResidual& t);
+void to_json(nlohmann::json& j, const ResidualCheck& c);
+void from_json(const nlohmann::json& j, ResidualCheck& c);
+
+void to_json(nlohmann::json& j, const Interval& i);  ///< [low, high]
+void to_json(nlohmann::json& j, const SignaturePrecision& p);
+void to_json(nlohmann::json& j, const SeparationPoint& p);
+void to_json(nlohmann::json& j, const Separation& s);
+void to_json(nlohmann::json& j, const CandidateEvidence& c);
+void to_json(nlohmann::json& j, const EvidenceReport& r);
+void to_json(nlohmann::json& j, const CandidateSignature& s);
+
+/// The outcome's name back (to_string's inverse); throws std::invalid_argument for another name.
+EvidenceOutcome evidence_outcome(const std::string& name);
+
+}  // namespace soilcal::doe
