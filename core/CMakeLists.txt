@@ -16,6 +16,10 @@ add_library(soilcal_core
   scenes/aor_bench.cpp
 )
 target_include_directories(soilcal_core PUBLIC ${PROJECT_SOURCE_DIR})
+# The batched pair loop (contact_batch.hpp) vectorises only if the compiler may evaluate both
+# sides of a select and call no libm for sqrt: neither flag changes a computed value (no FP
+# traps are enabled, and errno of sqrt is never read).
+set_source_files_properties(world_forces.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_link_libraries(soilcal_core PUBLIC Eigen3::Eigen)
 # Threads of the pair loop and the particle pass (settings.threads); without OpenMP only 1.
 find_package(OpenMP)

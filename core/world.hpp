@@ -27,6 +27,8 @@
 
 namespace soilcal::core {
 
+struct ContactBatch;  // core/contact/contact_batch.hpp
+
 using MaterialId = std::uint32_t;
 using ParticleId = std::uint32_t;
 using WallId = std::uint32_t;
@@ -287,6 +289,8 @@ class World {
   PairConstants pair_constants(std::size_t i, std::size_t j, bool jkr) const;
   template <NormalModel N, RollingModel R, bool Threaded>
   std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
+  template <NormalModel N, RollingModel R, bool Threaded>
+  std::size_t resolve_and_scatter(const PairLaw& law, const Chunk& chunk, Scratch& halo, ContactBatch& b);
   void compute_forces();
   void bond_forces();
   std::vector<std::uint64_t> bond_candidates(const BondSelection& sel, const std::vector<char>& selected,

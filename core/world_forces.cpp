@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/contact/contact_batch.hpp"
 #include "core/world_detail.hpp"
 
 namespace soilcal::core {
@@ -28,28 +29,33 @@ void dispatch(const ContactModels& m, F&& f) {
   else with_rolling.template operator()<NormalModel::jkr>();
 }
 
-// The contact input of a pair at centre distance r along d (i to j): normal, overlap, the
-// pair's constants, and the relative velocity of the contact point, halfway across the overlap.
+// Appends pair e = (i, j) at centre distance r along d (i to j) to the batch: the inputs of
+// resolve_batch, and the history to carry on.
 template <RollingModel R>
-[[gnu::always_inline]] inline ContactInput pair_input(const Vec3& d, double r, double ri, double rj,
-                                                      const PairConstants& pc, const Vec3& v_i, const Vec3& v_j,
-                                                      const Vec3& w_i, const Vec3& w_j, double dt_s) {
-  ContactInput in;
-  in.normal = d * (1.0 / r);
-  in.overlap_m = ri + rj - r;
-  in.effective_radius_m = pc.effective_radius_m;
-  in.effective_mass_kg = pc.effective_mass_kg;
-  in.jkr_repulsion_factor = pc.jkr_repulsion_factor;
-  const double li = ri - 0.5 * in.overlap_m, lj = rj - 0.5 * in.overlap_m;  // lever arms
-  in.velocity_m_s = v_i - v_j + cross(li * w_i + lj * w_j, in.normal);
-  if constexpr (R == RollingModel::epsd) {
-    in.omega_rel_rad_s = w_i - w_j;
-    in.rolling_inertia_kg_m2 = pc.rolling_inertia_kg_m2;
-  }
-  in.radius_i_m = ri;
-  in.radius_j_m = rj;
-  in.dt_s = dt_s;
-  return in;
+[[gnu::always_inline]] inline void gather_pair(ContactBatch& b, std::uint32_t e, std::uint32_t i, std::uint32_t j,
+                                               const Vec3& d, double r, double overlap, double ri, double rj,
+                                               const PairConstants& pc, const Particles& p, const ContactHistory& h) {
+  const std::size_t k = b.size++;
+  b.entry[k] = e;
+  b.row[k] = i;
+  b.other[k] = j;
+  b.d.set(k, d);
+  b.distance_m[k] = r;
+  b.overlap_m[k] = overlap;
+  b.radius_i_m[k] = ri;
+  b.radius_j_m[k] = rj;
+  b.effective_radius_m[k] = pc.effective_radius_m;
+  b.effective_mass_kg[k] = pc.effective_mass_kg;
+  b.rolling_inertia_kg_m2[k] = pc.rolling_inertia_kg_m2;
+  b.jkr_repulsion_factor[k] = pc.jkr_repulsion_factor;
+  // the contact point halfway across the overlap: lever arms r - overlap / 2
+  const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
+  b.dv.set(k, p.velocity_m_s[i] - p.velocity_m_s[j]);
+  b.lever.set(k, li * p.omega_rad_s[i] + lj * p.omega_rad_s[j]);
+  if constexpr (R == RollingModel::epsd) b.omega_rel.set(k, p.omega_rad_s[i] - p.omega_rad_s[j]);
+  b.shear.set(k, h.shear_m);
+  b.roll.set(k, h.roll_torque_Nm);
+  b.sqrt_contact_radius[k] = h.sqrt_contact_radius;
 }
 
 }  // namespace
@@ -85,37 +91,29 @@ void World::pair_forces() {
   contacts_ += contacts_total;
 }
 
+// The pair loop in three passes over batches of pairs (contact_batch.hpp): gather the pairs in
+// reach of one material pair (rejecting the rest first), resolve the batch in one vectorised
+// loop, scatter its forces, torques and histories.
 template <NormalModel N, RollingModel R, bool Threaded>
 std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
   const std::size_t nm = materials_.size();
-  const double dt = dt_;
-  const double overlap_bound = settings_.max_overlap_fraction;
-  std::size_t contacts = 0;
-  Vec3* const force = p_.force_N.data();
-  Vec3* const torque = p_.torque_Nm.data();
-  double* const roll = p_.rolling_magnitude_Nm.data();
   const Vec3* const pos = p_.position_m.data();
-  const Vec3* const vel = p_.velocity_m_s.data();
-  const Vec3* const omega = p_.omega_rad_s.data();
   const double* const rad = p_.radius_m.data();
   const std::uint32_t* const mat = p_.material.data();
-  const PairLaw* const laws = laws_.data();
   const std::uint32_t* const first = pairs_.first.data();
   const std::uint32_t* const other = pairs_.other.data();
   ContactHistory* const history = pairs_.history.data();
   std::uint8_t* const active = pairs_.active.data();
   const PairConstants* const constants = pairs_.constants.data();
-  const std::uint32_t end = chunk.end;
-  Vec3* const halo_force = halo.force_N.data();
-  Vec3* const halo_torque = halo.torque_Nm.data();
-  double* const halo_roll = halo.rolling_Nm.data();
+  thread_local ContactBatch batch;
+  batch.size = 0;
+  const PairLaw* batch_law = nullptr;
+  std::size_t contacts = 0;
   if constexpr (Threaded) halo.zero();
-  for (std::size_t i = chunk.begin; i < end; ++i) {
+  for (std::uint32_t i = chunk.begin; i < chunk.end; ++i) {
     const Vec3 xi = pos[i];
     const double ri = rad[i];
-    const PairLaw* const row_laws = laws + mat[i] * nm;
-    Vec3 fi{}, ti{};
-    double roll_i = 0.0;
+    const PairLaw* const row_laws = laws_.data() + mat[i] * nm;
     for (std::uint32_t e = first[i]; e < first[i + 1]; ++e) {
       const std::uint32_t j = other[e];
       const Vec3 d = pos[j] - xi;
@@ -123,48 +121,69 @@ std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
       const PairLaw& law = row_laws[mat[j]];
       const double rj = rad[j];
       const double touch = ri + rj + law.max_gap_m;
-      if (rsq >= touch * touch) {  // reject non-touching neighbours before anything else
+      ContactHistory& h = history[e];
+      bool in_reach = rsq < touch * touch;  // reject non-touching neighbours before anything else
+      double r = 0.0, overlap = 0.0;
+      if (in_reach) {
+        r = std::sqrt(rsq);
+        overlap = ri + rj - r;
+        in_reach = normal_in_reach<N>(law, {overlap, constants[e].effective_radius_m}, h);
+      }
+      if (!in_reach) {
         if (active[e]) {
-          history[e] = ContactHistory{};
+          h = ContactHistory{};
           active[e] = 0;
         }
         continue;
       }
-      ContactHistory& h = history[e];
-      const double r = std::sqrt(rsq);
-      const ContactInput in = pair_input<R>(d, r, ri, rj, constants[e], vel[i], vel[j], omega[i], omega[j], dt);
-      const double li = ri - 0.5 * in.overlap_m, lj = rj - 0.5 * in.overlap_m;  // lever arms
-      const ContactOutput out = resolve_contact<N, R>(law, in, h);
-      active[e] = h.active || h.touched ? 1 : 0;
-      if (!out.in_contact) continue;
-      ++contacts;
-      if (in.overlap_m > overlap_bound * std::min(ri, rj)) [[unlikely]]
-        record(SimulationError::Kind::overlap, static_cast<std::uint32_t>(i), in.overlap_m);
-      fi += out.force_N;
-      const Vec3 nxf = cross(in.normal, out.tangential_N);
-      ti += li * nxf;
-      Vec3 tj = lj * nxf;
-      if constexpr (R == RollingModel::epsd) {
-        ti += out.rolling_torque_Nm;
-        tj -= out.rolling_torque_Nm;
+      if (&law != batch_law || batch.size == ContactBatch::kCapacity) {
+        if (batch.size > 0) contacts += resolve_and_scatter<N, R, Threaded>(*batch_law, chunk, halo, batch);
+        batch_law = &law;
       }
-      // reaction on j: own chunk directly, past its end (threads only) into the halo buffer
-      if constexpr (R == RollingModel::constant_torque) roll_i += out.rolling_magnitude_i_Nm;
-      if (!Threaded || j < end) {
-        force[j] -= out.force_N;
-        torque[j] += tj;
-        if constexpr (R == RollingModel::constant_torque) roll[j] += out.rolling_magnitude_j_Nm;
-      } else {
-        halo_force[j - end] -= out.force_N;
-        halo_torque[j - end] += tj;
-        if constexpr (R == RollingModel::constant_torque) halo_roll[j - end] += out.rolling_magnitude_j_Nm;
-      }
+      gather_pair<R>(batch, e, i, j, d, r, overlap, ri, rj, constants[e], p_, h);
     }
-    force[i] += fi;
-    torque[i] += ti;
-    roll[i] += roll_i;
   }
+  if (batch.size > 0) contacts += resolve_and_scatter<N, R, Threaded>(*batch_law, chunk, halo, batch);
   return contacts;
+}
+
+// Resolves the batch and scatters its results: forces and torques on i and j (j past the
+// chunk's end into the halo buffer, threads only), the histories. Returns the contacts.
+template <NormalModel N, RollingModel R, bool Threaded>
+std::size_t World::resolve_and_scatter(const PairLaw& law, const Chunk& chunk, Scratch& halo, ContactBatch& b) {
+  resolve_batch<N, R>(law, dt_, b);
+  const double overlap_bound = settings_.max_overlap_fraction;
+  Vec3* const force = p_.force_N.data();
+  Vec3* const torque = p_.torque_Nm.data();
+  double* const roll = p_.rolling_magnitude_Nm.data();
+  for (std::size_t k = 0; k < b.size; ++k) {
+    const std::uint32_t e = b.entry[k], i = b.row[k], j = b.other[k];
+    ContactHistory& h = pairs_.history[e];
+    h.shear_m = b.shear.get(k);
+    h.roll_torque_Nm = b.roll.get(k);
+    h.sqrt_contact_radius = b.sqrt_contact_radius[k];
+    h.touched = N == NormalModel::jkr;
+    h.active = true;
+    pairs_.active[e] = 1;
+    if (b.overlap_m[k] > overlap_bound * std::min(b.radius_i_m[k], b.radius_j_m[k])) [[unlikely]]
+      record(SimulationError::Kind::overlap, i, b.overlap_m[k]);
+    const Vec3 f = b.force.get(k);
+    force[i] += f;
+    torque[i] += b.torque_i.get(k);
+    if constexpr (R == RollingModel::constant_torque) roll[i] += b.rolling_i_Nm[k];
+    if (!Threaded || j < chunk.end) {
+      force[j] -= f;
+      torque[j] += b.torque_j.get(k);
+      if constexpr (R == RollingModel::constant_torque) roll[j] += b.rolling_j_Nm[k];
+    } else {
+      halo.force_N[j - chunk.end] -= f;
+      halo.torque_Nm[j - chunk.end] += b.torque_j.get(k);
+      if constexpr (R == RollingModel::constant_torque) halo.rolling_Nm[j - chunk.end] += b.rolling_j_Nm[k];
+    }
+  }
+  const std::size_t n = b.size;
+  b.size = 0;
+  return n;
 }
 
 template <NormalModel N, RollingModel R>

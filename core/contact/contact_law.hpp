@@ -105,11 +105,10 @@ template <RollingModel Rolling>
   const Vec3 f_normal = (-(nr.force_N + c_n * vn)) * n;
 
   // Liu et al. 2023, Eqs. 3 and 5: Mindlin spring k_t = S_t = 8 G* a and its damping
-  const Vec3 v_t = in.velocity_m_s - vn * n;
+  Vec3 v_t = in.velocity_m_s - vn * n;
   const double k_t = 8.0 * law.effective_shear_modulus_Pa * nr.contact_radius_m;
   const double c_t = law.tangential_damping_factor * root_am;
-  const TangentialResult t =
-      mindlin_tangential(n, v_t, h.shear_m, k_t, c_t, law.sliding_friction * nr.repulsive_N, in.dt_s);
+  TangentialResult t = mindlin_tangential(n, v_t, h.shear_m, k_t, c_t, law.sliding_friction * nr.repulsive_N, in.dt_s);
   out.force_N = f_normal + t.force_N;
   out.tangential_N = t.force_N;
   h.shear_m = t.shear_m;
@@ -121,9 +120,9 @@ template <RollingModel Rolling>
     out.rolling_magnitude_i_Nm = rolling_constant_torque_magnitude(law.rolling_friction, nr.repulsive_N, in.radius_i_m);
     out.rolling_magnitude_j_Nm = rolling_constant_torque_magnitude(law.rolling_friction, nr.repulsive_N, in.radius_j_m);
   } else if constexpr (Rolling == RollingModel::epsd) {
-    const RollingResult r = rolling_epsd(n, in.omega_rel_rad_s, h.roll_torque_Nm, law.rolling_friction,
-                                         in.effective_radius_m, nr.secant_stiffness_N_m, nr.repulsive_N,
-                                         law.rolling_damping_ratio, in.rolling_inertia_kg_m2, in.dt_s);
+    RollingResult r = rolling_epsd(n, in.omega_rel_rad_s, h.roll_torque_Nm, law.rolling_friction, in.effective_radius_m,
+                                   nr.secant_stiffness_N_m, nr.repulsive_N, law.rolling_damping_ratio,
+                                   in.rolling_inertia_kg_m2, in.dt_s);
     out.rolling_torque_Nm = r.torque_Nm;
     h.roll_torque_Nm = r.spring_Nm;
   }

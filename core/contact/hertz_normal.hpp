@@ -15,12 +15,13 @@ struct HertzNormalParams {
 /// F_n = 4/3 E* sqrt(R*) delta^(3/2) for delta > 0, else no contact.
 [[gnu::always_inline]] inline NormalResult hertz_normal(const HertzNormalParams& p, const ContactGeometry& g) {
   NormalResult r;
+  const double e_star = p.effective_youngs_modulus_Pa;  // read before the branch: a batch loop vectorises
   if (g.overlap_m <= 0.0) return r;
   // Hertz: contact radius a = sqrt(R* delta); F = 4/3 E* a^3 / R* = 4/3 E* a delta
   const double a = std::sqrt(g.effective_radius_m * g.overlap_m);
   r.in_contact = true;
   r.contact_radius_m = a;
-  r.secant_stiffness_N_m = (4.0 / 3.0) * p.effective_youngs_modulus_Pa * a;
+  r.secant_stiffness_N_m = (4.0 / 3.0) * e_star * a;
   r.force_N = r.secant_stiffness_N_m * g.overlap_m;
   r.repulsive_N = r.force_N;
   return r;

@@ -1,0 +1,140 @@
+#pragma once
+/// A batch of pairs in reach, in structure-of-arrays form, and the contact pipeline over it in
+/// one loop the compiler vectorises (performance-notes item 6: SIMD over a compacted list of
+/// touching pairs, as GROMACS' cluster pairs and LAMMPS' INTEL package do). The pair loop
+/// (world_forces.cpp) gathers the pairs in reach of one material pair into the batch, calls
+/// `resolve_batch`, and scatters the forces, torques and histories back.
+///
+/// The laws are the headers of core/contact/ composed by contact_law.hpp; only the JKR root is
+/// solved in a pass of its own (two Halley steps for every pair, vectorised, then the rare pairs
+/// that need more steps or a cold start one by one), so that the force loop has no inner loop.
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "core/contact/contact_law.hpp"
+
+#ifdef _OPENMP
+#define SOILCAL_SIMD _Pragma("GCC ivdep")
+#else
+#define SOILCAL_SIMD
+#endif
+
+namespace soilcal::core {
+
+/// Three components of a vector per pair.
+template <std::size_t N>
+struct Soa3 {
+  alignas(64) double x[N];
+  alignas(64) double y[N];
+  alignas(64) double z[N];
+  [[gnu::always_inline]] Vec3 get(std::size_t k) const { return {x[k], y[k], z[k]}; }
+  [[gnu::always_inline]] void set(std::size_t k, const Vec3& v) {
+    x[k] = v.x;
+    y[k] = v.y;
+    z[k] = v.z;
+  }
+};
+
+struct ContactBatch {
+  static constexpr std::size_t kCapacity = 64;  ///< ~21 KB: stays in L1 between the passes
+  std::size_t size = 0;
+  // where each pair goes back to (the pair loop's)
+  std::uint32_t entry[kCapacity], row[kCapacity], other[kCapacity];
+  // input: centre distance d (i to j) and |d|, overlap, radii, the pair's constants, velocities
+  Soa3<kCapacity> d;
+  alignas(64) double distance_m[kCapacity];
+  alignas(64) double overlap_m[kCapacity];
+  alignas(64) double radius_i_m[kCapacity];
+  alignas(64) double radius_j_m[kCapacity];
+  alignas(64) double effective_radius_m[kCapacity];
+  alignas(64) double effective_mass_kg[kCapacity];
+  alignas(64) double rolling_inertia_kg_m2[kCapacity];
+  alignas(64) double jkr_repulsion_factor[kCapacity];
+  Soa3<kCapacity> dv;     ///< v_i - v_j
+  Soa3<kCapacity> lever;  ///< l_i w_i + l_j w_j: the spin part of the contact point's velocity is lever x n
+  Soa3<kCapacity> omega_rel;
+  // history in and out
+  Soa3<kCapacity> shear;
+  Soa3<kCapacity> roll;
+  alignas(64) double sqrt_contact_radius[kCapacity];  ///< in: the warm start; out: the JKR root
+  alignas(64) double root[kCapacity];                 ///< solve_jkr_roots' result
+  alignas(64) double last_step[kCapacity];            ///< its last vectorised Halley step
+  // output
+  Soa3<kCapacity> force;     ///< on i (j receives the opposite)
+  Soa3<kCapacity> torque_i;  ///< lever-arm and rolling torque on i
+  Soa3<kCapacity> torque_j;
+  alignas(64) double rolling_i_Nm[kCapacity];  ///< constant-torque magnitudes
+  alignas(64) double rolling_j_Nm[kCapacity];
+};
+
+/// The JKR roots of the batch (jkr_normal.hpp): the same steps as jkr_sqrt_contact_radius, two
+/// Halley steps for every pair in one vectorised loop, then the pairs whose warm start was no
+/// use or whose second step was still large through the scalar function.
+inline void solve_jkr_roots(const JkrNormalParams& p, ContactBatch& b) {
+  const std::size_t n = b.size;
+  const double c = p.c;
+  SOILCAL_SIMD
+  for (std::size_t k = 0; k < n; ++k) {
+    const double q = c * b.effective_radius_m[k], pr = b.overlap_m[k] * b.effective_radius_m[k];
+    const double s = b.sqrt_contact_radius[k] - jkr_halley_step(q, pr, b.sqrt_contact_radius[k]);
+    b.last_step[k] = jkr_halley_step(q, pr, s);
+    b.root[k] = s - b.last_step[k];
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const double q = c * b.effective_radius_m[k], warm = b.sqrt_contact_radius[k];
+    const bool warm_ok = warm > 0.0 && 4.0 * warm * warm * warm > q;
+    if (!warm_ok || !(std::abs(b.last_step[k]) <= kJkrHalleyTolerance * b.root[k]))
+      b.root[k] = jkr_sqrt_contact_radius(q, b.overlap_m[k] * b.effective_radius_m[k], warm);
+  }
+}
+
+/// The normal force of pair k (in reach: its JKR root solved).
+template <NormalModel Normal>
+[[gnu::always_inline]] inline NormalResult batch_normal(const PairLaw& law, const ContactBatch& b, std::size_t k) {
+  if constexpr (Normal == NormalModel::hertz) {
+    return hertz_normal(law.hertz, {b.overlap_m[k], b.effective_radius_m[k]});
+  } else {
+    return jkr_normal_at_root(law.jkr, b.root[k], b.jkr_repulsion_factor[k]);
+  }
+}
+
+/// The contact pipeline (contact_law.hpp) over every pair of the batch, all of one material
+/// pair `law` and all in reach (normal_in_reach), one vectorised loop.
+template <NormalModel Normal, RollingModel Rolling>
+void resolve_batch(const PairLaw& law, double dt_s, ContactBatch& b) {
+  if constexpr (Normal == NormalModel::jkr) solve_jkr_roots(law.jkr, b);
+  const std::size_t n = b.size;
+  SOILCAL_SIMD
+  for (std::size_t k = 0; k < n; ++k) {
+    ContactInput in;
+    in.normal = b.d.get(k) * (1.0 / b.distance_m[k]);
+    in.overlap_m = b.overlap_m[k];
+    in.effective_radius_m = b.effective_radius_m[k];
+    in.effective_mass_kg = b.effective_mass_kg[k];
+    in.velocity_m_s = b.dv.get(k) + cross(b.lever.get(k), in.normal);
+    in.omega_rel_rad_s = b.omega_rel.get(k);
+    in.radius_i_m = b.radius_i_m[k];
+    in.radius_j_m = b.radius_j_m[k];
+    in.rolling_inertia_kg_m2 = b.rolling_inertia_kg_m2[k];
+    in.dt_s = dt_s;
+    ContactHistory h;
+    h.shear_m = b.shear.get(k);
+    h.roll_torque_Nm = b.roll.get(k);
+    NormalResult nr = batch_normal<Normal>(law, b, k);
+    ContactOutput out = contact_forces<Rolling>(law, in, nr, h);
+    const double li = in.radius_i_m - 0.5 * in.overlap_m, lj = in.radius_j_m - 0.5 * in.overlap_m;  // lever arms
+    const Vec3 nxf = cross(in.normal, out.tangential_N);
+    b.force.set(k, out.force_N);
+    b.torque_i.set(k, li * nxf + out.rolling_torque_Nm);
+    b.torque_j.set(k, lj * nxf - out.rolling_torque_Nm);
+    b.shear.set(k, h.shear_m);
+    b.roll.set(k, h.roll_torque_Nm);
+    b.sqrt_contact_radius[k] = nr.sqrt_contact_radius;
+    b.rolling_i_Nm[k] = out.rolling_magnitude_i_Nm;
+    b.rolling_j_Nm[k] = out.rolling_magnitude_j_Nm;
+  }
+}
+
+}  // namespace soilcal::core
