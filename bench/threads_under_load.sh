@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Two threads against one, on an idle second core and on a loaded one (issue 15): runs the dense
-# settle (soilcal_bench_settle --dense) with --threads 1 and 2, interleaved, with and without a
-# busy loop pinned to the last CPU, for libgomp's default wait policy and OMP_WAIT_POLICY=passive;
-# prints the minimum wall time of each case and the ratio 2 threads / 1 thread.
+# Two threads against one, with the second core idle and loaded (issue 15): runs the dense settle
+# (soilcal_bench_settle --dense) and the quick AoR rig (soilcal_bench_rig aor --short) with
+# --threads 1 and 2, interleaved, with and without a busy loop pinned to the last CPU; prints the
+# minimum wall time of each case and the ratio 2 threads / 1 thread.
 # A benchmark, not a test: the "done when" of issue 15 is ratio <= 1.10 with the core loaded.
+# The engine's threads are its own (core/thread_team.hpp: spin briefly, then sleep on a futex; the
+# caller runs every task no worker has claimed), so no OMP_WAIT_POLICY is needed.
 #
-# Usage: bench/threads_under_load.sh [--steps N] [--reps R] [--particles N]
-#   SOILCAL_SETTLE: the settle binary (default: build-h2/, build-core/ or build/ bench dirs)
+# Usage: bench/threads_under_load.sh [--steps N] [--reps R] [--particles N] [--no-aor] [--no-settle]
+#   SOILCAL_SETTLE, SOILCAL_RIG: the binaries (default: build-engine/, build-core/ or build/ bench dirs)
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -14,59 +16,63 @@ repo=$(cd "$here/.." && pwd)
 steps=5000
 reps=2
 particles=29791
+workloads="settle aor"
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --steps) steps=$2; shift 2 ;;
     --reps) reps=$2; shift 2 ;;
     --particles) particles=$2; shift 2 ;;
+    --no-aor) workloads=${workloads/aor/}; shift ;;
+    --no-settle) workloads=${workloads/settle/}; shift ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
-if [[ -z "${SOILCAL_SETTLE:-}" ]]; then
-  for b in "$repo/build-h2/bench/soilcal_bench_settle" "$repo/build-core/bench/soilcal_bench_settle" \
-           "$repo/build/bench/soilcal_bench_settle"; do
-    [[ -x "$b" ]] && SOILCAL_SETTLE="$b" && break
+find_bin() {  # name
+  for d in build-engine build-core build; do
+    [[ -x "$repo/$d/bench/$1" ]] && { echo "$repo/$d/bench/$1"; return; }
   done
-fi
-[[ -n "${SOILCAL_SETTLE:-}" ]] || { echo "build soilcal_bench_settle first" >&2; exit 1; }
+}
+SOILCAL_SETTLE=${SOILCAL_SETTLE:-$(find_bin soilcal_bench_settle)}
+SOILCAL_RIG=${SOILCAL_RIG:-$(find_bin soilcal_bench_rig)}
+[[ -n "$SOILCAL_SETTLE" && -n "$SOILCAL_RIG" ]] || { echo "build soilcal_bench_settle and soilcal_bench_rig first" >&2; exit 1; }
 last_cpu=$(( $(nproc) - 1 ))
 
 busy_pid=""
 stop_busy() { [[ -n "$busy_pid" ]] && kill "$busy_pid" 2>/dev/null && wait "$busy_pid" 2>/dev/null; busy_pid=""; }
 trap stop_busy EXIT
 
-# one run: prints its wall_s (the time loop)
-run() {  # policy threads
-  local env=()
-  [[ $1 == passive ]] && env=(OMP_WAIT_POLICY=passive)
-  env "${env[@]}" "$SOILCAL_SETTLE" --dense --particles "$particles" --steps "$steps" --threads "$2" |
-    sed -n 's/.*"wall_s": *\([0-9.e+-]*\).*/\1/p'
+# one run: prints its wall_s (settle: the time loop; aor: the whole run)
+run() {  # workload threads
+  case "$1" in
+    settle) "$SOILCAL_SETTLE" --dense --particles "$particles" --steps "$steps" --threads "$2" ;;
+    aor) "$SOILCAL_RIG" aor --preset quick --seed 1 --short --threads "$2" ;;
+  esac | sed -n 's/.*"wall_s": *\([0-9.e+-]*\).*/\1/p' | head -1
 }
 
 declare -A best
-echo "# $(date -u +%FT%TZ) load: $(cut -d' ' -f1-3 /proc/loadavg); $particles spheres, $steps steps, min of $reps"
+echo "# $(date -u +%FT%TZ) load: $(cut -d' ' -f1-3 /proc/loadavg); settle: $particles spheres, $steps steps; aor: quick, seed 1, --short; min of $reps"
 for load in idle loaded; do
   if [[ $load == loaded ]]; then
     taskset -c "$last_cpu" sh -c 'while :; do :; done' &
     busy_pid=$!
   fi
   for ((r = 0; r < reps; ++r)); do
-    for policy in default passive; do
+    for w in $workloads; do
       for t in 1 2; do
-        w=$(run "$policy" "$t")
-        key="$load/$policy/$t"
-        if [[ -z "${best[$key]:-}" ]] || awk "BEGIN{exit !($w < ${best[$key]})}"; then best[$key]=$w; fi
-        echo "run $key: $w s"
+        s=$(run "$w" "$t")
+        key="$w/$load/$t"
+        if [[ -z "${best[$key]:-}" ]] || awk "BEGIN{exit !($s < ${best[$key]})}"; then best[$key]=$s; fi
+        echo "run $key: $s s"
       done
     done
   done
   stop_busy
 done
-echo "# second core | wait policy | 1 thread s | 2 threads s | 2 / 1"
-for load in idle loaded; do
-  for policy in default passive; do
-    one=${best[$load/$policy/1]} two=${best[$load/$policy/2]}
-    printf '%s | %s | %.2f | %.2f | %.2f\n' "$load" "$policy" "$one" "$two" "$(awk "BEGIN{print $two / $one}")"
+echo "# workload | second core | 1 thread s | 2 threads s | 2 / 1"
+for w in $workloads; do
+  for load in idle loaded; do
+    one=${best[$w/$load/1]} two=${best[$w/$load/2]}
+    printf '%s | %s | %.2f | %.2f | %.2f\n' "$w" "$load" "$one" "$two" "$(awk "BEGIN{print $two / $one}")"
   done
 done
 echo "# end load: $(cut -d' ' -f1-3 /proc/loadavg)"

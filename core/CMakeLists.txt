@@ -11,6 +11,7 @@ add_library(soilcal_core
   world_neighbours.cpp
   world_forces.cpp
   world_bonds.cpp
+  thread_team.cpp
   vtk_writer.cpp
   scenes/settle_scene.cpp
   scenes/aor_bench.cpp
@@ -21,8 +22,6 @@ target_include_directories(soilcal_core PUBLIC ${PROJECT_SOURCE_DIR})
 # traps are enabled, and errno of sqrt is never read).
 set_source_files_properties(world_forces.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_link_libraries(soilcal_core PUBLIC Eigen3::Eigen)
-# Threads of the pair loop and the particle pass (settings.threads); without OpenMP only 1.
-find_package(OpenMP)
-if(OpenMP_CXX_FOUND)
-  target_link_libraries(soilcal_core PUBLIC OpenMP::OpenMP_CXX)
-endif()
+# Threads of the pair loop and the particle pass (settings.threads): the engine's own team
+# (thread_team.hpp), std::thread and futex waits, no OpenMP runtime.
+target_link_libraries(soilcal_core PUBLIC Threads::Threads)

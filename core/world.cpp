@@ -53,11 +53,7 @@ void World::initialize() {
 }
 
 void World::validate_settings() const {
-#ifdef _OPENMP
   constexpr int max_threads = 256;
-#else
-  constexpr int max_threads = 1;  // built without OpenMP
-#endif
   if (settings_.threads < 1 || settings_.threads > max_threads)
     throw_out_of_range("settings.threads", settings_.threads, {'[', 1, double(max_threads), ']'});
   if (!(settings_.time_step_fraction > 0.0 && settings_.time_step_fraction <= 1.0))

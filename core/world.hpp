@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "core/particles.hpp"
 #include "core/quaternion.hpp"
 #include "core/shape.hpp"
+#include "core/thread_team.hpp"
 #include "core/vec3.hpp"
 #include "core/walls/wall.hpp"
 
@@ -44,7 +46,7 @@ struct WorldSettings {
   std::optional<double> skin_m;       ///< Verlet skin; default 0.2 x smallest radius
   double max_speed_m_s = 100.0;       ///< divergence bound on any particle speed
   double max_overlap_fraction = 0.5;  ///< divergence bound on overlap / smaller radius
-  int threads = 1;                    ///< OpenMP threads of the pair loop and particle pass
+  int threads = 1;                    ///< threads of the pair loop and particle pass (thread_team.hpp)
 };
 
 /// One sphere to add. A `fixed` sphere keeps its prescribed velocity (infinite mass).
@@ -292,6 +294,8 @@ class World {
   template <NormalModel N, RollingModel R, bool Threaded>
   std::size_t resolve_and_scatter(const PairLaw& law, const Chunk& chunk, Scratch& halo, ContactBatch& b);
   void compute_forces();
+  double particle_pass(std::size_t begin, std::size_t end, double kick);
+  ThreadTeam& team();
   void bond_forces();
   std::vector<std::uint64_t> bond_candidates(const BondSelection& sel, const std::vector<char>& selected,
                                              const std::vector<std::uint64_t>& existing) const;
@@ -325,6 +329,9 @@ class World {
   BondBreakage broken_;
   std::vector<Chunk> chunks_;
   std::vector<Scratch> scratch_;
+  std::vector<std::size_t> chunk_contacts_;  // per chunk, summed in chunk order
+  std::vector<double> block_max_v2_;         // per particle block of the fused pass
+  std::unique_ptr<ThreadTeam> team_;         // settings_.threads > 1 only, made on first use
   CellGrid grid_;
   bool initialized_ = false;
   bool rebuild_requested_ = false;

@@ -1,16 +1,9 @@
 #pragma once
-/// Private to the World sources (world*.cpp): the OpenMP pragma macro and the failure helpers.
+/// Private to the World sources (world*.cpp): the failure helpers.
 
 #include <limits>
 #include <stdexcept>
 #include <string>
-
-#ifdef _OPENMP
-#include <omp.h>
-#define SOILCAL_OMP(x) _Pragma(#x)
-#else
-#define SOILCAL_OMP(x)
-#endif
 
 namespace soilcal::core::detail {
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "core/contact/contact_batch.hpp"
 #include "core/world_detail.hpp"
@@ -62,21 +63,26 @@ template <RollingModel R>
 
 // Rare path. With threads the smallest slot wins, so the report does not depend on timing.
 void World::record(SimulationError::Kind kind, std::uint32_t slot, double value) {
-  SOILCAL_OMP(omp critical(soilcal_record)) {
-    if (!failure_.set || slot < failure_.slot) failure_ = {true, kind, slot, value};
-  }
+  static std::mutex m;
+  const std::lock_guard<std::mutex> lock(m);
+  if (!failure_.set || slot < failure_.slot) failure_ = {true, kind, slot, value};
+}
+
+ThreadTeam& World::team() {
+  if (!team_) team_ = std::make_unique<ThreadTeam>(settings_.threads);
+  return *team_;
 }
 
 template <NormalModel N, RollingModel R>
 void World::pair_forces() {
-  const int t_count = settings_.threads;
   std::size_t contacts_total = 0;
-  if (t_count == 1) {
+  if (settings_.threads == 1) {
     contacts_total = pair_rows<N, R, false>(chunks_[0], scratch_[0]);
   } else {
-    const auto k_count = static_cast<std::ptrdiff_t>(chunks_.size());
-    SOILCAL_OMP(omp parallel for num_threads(t_count) schedule(dynamic, 1) reduction(+ : contacts_total))
-    for (std::ptrdiff_t k = 0; k < k_count; ++k) contacts_total += pair_rows<N, R, true>(chunks_[k], scratch_[k]);
+    chunk_contacts_.assign(chunks_.size(), 0);
+    team().run(chunks_.size(),
+               [&](std::size_t k) { chunk_contacts_[k] = pair_rows<N, R, true>(chunks_[k], scratch_[k]); });
+    for (std::size_t c : chunk_contacts_) contacts_total += c;
   }
   // halo reactions, in chunk order
   for (std::size_t t = 0; t < chunks_.size(); ++t) {
@@ -105,6 +111,7 @@ std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
   ContactHistory* const history = pairs_.history.data();
   std::uint8_t* const active = pairs_.active.data();
   const PairConstants* const constants = pairs_.constants.data();
+  const double* const reach2 = pairs_.reach2_m2.data();
   thread_local ContactBatch batch;
   batch.size = 0;
   const PairLaw* batch_law = nullptr;
@@ -118,16 +125,14 @@ std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
       const std::uint32_t j = other[e];
       const Vec3 d = pos[j] - xi;
       const double rsq = norm_squared(d);
-      const PairLaw& law = row_laws[mat[j]];
-      const double rj = rad[j];
-      const double touch = ri + rj + law.max_gap_m;
       ContactHistory& h = history[e];
-      bool in_reach = rsq < touch * touch;  // reject non-touching neighbours before anything else
-      double r = 0.0, overlap = 0.0;
+      bool in_reach = rsq < reach2[e];  // reject non-touching neighbours before anything else
+      double r = 0.0, overlap = 0.0, rj = 0.0;
       if (in_reach) {
+        rj = rad[j];
         r = std::sqrt(rsq);
         overlap = ri + rj - r;
-        in_reach = normal_in_reach<N>(law, {overlap, constants[e].effective_radius_m}, h);
+        in_reach = normal_in_reach<N>(row_laws[mat[j]], {overlap, constants[e].effective_radius_m}, h);
       }
       if (!in_reach) {
         if (active[e]) {
@@ -136,6 +141,7 @@ std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
         }
         continue;
       }
+      const PairLaw& law = row_laws[mat[j]];
       if (&law != batch_law || batch.size == ContactBatch::kCapacity) {
         if (batch.size > 0) contacts += resolve_and_scatter<N, R, Threaded>(*batch_law, chunk, halo, batch);
         batch_law = &law;

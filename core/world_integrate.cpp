@@ -14,32 +14,21 @@ namespace soilcal::core {
 using detail::fail;
 using detail::kInf;
 
-// Velocity Verlet as one fused pass per step (leapfrog form): the stored velocities are the
-// mid-step ones that the contact forces use; the second half-kick of step n and the first of
-// step n+1 are one kick by dt. Accessors add the missing half-kick for full-step readouts.
-// The same pass applies the rolling torque, checks for divergence, drifts, and clears forces.
-bool World::step() {
-  if (!initialized_ || error_) return false;
+// The fused pass over particles [begin, end): rolling-torque limit, kick, divergence check,
+// drift, force clear and gravity. Returns the largest squared speed.
+double World::particle_pass(std::size_t begin, std::size_t end, double kick) {
   const double dt = dt_;
-  const double kick = synchronized_ ? 0.5 * dt : dt;
-  const std::size_t n = p_.size();
   const double vmax2 = settings_.max_speed_m_s * settings_.max_speed_m_s;
   const bool constant_torque = settings_.models.rolling == RollingModel::constant_torque;
   const Vec3 g = settings_.gravity_m_s2;
-  double max_v2 = 0.0;
-  // clumps: loads from the last evaluation, before the fused pass clears the spheres' forces
-  clump_loads_.resize(clumps_.size());
-  for (std::size_t c = 0; c < clumps_.size(); ++c) clump_loads_[c] = clump_load(clumps_[c]);
   Vec3* const pos = p_.position_m.data();
   Vec3* const vel = p_.velocity_m_s.data();
   Vec3* const omega = p_.omega_rad_s.data();
   Vec3* const force = p_.force_N.data();
   Vec3* const torque = p_.torque_Nm.data();
   double* const roll = p_.rolling_magnitude_Nm.data();
-  const int t_count = settings_.threads;
-  // dynamic blocks: a thread on a shared core takes fewer (each particle's update is independent)
-  SOILCAL_OMP(omp parallel for num_threads(t_count) if (t_count > 1) schedule(dynamic, 2048) reduction(max : max_v2))
-  for (std::size_t i = 0; i < n; ++i) {
+  double max_v2 = 0.0;
+  for (std::size_t i = begin; i < end; ++i) {
     Vec3 tau = torque[i];
     if (constant_torque && roll[i] > 0.0) tau += limited_rolling_torque(roll[i], omega[i], p_.inertia_kg_m2[i], dt);
     const Vec3 v = vel[i] + (kick * p_.inv_mass[i]) * force[i];
@@ -56,6 +45,31 @@ bool World::step() {
     force[i] = g * p_.gravity_mass_kg[i];
     torque[i] = {};
     roll[i] = 0.0;
+  }
+  return max_v2;
+}
+
+// Velocity Verlet as one fused pass per step (leapfrog form): the stored velocities are the
+// mid-step ones that the contact forces use; the second half-kick of step n and the first of
+// step n+1 are one kick by dt. Accessors add the missing half-kick for full-step readouts.
+bool World::step() {
+  if (!initialized_ || error_) return false;
+  const double dt = dt_;
+  const double kick = synchronized_ ? 0.5 * dt : dt;
+  const std::size_t n = p_.size();
+  // clumps: loads from the last evaluation, before the fused pass clears the spheres' forces
+  clump_loads_.resize(clumps_.size());
+  for (std::size_t c = 0; c < clumps_.size(); ++c) clump_loads_[c] = clump_load(clumps_[c]);
+  double max_v2 = 0.0;
+  constexpr std::size_t kBlock = 2048;  // blocks handed out one by one: a thread on a shared core takes fewer
+  if (settings_.threads == 1 || n <= kBlock) {
+    max_v2 = particle_pass(0, n, kick);
+  } else {
+    block_max_v2_.assign((n + kBlock - 1) / kBlock, 0.0);
+    team().run(block_max_v2_.size(), [&](std::size_t k) {
+      block_max_v2_[k] = particle_pass(k * kBlock, std::min(n, (k + 1) * kBlock), kick);
+    });
+    for (double v2 : block_max_v2_) max_v2 = std::max(max_v2, v2);
   }
   // the pass moved clump members as free spheres; place them by their clump instead
   if (!clumps_.empty()) max_v2 = std::max(max_v2, integrate_clumps(clump_loads_, kick));

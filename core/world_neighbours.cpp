@@ -56,6 +56,7 @@ void World::build_pair_list(const SavedHistory& saved) {
   pairs_.history.clear();
   pairs_.active.clear();
   pairs_.constants.clear();
+  pairs_.reach2_m2.clear();
   const bool jkr = settings_.models.normal == NormalModel::jkr;
   for (std::size_t i = 0; i < n; ++i) {
     pairs_.first[i] = static_cast<std::uint32_t>(pairs_.other.size());
@@ -68,6 +69,8 @@ void World::build_pair_list(const SavedHistory& saved) {
         pairs_.history.push_back(saved.load(p_.id[i], p_.id[j]));
         pairs_.active.push_back(pairs_.history.back().active || pairs_.history.back().touched ? 1 : 0);
         pairs_.constants.push_back(pair_constants(i, j, jkr));
+        const double touch = p_.radius_m[i] + p_.radius_m[j] + laws_[p_.material[i] * nm + p_.material[j]].max_gap_m;
+        pairs_.reach2_m2.push_back(touch * touch);
       }
     });
   }

@@ -15,7 +15,8 @@
 
 #include "core/contact/contact_law.hpp"
 
-#ifdef _OPENMP
+// The batch's arrays do not alias: tell GCC so that it need not check at run time.
+#if defined(__GNUC__) && !defined(__clang__)
 #define SOILCAL_SIMD _Pragma("GCC ivdep")
 #else
 #define SOILCAL_SIMD

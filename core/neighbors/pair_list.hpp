@@ -33,6 +33,9 @@ struct PairList {
   std::vector<ContactHistory> history;   ///< in the view of row slot i
   std::vector<std::uint8_t> active;      ///< 1 if history[e] is in use: rejected neighbours touch only this
   std::vector<PairConstants> constants;  ///< parallel to other
+  /// (r_i + r_j + max_gap)^2 of each entry: the pair loop rejects a neighbour with its distance
+  /// and this bound alone (radii, materials and the law are read only for pairs in reach)
+  std::vector<double> reach2_m2;
 };
 
 /// Active histories saved across a rebuild, in the canonical view (smaller stable id), sorted.

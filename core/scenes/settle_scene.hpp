@@ -20,7 +20,7 @@ struct SettleOptions {
   std::uint64_t steps = 20000;
   bool jkr = false;        ///< add JKR cohesion, gamma = 0.33 J/m^2
   bool dense = false;      ///< jitter the lattice (seeded) so it collapses into a random packing
-  int threads = 1;         ///< OpenMP threads (results are bitwise reproducible per count)
+  int threads = 1;         ///< engine threads (results are bitwise reproducible per count)
   std::uint64_t seed = 1;  ///< for `dense`
   double skin_m = 0.6e-3;  ///< Verlet skin (LIGGGHTS' 0.6 mm)
 };
