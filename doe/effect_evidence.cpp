@@ -123,10 +123,10 @@ struct RngFree {
 };
 using Rng = std::unique_ptr<gsl_rng, RngFree>;
 
-/// A new sample of the same size: mean ~ N(mean, sd^2/n), sd^2 ~ sd^2 chi2(n-1)/(n-1).
+/// A new sample of the same size: mean ~ N(mean, sd^2/n), sd^2 ~ sd^2 chi2(df)/df (df = sd_df).
 SampleSummary redraw(const SampleSummary& s, gsl_rng* rng) {
   if (s.n < 2) return s;  // one seed: its scatter is unknown, it stays
-  const double dof = s.n - 1.0;
+  const double dof = sd_df(s);
   SampleSummary out = s;
   out.mean = s.mean + gsl_ran_gaussian(rng, s.sd / std::sqrt(static_cast<double>(s.n)));
   out.sd = std::max(s.sd * std::sqrt(gsl_ran_chisq(rng, dof) / dof), 1e-3 * s.sd);  // keeps a variance > 0

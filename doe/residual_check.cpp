@@ -7,8 +7,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "doe/hypothesis_tests.hpp"
-
 namespace soilcal::doe {
 namespace {
 
@@ -27,11 +25,13 @@ SampleSummary summarise(const std::vector<double>& x) {
 }
 
 TTestResult residual_t_test(const Observable& o) {
-  if (o.simulated.n >= 2)
-    return welch_t_test(o.measured.mean, o.measured.sd, o.measured.n, o.simulated.mean, o.simulated.sd, o.simulated.n);
-  TTestResult r;  // one seed: a one-sample t against the simulated value
-  r.df = o.measured.n - 1;
-  r.t = (o.measured.mean - o.simulated.mean) / (o.measured.sd / std::sqrt(static_cast<double>(o.measured.n)));
+  // Welch (1947): df = (v_m + v_s)^2 / (v_m^2 / df_m + v_s^2 / df_s), v = sd^2 / n.
+  const double vm = o.measured.sd * o.measured.sd / o.measured.n;
+  const double vs = o.simulated.n >= 2 ? o.simulated.sd * o.simulated.sd / o.simulated.n : 0.0;
+  const double denominator = vm * vm / sd_df(o.measured) + (vs > 0 ? vs * vs / sd_df(o.simulated) : 0.0);
+  TTestResult r;
+  r.df = denominator > 0 ? (vm + vs) * (vm + vs) / denominator : sd_df(o.measured);
+  r.t = (o.measured.mean - o.simulated.mean) / std::sqrt(vm + vs);
   r.p = 2.0 * gsl_cdf_tdist_Q(std::abs(r.t), r.df);
   return r;
 }

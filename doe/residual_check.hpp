@@ -23,7 +23,10 @@ namespace soilcal::doe {
 struct SampleSummary {
   double mean = 0, sd = 0;
   int n = 0;
+  int df = 0;  ///< degrees of freedom of sd; 0: n - 1 (an sd pooled over the levels of a test has more)
 };
+/// The degrees of freedom of a summary's sd.
+inline double sd_df(const SampleSummary& s) { return s.df > 0 ? s.df : s.n - 1.0; }
 
 /// Mean, sample sd (n - 1; 0 for one value) and n of replicate values (GSL). Throws
 /// std::invalid_argument for an empty list or a value that is not finite.
@@ -71,8 +74,9 @@ ResidualCheck check_residual(const std::vector<Observable>& observables, double 
 /// Throws std::invalid_argument as check_residual does, for one observable (index i).
 void check_observable(const Observable& o, std::size_t i);
 
-/// Measured against simulated: Welch's t (two-sided p, Welch-Satterthwaite df) when the
-/// simulation has >= 2 seeds, else the one-sample t of the measured mean, df = n_m - 1.
+/// Measured against simulated: Welch's t (two-sided p, Welch-Satterthwaite df from each sd's
+/// sd_df) when the simulation has >= 2 seeds, else the one-sample t of the measured mean with the
+/// measured sd's df.
 TTestResult residual_t_test(const Observable& o);
 
 /// Variance of the residual's mean: sd_m^2/n_m (+ sd_s^2/n_s when the simulation has >= 2 seeds).

@@ -110,6 +110,18 @@ json evidence_json(const doe::EvidenceReport& report, const ObservableSet& set, 
   return e;
 }
 
+// The candidates whose signature is not known well enough against the residual (doe's
+// signature_precision: an SE above 1/3 of it) and the seeds per value that would fix that.
+std::string precision_note(const doe::EvidenceReport& report) {
+  std::string note;
+  for (const auto& c : report.candidates)
+    if (c.precision.too_noisy)
+      note += (note.empty() ? "" : ", ") + c.name + " (SE/residual " +
+              std::to_string(c.precision.worst_ratio).substr(0, 4) + " at " + c.precision.worst_test + ", " +
+              std::to_string(c.precision.seeds_needed) + " seeds)";
+  return note.empty() ? note : "; signatures too noisy: " + note + " (plan.validate.effect_seeds)";
+}
+
 }  // namespace
 
 StagePlan plan_effects(const CampaignSpec& spec, const ShearValidation& ds) {
@@ -160,7 +172,7 @@ Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& 
     const doe::EvidenceReport report = doe::weigh_evidence(set.observables, signatures, evidence_options(spec, set));
     a.outcome = report.outcome;
     a.contenders = report.contenders;
-    a.reason = report.reason;
+    a.reason = report.reason + precision_note(report);
     a.evidence = evidence_json(report, set, ds, signatures);
     if (report.winner >= 0) {
       const auto& winner = report.candidates[static_cast<std::size_t>(report.winner)];

@@ -59,12 +59,35 @@ namespace {
 
 doe::SampleSummary summary_of(const SampleStats& s) { return {s.mean, s.sd, s.n}; }
 
-// Why a measured sample cannot be tested, or empty.
-std::string untestable(const SampleStats& measured, std::size_t simulated_n) {
+// Why a measured sample cannot be tested, or empty. A shear level's scatter is pooled with the
+// other levels', so its own may be 0.
+std::string untestable(const SampleStats& measured, std::size_t simulated_n, bool pooled) {
   if (measured.n < 2) return "fewer than 2 specimens measured";
-  if (!(measured.sd > 0)) return "the specimens measured show no scatter";
+  if (!pooled && !(measured.sd > 0)) return "the specimens measured show no scatter";
   if (simulated_n == 0) return "no simulated run finished";
   return "";
+}
+
+// The scatter of the shear test taken as common to its normal stresses, as the envelope
+// regression does (doe/shear_envelope): each level's sd replaced by the pooled one, with its
+// degrees of freedom. With 2-3 specimens a level's own sd has 1-2 df, and a t with so few is too
+// heavy-tailed to see a residual of several sd (issue 16: bonds of 2.5e5 Pa, 24 kPa of residual,
+// came out p = 0.09 unpooled).
+void pool_shear_scatter(std::vector<doe::Observable>& observables) {
+  for (doe::SampleSummary doe::Observable::*side : {&doe::Observable::measured, &doe::Observable::simulated}) {
+    double ss = 0, df = 0;
+    for (const auto& o : observables)
+      if (o.test == kShearTest && (o.*side).n >= 2) {
+        ss += ((o.*side).n - 1) * (o.*side).sd * (o.*side).sd;
+        df += (o.*side).n - 1;
+      }
+    if (df <= 0) continue;
+    for (auto& o : observables)
+      if (o.test == kShearTest && (o.*side).n >= 2) {
+        (o.*side).sd = std::sqrt(ss / df);
+        (o.*side).df = static_cast<int>(df);
+      }
+  }
 }
 
 }  // namespace
@@ -74,7 +97,7 @@ ObservableSet observables(const ShearValidationDesign& ds, const std::map<int, s
   ObservableSet set;
   auto add = [&](const std::string& name, double sigma_kPa, int level, const SampleStats& measured,
                  const SampleStats& simulated) {
-    const std::string why = untestable(measured, static_cast<std::size_t>(simulated.n));
+    const std::string why = untestable(measured, static_cast<std::size_t>(simulated.n), level >= 0);
     if (!why.empty()) {
       set.left_out.push_back(name + ": " + why);
       return;
@@ -93,6 +116,7 @@ ObservableSet observables(const ShearValidationDesign& ds, const std::map<int, s
     add(std::string(kShearTest) + " at " + std::to_string(static_cast<int>(sigma)) + " kPa", sigma, static_cast<int>(j),
         sample_stats(specimens), simulated);
   }
+  pool_shear_scatter(set.observables);
   add(kAorTest, 0.0, -1, ds.aor_target, aor);
   return set;
 }

@@ -60,9 +60,10 @@ inline constexpr const char* kShearTest = "direct_shear";
 inline constexpr const char* kAorTest = "aor";
 
 /// The validation's observables: each measured normal stress in level order, then the AoR; the
-/// simulated side from `shear` (responses by level index) and `aor`. A level or AoR that cannot
-/// be tested (fewer than 2 specimens or no scatter measured, no finished run) is left out and
-/// named in `left_out`.
+/// simulated side from `shear` (responses by level index) and `aor`. The shear levels' sds are
+/// pooled over the levels (measured and simulated apart, with their degrees of freedom). A level
+/// or AoR that cannot be tested (fewer than 2 specimens, no scatter measured, no finished run) is
+/// left out and named in `left_out`.
 struct ObservableSet {
   std::vector<doe::Observable> observables;
   std::vector<int> level;  ///< per observable: the level index, -1 for the AoR

@@ -153,6 +153,23 @@ TEST(EffectEvidence, OneLevelTestKeepsItsWelchP) {
   EXPECT_LT(rc.observables.at(0).p, 0.1);
 }
 
+TEST(EffectEvidence, APooledSdCarriesItsDegreesOfFreedom) {
+  // Two specimens and two seeds, residual 10 with SE 2 (sd 2 each side): Welch-Satterthwaite
+  // df = (2 + 2)^2 / (2^2/df_m + 2^2/df_s) is 2 with each sd's own df (1) and 16 when each sd
+  // was pooled over levels with 8 df. The t is the same, the p much smaller.
+  const Observable own{"direct_shear", 100, {10.0, 2.0, 2}, {0.0, 2.0, 2}};
+  const Observable pooled{"direct_shear", 100, {10.0, 2.0, 2, 8}, {0.0, 2.0, 2, 8}};
+  const TTestResult a = residual_t_test(own), b = residual_t_test(pooled);
+  EXPECT_NEAR(a.t, 5.0, 1e-12);
+  EXPECT_NEAR(b.t, 5.0, 1e-12);
+  EXPECT_NEAR(a.df, 2.0, 1e-12);
+  EXPECT_NEAR(b.df, 16.0, 1e-12);
+  EXPECT_GT(a.p, 0.03);  // t(2): 0.038
+  EXPECT_LT(b.p, 2e-4);  // t(16): 1.3e-4
+  EXPECT_DOUBLE_EQ(sd_df(pooled.measured), 8.0);
+  EXPECT_DOUBLE_EQ(sd_df(own.measured), 1.0);
+}
+
 TEST(EffectEvidence, StrongDistinctEffectIsIdentifiedWithItsValue) {
   const double hidden = 150;
   const EvidenceReport r = weigh_evidence(measured(bonds().change(hidden)), signatures(catalogue()));

@@ -1,12 +1,20 @@
-// The validation loop on data with an undeclared effect (issue 6): "measured" data made by
-// `soilcal synth` with hidden bonds, with nothing hidden, and with a hidden sliding friction
-// change, each run through the real service over HTTP as a campaign that validates a given
-// parameter set on the direct shear test. One server and one database for the three cases: the
-// base model's runs (same parameters, test and seed) are simulated once and reused.
+// The validation loop on data with an undeclared effect (issues 6, 16): "measured" data made by
+// `soilcal synth` with a hidden effect, run through the real service over HTTP as campaigns that
+// validate a given parameter set on the direct shear test and the AoR. One server and one
+// database per test: the base model's runs (same parameters, test and seed) are simulated once
+// and reused by every campaign.
+//
+// CI (`HiddenEffects.*`): hidden bonds, nothing hidden, hidden sliding friction, and the nothing-
+// hidden shear data with an AoR 30 deg off (no simulation of its own: every run it needs is in the
+// cache). The full study of issue 16 (`HiddenEffectStudy.*`, disabled: 1-2 h of CPU) offers all
+// five candidates on 3 specimens per normal stress; bench/hidden_effects.sh runs it, with
+// SOILCAL_HIDDEN_DB (a database kept between runs) and SOILCAL_HIDDEN_DATA (a directory keeping
+// the synthetic data).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -28,30 +36,55 @@ std::string run_command(const std::string& cmd) {
   return out;
 }
 
-// The calibrated set under test: Table 6 (the paper's AoR calibration), JKR only.
-const json kCalibrated = {{"soil_soil_static_friction", 0.734}, {"soil_soil_rolling_friction", 0.151},
-                          {"jkr_surface_energy_J_m2", 0.33}};
-constexpr double kHiddenBondStress_Pa = 2.5e5;
-constexpr double kHiddenFriction = 0.1;  // the strength is flat in friction above ~0.2
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? v : fallback;
+}
 
-json synthesize(const std::string& hidden, int seed) {
-  const std::string params = (std::filesystem::temp_directory_path() / ("soilcal_synth_base_" + std::to_string(getpid()) + ".json")).string();
+// The calibrated set under test: Table 6 (the paper's AoR calibration), JKR only.
+const json kCalibrated = {
+    {"soil_soil_static_friction", 0.734}, {"soil_soil_rolling_friction", 0.151}, {"jkr_surface_energy_J_m2", 0.33}};
+const std::vector<std::string> kCiCandidates{"bonds", "surface_energy", "sliding_friction"};
+const std::vector<std::string> kAllCandidates{"bonds", "surface_energy", "sliding_friction", "rolling_friction",
+                                              "shear_modulus"};
+
+// What was hidden: the catalogue's name for it and its value (empty: nothing).
+struct Truth {
+  std::string effect;
+  double value = 0;
+};
+
+// `soilcal synth` data (kept in SOILCAL_HIDDEN_DATA when set, so a rerun does not redo it).
+json synthesize(const std::string& hidden, int seed, int specimens) {
+  const std::string tag = hidden + "_s" + std::to_string(specimens) + "_" + std::to_string(seed);
+  const std::string keep = env_or("SOILCAL_HIDDEN_DATA", "");
+  const std::filesystem::path kept = keep.empty() ? "" : std::filesystem::path(keep) / (tag + ".json");
+  if (!keep.empty() && std::filesystem::exists(kept)) return json::parse(std::ifstream(kept));
+  const std::string params =
+      (std::filesystem::temp_directory_path() / ("soilcal_synth_base_" + std::to_string(getpid()) + ".json")).string();
   { std::ofstream(params) << kCalibrated.dump(); }
-  const std::string cmd = std::string(SOILCAL_BINARY) + " synth --preset quick --params " + params + " --hidden " + hidden +
-                          " --specimens 2 --noise-kPa 1.5 --aor-replicates 3 --threads 2 --seed " + std::to_string(seed);
+  const std::string cmd = std::string(SOILCAL_BINARY) + " synth --preset quick --params " + params + " --hidden " +
+                          hidden + " --specimens " + std::to_string(specimens) +
+                          " --noise-kPa 1.5 --aor-replicates 3 --threads 2 --seed " + std::to_string(seed);
   const json out = json::parse(run_command(cmd));
+  if (!keep.empty()) std::ofstream(kept) << out.dump();
   return out;
 }
 
-json run_campaign(httplib::Client& c, const std::string& name, const json& measurements) {
-  const json spec = {{"name", name}, {"preset", "quick"}, {"seed", 3}, {"calibrated_parameters", kCalibrated},
+json run_campaign(httplib::Client& c, const std::string& name, const json& measurements,
+                  const std::vector<std::string>& candidates) {
+  const json spec = {{"name", name},
+                     {"preset", "quick"},
+                     {"seed", 3},
+                     {"calibrated_parameters", kCalibrated},
                      {"measurements", measurements},
-                     {"plan", {{"validate", {{"candidates", {"bonds", "surface_energy", "sliding_friction"}}}}}}};
+                     {"plan", {{"validate", {{"candidates", candidates}}}}}};
   auto created = c.Post("/api/campaigns", spec.dump(), "application/json");
-  if (!created || created->status != 201) throw std::runtime_error("POST failed: " + (created ? created->body : "no answer"));
+  if (!created || created->status != 201)
+    throw std::runtime_error("POST failed: " + (created ? created->body : "no answer"));
   const std::string base = "/api/campaigns/" + std::to_string(json::parse(created->body)["id"].get<int>());
   json campaign;
-  for (int i = 0; i < 9000; ++i) {  // up to 30 minutes
+  for (int i = 0; i < 18000; ++i) {  // up to an hour
     campaign = t::get(c, base);
     if (campaign["state"] != "running" && campaign["state"] != "queued") break;
     std::this_thread::sleep_for(200ms);
@@ -62,50 +95,157 @@ json run_campaign(httplib::Client& c, const std::string& name, const json& measu
   return report;
 }
 
-TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAndAddsNothingWhenNothingIsHidden) {
-  const json bonds_data = synthesize("bonds=" + std::to_string(kHiddenBondStress_Pa), 101);
-  const json none_data = synthesize("none", 102);
-  const json friction_data = synthesize("soil_soil_static_friction=" + std::to_string(kHiddenFriction), 103);
+// One line per campaign for the log and docs/EVIDENCE.md's table.
+void print_outcome(const std::string& name, const json& r) {
+  const json& ev = r.value("evidence", json::object());
+  std::cout << "[" << name << "] outcome " << r["outcome"] << ", failed " << r["failed_tests"].dump() << ", residual "
+            << r["before"]["residual"]["tests"].dump() << "\n  reason "
+            << r.value("attribution", json::object()).value("reason", "") << "\n  contenders "
+            << ev.value("contenders", json::array()).dump() << "\n";
+  for (const auto& k : ev.value("candidates", json::array()))
+    std::cout << "  " << k["name"] << " value " << k["value"] << " at_bound " << k["at_bound"] << " gain "
+              << k["gain_over_base"] << " dAICc " << k["delta_aicc"] << " explained " << k["explained_fraction"] << " "
+              << k["explained_interval"] << " precision " << k["precision"]["worst_ratio"] << "\n";
+  if (r.contains("after"))
+    std::cout << "  added " << r["added_effect"]["name"] << " = " << r["added_effect"]["value"] << ", rmse "
+              << r["before"]["direct_shear"]["rmse_kPa"] << " -> " << r["after"]["direct_shear"]["rmse_kPa"]
+              << ", AoR after " << r["after"]["angle_of_repose"]["mean_deg"] << " within sd "
+              << r["after"]["angle_of_repose"]["within_measured_sd"] << ", validated " << r["validated"] << "\n";
+  std::cout << std::flush;
+}
 
-  const std::string db = (std::filesystem::temp_directory_path() / ("soilcal_hidden_" + std::to_string(getpid()) + ".sqlite")).string();
-  for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(db + s);
-  const int port = t::free_port();
-  const pid_t server = t::start_server(db, port);
-  httplib::Client c("127.0.0.1", port);
-  c.set_read_timeout(30, 0);
-  t::get(c, "/api/health");
-
-  {
-    SCOPED_TRACE("hidden bonds");
-    const json r = run_campaign(c, "hidden-bonds", bonds_data["measurements"]);
-    std::cout << "[hidden bonds] " << r["attribution"].dump() << "\n  added " << r["added_effect"].dump()
-              << "\n  rmse " << r["before"]["direct_shear"]["rmse_kPa"] << " -> " << r["after"]["direct_shear"]["rmse_kPa"]
-              << ", AoR " << r["after"]["angle_of_repose"].dump() << std::endl;
-    EXPECT_TRUE(r["residual_significant"].get<bool>());
-    ASSERT_EQ(r["attribution"]["chosen"], "bonds") << r["attribution"].dump(2);
-    const double found = r["added_effect"]["value"].get<double>();
-    EXPECT_NEAR(found, kHiddenBondStress_Pa, 0.25 * kHiddenBondStress_Pa);
+// Issue 16's rule: the right effect identified (value within 25 %, the DS RMSE down >= 3x, the
+// AoR within the measured sd), nothing, or undetermined naming the truth; never a wrong effect
+// identified, never a failing test reported as validated.
+void expect_acceptable(const json& r, const Truth& truth) {
+  const std::string outcome = r["outcome"].is_null() ? "" : r["outcome"].get<std::string>();
+  if (r["validated"].get<bool>() && r.contains("after")) {
+    EXPECT_FALSE(r["after"]["residual"]["significant"].get<bool>());
+  }
+  if (!r["residual_significant"].get<bool>()) {
+    EXPECT_EQ(outcome, "nothing_to_add");
+    EXPECT_TRUE(r["added_effect"].is_null());
+    return;
+  }
+  EXPECT_FALSE(r["validated"].get<bool>() && !r.contains("after")) << "a failing test reported as validated";
+  if (truth.effect.empty()) {
+    EXPECT_NE(outcome, "identified") << "an effect identified where none is hidden";
+    return;
+  }
+  if (outcome == "identified") {
+    ASSERT_EQ(r["attribution"]["chosen"], truth.effect) << "a wrong effect identified";
+    EXPECT_NEAR(r["added_effect"]["value"].get<double>(), truth.value, 0.25 * truth.value);
     EXPECT_GE(r["direct_shear_rmse_ratio"].get<double>(), 3.0);
     EXPECT_TRUE(r["after"]["angle_of_repose"]["within_measured_sd"].get<bool>());
+  } else {
+    ASSERT_EQ(outcome, "undetermined") << r["attribution"].dump(2);
+    const json& contenders = r["attribution"]["contenders"];
+    EXPECT_NE(std::find(contenders.begin(), contenders.end(), truth.effect), contenders.end())
+        << truth.effect << " not among " << contenders.dump();
+  }
+}
+
+class Service {
+ public:
+  explicit Service(const std::string& tag) {
+    const std::string fresh =
+        (std::filesystem::temp_directory_path() / ("soilcal_" + tag + "_" + std::to_string(getpid()) + ".sqlite"))
+            .string();
+    db_ = env_or("SOILCAL_HIDDEN_DB", fresh);
+    if (db_ == fresh)
+      for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(db_ + s);
+    port_ = t::free_port();
+    server_ = t::start_server(db_, port_);
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
+    client_->set_read_timeout(30, 0);
+    t::get(*client_, "/api/health");
+  }
+  ~Service() { t::stop_server(server_); }
+  httplib::Client& client() { return *client_; }
+
+ private:
+  std::string db_;
+  int port_ = 0;
+  pid_t server_ = 0;
+  std::unique_ptr<httplib::Client> client_;
+};
+
+constexpr double kHiddenBondStress_Pa = 2.5e5;
+constexpr double kHiddenFriction = 0.1;  // the strength is flat in friction above ~0.2
+
+TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAddsNothingAndNeverPassesAWrongAor) {
+  const json bonds_data = synthesize("bonds=" + std::to_string(kHiddenBondStress_Pa), 101, 2);
+  const json none_data = synthesize("none", 102, 2);
+  const json friction_data = synthesize("soil_soil_static_friction=" + std::to_string(kHiddenFriction), 103, 2);
+  Service service("hidden");
+  httplib::Client& c = service.client();
+  {
+    SCOPED_TRACE("hidden bonds");
+    const json r = run_campaign(c, "hidden-bonds", bonds_data["measurements"], kCiCandidates);
+    print_outcome("hidden bonds", r);
+    EXPECT_EQ(r["outcome"], "identified");
+    expect_acceptable(r, {"bonds", kHiddenBondStress_Pa});
+    EXPECT_TRUE(r["validated"].get<bool>()) << r.value("after", json()).dump(2);
     EXPECT_EQ(r["parameters_result"]["parameters"]["bonds_enabled"].get<double>(), 1.0);
   }
   {
     SCOPED_TRACE("nothing hidden");
-    const json r = run_campaign(c, "hidden-none", none_data["measurements"]);
-    std::cout << "[nothing hidden] " << r["before"]["direct_shear"].dump() << std::endl;
-    EXPECT_FALSE(r["residual_significant"].get<bool>()) << r["before"]["envelope_comparison"].dump(2);
-    EXPECT_TRUE(r["added_effect"].is_null());
+    const json r = run_campaign(c, "hidden-none", none_data["measurements"], kCiCandidates);
+    print_outcome("nothing hidden", r);
+    EXPECT_FALSE(r["residual_significant"].get<bool>()) << r["before"]["residual"].dump(2);
+    EXPECT_TRUE(r["validated"].get<bool>());
+    expect_acceptable(r, {});
     EXPECT_FALSE(r.contains("after"));
   }
   {
     SCOPED_TRACE("hidden sliding friction");
-    const json r = run_campaign(c, "hidden-friction", friction_data["measurements"]);
-    std::cout << "[hidden friction] " << r["attribution"].dump() << "\n  added " << r["added_effect"].dump() << std::endl;
+    const json r = run_campaign(c, "hidden-friction", friction_data["measurements"], kCiCandidates);
+    print_outcome("hidden friction", r);
     EXPECT_TRUE(r["residual_significant"].get<bool>());
-    ASSERT_EQ(r["attribution"]["chosen"], "sliding_friction") << r["attribution"].dump(2);
-    EXPECT_LT(r["added_effect"]["value"].get<double>(), 0.3);  // lower than the calibrated 0.734
+    expect_acceptable(r, {"sliding_friction", kHiddenFriction});
   }
-  t::stop_server(server);
+  {
+    // The shear data of the nothing-hidden soil with its AoR 30 deg higher (a hidden surface-energy
+    // rise gave 39 deg, issue 16; the quick preset's AoR seed sd of ~6 deg over 3 seeds hides 10):
+    // the envelope agrees, the AoR fails. Bonds alone are offered: they do not change the AoR (the
+    // heap forms none), so nothing explains it, and every run it needs is in the cache.
+    SCOPED_TRACE("wrong AoR");
+    json m = none_data["measurements"];
+    for (auto& a : m["angle_of_repose"]["replicates_deg"]) a = a.get<double>() + 30.0;
+    const json r = run_campaign(c, "wrong-aor", m, {"bonds"});
+    print_outcome("wrong AoR", r);
+    EXPECT_TRUE(r["residual_significant"].get<bool>());
+    EXPECT_EQ(r["failed_tests"], json::array({"aor"}));
+    EXPECT_EQ(r["outcome"], "unexplained");
+    EXPECT_FALSE(r["validated"].get<bool>()) << "a wrong AoR reported as validated";
+  }
+}
+
+// Issue 16's cases on the whole catalogue, 3 specimens per normal stress (bench/hidden_effects.sh).
+struct StudyCase {
+  std::string name, hidden;
+  int seed = 0;
+  Truth truth;
+};
+
+TEST(HiddenEffectStudy, DISABLED_EveryCaseEndsRightNothingOrUndeterminedWithTheTruth) {
+  const std::vector<StudyCase> cases{
+      {"bonds 6e4", "bonds=60000", 201, {"bonds", 6e4}},
+      {"bonds 1.6e5", "bonds=160000", 202, {"bonds", 1.6e5}},
+      {"surface energy 0.6", "jkr_surface_energy_J_m2=0.6", 203, {"surface_energy", 0.6}},
+      {"rolling friction 0.25", "soil_soil_rolling_friction=0.25", 204, {"rolling_friction", 0.25}},
+      {"nothing", "none", 205, {}},
+  };
+  const std::string only = env_or("SOILCAL_HIDDEN_CASE", "");
+  Service service("hidden_study");
+  for (const auto& k : cases) {
+    if (!only.empty() && k.name.find(only) == std::string::npos) continue;
+    SCOPED_TRACE(k.name);
+    const json data = synthesize(k.hidden, k.seed, 3);
+    const json r = run_campaign(service.client(), "study " + k.name, data["measurements"], kAllCandidates);
+    print_outcome("study " + k.name, r);
+    expect_acceptable(r, k.truth);
+  }
 }
 
 }  // namespace
