@@ -511,12 +511,8 @@ void to_json(json& j, const ConfirmationDesign& d) { j = {{"parameters", d.param
 void from_json(const json& j, ConfirmationDesign& d) { d.parameters = j.at("parameters"); }
 
 void to_json(json& j, const Confirmation& c) {
-  j = {{"after", c.after},
-       {"simulated_points", c.simulated_points},
-       {"aor", c.aor},
-       {"parameters", c.parameters},
-       {"aor_within_sd", c.aor_within_sd},
-       {"residual", c.residual}};
+  j = {{"after", c.after},           {"simulated_points", c.simulated_points}, {"aor", c.aor},
+       {"parameters", c.parameters}, {"aor_within_sd", c.aor_within_sd},       {"residual", c.residual}};
 }
 void from_json(const json& j, Confirmation& c) {
   read(j, "after", c.after);

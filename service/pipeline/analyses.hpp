@@ -168,7 +168,7 @@ struct EffectsDesign {
 };
 struct EffectsAnalysis {
   doe::EvidenceOutcome outcome = doe::EvidenceOutcome::nothing_to_add;  ///< doe::weigh_evidence
-  std::vector<std::string> contenders;                                   ///< when undetermined
+  std::vector<std::string> contenders;                                  ///< when undetermined
   /// The doe::EvidenceReport as JSON (criterion, intervals, bound flags, signature precision,
   /// separations), for the page and the API; later stages read only the typed fields.
   nlohmann::json evidence;
@@ -176,7 +176,7 @@ struct EffectsAnalysis {
   std::map<std::string, doe::EffectSignature> signatures;
   std::vector<std::string> skipped;  ///< candidates whose signature runs did not all finish
   std::string reason;
-  double base_aor_seed0_deg = 0;  ///< AoR of the base set with the first seed
+  double base_aor_seed0_deg = 0;      ///< AoR of the base set with the first seed
   std::optional<std::string> chosen;  ///< only when identified: it goes on to the recalibration
   std::optional<double> chosen_value;
 };
