@@ -45,8 +45,9 @@ trap stop_busy EXIT
 run() {  # workload threads
   case "$1" in
     settle) "$SOILCAL_SETTLE" --dense --particles "$particles" --steps "$steps" --threads "$2" ;;
-    aor) "$SOILCAL_RIG" aor --preset quick --seed 1 --short --threads "$2" ;;
-  esac | sed -n 's/.*"wall_s": *\([0-9.e+-]*\).*/\1/p' | head -1
+    # --short stops before the heap has flanks: the rig reports "ok": false and exits non-zero
+    aor) "$SOILCAL_RIG" aor --preset quick --seed 1 --short --threads "$2" || true ;;
+  esac | grep -o '"wall_s": *[0-9.e+-]*' | head -1 | sed 's/.*: *//'
 }
 
 declare -A best

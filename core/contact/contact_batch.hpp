@@ -85,8 +85,7 @@ inline void solve_jkr_roots(const JkrNormalParams& p, ContactBatch& b) {
   }
   for (std::size_t k = 0; k < n; ++k) {
     const double q = c * b.effective_radius_m[k], warm = b.sqrt_contact_radius[k];
-    const bool warm_ok = warm > 0.0 && 4.0 * warm * warm * warm > q;
-    if (!warm_ok || !(std::abs(b.last_step[k]) <= kJkrHalleyTolerance * b.root[k]))
+    if (!jkr_warm_start_usable(q, warm) || !(std::abs(b.last_step[k]) <= kJkrHalleyTolerance * b.root[k]))
       b.root[k] = jkr_sqrt_contact_radius(q, b.overlap_m[k] * b.effective_radius_m[k], warm);
   }
 }

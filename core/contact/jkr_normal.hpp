@@ -65,6 +65,12 @@ inline double jkr_root_upper_bound(double q, double p) {
   return std::cbrt(q) + (p > 0.0 ? std::sqrt(std::sqrt(p)) : 0.0);
 }
 
+/// Whether `warm` lies right of the quartic's minimum s_m (4 s_m^3 = q), where the iteration
+/// converges to the largest root.
+[[gnu::always_inline]] inline bool jkr_warm_start_usable(double q, double warm) {
+  return warm > 0.0 && 4.0 * warm * warm * warm > q;
+}
+
 /// One Halley step for f(s) = s^4 - q s - p (Halley 1694; Press et al., Numerical Recipes,
 /// Sec. 9.4): ds = 2 f f' / (2 f'^2 - f f''), cubic convergence, one division. The denominator
 /// is kept >= f'^2 so that a start far right of the root moves at most two Newton steps.
@@ -88,8 +94,7 @@ inline constexpr double kJkrHalleyTolerance = 1e-8;
 /// Two Halley steps always (a warm start is within 1e-2 of the root for >99.9 % of the rig's
 /// contacts, which two steps leave at rounding), more only while the step is still large.
 [[gnu::always_inline]] inline double jkr_sqrt_contact_radius(double q, double p, double warm) {
-  double s = warm;
-  if (!(s > 0.0) || 4.0 * s * s * s <= q) s = jkr_root_upper_bound(q, p);  // not right of the minimum
+  double s = jkr_warm_start_usable(q, warm) ? warm : jkr_root_upper_bound(q, p);
   s -= jkr_halley_step(q, p, s);
   for (int k = 0; k < 40; ++k) {
     const double ds = jkr_halley_step(q, p, s);
