@@ -70,7 +70,7 @@ if [[ $run -eq 1 ]]; then
         key="$heaps/r${r}_k${exponent}_${p}_s${s}"
         [[ -s "$key.json" ]] && continue
         echo "radius $r mm, gamma exponent $exponent, $p (gamma $gamma J/m^2), seed $s ..." >&2
-        nice -n 10 "$bin" --radius-mm "$r" --gamma-exponent "$exponent" --surface-energy "$gamma" --seed "$s" \
+        nice -n ${SOILCAL_STUDY_NICE:-10} "$bin" --radius-mm "$r" --gamma-exponent "$exponent" --surface-energy "$gamma" --seed "$s" \
           --heap-out "$key.heap" >"$key.tmp" || true
         if [[ -s "$key.tmp" ]]; then
           jq -c --arg r "$r" --arg k "$exponent" --arg p "$p" '. + {bench_radius: $r, bench_exponent: $k, bench_point: $p}' \

@@ -26,6 +26,7 @@ add_library(soilcal_service
   pipeline/pilot_stage.cpp
   pipeline/screening_stage.cpp
   pipeline/path_stage.cpp
+  pipeline/path_check_stage.cpp
   pipeline/surface_stage.cpp
   pipeline/verify_stage.cpp
   pipeline/effect_catalogue.cpp

@@ -23,15 +23,24 @@ function eta(seconds) {
 
 // ---- submit form ----
 async function loadDefaults() {
-  state.defaults = await api("/api/defaults");
+  await fillDefaults($("#campaign-form").preset.value);
+}
+
+// The full spec follows the preset: its heap estimator and pilot differ (quick: a smoke test).
+async function fillDefaults(preset) {
+  state.defaults = await api("/api/defaults?preset=" + encodeURIComponent(preset));
   $("#campaign-form textarea[name=spec]").value = JSON.stringify(state.defaults, null, 2);
 }
+$("#campaign-form").preset.addEventListener("change", (event) => fillDefaults(event.target.value));
 
 $("#campaign-form").addEventListener("submit", async (event) => {
   event.preventDefault();
   const form = event.target;
   const errors = $("#form-errors");
   errors.textContent = "";
+  // an unedited spec of another preset (the change event may not have refilled it yet)
+  const untouched = form.spec.value === JSON.stringify(state.defaults, null, 2);
+  if (untouched && state.defaults.preset !== form.preset.value) await fillDefaults(form.preset.value);
   let spec;
   try {
     spec = JSON.parse(form.spec.value || "{}");

@@ -274,11 +274,22 @@ struct AorRun {
     res.estimates = heap_estimates(m);
     res.heap_height_m = m.heap_height_m;
     res.base_radius_m = m.base_radius_m;
+    res.response = spec.response;
+    res.response_deg = res.angle_deg(spec.response);
+    if (!res.response_deg)
+      return "the response estimator '" + std::string(heap_estimator_name(spec.response)) +
+             "' found nothing to fit on the heap (heap height " + format_number(m.heap_height_m) + " m)";
     return std::nullopt;
   }
 };
 
 }  // namespace
+
+std::optional<double> AorResult::angle_deg(HeapEstimator e) const {
+  for (const HeapEstimate& h : estimates)
+    if (h.estimator == e) return h.deg;
+  return std::nullopt;
+}
 
 AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64_t seed, const RunControl& control) {
   spec.validate();

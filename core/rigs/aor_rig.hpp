@@ -80,6 +80,9 @@ struct AorSpec {
   SettleCriterion final_settle;  ///< after lifting
   double max_lift_time_s = 5.0;  ///< cap on the lifting phase
   HeapMeasureSpec measure;       ///< sectors, flank rule
+  /// The estimator reported as the run's angle (AorResult::response_deg); the others stay in
+  /// AorResult::estimates.
+  HeapEstimator response = HeapEstimator::sectors;
   /// Throws std::invalid_argument naming the field and the allowed range.
   void validate() const;
 };
@@ -100,6 +103,11 @@ struct AorResult {
   /// Every heap estimator's reading (heap_measure.hpp: sectors = aor_deg, silhouette, flanks,
   /// views, envelope, centroid), in the order of all_heap_estimators.
   std::vector<HeapEstimate> estimates;
+  HeapEstimator response = HeapEstimator::sectors;  ///< the spec's
+  /// The response estimator's angle; none when the heap gave it nothing to fit.
+  std::optional<double> response_deg;
+  /// One estimator's angle; none when the heap gave it nothing to fit.
+  [[nodiscard]] std::optional<double> angle_deg(HeapEstimator e) const;
   double heap_height_m = 0.0;
   double base_radius_m = 0.0;
   std::size_t particles = 0;     ///< bodies (free spheres + clumps)

@@ -355,6 +355,14 @@ std::string_view heap_estimator_name(HeapEstimator e) {
   return "?";
 }
 
+HeapEstimator heap_estimator_from_name(std::string_view name) {
+  for (HeapEstimator e : all_heap_estimators)
+    if (heap_estimator_name(e) == name) return e;
+  throw std::invalid_argument(
+      "estimator = '" + std::string(name) +
+      "' is not one of the allowed values: sectors, silhouette, flanks, views, envelope, centroid");
+}
+
 std::vector<HeapEstimate> heap_estimates(const HeapMeasurement& m) {
   auto of_fits = [](HeapEstimator e, const std::vector<FlankFit>& fits, double deg, double sd, int n) {
     HeapEstimate h{e, n > 0 ? std::optional<double>(deg) : std::nullopt, sd, n, {}};

@@ -114,6 +114,8 @@ inline constexpr std::array<HeapEstimator, 6> all_heap_estimators{HeapEstimator:
                                                                   HeapEstimator::envelope, HeapEstimator::centroid};
 /// "sectors", "silhouette", "flanks", "views", "envelope", "centroid".
 std::string_view heap_estimator_name(HeapEstimator e);
+/// The inverse; throws std::invalid_argument naming the allowed values.
+HeapEstimator heap_estimator_from_name(std::string_view name);
 
 /// One estimator's reading of a heap: the angle, the spread of its parts within the heap (sd of
 /// the sector, wedge or flank angles; 0 for the whole-heap estimators) and the parts' angles.

@@ -21,15 +21,30 @@ double ke_threshold_J(double r, double speed_m_s) {
   return 0.5 * m * speed_m_s * speed_m_s;
 }
 
+// (r / R_paper)^K; K = 2 as a product, the quick preset's value bit for bit
+double surface_energy_scale(double r, double k) {
+  const double scale = r / paper_particle_radius_m;
+  return k == 2.0 ? scale * scale : std::pow(scale, k);
+}
+
 }  // namespace
 
 Preset preset_from_name(std::string_view name) {
   if (name == "quick") return Preset::quick;
+  if (name == "standard") return Preset::standard;
   if (name == "paper") return Preset::paper;
-  throw std::invalid_argument("preset = '" + std::string(name) + "' is not one of the allowed values: quick, paper");
+  throw std::invalid_argument("preset = '" + std::string(name) +
+                              "' is not one of the allowed values: quick, standard, paper");
 }
 
-std::string_view preset_name(Preset p) { return p == Preset::quick ? "quick" : "paper"; }
+std::string_view preset_name(Preset p) {
+  switch (p) {
+    case Preset::quick: return "quick";
+    case Preset::standard: return "standard";
+    case Preset::paper: return "paper";
+  }
+  return "paper";
+}
 
 double radius_from_rayleigh_step_m(double t, double rho, double g, double nu) {
   // Liu et al. 2023, Eq. 14 solved for R
@@ -45,21 +60,31 @@ ShapeMix shape_mix_from_name(std::string_view name) {
                               "' is not one of the allowed values: spheres, mix, ellipsoids, cones");
 }
 
-AorSpec aor_preset(Preset p, const ShapeMix& shapes) {
+CoarseGraining aor_coarse_graining(Preset p) {
+  switch (p) {
+    case Preset::quick: return {quick_particle_radius_m, 2.0, HeapEstimator::sectors};
+    case Preset::standard: return {standard_particle_radius_m, 1.0, HeapEstimator::envelope};
+    case Preset::paper: return {paper_particle_radius_m, 1.0, HeapEstimator::envelope};
+  }
+  return {};
+}
+
+AorSpec aor_spec_at(const CoarseGraining& g, const ShapeMix& shapes) {
+  if (!(g.radius_m >= 0.5e-3 && g.radius_m <= 10e-3)) throw std::invalid_argument("radius_m must be in [0.5, 10] mm");
+  if (!(g.gamma_exponent >= 0.0 && g.gamma_exponent <= 3.0))
+    throw std::invalid_argument("gamma_exponent must be in [0, 3]");
   AorSpec s;
-  s.preset = std::string(preset_name(p));
   s.shapes = shapes;
   s.cylinder_diameter_m = 0.080;
   s.cylinder_height_m = 0.250;
   s.fill_height_m = 0.140;
   s.solid_fraction_estimate = 0.42;  // cohesive spheres settle loose (measured 0.40-0.45)
   s.lift_speed_m_s = 0.1;
-  const double r = p == Preset::quick ? quick_particle_radius_m : paper_particle_radius_m;
+  const double r = g.radius_m;
   s.sizes = spread(r, 0.1);
-  const double scale = r / paper_particle_radius_m;
-  s.surface_energy_scale = scale * scale;  // keeps the Bond number (see presets.hpp)
+  s.surface_energy_scale = surface_energy_scale(r, g.gamma_exponent);
   s.time_step_fraction = 0.25;
-  s.cylinder_facets = p == Preset::quick ? 36 : 48;
+  s.cylinder_facets = r > 2.75e-3 ? 36 : 48;
   // settled: mean particle speed ~ 2 % of sqrt(g d) (about 4 mm/s quick, 2.4 mm/s paper)
   const double v_settle = 0.02 * std::sqrt(9.81 * 2.0 * r);
   s.fill_settle.ke_per_particle_J = ke_threshold_J(r, v_settle);
@@ -71,16 +96,26 @@ AorSpec aor_preset(Preset p, const ShapeMix& shapes) {
   s.final_settle.max_time_s = 2.0;
   s.max_lift_time_s = 3.0;
   s.measure.sectors = 8;
+  s.response = g.response;
+  std::ostringstream name;
+  name.precision(3);
+  name << "custom@" << r * 1e3 << "mm,K" << g.gamma_exponent;
+  s.preset = name.str();
+  return s;
+}
+
+AorSpec aor_preset(Preset p, const ShapeMix& shapes) {
+  AorSpec s = aor_spec_at(aor_coarse_graining(p), shapes);
+  s.preset = std::string(preset_name(p));
   return s;
 }
 
 ShearSpec shear_preset(Preset p) {
   ShearSpec s;
   s.preset = std::string(preset_name(p));
-  const double r = p == Preset::quick ? quick_shear_particle_radius_m : paper_particle_radius_m;
+  const double r = p == Preset::paper ? paper_particle_radius_m : quick_shear_particle_radius_m;
   s.sizes = spread(r, 0.1);
-  const double scale = r / paper_particle_radius_m;
-  s.surface_energy_scale = scale * scale;
+  s.surface_energy_scale = surface_energy_scale(r, aor_coarse_graining(p).gamma_exponent);
   s.box_facets = 24;
   s.shear_speed_m_s = 0.02;
   s.shear_displacement_m = 0.006;
@@ -119,7 +154,7 @@ PresetReport describe_aor(const AorSpec& s, const SoilParameters& params) {
   o << "preset " << r.preset << ": ~" << r.particles << " particles (mean radius " << r.mean_radius_m * 1e3
     << " mm), step " << r.time_step_s << " s (Rayleigh " << r.rayleigh_time_step_s << " s), ~" << r.steps_estimate
     << " steps, expected ~" << r.expected_wall_s << " s on " << s.threads << " thread(s); surface energy x "
-    << r.surface_energy_scale << " (Bond number of the paper preset)";
+    << r.surface_energy_scale << " ((R / 1.5 mm)^K, presets.hpp)";
   if (!s.shapes.spheres_only())
     o << "; shapes sphere/ellipsoid/cone " << s.shapes.sphere << "/" << s.shapes.ellipsoid << "/" << s.shapes.cone
       << (s.shapes.by_mass ? " by mass" : " by number")

@@ -1,6 +1,7 @@
 #pragma once
-/// Rig presets: `paper` (the paper's geometry and particle size) and `quick` (the same geometry
-/// with coarse particles, for CI and demos).
+/// Rig presets: `standard` (the campaign default), `quick` (a smoke test for CI and demos) and
+/// `paper` (the paper's geometry and particle size). All three are one coarse graining
+/// (CoarseGraining, aor_spec_at) at three particle radii in the paper's 80 x 250 mm tube.
 ///
 /// Paper particle radius, from Liu et al. 2023, Eq. 14 solved for R:
 ///   R = T_r (0.1631 nu + 0.8766) / (pi sqrt(rho / G)).
@@ -10,18 +11,19 @@
 /// R = 1.52 mm: both steps describe the same particles, R = 1.5 mm. (Using Table 6's G = 3e7 Pa
 /// with the AoR step would give R = 4.8 mm, inconsistent with the DS step.)
 ///
-/// Quick preset: particles of mean radius 4 mm in the same 80 x 250 mm cylinder and fill, about
-/// 1,100 spheres. Cohesion against weight is the Bond number Bo = F_pull-off / (m g); JKR
-/// pull-off is 3 pi gamma R* (R* = R/2 for equal spheres) and m g ~ rho g R^3, so
-/// Bo ~ gamma / (rho g R^2). To keep the paper preset's Bo the quick preset multiplies the
-/// surface energies by (R_quick / R_paper)^2 = (4 / 1.5)^2 = 7.1 (AorSpec::surface_energy_scale);
-/// parameter sets stay in the paper's units (the PB range 0.1..1 J/m^2 of factor I).
-/// What this scaling does not keep: the JKR work of separation, ~ gamma^(5/3) R^(4/3) / E*^(2/3),
-/// against the kinetic energy of a particle, ~ rho g R^4, grows as R^(2/3) under gamma ~ R^2
-/// (1.9x for the quick preset), so coarse particles stick more in collisions. Measured (seed 1):
-/// Table 6 parameters - paper preset 29.8 deg (20,598 spheres), quick 46.8 / 50.8 deg (seeds 1,
-/// 2); PB centre - paper 45.2 deg, quick 49.8 / 48.1 / 52.9. The quick preset is for CI and
-/// demos (trends, plumbing), not for calibrating numbers.
+/// Coarse graining (docs/RESOLUTION.md, bench/aor_resolution.sh): particles of radius R in the
+/// same tube, surface energies x (R / 1.5 mm)^K. The JKR pull-off force is 3 pi gamma R*, so
+/// K = 1 keeps the adhesive force ~ d^2 and with it the bulk cohesive stress (Thakur et al.,
+/// Powder Technol. 2016); K = 2 keeps each particle's Bond number (pull-off / weight) but raises
+/// the bulk cohesive stress by R / 1.5 mm. Measured: with K = 2 the 4 mm heaps stand
+/// flat-topped, 11 deg above the paper preset at Table 6, and 4 of 6 seeds leave a standing
+/// column at the screening's high surface energy; with K = 1 the 3 mm heaps are cones within
+/// 0.4 deg of the paper preset's angle at Table 6, but ~8 deg below it at gamma = 1 J/m^2 (one
+/// 1.5 mm seed): the exponent that holds for strong cohesion lies between 1 and 2 and is not
+/// settled. The standard preset is K = 1 at 3 mm (the better of the two measured, and far less
+/// noisy than quick), its response the `envelope` estimator (the lowest seed sd of the six,
+/// unbiased on synthetic cones). quick keeps K = 2 and the sector angles: it is the smoke test
+/// the CI tests were written against, not a calibration.
 
 #include <cstdint>
 #include <optional>
@@ -33,9 +35,13 @@
 
 namespace soilcal::core {
 
-enum class Preset { quick, paper };
+/// quick: a smoke test for CI and demos, not a calibration (seed sd of the AoR 2-7 deg);
+/// standard: the campaign default, the coarsest radius the resolution study (docs/RESOLUTION.md)
+/// found faithful to the paper's particles and precise enough to calibrate; paper: the paper's
+/// 1.5 mm particles (~2.5 h for a campaign on 2 cores).
+enum class Preset { quick, standard, paper };
 
-/// "quick" or "paper"; throws std::invalid_argument naming the allowed values otherwise.
+/// "quick", "standard" or "paper"; throws std::invalid_argument naming the allowed values otherwise.
 Preset preset_from_name(std::string_view name);
 std::string_view preset_name(Preset p);
 
@@ -47,6 +53,32 @@ double radius_from_rayleigh_step_m(double rayleigh_step_s, double density_kg_m3,
 inline constexpr double paper_particle_radius_m = 1.5e-3;
 /// Mean particle radius of the quick preset.
 inline constexpr double quick_particle_radius_m = 4.0e-3;
+/// Mean particle radius of the standard preset (docs/RESOLUTION.md).
+inline constexpr double standard_particle_radius_m = 3.0e-3;
+
+/// How a preset coarse-grains the paper's particles: the AoR rig keeps its size (80 x 250 mm
+/// tube) and the particles grow to `radius_m`; surface energies are multiplied by
+/// (radius_m / paper radius)^gamma_exponent. K = 2 keeps each particle's Bond number; K = 1
+/// keeps the adhesive force ~ d^2 (Thakur et al., Powder Technol. 2016), so the bulk cohesive
+/// stress of the fine scale. The resolution study (docs/RESOLUTION.md) supports K = 1: with K = 2
+/// the coarse heaps stand flat-topped, 11 deg above the paper preset at Table 6, and columns
+/// stand at the high surface energy of the screening.
+struct CoarseGraining {
+  double radius_m = paper_particle_radius_m;
+  double gamma_exponent = 1.0;
+  /// The estimator whose angle the campaign calibrates (AorResult::angle_deg).
+  HeapEstimator response = HeapEstimator::envelope;
+};
+
+/// The AoR coarse graining of a preset. quick keeps K = 2 and the sector angles: its CI tests
+/// were written against that heap, and it is a smoke test, not a calibration.
+CoarseGraining aor_coarse_graining(Preset p);
+
+/// The AoR rig at any coarse graining (the presets and the resolution study share it): the
+/// paper geometry and protocol with radii r (1 +- 10 %), surface energy x (r / R_paper)^K,
+/// settling thresholds of a particle at 2 % of sqrt(g d), and a 36-facet tube above 2.75 mm,
+/// 48 below.
+AorSpec aor_spec_at(const CoarseGraining& g, const ShapeMix& shapes = ShapeMix::spheres());
 /// Single-core throughput used for run-time estimates: particle-steps per CPU second of the AoR
 /// rig (JKR + EPSD, the faceted tube), measured on the development machine (GCC 12 -O3
 /// -march=native): 1.0-1.2e7.
@@ -70,7 +102,9 @@ ShapeMix shape_mix_from_name(std::string_view name);
 inline constexpr double quick_shear_particle_radius_m = 2.0e-3;
 
 /// The direct shear rig of a preset: 61.8 mm x 20 mm cylindrical box; quick: 2 mm spheres
-/// (~950), surface energy x (2/1.5)^2; paper: 1.5 mm spheres (~2,300). Shear speed 0.02 m/s
+/// (~950), surface energy x (2/1.5)^2; standard: the same 2 mm spheres with the AoR's
+/// exponent, x (2/1.5)^1 (its own resolution study is open, issue 14 part 5); paper: 1.5 mm
+/// spheres (~2,300). Shear speed 0.02 m/s
 /// (10x the physical 0.002 m/s), inertial number < 1e-3 from 50 kPa up.
 ShearSpec shear_preset(Preset p);
 

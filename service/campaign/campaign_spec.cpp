@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "core/range_error.hpp"
+#include "core/rigs/presets.hpp"
 #include "core/rigs/soil_parameters.hpp"
 #include "doe/solve_target.hpp"
 #include "doe/steepest_path.hpp"
@@ -162,7 +163,7 @@ void read_identity(Reader& r, const json& body, CampaignSpec& spec) {
     else spec.name = body["name"].get<std::string>();
   }
   r.choice(&body, "rig", "rig", spec.rig, {"aor"});
-  r.choice(&body, "preset", "preset", spec.preset, {"quick", "paper"});
+  r.choice(&body, "preset", "preset", spec.preset, {"quick", "standard", "paper"});
   if (body.contains("seed")) {
     if (!body["seed"].is_number_unsigned() && !(body["seed"].is_number_integer() && body["seed"].get<long long>() >= 0))
       r.error("seed", "must be a non-negative integer");
@@ -234,7 +235,10 @@ void read_factors(Reader& r, const json& body, CampaignSpec& spec) {
 void read_target(Reader& r, const json& body, CampaignSpec& spec) {
   const json* t = r.object(body, "target", "target");
   if (!t) return;
-  r.only(*t, "target", {"aor_mean_deg", "aor_sd_deg", "replicates"});
+  r.only(*t, "target", {"aor_mean_deg", "aor_sd_deg", "replicates", "aor_estimator"});
+  std::set<std::string> estimators;
+  for (core::HeapEstimator e : core::all_heap_estimators) estimators.emplace(core::heap_estimator_name(e));
+  r.choice(t, "aor_estimator", "target.aor_estimator", spec.target.aor_estimator, estimators);
   r.number(t, "aor_mean_deg", "target.aor_mean_deg", spec.target.mean_deg, 5.0, 85.0);
   r.number(t, "aor_sd_deg", "target.aor_sd_deg", spec.target.sd_deg, 0.0, 30.0);
   r.integer(t, "replicates", "target.replicates", spec.target.replicates, 1, 1000);
@@ -260,9 +264,10 @@ void read_calibration_plan(Reader& r, const json& plan, CampaignSpec& spec) {
     r.number(pb, "detectable_deg", "plan.pb.detectable_deg", spec.pb.detectable_deg, 0.05, 45.0);
   }
   if (const json* sa = r.object(plan, "sa", "plan.sa")) {
-    r.only(*sa, "plan.sa", {"steps", "replicates", "step_coded", "rule"});
+    r.only(*sa, "plan.sa", {"steps", "replicates", "step_coded", "rule", "check_replicates"});
     r.integer(sa, "steps", "plan.sa.steps", spec.sa.steps, 2, 20);
     r.integer(sa, "replicates", "plan.sa.replicates", spec.sa.replicates, 1, 10);
+    r.integer(sa, "check_replicates", "plan.sa.check_replicates", spec.sa.check_replicates, 0, 20);
     r.number(sa, "step_coded", "plan.sa.step_coded", spec.sa.step_coded, 0.05, 2.0);
     r.choice(sa, "rule", "plan.sa.rule", spec.sa.rule, kStepRules);
   }
@@ -359,6 +364,28 @@ void read_execution(Reader& r, const json& body, CampaignSpec& spec) {
 }
 
 // What no single field shows: enough screening runs for the factors, no factor also fixed.
+// What the preset decides when the body does not: how the heap is read (the preset's response
+// estimator, core/rigs/presets.hpp), the pilot and the re-run of the path's best step (neither
+// on quick: it is a smoke test, and its seed sd of 2-7 deg would size the screening to hundreds
+// of runs).
+void apply_preset_defaults(const json& body, CampaignSpec& spec) {
+  core::Preset preset = core::Preset::standard;
+  try {
+    preset = core::preset_from_name(spec.preset);
+  } catch (const std::invalid_argument&) {
+    return;  // read_identity has reported the field
+  }
+  if (spec.target.aor_estimator.empty())
+    spec.target.aor_estimator = std::string(core::heap_estimator_name(core::aor_coarse_graining(preset).response));
+  const json* plan = body.contains("plan") && body["plan"].is_object() ? &body["plan"] : nullptr;
+  auto given = [&](const char* section, const char* key) {
+    return plan && plan->contains(section) && (*plan)[section].is_object() && (*plan)[section].contains(key);
+  };
+  if (preset != core::Preset::quick) return;
+  if (!given("pilot", "replicates")) spec.pilot.replicates = 0;
+  if (!given("sa", "check_replicates")) spec.sa.check_replicates = 0;
+}
+
 void check_consistency(Reader& r, const CampaignSpec& spec) {
   if (static_cast<int>(spec.factors.size()) > spec.pb.runs - 1)
     r.error("factors", std::to_string(spec.factors.size()) + " factors need a screening design of more than " +
@@ -391,6 +418,7 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
   read_plan(r, body, spec);
   read_validation_inputs(r, body, spec);
   read_execution(r, body, spec);
+  apply_preset_defaults(body, spec);
   check_consistency(r, spec);
   if (!errors.empty()) return errors;
   return spec;
@@ -413,7 +441,10 @@ json to_json(const CampaignSpec& s) {
       {"factors", factors},
       {"fixed", s.fixed},
       {"target",
-       {{"aor_mean_deg", s.target.mean_deg}, {"aor_sd_deg", s.target.sd_deg}, {"replicates", s.target.replicates}}},
+       {{"aor_mean_deg", s.target.mean_deg},
+        {"aor_sd_deg", s.target.sd_deg},
+        {"replicates", s.target.replicates},
+        {"aor_estimator", s.target.aor_estimator}}},
       {"plan",
        {{"pilot", {{"replicates", s.pilot.replicates}}},
         {"max_runs", s.max_runs},
@@ -427,6 +458,7 @@ json to_json(const CampaignSpec& s) {
         {"sa",
          {{"steps", s.sa.steps},
           {"replicates", s.sa.replicates},
+          {"check_replicates", s.sa.check_replicates},
           {"step_coded", s.sa.step_coded},
           {"rule", spec_name(s.sa.rule)}}},
         {"bb", {{"center_points", s.bb.center_points}, {"replicates", s.bb.replicates}}},

@@ -23,18 +23,22 @@ struct FactorSpec {
 struct CampaignSpec {
   std::string name = "campaign";
   std::string rig = "aor";
-  std::string preset = "quick";
+  std::string preset = "standard";  ///< quick (smoke test, not a calibration), standard, paper
   std::uint64_t seed = 1;
   std::vector<FactorSpec> factors;      ///< default: Liu et al. 2023, Table 1
   std::map<std::string, double> fixed;  ///< values of parameters that are not factors (default Table 6)
   struct Target {
     double mean_deg = 44.32, sd_deg = 2.001;
     int replicates = 5;  ///< physical repetitions behind mean and sd
+    /// How the simulated heap's angle is read (core HeapEstimator name); the parser fills in
+    /// the preset's when the body gives none.
+    std::string aor_estimator;
   } target;
   /// The pilot before the screening: the centre point with `replicates` seeds; its seed sd sizes
-  /// the screening's replicates (then plan.pb.replicates is not used). 0: no pilot.
+  /// the screening's replicates (then plan.pb.replicates is not used). 0: no pilot (the
+  /// default on the quick preset).
   struct Pilot {
-    int replicates = 0;
+    int replicates = 5;
   } pilot;
   struct Screening {
     int runs = 12, center_points = 1, replicates = 1, max_factors = 3;
@@ -44,6 +48,9 @@ struct CampaignSpec {
   int max_runs = 400;  ///< cap of the screening's runs when the pilot sizes it
   struct Path {
     int steps = 5, replicates = 3;
+    /// Fresh seeds for each of the best step and its neighbours before the Box-Behnken design is
+    /// centred (0: centre on the path's best run; the default on the quick preset).
+    int check_replicates = 3;
     double step_coded = 0.5;
     doe::StepRule rule;  ///< "sign" (sign_only, Liu et al. 2023, Table 3; the default) or "proportional"
     Path();

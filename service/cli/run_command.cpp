@@ -43,7 +43,7 @@ const char* kRunUsage =
     "usage: soilcal run aor|shear [options]\n"
     "  one angle-of-repose run (aor) or direct shear series (shear); the result JSON on stdout,\n"
     "  progress on stderr\n"
-    "  --preset quick|paper        particle size and protocol (quick: a smoke test of ~10 s)\n"
+    "  --preset quick|standard|paper  particle size and protocol (quick: a smoke test of ~10 s)\n"
     "  --params p.json             soil parameters (default: the centre of the paper's ranges)\n"
     "  --seed S                    packing seed (default 1)\n"
     "  --shapes spheres|mix|ellipsoids|cones   particle shapes (aor)\n"

@@ -15,7 +15,7 @@ const char* kUsage =
     "usage: soilcal synth [options]\n"
     "  synthetic measurements: direct shear tests (and AoR runs) of the engine on a soil with\n"
     "  hidden effects, with noise; prints {\"measurements\", \"truth\", \"simulated\"} as JSON\n"
-    "  --preset quick|paper         rig preset (default quick)\n"
+    "  --preset quick|standard|paper  rig preset (default quick)\n"
     "  --params p.json              the soil's base parameters (default: the paper's centre)\n"
     "  --hidden NAME=VALUE,...      effects the campaign is not told about: an effect candidate\n"
     "                               (bonds=2.5e4 is a bond critical stress in Pa, ...) or any\n"

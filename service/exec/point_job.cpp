@@ -19,6 +19,7 @@ json to_json(const PointJob& j) {
           {"seed", j.seed},
           {"time_limit_s", j.time_limit_s},
           {"normal_stress_kPa", j.normal_stress_kPa},
+          {"aor_estimator", j.aor_estimator},
           {"attempt", j.attempt}};
 }
 
@@ -33,6 +34,7 @@ PointJob point_job_from_json(const json& j) {
     p.seed = j.value("seed", std::uint64_t{1});
     p.time_limit_s = j.value("time_limit_s", 900.0);
     p.normal_stress_kPa = j.value("normal_stress_kPa", 0.0);
+    p.aor_estimator = j.value("aor_estimator", std::string());
     p.attempt = j.value("attempt", 1);
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("point spec: ") + e.what());
@@ -69,12 +71,13 @@ PointResult run_point(const PointJob& job, const ProgressSink& progress, const s
     control.cancel = &cancel;
     if (progress) control.progress = [&](std::string_view phase, double f) { progress(f, std::string(phase)); };
     if (job.rig == "aor") {
-      const core::AorSpec spec = core::aor_preset(preset);
+      core::AorSpec spec = core::aor_preset(preset);
+      if (!job.aor_estimator.empty()) spec.response = core::heap_estimator_from_name(job.aor_estimator);
       const core::AorResult r = core::run_aor(spec, params, job.seed, control);
       out.result = to_json(r);
       out.result["provenance"] = run_provenance(spec.threads, job.attempt);
       out.ok = r.ok;
-      out.response = r.aor_deg;
+      out.response = r.response_deg.value_or(0.0);
       if (!r.ok) out.error = r.cancelled ? "cancelled" : r.error;
     } else {
       if (!(job.normal_stress_kPa > 0.0 && job.normal_stress_kPa <= 10000.0))

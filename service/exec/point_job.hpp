@@ -13,6 +13,7 @@ struct PointJob {
   std::int64_t run_id = 0, campaign_id = 0;
   std::string rig = "aor", preset = "quick";             ///< aor, or shear (one direct shear test)
   double normal_stress_kPa = 0;                          ///< shear: the consolidation stress
+  std::string aor_estimator;                             ///< aor: the response's heap estimator; empty: the preset's
   nlohmann::json parameters = nlohmann::json::object();  ///< complete parameter set (paper names)
   std::uint64_t seed = 1;
   double time_limit_s = 900;
@@ -22,7 +23,7 @@ struct PointJob {
 struct PointResult {
   std::int64_t run_id = 0;
   bool ok = false;
-  double response = 0;  ///< AoR in degrees (aor), peak shear strength in kPa (shear)
+  double response = 0;  ///< AoR in degrees by the job's estimator (aor), peak shear strength in kPa (shear)
   nlohmann::json result = nlohmann::json::object();
   std::string error;
   double wall_s = 0;

@@ -311,8 +311,13 @@ ApiResponse CampaignApi::health(const ApiRequest&) {
           {}};
 }
 
-ApiResponse CampaignApi::defaults(const ApiRequest&) {
-  return {200, to_json(std::get<CampaignSpec>(parse_campaign_spec(json::object()))), {}};
+// ?preset=quick|standard|paper: that preset's defaults (its estimator and pilot differ)
+ApiResponse CampaignApi::defaults(const ApiRequest& req) {
+  json body = json::object();
+  if (const auto p = req.query.find("preset"); p != req.query.end()) body["preset"] = p->second;
+  const auto parsed = parse_campaign_spec(body);
+  if (const auto* errors = std::get_if<std::vector<FieldError>>(&parsed)) reject("invalid_query", "query", *errors);
+  return {200, to_json(std::get<CampaignSpec>(parsed)), {}};
 }
 
 }  // namespace soilcal::service

@@ -34,7 +34,8 @@ struct Route {
 const std::vector<Route>& routes() {
   static const std::vector<Route> r{
       {"GET", "/api/health", &CampaignApi::health, "Service health"},
-      {"GET", "/api/defaults", &CampaignApi::defaults, "The default campaign spec (the paper's plan)"},
+      {"GET", "/api/defaults", &CampaignApi::defaults,
+       "The default campaign spec (the paper's plan); ?preset= gives that preset's"},
       {"POST", "/api/campaigns", &CampaignApi::create_campaign,
        "Submit a campaign (201 + Location; 422 lists {field, problem})"},
       {"GET", "/api/campaigns", &CampaignApi::list_campaigns, "All campaigns with state and progress"},
@@ -232,9 +233,11 @@ json openapi_document() {
                  "attempt)."}}},
               {"preset",
                {{"type", "string"},
-                {"enum", {"quick", "paper"}},
+                {"enum", {"quick", "standard", "paper"}},
                 {"description",
-                 "quick: a smoke test, not a calibration (seed sd ~7 deg); paper: 1.5 mm particles"}}}}}}}}}}}};
+                 "standard (default): 3 mm particles, surface energy ~ R, the heap read by its envelope "
+                 "(docs/RESOLUTION.md); quick: a smoke test, not a calibration (seed sd 2-7 deg); paper: 1.5 mm "
+                 "particles"}}}}}}}}}}}};
   return {{"openapi", "3.0.3"},
           {"info",
            {{"title", "soilcal"},

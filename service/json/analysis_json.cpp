@@ -300,6 +300,33 @@ void from_json(const json& j, PathAnalysis& a) {
   a.target = number_at(j, "target");
 }
 
+// ---- sa_check ----
+
+void to_json(json& j, const PathCheckDesign& d) { j = {{"path_best_step", d.path_best_step}, {"steps", d.steps}}; }
+void from_json(const json& j, PathCheckDesign& d) {
+  read(j, "path_best_step", d.path_best_step);
+  read(j, "steps", d.steps);
+}
+
+void to_json(json& j, const PathCheckAnalysis& a) {
+  j = {{"steps", a.steps},
+       {"path_best_step", a.path_best_step},
+       {"chosen_step", a.chosen_step},
+       {"runner_up", a.runner_up ? json(*a.runner_up) : json(nullptr)},
+       {"margin_deg", a.margin_deg},
+       {"margin_se_deg", a.margin_se_deg},
+       {"determined", a.determined}};
+}
+void from_json(const json& j, PathCheckAnalysis& a) {
+  read(j, "steps", a.steps);
+  read(j, "path_best_step", a.path_best_step);
+  read(j, "chosen_step", a.chosen_step);
+  a.runner_up = j.at("runner_up").is_null() ? std::nullopt : std::optional<int>(j.at("runner_up").get<int>());
+  a.margin_deg = number_at(j, "margin_deg");
+  a.margin_se_deg = number_at(j, "margin_se_deg");
+  read(j, "determined", a.determined);
+}
+
 // ---- bb ----
 
 void to_json(json& j, const SurfaceDesign& d) {

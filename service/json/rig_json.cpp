@@ -67,6 +67,8 @@ json to_json(const core::AorResult& r, bool heap_points) {
                                                                 {"count", e.count},
                                                                 {"parts_deg", optional_list(e.parts_deg)}};
   j["estimators"] = est;
+  j["response_estimator"] = core::heap_estimator_name(r.response);
+  j["response_deg"] = r.response_deg ? json(*r.response_deg) : json();
   if (!r.ok) j["error"] = r.error;
   if (heap_points) {
     json pts = json::array();

@@ -103,6 +103,24 @@ struct PathAnalysis {
   double target = 0;
 };
 
+// ---- sa_check ----
+/// The path's best step and its neighbours re-run on fresh seeds before the Box-Behnken design
+/// is centred: the best of several noisy runs is optimistically biased (lanl/PyBNF PR #675).
+struct PathCheckDesign {
+  int path_best_step = 0;
+  std::vector<int> steps;  ///< path point indices, in plan order
+};
+struct PathCheckAnalysis {
+  std::vector<PathStepResult> steps;  ///< fresh seeds only
+  int path_best_step = 0;
+  int chosen_step = 0;  ///< closest to the target on the fresh seeds: the Box-Behnken centre
+  std::optional<int> runner_up;
+  /// How much farther from the target the runner-up is than the chosen step, and that
+  /// difference's standard error (sqrt(s1^2/n1 + s2^2/n2)).
+  double margin_deg = 0, margin_se_deg = 0;
+  bool determined = false;  ///< margin > 2 SE (or no runner-up): the fresh runs make the choice
+};
+
 // ---- bb ----
 struct FactorRange {
   std::string symbol;

@@ -10,15 +10,16 @@ struct KindName {
   StageKind kind;
   std::string_view name;
 };
-constexpr std::array<KindName, 9> kNames{{{StageKind::pilot, "pilot"},
-                                          {StageKind::screening, "pb"},
-                                          {StageKind::path, "sa"},
-                                          {StageKind::surface, "bb"},
-                                          {StageKind::verification, "verify"},
-                                          {StageKind::shear_validation, "ds"},
-                                          {StageKind::effects, "effects"},
-                                          {StageKind::recalibration, "recal"},
-                                          {StageKind::confirmation, "confirm"}}};
+constexpr std::array<KindName, 10> kNames{{{StageKind::pilot, "pilot"},
+                                           {StageKind::screening, "pb"},
+                                           {StageKind::path, "sa"},
+                                           {StageKind::path_check, "sa_check"},
+                                           {StageKind::surface, "bb"},
+                                           {StageKind::verification, "verify"},
+                                           {StageKind::shear_validation, "ds"},
+                                           {StageKind::effects, "effects"},
+                                           {StageKind::recalibration, "recal"},
+                                           {StageKind::confirmation, "confirm"}}};
 
 std::string_view base_name(StageKind kind) {
   for (const auto& k : kNames)

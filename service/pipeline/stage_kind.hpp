@@ -12,6 +12,7 @@ enum class StageKind {
   pilot,             ///< pilot: the centre point with replicate seeds, its seed sd sizes the screening
   screening,         ///< pb: Plackett-Burman screening (Liu et al. 2023, Sec. 2.6, Table 2)
   path,              ///< sa: steepest ascent/descent toward the target (Table 3)
+  path_check,        ///< sa_check: the path's best step and its neighbours on fresh seeds
   surface,           ///< bb: Box-Behnken, quadratic fit, ANOVA, solve (Tables 4-5)
   verification,      ///< verify, verify_2, ...: replicate runs of one solution (Sec. 3.3)
   shear_validation,  ///< ds: the calibrated set on the direct shear test (Sec. 3.4)

@@ -50,13 +50,29 @@ StageDefinition screening() {
           [](const CampaignSpec& s) { return (s.pb.runs + s.pb.center_points) * s.pb.replicates; }, calibrates};
 }
 
+bool checks_path(const CampaignSpec& spec) { return calibrates(spec) && spec.sa.check_replicates > 0; }
+
 StageDefinition path() {
   return {StageKind::path,
           [](const StageContext& c) { return stored(analyse_path(c.spec, c.runs, design_of<PathDesign>(c))); },
           [](const StageContext& c) {
-            return then(plan_surface(c.spec, design_of<PathDesign>(c), analysis_of<PathAnalysis>(c)));
+            const auto design = design_of<PathDesign>(c);
+            const auto a = analysis_of<PathAnalysis>(c);
+            return then(checks_path(c.spec) ? plan_path_check(c.spec, design, a)
+                                            : plan_surface(c.spec, design, a.best_step));
           },
           [](const CampaignSpec& s) { return s.sa.steps * s.sa.replicates; }, calibrates};
+}
+
+StageDefinition path_check() {
+  return {
+      StageKind::path_check,
+      [](const StageContext& c) { return stored(analyse_path_check(c.spec, c.runs, design_of<PathCheckDesign>(c))); },
+      [](const StageContext& c) {
+        const auto path = c.history.design<PathDesign>(StageKind::path);
+        return then(plan_surface(c.spec, path, analysis_of<PathCheckAnalysis>(c).chosen_step));
+      },
+      [](const CampaignSpec& s) { return std::min(3, s.sa.steps) * s.sa.check_replicates; }, checks_path};
 }
 
 int surface_runs(const CampaignSpec& s) {
@@ -166,9 +182,9 @@ StageDefinition confirmation() {
 }  // namespace
 
 const std::vector<StageDefinition>& stage_table() {
-  static const std::vector<StageDefinition> table{pilot(),   screening(),     path(),
-                                                  surface(), verification(),  shear_validation(),
-                                                  effects(), recalibration(), confirmation()};
+  static const std::vector<StageDefinition> table{
+      pilot(),        screening(),        path(),    path_check(),    surface(),
+      verification(), shear_validation(), effects(), recalibration(), confirmation()};
   return table;
 }
 

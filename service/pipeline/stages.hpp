@@ -5,12 +5,15 @@
 /// direct shear test (Sec. 3.4-3.5):
 ///
 ///   ds       the calibrated set at every measured normal stress (replicate seeds), and its AoR
-///            when no verification stage measured it; analysis: envelope comparison.
-///   effects  every catalogue candidate at its signature values, with the ds stage's first seed
-///            at each level (common random numbers); analysis: attribution of the residual.
-///   recal    the chosen effect at three values around its attributed value; analysis: fitted
-///            curves per normal stress and NLopt on the joint misfit of both tests.
-///   confirm  the recalibrated set with the ds stage's seeds; analysis: the errors after.
+///            when no verification stage measured it; analysis: every measured test's residual,
+///            per test and jointly (doe residual_check), and the envelope comparison.
+///   effects  every catalogue candidate at its signature values, seed-paired with the ds stage
+///            (plan.validate.effect_seeds seeds); analysis: doe weigh_evidence (AICc, intervals,
+///            bound flags) ending identified, nothing_to_add, undetermined or unexplained.
+///   recal    the identified effect at three values around its attributed value; analysis:
+///            fitted curves per normal stress and NLopt on the joint misfit of both tests.
+///   confirm  the recalibrated set on fresh seeds (its own seed key); analysis: the errors and
+///            the residual check after.
 
 #include <optional>
 #include <vector>
@@ -42,7 +45,13 @@ StagePlan plan_path(const CampaignSpec& spec, const Runs& screening_runs, const 
 Analysed<PathAnalysis> analyse_path(const CampaignSpec& spec, const Runs& runs, const PathDesign& design);
 
 // ---- bb ----
-StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, const PathAnalysis& path_analysis);
+/// The path's best step and its neighbours with plan.sa.check_replicates fresh seeds each.
+StagePlan plan_path_check(const CampaignSpec& spec, const PathDesign& path, const PathAnalysis& path_analysis);
+Analysed<PathCheckAnalysis> analyse_path_check(const CampaignSpec& spec, const Runs& runs,
+                                               const PathCheckDesign& design);
+
+/// The Box-Behnken (or face-centred CCD) design centred on the path point `centre_step`.
+StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int centre_step);
 /// Fits the quadratic, runs the ANOVA and the diagnosis, and solves for the target.
 Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& runs, const SurfaceDesign& design);
 

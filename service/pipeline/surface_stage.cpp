@@ -99,9 +99,9 @@ TargetSolution solution_of(const CampaignSpec& spec, const SurfaceDesign& design
 
 }  // namespace
 
-StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, const PathAnalysis& path_analysis) {
+StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int centre_step) {
   const std::vector<std::string>& moving = path.moving;
-  const std::vector<doe::Factor> levels = surface_levels(spec, path, path_analysis.best_step);
+  const std::vector<doe::Factor> levels = surface_levels(spec, path, centre_step);
   const doe::Design d = moving.size() >= 3
                             ? doe::box_behnken(moving, spec.bb.center_points)
                             : doe::central_composite(moving, doe::CcdAlpha::face_centered, spec.bb.center_points);
@@ -109,7 +109,7 @@ StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, const P
   design.layout = design_to_json(d, levels);
   for (const auto& l : levels) design.factors.push_back({l.name, l.low, l.high});
   for (const auto& m : moving) design.parameters[m] = factor_by_symbol(spec, m).parameter;
-  design.path_best_step = path_analysis.best_step;
+  design.path_best_step = centre_step;
   design.held = held_factors(spec, moving);
   const StageId id{StageKind::surface};
   StagePlan plan{id, design, {}};

@@ -10,7 +10,10 @@ using nlohmann::json;
 json shear_test(const CampaignSpec& spec, double sigma_kPa) {
   return {{"rig", "shear"}, {"preset", spec.preset}, {"normal_stress_kPa", sigma_kPa}};
 }
-json aor_test(const CampaignSpec& spec) { return {{"rig", "aor"}, {"preset", spec.preset}}; }
+// the estimator is part of the test: runs that read the heap another way are not twins
+json aor_test(const CampaignSpec& spec) {
+  return {{"rig", "aor"}, {"preset", spec.preset}, {"estimator", spec.target.aor_estimator}};
+}
 
 store::NewPoint point(const json& coded, const ParameterSet& params, std::vector<std::int64_t> seeds,
                       const json& test) {

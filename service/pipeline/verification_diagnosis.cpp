@@ -101,7 +101,7 @@ json suggestions(const CampaignSpec& spec, const json& noise, double seed_sd) {
   if (spec.preset == "quick")
     out.push_back(
         {{"field", "preset"},
-         {"value", "paper"},
+         {"value", "standard"},
          {"why", "the quick preset is a smoke test, not a calibration: its coarse particles scatter the angle by " +
                      fixed(seed_sd) + " deg from seed to seed"}});
   return out;

@@ -2,6 +2,9 @@
 // materials, and the paper-preset radius from paper Eq. 14.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -180,6 +183,37 @@ TEST(Presets, QuickKeepsThePaperBondNumber) {
   EXPECT_LT(ds.time_step_s, ds.rayleigh_time_step_s * 0.25);  // the stress limit is tighter
   EXPECT_NE(ds.notes.find("100 kPa"), std::string::npos) << ds.notes;
   EXPECT_EQ(preset_from_name("paper"), Preset::paper);
+}
+
+// The presets are points of one coarse graining (docs/RESOLUTION.md): the standard preset keeps
+// the adhesive force ~ d^2 (gamma ~ R), quick keeps the Bond number (gamma ~ R^2), paper is 1.
+TEST(Presets, AreOneCoarseGrainingAtThreeRadii) {
+  for (Preset p : {Preset::quick, Preset::standard, Preset::paper}) {
+    SCOPED_TRACE(std::string(preset_name(p)));
+    EXPECT_EQ(preset_from_name(preset_name(p)), p);
+    const CoarseGraining g = aor_coarse_graining(p);
+    const AorSpec s = aor_preset(p);
+    EXPECT_EQ(s.preset, preset_name(p));
+    EXPECT_NEAR(s.sizes.radii_m[1], g.radius_m, 1e-15);
+    EXPECT_NEAR(s.surface_energy_scale, std::pow(g.radius_m / paper_particle_radius_m, g.gamma_exponent), 1e-12);
+    EXPECT_EQ(s.response, g.response);
+    // a particle at 2 % of sqrt(g d) settles: KE threshold ~ R^4
+    const double r = g.radius_m, m = 2650.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    EXPECT_NEAR(s.fill_settle.ke_per_particle_J, 0.5 * m * 0.0004 * 9.81 * 2.0 * r,
+                1e-9 * s.fill_settle.ke_per_particle_J);
+  }
+  EXPECT_DOUBLE_EQ(aor_coarse_graining(Preset::standard).gamma_exponent, 1.0);
+  EXPECT_EQ(aor_coarse_graining(Preset::quick).response, HeapEstimator::sectors);
+  EXPECT_EQ(aor_coarse_graining(Preset::standard).response, HeapEstimator::envelope);
+  // the coarse graining at any radius: the quick preset's spec is the 4 mm, K = 2 point
+  const AorSpec at4 = aor_spec_at({quick_particle_radius_m, 2.0, HeapEstimator::sectors});
+  EXPECT_EQ(at4.surface_energy_scale, aor_preset(Preset::quick).surface_energy_scale);
+  EXPECT_EQ(at4.cylinder_facets, 36);
+  EXPECT_EQ(aor_spec_at({2.0e-3, 1.0, HeapEstimator::envelope}).cylinder_facets, 48);
+  EXPECT_THROW(aor_spec_at({20e-3, 1.0, HeapEstimator::envelope}), std::invalid_argument);
+  EXPECT_THROW(aor_spec_at({3e-3, -1.0, HeapEstimator::envelope}), std::invalid_argument);
+  EXPECT_EQ(heap_estimator_from_name("views"), HeapEstimator::views);
+  EXPECT_THROW(heap_estimator_from_name("mean"), std::invalid_argument);
 }
 
 }  // namespace

@@ -47,6 +47,25 @@ TEST(CampaignSpec, DefaultsAreThePapersPlanAndTable1) {
   EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(spec)))), to_json(spec));
 }
 
+// The default preset calibrates (standard: envelope angle, a pilot of 5); quick is a smoke test
+// without a pilot unless asked for; an explicit estimator or pilot wins over the preset's.
+TEST(CampaignSpec, ThePresetDecidesTheEstimatorAndThePilotUnlessTheBodyDoes) {
+  const auto standard = std::get<CampaignSpec>(parse_campaign_spec(json::object()));
+  EXPECT_EQ(standard.preset, "standard");
+  EXPECT_EQ(standard.target.aor_estimator, "envelope");
+  EXPECT_EQ(standard.pilot.replicates, 5);
+  const auto quick = std::get<CampaignSpec>(parse_campaign_spec(json{{"preset", "quick"}}));
+  EXPECT_EQ(quick.target.aor_estimator, "sectors");
+  EXPECT_EQ(quick.pilot.replicates, 0);
+  const auto asked = std::get<CampaignSpec>(parse_campaign_spec(
+      json{{"preset", "quick"}, {"target", {{"aor_estimator", "views"}}}, {"plan", {{"pilot", {{"replicates", 3}}}}}}));
+  EXPECT_EQ(asked.target.aor_estimator, "views");
+  EXPECT_EQ(asked.pilot.replicates, 3);
+  EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(asked)))), to_json(asked));
+  EXPECT_TRUE(
+      has_error(errors_of(json{{"target", {{"aor_estimator", "highest"}}}}), "target.aor_estimator", "envelope"));
+}
+
 TEST(CampaignSpec, EveryProblemIsReportedWithItsFieldAndRange) {
   const auto e = errors_of(json::parse(R"({
     "preset": "fast", "seed": -3, "colour": "red",

@@ -25,7 +25,8 @@ struct LiveServer {
   int port = free_port();
   pid_t pid = 0;
   explicit LiveServer(const std::string& name, int workers = 1) {
-    db = (std::filesystem::temp_directory_path() / ("soilcal_" + name + "_" + std::to_string(getpid()) + ".sqlite")).string();
+    db = (std::filesystem::temp_directory_path() / ("soilcal_" + name + "_" + std::to_string(getpid()) + ".sqlite"))
+             .string();
     for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(db + s);
     pid = start_server(db, port, workers);
     httplib::Client c("127.0.0.1", port);
@@ -41,7 +42,7 @@ struct LiveServer {
 };
 
 // Cheap campaigns: the fuzz cancels or deletes most before they cost anything.
-const char* kSmall = R"({"name": "fuzz", "plan": {"pb": {"runs": 8, "center_points": 0}},
+const char* kSmall = R"({"name": "fuzz", "preset": "quick", "plan": {"pb": {"runs": 8, "center_points": 0}},
   "factors": [{"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
               {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}]})";
 
@@ -82,11 +83,19 @@ class Fuzzer {
   Fuzzer(const LiveServer& s, Verdicts& v, std::uint64_t seed) : server_(s), verdicts_(v), rng_(seed) {}
 
   void raw_request() {
-    static const std::vector<std::string> paths{"/api/%FF", "/api/campaigns/%C3%28", "/api/campaigns/+1", "/api/campaigns/1abc",
-                                                "/api/campaigns/1%00", "/api/campaigns/1/runs/1%00", "/%2e%2e/%2e%2e/etc/passwd",
-                                                "/package.json", "/node_modules/", "/api/campaigns/1/stages/%FF%FE",
+    static const std::vector<std::string> paths{"/api/%FF",
+                                                "/api/campaigns/%C3%28",
+                                                "/api/campaigns/+1",
+                                                "/api/campaigns/1abc",
+                                                "/api/campaigns/1%00",
+                                                "/api/campaigns/1/runs/1%00",
+                                                "/%2e%2e/%2e%2e/etc/passwd",
+                                                "/package.json",
+                                                "/node_modules/",
+                                                "/api/campaigns/1/stages/%FF%FE",
                                                 "/api/campaigns/99999999999999999999999"};
-    static const std::vector<std::string> methods{"GET", "POST", "PUT", "PATCH", "OPTIONS", "DELETE", "HEAD", "TRACE", "\xff\xfe", "GE T"};
+    static const std::vector<std::string> methods{"GET",    "POST", "PUT",   "PATCH",    "OPTIONS",
+                                                  "DELETE", "HEAD", "TRACE", "\xff\xfe", "GE T"};
     std::string path = pick(paths);
     if (coin()) path = random_path();
     const std::string method = pick(methods);
@@ -103,8 +112,11 @@ class Fuzzer {
     const std::string answer = raw_exchange(server_.port, req, 8, half);
     const int status = raw_status(answer);
     // A HEAD answer has no body by definition: only its status is judged.
-    if (status) verdicts_.check(status, method == "HEAD" && status < 500 ? std::string(R"({"error":{"code":"","message":""}})") : raw_body(answer),
-                                method + " " + path);
+    if (status)
+      verdicts_.check(
+          status,
+          method == "HEAD" && status < 500 ? std::string(R"({"error":{"code":"","message":""}})") : raw_body(answer),
+          method + " " + path);
   }
 
   void api_request() {
@@ -116,8 +128,12 @@ class Fuzzer {
         case 0: return c.Post("/api/campaigns", what = mutated_spec(), "application/json");
         case 1: return c.Post("/api/campaigns", what = random_bytes(64, false), "application/json");
         case 2: return c.Post("/api/campaigns/1/measurements", what = mutated_measurements(), "application/json");
-        case 3: return c.Get((what = "/api/campaigns/" + std::to_string(std::uniform_int_distribution<int>(-2, 60)(rng_))).c_str());
-        case 4: return c.Post("/api/campaigns", {{"Content-Encoding", "gzip"}}, what = random_bytes(100, false), "application/json");
+        case 3:
+          return c.Get(
+              (what = "/api/campaigns/" + std::to_string(std::uniform_int_distribution<int>(-2, 60)(rng_))).c_str());
+        case 4:
+          return c.Post("/api/campaigns", {{"Content-Encoding", "gzip"}}, what = random_bytes(100, false),
+                        "application/json");
         default: return c.Get((what = "/api/campaigns/1/runs/" + random_bytes(3, true)).c_str());
       }
     }();
@@ -132,7 +148,9 @@ class Fuzzer {
   }
   std::string random_bytes(std::size_t max, bool printable) {
     std::string s(std::uniform_int_distribution<std::size_t>(1, max)(rng_), ' ');
-    for (auto& ch : s) ch = static_cast<char>(printable ? std::uniform_int_distribution<int>(33, 126)(rng_) : std::uniform_int_distribution<int>(0, 255)(rng_));
+    for (auto& ch : s)
+      ch = static_cast<char>(printable ? std::uniform_int_distribution<int>(33, 126)(rng_)
+                                       : std::uniform_int_distribution<int>(0, 255)(rng_));
     return s;
   }
   std::string random_path() {
@@ -143,16 +161,23 @@ class Fuzzer {
   // A valid spec with one or two values replaced by hostile ones: huge numbers, wrong types,
   // duplicate keys, bytes that are not UTF-8, switches at 0.5, deep nesting.
   std::string mutated_spec() {
-    static const std::vector<std::string> values{"1e400", "-1e400", "\"\xff\"", "null", "[]", "{}", "0.5", "-1", "true",
-                                                 "18446744073709551616", "\"x\"", std::string(300, '['), "1.5"};
-    static const std::vector<std::string> keys{"seed", "name", "preset", "rig", "plan", "factors", "fixed", "target", "execution"};
+    static const std::vector<std::string> values{"1e400",    "-1e400",
+                                                 "\"\xff\"", "null",
+                                                 "[]",       "{}",
+                                                 "0.5",      "-1",
+                                                 "true",     "18446744073709551616",
+                                                 "\"x\"",    std::string(300, '['),
+                                                 "1.5"};
+    static const std::vector<std::string> keys{"seed",    "name",  "preset", "rig",      "plan",
+                                               "factors", "fixed", "target", "execution"};
     switch (std::uniform_int_distribution<int>(0, 4)(rng_)) {
       case 0: return "{\"" + pick(keys) + "\": " + pick(values) + "}";
       case 1: return R"({"fixed": {"bonds_enabled": )" + pick(values) + "}}";
       case 2: return R"({"seed": 1, "seed": 2})";
       case 3: {
         std::string s = kSmall;
-        s[std::uniform_int_distribution<std::size_t>(0, s.size() - 1)(rng_)] = static_cast<char>(std::uniform_int_distribution<int>(0, 255)(rng_));
+        s[std::uniform_int_distribution<std::size_t>(0, s.size() - 1)(rng_)] =
+            static_cast<char>(std::uniform_int_distribution<int>(0, 255)(rng_));
         return s;
       }
       default: return R"({"plan": {"pb": {"runs": )" + pick(values) + "}}}";
@@ -176,7 +201,8 @@ struct Ledger {
 };
 
 // Creates, cancels and deletes concurrently (some cancels race the orchestrator's first pass).
-void churn(const LiveServer& s, Ledger& ledger, Verdicts& verdicts, std::uint64_t seed, std::chrono::steady_clock::time_point until) {
+void churn(const LiveServer& s, Ledger& ledger, Verdicts& verdicts, std::uint64_t seed,
+           std::chrono::steady_clock::time_point until) {
   std::mt19937_64 rng(seed);
   auto c = s.client();
   while (std::chrono::steady_clock::now() < until) {
@@ -215,8 +241,7 @@ TEST(Hostile, FuzzKeepsTheServerUpAndItsAnswersTrue) {
   Ledger ledger;
   const auto until = std::chrono::steady_clock::now() + 20s;
   std::vector<std::thread> threads;
-  for (int t = 0; t < 3; ++t)
-    threads.emplace_back([&, t] { churn(server, ledger, verdicts, 100 + t, until); });
+  for (int t = 0; t < 3; ++t) threads.emplace_back([&, t] { churn(server, ledger, verdicts, 100 + t, until); });
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([&, t] {
       Fuzzer f(server, verdicts, 7 + t);
@@ -244,7 +269,8 @@ TEST(Hostile, FuzzKeepsTheServerUpAndItsAnswersTrue) {
     const std::string state = camp["state"];
     if (state == "cancelled" || state == "failed" || state == "done") {
       for (const auto& p : get(c, "/api/campaigns/" + std::to_string(id) + "/points")["points"]) {
-        EXPECT_TRUE(p["status"] != "queued" && p["status"] != "running") << "campaign " << id << " (" << state << "): " << p.dump();
+        EXPECT_TRUE(p["status"] != "queued" && p["status"] != "running")
+            << "campaign " << id << " (" << state << "): " << p.dump();
       }
     }
   }
@@ -273,7 +299,8 @@ TEST(Hostile, TwoHundredIdleSocketsDoNotStarveHealth) {
     addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     addr.sin_port = htons(static_cast<uint16_t>(server.port));
     ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0) << i;
-    if (i % 2) ::send(fd, "POST /api/campaigns HTTP/1.1\r\nContent-Length: 100\r\n\r\n{", 52, MSG_NOSIGNAL);  // half-sent
+    if (i % 2)
+      ::send(fd, "POST /api/campaigns HTTP/1.1\r\nContent-Length: 100\r\n\r\n{", 52, MSG_NOSIGNAL);  // half-sent
     sockets.push_back(fd);
   }
   std::this_thread::sleep_for(300ms);  // all accepted and waiting
@@ -305,7 +332,8 @@ TEST(Hostile, AGzipBombIsRefusedByItsInflatedSize) {
   auto ok = server.client().Post("/api/campaigns", {{"Content-Encoding", "gzip"}}, gzip(kSmall), "application/json");
   ASSERT_TRUE(ok);
   EXPECT_EQ(ok->status, 201) << ok->body;
-  EXPECT_EQ(server.client().Post("/api/campaigns", {{"Content-Encoding", "br"}}, "{}", "application/json")->status, 415);
+  EXPECT_EQ(server.client().Post("/api/campaigns", {{"Content-Encoding", "br"}}, "{}", "application/json")->status,
+            415);
   EXPECT_TRUE(server.alive());
   // The server's memory stayed far below the bomb's size (VmHWM: peak resident set).
   std::ifstream status("/proc/" + std::to_string(server.pid) + "/status");

@@ -21,7 +21,11 @@ using nlohmann::json;
 class Server {
  public:
   explicit Server(std::optional<std::string> token = std::nullopt)
-      : db_(fresh()), executor_(1), orchestrator_(db_, executor_), api_(db_, [this] { orchestrator_.wake(); }, 1),
+      : db_(fresh()),
+        executor_(1),
+        orchestrator_(db_, executor_),
+        api_(
+            db_, [this] { orchestrator_.wake(); }, 1),
         server_(api_, ServerOptions{"127.0.0.1", 0, std::move(token), SOILCAL_SOURCE_DIR "/web", 64 * 1024}) {
     port_ = server_.bind();
     thread_ = std::thread([this] { server_.serve_bound(); });
@@ -38,7 +42,8 @@ class Server {
  private:
   static std::string fresh() {
     static int n = 0;
-    const auto p = std::filesystem::temp_directory_path() / ("soilcal_api_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".sqlite");
+    const auto p = std::filesystem::temp_directory_path() /
+                   ("soilcal_api_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".sqlite");
     for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + s);
     return p.string();
   }
@@ -52,7 +57,7 @@ class Server {
 };
 
 // A campaign cheap enough to start in a test; it is cancelled before it costs anything.
-const char* kSmall = R"({"name": "api test", "plan": {"pb": {"runs": 8, "center_points": 0}},
+const char* kSmall = R"({"name": "api test", "preset": "quick", "plan": {"pb": {"runs": 8, "center_points": 0}},
   "factors": [{"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
               {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}]})";
 
@@ -69,9 +74,10 @@ TEST(HttpApi, MeasurementsAreValidatedStoredAndSummarised) {
   const auto id = json::parse(c.Post("/api/campaigns", kSmall, "application/json")->body)["id"].get<std::int64_t>();
   const std::string base = "/api/campaigns/" + std::to_string(id);
   c.Post((base + "/cancel").c_str(), "", "application/json");
-  auto bad = c.Post((base + "/measurements").c_str(),
-                    R"({"angle_of_repose": {"replicates_deg": [44, 95]}, "direct_shear": [{"normal_stress_kPa": -5, "shear_strength_kPa": []}], "colour": 1})",
-                    "application/json");
+  auto bad = c.Post(
+      (base + "/measurements").c_str(),
+      R"({"angle_of_repose": {"replicates_deg": [44, 95]}, "direct_shear": [{"normal_stress_kPa": -5, "shear_strength_kPa": []}], "colour": 1})",
+      "application/json");
   ASSERT_EQ(bad->status, 422) << bad->body;
   std::set<std::string> fields;
   const json problems = json::parse(bad->body)["error"]["details"];
@@ -104,7 +110,8 @@ TEST(HttpApi, CreateGetCancelDeleteWithErrorsAsJson) {
   ASSERT_EQ(got->status, 200);
   const json g = json::parse(got->body);
   EXPECT_EQ(g["name"], "api test");
-  for (const char* key : {"state", "current_stage", "progress", "eta_s", "stages", "events"}) EXPECT_TRUE(g.contains(key)) << key;
+  for (const char* key : {"state", "current_stage", "progress", "eta_s", "stages", "events"})
+    EXPECT_TRUE(g.contains(key)) << key;
   EXPECT_GE(g["progress"].get<double>(), 0.0);
 
   auto invalid = c.Post("/api/campaigns", R"({"plan": {"pb": {"runs": 7}}, "preset": "slow"})", "application/json");
@@ -161,11 +168,12 @@ TEST(HttpApi, EveryDocumentedRouteAnswers) {
       std::string url = std::regex_replace(path, std::regex(R"(\{id\})"), std::to_string(id));
       url = std::regex_replace(url, std::regex(R"(\{stage\})"), "pb");
       url = std::regex_replace(url, std::regex(R"(\{run\})"), run);
-      httplib::Result r = method == "get"    ? c.Get(url.c_str())
-                          : method == "post" ? (path == "/api/campaigns" ? c.Post(url.c_str(), kSmall, "application/json")
-                                                : path.ends_with("/measurements") ? c.Post(url.c_str(), kMeasured, "application/json")
-                                                                                   : c.Post(url.c_str(), "", "application/json"))
-                                             : c.Delete(url.c_str());
+      httplib::Result r = method == "get" ? c.Get(url.c_str())
+                          : method == "post"
+                              ? (path == "/api/campaigns"          ? c.Post(url.c_str(), kSmall, "application/json")
+                                 : path.ends_with("/measurements") ? c.Post(url.c_str(), kMeasured, "application/json")
+                                                                   : c.Post(url.c_str(), "", "application/json"))
+                              : c.Delete(url.c_str());
       ASSERT_TRUE(r) << method << " " << url;
       // Answered by its handler: success, or a JSON error that is not "no such route".
       EXPECT_TRUE(r->status < 400 || json::parse(r->body)["error"]["code"] != "not_found" ||
@@ -194,7 +202,8 @@ TEST(HttpApi, ACampaignForAMissingExecutorFailsSayingWhich) {
   auto c = server.client();
   json spec = json::parse(kSmall);
   spec["execution"] = {{"executor", "slurm"}};
-  const auto id = json::parse(c.Post("/api/campaigns", spec.dump(), "application/json")->body)["id"].get<std::int64_t>();
+  const auto id =
+      json::parse(c.Post("/api/campaigns", spec.dump(), "application/json")->body)["id"].get<std::int64_t>();
   json got;
   for (int i = 0; i < 100; ++i) {
     got = json::parse(c.Get(("/api/campaigns/" + std::to_string(id)).c_str())->body);
@@ -216,7 +225,8 @@ TEST(HttpApi, BearerTokenGuardsChangesNotReads) {
   auto ok = c.Post("/api/campaigns", auth, kSmall, "application/json");
   ASSERT_EQ(ok->status, 201);
   const auto id = json::parse(ok->body)["id"].get<std::int64_t>();
-  EXPECT_EQ(c.Post(("/api/campaigns/" + std::to_string(id) + "/cancel").c_str(), auth, "", "application/json")->status, 200);
+  EXPECT_EQ(c.Post(("/api/campaigns/" + std::to_string(id) + "/cancel").c_str(), auth, "", "application/json")->status,
+            200);
 }
 
 // ---- hostile input (issue 13): each class answered with a 4xx in the error shape ----
@@ -228,7 +238,8 @@ TEST(HttpApiHostile, BytesThatAreNotUtf8AreA4xxNotACrash) {
   Server server;
   auto c = server.client();
   for (const char* path : {"/api/%FF", "/api/campaigns/%FF", "/api/campaigns/1/stages/%C3%28", "/%FF%FE"}) {
-    const std::string raw = soilcal::testing::raw_exchange(server.port(), std::string("GET ") + path + " HTTP/1.1\r\nHost: x\r\n\r\n");
+    const std::string raw =
+        soilcal::testing::raw_exchange(server.port(), std::string("GET ") + path + " HTTP/1.1\r\nHost: x\r\n\r\n");
     const int status = soilcal::testing::raw_status(raw);
     EXPECT_GE(status, 400) << path;
     EXPECT_LT(status, 500) << path << raw;
@@ -249,11 +260,13 @@ TEST(HttpApiHostile, NumbersOutsideDoubleRangeDuplicateKeysAndSwitchesNameTheFie
   ASSERT_EQ(huge->status, 400) << huge->body;
   EXPECT_EQ(json::parse(huge->body)["error"]["field"], "seed");
   EXPECT_FALSE(huge->has_header("EXCEPTION_WHAT"));
-  auto nested = c.Post("/api/campaigns", R"({"factors": [{"parameter": "soil_soil_rolling_friction", "low": -1e999, "high": 1}]})",
+  auto nested = c.Post("/api/campaigns",
+                       R"({"factors": [{"parameter": "soil_soil_rolling_friction", "low": -1e999, "high": 1}]})",
                        "application/json");
   ASSERT_EQ(nested->status, 400) << nested->body;
   EXPECT_EQ(json::parse(nested->body)["error"]["field"], "factors[0].low");
-  auto twice = c.Post("/api/campaigns", R"({"name": "a", "plan": {"pb": {"runs": 8, "runs": 12}}})", "application/json");
+  auto twice =
+      c.Post("/api/campaigns", R"({"name": "a", "plan": {"pb": {"runs": 8, "runs": 12}}})", "application/json");
   ASSERT_EQ(twice->status, 400) << twice->body;
   EXPECT_EQ(json::parse(twice->body)["error"]["field"], "plan.pb.runs");
   auto half = c.Post("/api/campaigns", R"({"fixed": {"bonds_enabled": 0.5}})", "application/json");
@@ -285,7 +298,7 @@ TEST(HttpApiHostile, EmptyMultipartAndUnknownEncodingBodiesAreRefused) {
     EXPECT_TRUE(error_shape(r));
   }
   EXPECT_EQ(json::parse(c.Get("/api/campaigns")->body)["campaigns"].size(), 0u);  // none created
-  EXPECT_EQ(c.Post("/api/campaigns", "{}", "application/json")->status, 201);      // {} = every default
+  EXPECT_EQ(c.Post("/api/campaigns", "{}", "application/json")->status, 201);     // {} = every default
 }
 
 TEST(HttpApiHostile, OneIdParserAnd405WithAllow) {
@@ -294,9 +307,10 @@ TEST(HttpApiHostile, OneIdParserAnd405WithAllow) {
   const auto id = json::parse(c.Post("/api/campaigns", kSmall, "application/json")->body)["id"].get<std::int64_t>();
   const std::string base = "/api/campaigns/" + std::to_string(id);
   c.Post((base + "/cancel").c_str(), "", "application/json");
-  for (const std::string& path : std::vector<std::string>{"/api/campaigns/+1", "/api/campaigns/1abc", "/api/campaigns/1%00", "/api/campaigns/-1",
-                                 "/api/campaigns/%201", "/api/campaigns/99999999999999999999", base + "/runs/1abc",
-                                 base + "/runs/1%00", base + "/runs/+1", base + "/runs/0"}) {
+  for (const std::string& path :
+       std::vector<std::string>{"/api/campaigns/+1", "/api/campaigns/1abc", "/api/campaigns/1%00", "/api/campaigns/-1",
+                                "/api/campaigns/%201", "/api/campaigns/99999999999999999999", base + "/runs/1abc",
+                                base + "/runs/1%00", base + "/runs/+1", base + "/runs/0"}) {
     auto r = c.Get(path.c_str());
     ASSERT_TRUE(r) << path;
     EXPECT_TRUE(r->status == 400 || r->status == 404) << path << " -> " << r->status;
@@ -349,13 +363,15 @@ TEST(HttpApiHostile, CancelEndsEveryQueuedRunAndDeleteJustAfterCreateKeepsTheSer
     EXPECT_TRUE(ids.insert(id).second);
     EXPECT_GT(id, 20);  // ids of deleted campaigns are not given again
     std::this_thread::sleep_for(std::chrono::milliseconds(150 * i));
-    ASSERT_EQ(c.Post(("/api/campaigns/" + std::to_string(id) + "/cancel").c_str(), "", "application/json")->status, 200);
+    ASSERT_EQ(c.Post(("/api/campaigns/" + std::to_string(id) + "/cancel").c_str(), "", "application/json")->status,
+              200);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(400));  // a few orchestrator passes
   for (const auto id : ids) {
     const json got = json::parse(c.Get(("/api/campaigns/" + std::to_string(id)).c_str())->body);
     EXPECT_EQ(got["state"], "cancelled");
-    for (const auto& p : json::parse(c.Get(("/api/campaigns/" + std::to_string(id) + "/points").c_str())->body)["points"])
+    for (const auto& p :
+         json::parse(c.Get(("/api/campaigns/" + std::to_string(id) + "/points").c_str())->body)["points"])
       EXPECT_TRUE(p["status"] != "queued" && p["status"] != "running") << p.dump();
   }
   EXPECT_EQ(c.Get("/api/health")->status, 200);

@@ -15,9 +15,11 @@ CampaignSpec defaults(json plan = json::object()) {
   return std::get<CampaignSpec>(parsed);
 }
 
-TEST(Pilot, IsOffByDefaultAndRunsTheCentreWithItsOwnSeeds) {
-  EXPECT_EQ(defaults().pilot.replicates, 0);
-  EXPECT_EQ(std::get<StagePlan>(first_stage(defaults(), {})).id.kind, StageKind::screening);
+TEST(Pilot, IsOnByDefaultOffOnQuickAndRunsTheCentreWithItsOwnSeeds) {
+  EXPECT_EQ(defaults().pilot.replicates, 5);
+  EXPECT_EQ(std::get<StagePlan>(first_stage(defaults(), {})).id.kind, StageKind::pilot);
+  const CampaignSpec quick = std::get<CampaignSpec>(parse_campaign_spec(json{{"preset", "quick"}}));
+  EXPECT_EQ(std::get<StagePlan>(first_stage(quick, {})).id.kind, StageKind::screening);
   const CampaignSpec spec = defaults({{"pilot", {{"replicates", 5}}}});
   const auto first = std::get<StagePlan>(first_stage(spec, {}));
   ASSERT_EQ(first.id.kind, StageKind::pilot);
@@ -92,6 +94,67 @@ TEST(Pilot, ItsAnalysisPlansTheSizedScreening) {
 
   runs.resize(1);  // one run gives no sd
   EXPECT_TRUE(analyse_pilot(spec, runs).failed);
+}
+
+// The path check (issue 14): the best step and its neighbours on fresh seeds; the fresh runs
+// choose the Box-Behnken centre, and a margin under 2 SE is reported as undetermined.
+std::vector<store::RunRecord> check_runs(const StagePlan& plan, const std::vector<std::vector<double>>& angles) {
+  std::vector<store::RunRecord> runs;
+  for (std::size_t p = 0; p < angles.size(); ++p)
+    for (std::size_t r = 0; r < angles[p].size(); ++r) {
+      store::RunRecord run;
+      run.id = static_cast<std::int64_t>(runs.size() + 1);
+      run.point_index = static_cast<int>(p);
+      run.replicate = static_cast<int>(r);
+      run.status = store::to_string(store::RunState::done);
+      run.response = angles[p][r];
+      run.coded_json = plan.points[p].coded_json;
+      run.params_json = plan.points[p].params_json;
+      runs.push_back(run);
+    }
+  return runs;
+}
+
+TEST(PathCheck, FreshSeedsChooseTheCentreAndSayWhenTheyCannot) {
+  const CampaignSpec spec = defaults();
+  EXPECT_EQ(spec.sa.check_replicates, 3);
+  PathDesign path;
+  for (int i = 0; i < 5; ++i) {
+    PathPoint p;
+    p.step = i;
+    for (const auto& f : spec.factors) {
+      p.coded[f.symbol] = 0.1 * i;
+      p.natural[f.symbol] = f.low + 0.1 * i * (f.high - f.low);
+    }
+    path.points.push_back(p);
+  }
+  PathAnalysis walked;
+  walked.best_step = 4;  // the last step: only one neighbour
+  const StagePlan plan = plan_path_check(spec, path, walked);
+  ASSERT_EQ(plan.id.kind, StageKind::path_check);
+  ASSERT_EQ(plan.points.size(), 2u);
+  EXPECT_EQ(plan.points[0].replicate_seeds.size(), 3u);
+  EXPECT_NE(plan.points[0].replicate_seeds, plan.points[1].replicate_seeds);
+  const auto design = json::parse(plan.design.dump()).get<PathCheckDesign>();
+  EXPECT_EQ(design.steps, (std::vector<int>{3, 4}));
+
+  // step 3 is clearly closer to 44.32 on the fresh seeds than the path's best run, step 4
+  const auto clear = analyse_path_check(spec, check_runs(plan, {{44.0, 44.5, 44.2}, {47.0, 47.4, 46.8}}), design);
+  ASSERT_TRUE(clear.analysis) << clear.message;
+  EXPECT_EQ(clear.analysis->chosen_step, 3);
+  EXPECT_EQ(clear.analysis->runner_up, 4);
+  EXPECT_TRUE(clear.analysis->determined);
+  EXPECT_NE(clear.message.find("path's best run was step 4"), std::string::npos) << clear.message;
+  // within their noise: the closer is taken and the choice is reported as undetermined
+  const auto noisy = analyse_path_check(spec, check_runs(plan, {{41.0, 47.0, 44.0}, {43.0, 47.5, 45.5}}), design);
+  ASSERT_TRUE(noisy.analysis);
+  EXPECT_FALSE(noisy.analysis->determined);
+  EXPECT_GT(noisy.analysis->margin_se_deg, 0.0);
+  EXPECT_NE(noisy.message.find("undetermined"), std::string::npos) << noisy.message;
+  // its row centres the surface on the chosen step
+  EXPECT_EQ(stage_definition(StageKind::path_check).planned_runs(spec), 9);
+  EXPECT_FALSE(stage_definition(StageKind::path_check)
+                   .expected(std::get<CampaignSpec>(parse_campaign_spec(json{{"preset", "quick"}}))));
 }
 
 }  // namespace

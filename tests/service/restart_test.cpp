@@ -17,7 +17,7 @@ using soilcal::testing::get;
 using soilcal::testing::start_server;
 
 // Three factors, the smallest designs: 8 + 3 + (9 or 13) + 2 runs.
-const char* kCampaign = R"({"name": "restart", "seed": 5,
+const char* kCampaign = R"({"name": "restart", "preset": "quick", "seed": 5,
   "factors": [{"parameter": "soil_soil_static_friction", "low": 0.3, "high": 0.9},
               {"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
               {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}],
@@ -25,12 +25,14 @@ const char* kCampaign = R"({"name": "restart", "seed": 5,
            "bb": {"center_points": 1}, "verify": {"replicates": 2, "max_attempts": 1}}})";
 
 // The campaign cancelled while the server is killed: as cheap as a campaign gets.
-const char* kOther = R"({"name": "cancelled at the kill", "plan": {"pb": {"runs": 8, "center_points": 0}},
+const char* kOther =
+    R"({"name": "cancelled at the kill", "preset": "quick", "plan": {"pb": {"runs": 8, "center_points": 0}},
   "factors": [{"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
               {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}]})";
 
 TEST(Restart, KillNineMidCampaignLosesAndDuplicatesNothing) {
-  const std::string db = (std::filesystem::temp_directory_path() / ("soilcal_restart_" + std::to_string(getpid()) + ".sqlite")).string();
+  const std::string db =
+      (std::filesystem::temp_directory_path() / ("soilcal_restart_" + std::to_string(getpid()) + ".sqlite")).string();
   for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(db + s);
   const int port = free_port();
   pid_t server = start_server(db, port);
@@ -86,7 +88,8 @@ TEST(Restart, KillNineMidCampaignLosesAndDuplicatesNothing) {
     std::this_thread::sleep_for(300ms);  // orchestrator passes after the restart
     EXPECT_EQ(get(c, other_base)["state"], "cancelled");
     for (const auto& p : get(c, other_base + "/points")["points"])
-      EXPECT_TRUE(p["status"] != "queued" && p["status"] != "running") << "left in the cancelled campaign: " << p.dump();
+      EXPECT_TRUE(p["status"] != "queued" && p["status"] != "running")
+          << "left in the cancelled campaign: " << p.dump();
   }
   json campaign;
   for (int i = 0; i < 6000; ++i) {  // up to 20 minutes
@@ -124,7 +127,8 @@ TEST(Restart, KillNineMidCampaignLosesAndDuplicatesNothing) {
   EXPECT_EQ(planned["sa"], 3u);
   for (const auto& [stage, n] : planned) EXPECT_EQ(per_stage[stage], n) << stage;
   bool restarted_event = false;
-  for (const auto& e : campaign["events"]) restarted_event |= e["message"].get<std::string>().find("re-queued") != std::string::npos;
+  for (const auto& e : campaign["events"])
+    restarted_event |= e["message"].get<std::string>().find("re-queued") != std::string::npos;
   EXPECT_TRUE(restarted_event) << "the restart is visible in the event log";
 }
 

@@ -35,7 +35,7 @@ std::string fresh_db() {
 
 // The paper's nine factors, two replicates per PB point (so the main-effects fit has 14 residual
 // df), one BB replicate.
-const json kSpec = {{"name", "stage csv"}, {"seed", 7}, {"plan", {{"pb", {{"replicates", 2}}}}}};
+const json kSpec = {{"name", "stage csv"}, {"preset", "quick"}, {"seed", 7}, {"plan", {{"pb", {{"replicates", 2}}}}}};
 
 std::vector<std::string> cells(const std::string& line) {
   std::vector<std::string> out;
@@ -183,7 +183,7 @@ TEST_F(StageCsv, ScreeningAndSurfaceCsvRoundTripThroughDoeAnalyzeToTheStoredAnov
     path.points.push_back({static_cast<int>(path.points.size()), {}, natural, 0.0, false});
   PathAnalysis walked;
   walked.best_step = 1;
-  const StagePlan bb = plan_surface(spec_, path, walked);
+  const StagePlan bb = plan_surface(spec_, path, walked.best_step);
   const auto design = bb.design.get<SurfaceDesign>();
   run_stage(bb, surface_model, 99, [&](const Runs& runs) { return stored(analyse_surface(spec_, runs, design)); });
 

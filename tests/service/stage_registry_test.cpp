@@ -18,7 +18,7 @@ TEST(StageRegistry, EveryKindHasOneRowAndANameThatParsesBack) {
     EXPECT_EQ(parsed->kind, row.kind);
     EXPECT_EQ(&stage_definition(row.kind), &row);
   }
-  EXPECT_EQ(kinds.size(), 9u);
+  EXPECT_EQ(kinds.size(), 10u);
   EXPECT_EQ(stage_name(StageId{StageKind::verification, 3}), "verify_3");
   EXPECT_EQ(parse_stage_name("verify_3"), (StageId{StageKind::verification, 3}));
   for (const char* bad : {"", "verify_", "verify_1", "verify_0", "verify_02", "verify_x", "PB", "pb ", "verify_2a"})
@@ -30,6 +30,12 @@ TEST(StageRegistry, TheCalibrationChainIsExpectedAndTheValidationOnlyWithMeasure
   std::vector<std::string> expected;
   for (const auto& row : stage_table())
     if (row.expected(spec)) expected.push_back(stage_name(row.kind));
+  EXPECT_EQ(expected, (std::vector<std::string>{"pilot", "pb", "sa", "sa_check", "bb", "verify"}));
+  CampaignSpec quick = spec;  // a smoke test: no pilot, no path check
+  quick.pilot.replicates = quick.sa.check_replicates = 0;
+  expected.clear();
+  for (const auto& row : stage_table())
+    if (row.expected(quick)) expected.push_back(stage_name(row.kind));
   EXPECT_EQ(expected, (std::vector<std::string>{"pb", "sa", "bb", "verify"}));
   spec.measurements = {{"direct_shear", json::array({json::object(), json::object(), json::object()})}};
   EXPECT_TRUE(stage_definition(StageKind::shear_validation).expected(spec));
@@ -43,7 +49,8 @@ TEST(StageRegistry, AGivenSetWithoutShearMeasurementsCannotStart) {
   const auto first = first_stage(spec, Measurements{});
   ASSERT_TRUE(std::holds_alternative<std::string>(first));
   EXPECT_NE(std::get<std::string>(first).find("direct shear"), std::string::npos);
-  const auto parsed = parse_campaign_spec(json::object());  // the defaults: the paper's 9 factors
+  // the defaults on quick (no pilot): the paper's 9 factors
+  const auto parsed = parse_campaign_spec(json{{"preset", "quick"}});
   ASSERT_TRUE(std::holds_alternative<CampaignSpec>(parsed));
   const auto screening = first_stage(std::get<CampaignSpec>(parsed), Measurements{});
   ASSERT_TRUE(std::holds_alternative<StagePlan>(screening));

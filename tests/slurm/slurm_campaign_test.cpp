@@ -5,13 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 #include "service/exec/slurm_executor.hpp"
 #include "service/exec/thread_pool_executor.hpp"
@@ -42,7 +42,7 @@ std::string cluster_unavailable() {
 }
 
 // Three factors, the smallest designs: 8 + 3 + 13 (or 9 with two factors left) + 2 runs.
-const char* kCampaign = R"({"name": "slurm", "seed": 5,
+const char* kCampaign = R"({"name": "slurm", "preset": "quick", "seed": 5,
   "factors": [{"parameter": "soil_soil_static_friction", "low": 0.3, "high": 0.9},
               {"parameter": "soil_soil_rolling_friction", "low": 0.1, "high": 0.3},
               {"parameter": "jkr_surface_energy_J_m2", "low": 0.1, "high": 1.0}],
@@ -75,7 +75,8 @@ TEST(SlurmCampaign, QuickCampaignRunsEntirelyOnSlurmAndSurvivesAScancel) {
   SlurmExecutor slurm(o);
   ThreadPoolExecutor local(1);
   Orchestrator orchestrator(db, {{"local", &local}, {"slurm", &slurm}});
-  CampaignApi api(db, [&] { orchestrator.wake(); }, 2);
+  CampaignApi api(
+      db, [&] { orchestrator.wake(); }, 2);
   ApiRequest req;
   req.method = "POST";
   req.path = "/api/campaigns";
@@ -144,8 +145,8 @@ TEST(SlurmCampaign, QuickCampaignRunsEntirelyOnSlurmAndSurvivesAScancel) {
   // Runs go in arrays per dispatch (a stage's points together): fewer arrays than attempts.
   EXPECT_LT(slurm.sbatch_calls(), attempts);
   EXPECT_EQ(local.in_flight(), 0);
-  std::cout << "[ timing ] quick campaign on Slurm, " << runs.size() << " runs (" << attempts << " attempts), " << killed
-            << " scancelled: " << wall << " s, " << slurm.sbatch_calls() << " arrays, " << slurm.resubmitted()
+  std::cout << "[ timing ] quick campaign on Slurm, " << runs.size() << " runs (" << attempts << " attempts), "
+            << killed << " scancelled: " << wall << " s, " << slurm.sbatch_calls() << " arrays, " << slurm.resubmitted()
             << " resubmitted, " << done << " runs done\n";
 }
 
