@@ -10,13 +10,11 @@
 // such a file and prints the heap estimators of the current code without simulating (the
 // preset's measurement spec), so a changed estimator is re-read on the same heaps.
 //
-// The rescaling (bench only; the presets keep their two radii): the quick preset's spec with
-//  - the size distribution's radii x R / 4 mm (the same +-10 % spread),
-//  - surface energies x (R / 1.5 mm)^K (K = 2: the presets' constant Bond number; K = 1: the
-//    adhesive force ~ d^2 of Thakur et al. 2016; presets.hpp),
-//  - the settling thresholds x (R / 4 mm)^4 (the presets' KE of a particle at 2 % of sqrt(g d)),
-//  - the tube's facets: the quick preset's 36 above 2.75 mm, the paper preset's 48 below.
-// At R = 4 mm, K = 2 this is the quick preset bit for bit; at R = 1.5 mm, K = 2, the paper one.
+// The rescaling is the presets' own (core/rigs/presets.hpp, aor_spec_at): radii x R / 4 mm
+// (the same +-10 % spread), surface energies x (R / 1.5 mm)^K, settling thresholds of a particle
+// at 2 % of sqrt(g d) (~R^4), 36 tube facets above 2.75 mm and 48 below. At R = 4 mm, K = 2 this
+// is the quick preset bit for bit; at 1.5 mm (any K) the paper one; at 3 mm, K = 1 the standard
+// preset apart from its response estimator (the runs print every estimator).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,17 +32,12 @@ namespace {
 
 double cpu_s() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-soilcal::core::AorSpec rescaled_quick_spec(double radius_m, double gamma_exponent) {
+// The presets' coarse graining at this radius (core/rigs/presets.hpp, aor_spec_at); the 4 mm,
+// K = 2 point is the quick preset itself.
+soilcal::core::AorSpec rescaled_spec(double radius_m, double gamma_exponent) {
   using namespace soilcal::core;
-  AorSpec s = aor_preset(Preset::quick);
-  const double k = radius_m / quick_particle_radius_m;
-  if (k == 1.0 && gamma_exponent == 2.0) return s;  // the preset itself, untouched
-  for (double& r : s.sizes.radii_m) r *= k;
-  s.surface_energy_scale = std::pow(radius_m / paper_particle_radius_m, gamma_exponent);
-  s.fill_settle.ke_per_particle_J *= std::pow(k, 4);
-  s.final_settle.ke_per_particle_J *= std::pow(k, 4);
-  s.cylinder_facets = radius_m > 2.75e-3 ? 36 : 48;
-  s.preset = "quick@" + std::to_string(radius_m * 1e3).substr(0, 4) + "mm";
+  AorSpec s = aor_spec_at({radius_m, gamma_exponent, HeapEstimator::sectors});
+  if (radius_m == quick_particle_radius_m && gamma_exponent == 2.0) s.preset = "quick";
   return s;
 }
 
@@ -121,7 +114,7 @@ int main(int argc, char** argv) {
       params = service::soil_parameters_from_json(nlohmann::json::parse(in));
     }
     if (surface_energy) core::set_parameter(params, "jkr_surface_energy_J_m2", *surface_energy);
-    core::AorSpec spec = rescaled_quick_spec(1e-3 * radius_mm, gamma_exponent);
+    core::AorSpec spec = rescaled_spec(1e-3 * radius_mm, gamma_exponent);
     spec.threads = threads;
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpu_s();
