@@ -1,8 +1,5 @@
 // soilcal: DEM calibration service and tools. Subcommands dispatch to service/cli/*; each answers
 // --help with its own usage (service/cli/arguments.hpp).
-#include <unistd.h>
-
-#include <cstdlib>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -43,17 +40,7 @@ int dispatch(const std::string& command, const std::vector<std::string>& rest) {
 
 }  // namespace
 
-// libgomp spins idle threads by default and reads OMP_WAIT_POLICY once, before main: on a shared
-// machine two spinning threads ran 17-31x slower than one (docs/PERFORMANCE.md). Without an
-// explicit policy, run again with the passive one (sleeping waits; never slower under load).
-static void prefer_passive_omp_waits(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
-  if (::setenv("OMP_WAIT_POLICY", "passive", 1) != 0) return;
-  ::execv("/proc/self/exe", argv);  // returns only on failure: then go on with the default
-}
-
 int main(int argc, char** argv) {
-  prefer_passive_omp_waits(argv);
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
     std::cerr << kUsage;
