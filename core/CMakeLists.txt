@@ -11,6 +11,7 @@ add_library(soilcal_core
   world_neighbours.cpp
   world_forces.cpp
   world_bonds.cpp
+  walls/stl.cpp
   thread_team.cpp
   vtk_writer.cpp
   scenes/settle_scene.cpp
