@@ -11,7 +11,9 @@ add_library(soilcal_core
   world_neighbours.cpp
   world_forces.cpp
   world_bonds.cpp
+  world_mesh.cpp
   walls/stl.cpp
+  walls/triangle_mesh.cpp
   thread_team.cpp
   vtk_writer.cpp
   scenes/settle_scene.cpp

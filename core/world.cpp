@@ -72,6 +72,9 @@ void World::make_pair_laws(const std::vector<char>& used_mat, double r_max) {
   for (const Wall& w : walls_)
     for (std::size_t a = 0; a < nm; ++a)
       if (used_mat[a]) used_pair[a * nm + w.material] = used_pair[w.material * nm + a] = 1;
+  for (const MeshWall& w : meshes_)
+    for (std::size_t a = 0; a < nm; ++a)
+      if (used_mat[a]) used_pair[a * nm + w.material] = used_pair[w.material * nm + a] = 1;
   laws_.assign(nm * nm, PairLaw{});
   reach_.assign(nm * nm, skin_);
   for (std::size_t a = 0; a < nm; ++a) {

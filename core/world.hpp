@@ -25,6 +25,7 @@
 #include "core/shape.hpp"
 #include "core/thread_team.hpp"
 #include "core/vec3.hpp"
+#include "core/walls/triangle_mesh.hpp"
 #include "core/walls/wall.hpp"
 
 namespace soilcal::core {
@@ -36,6 +37,7 @@ using ParticleId = std::uint32_t;
 using WallId = std::uint32_t;
 using TemplateId = std::uint32_t;
 using ClumpId = std::uint32_t;
+using MeshId = std::uint32_t;
 
 /// Scene-wide settings, fixed at `initialize()`.
 struct WorldSettings {
@@ -67,6 +69,13 @@ struct ServoControl {
   double target_force_N = 0.0;  ///< >= 0 (target stress times the plate area)
   double gain_m_s_per_N = 0.0;  ///< > 0, (m/s) per N; stable for gain * contact stiffness * dt well below 1
   double max_speed_m_s = 0.0;   ///< > 0
+};
+
+/// Prescribed motion of a mesh wall: a constant velocity and a constant spin about an axis
+/// through its reference point (which moves with it).
+struct MeshMotion {
+  Vec3 velocity_m_s{};
+  Vec3 angular_velocity_rad_s{};
 };
 
 /// One rigid multisphere body to add, from a template registered with add_clump_template.
@@ -148,6 +157,13 @@ class World {
   /// first wall id (floor), the sides follow as -x, +x, -y, +y.
   WallId add_open_box(const std::string& name, Vec3 lo_m, Vec3 hi_m, MaterialId material);
 
+  /// Adds a rigid triangle-mesh wall (core/world_mesh.cpp; e.g. from load_stl) of `material`
+  /// moving with `motion`; torques and the spin axis refer to `reference_point_m` (default: the
+  /// centre of the mesh's box). Contacts go through the wall laws, one per touched surface patch
+  /// (TriangleMesh::select_contacts). The energy readout leaves meshes out.
+  MeshId add_mesh(std::string name, const std::vector<Triangle>& triangles, MaterialId material,
+                  MeshMotion motion = {}, std::optional<Vec3> reference_point_m = {});
+
   /// Validates the scene, fixes the time step, builds neighbour lists and the first forces.
   void initialize();
 
@@ -156,6 +172,8 @@ class World {
   bool step();
   /// Steps until the time has advanced by `duration_s` (rounded to whole steps) or an error.
   bool advance(double duration_s);
+  /// Changes a mesh's prescribed motion (allowed between steps).
+  void set_mesh_motion(MeshId mesh, MeshMotion motion);
   /// Changes a wall's prescribed velocity (allowed between steps).
   void set_wall_velocity(WallId wall, Vec3 velocity_m_s);
   /// Puts a plane or rectangle wall under force control (or back to its prescribed velocity
@@ -209,11 +227,21 @@ class World {
   [[nodiscard]] Vec3 wall_torque_Nm(WallId wall) const { return walls_[wall].torque_Nm; }
   [[nodiscard]] const WallShape& wall_shape(WallId wall) const { return walls_[wall].shape; }
   [[nodiscard]] const std::string& wall_name(WallId wall) const { return walls_[wall].name; }
+  [[nodiscard]] std::size_t mesh_count() const { return meshes_.size(); }
+  /// Total force and torque (about the reference point) the particles exert on a mesh, and its
+  /// contacts, at the last evaluation.
+  [[nodiscard]] Vec3 mesh_force_N(MeshId mesh) const { return meshes_[mesh].force_N; }
+  [[nodiscard]] Vec3 mesh_torque_Nm(MeshId mesh) const { return meshes_[mesh].torque_Nm; }
+  [[nodiscard]] std::size_t mesh_contact_count(MeshId mesh) const { return meshes_[mesh].contacts; }
+  [[nodiscard]] Vec3 mesh_position_m(MeshId mesh) const { return meshes_[mesh].position_m; }  ///< reference point
+  [[nodiscard]] Quaternion mesh_orientation(MeshId mesh) const { return meshes_[mesh].orientation; }
+  /// The mesh's triangles where it is now (world frame).
+  [[nodiscard]] std::vector<Triangle> mesh_triangles_m(MeshId mesh) const;
   /// Number of particle-particle plus particle-wall contacts at the last evaluation.
   [[nodiscard]] std::size_t contact_count() const { return contacts_ + wall_contacts_; }
   /// Particle-particle contacts only.
   [[nodiscard]] std::size_t pair_contact_count() const { return contacts_; }
-  /// Particle-wall contacts only.
+  /// Particle-wall contacts only (meshes included).
   [[nodiscard]] std::size_t wall_contact_count() const { return wall_contacts_; }
   [[nodiscard]] std::uint64_t neighbor_rebuilds() const { return rebuilds_; }
   /// Bonds intact after the last force evaluation.
@@ -240,6 +268,20 @@ class World {
     Vec3 torque_Nm{};
     std::vector<std::uint32_t> candidates;  ///< particle slots within reach (rebuilt with the list)
     std::vector<ContactHistory> history;    ///< parallel to candidates, particle's view
+  };
+  struct MeshWall {
+    std::string name;
+    TriangleMesh mesh;  // body frame: vertices relative to the reference point
+    MaterialId material = 0;
+    Vec3 position_m{};         // reference point, world
+    Quaternion orientation{};  // body -> world
+    MeshMotion motion;
+    Vec3 force_N{}, torque_Nm{};
+    std::size_t contacts = 0;
+    // candidates (rebuilt with the lists): particle slots, each with the triangles in reach
+    // [first[g], first[g + 1]) and one history per (particle, triangle), particle's view
+    std::vector<std::uint32_t> particle, first, triangle;
+    std::vector<ContactHistory> history;
   };
   struct TemplateData {
     ClumpTemplate shape;
@@ -288,6 +330,12 @@ class World {
   void build_pair_list(const SavedHistory& saved);
   void find_wall_candidates(const std::vector<SavedHistory>& saved_wall, double r_max);
   void partition_rows();
+  std::vector<SavedHistory> save_mesh_histories() const;
+  void find_mesh_candidates(const std::vector<SavedHistory>& saved, double r_max);
+  void hand_over_histories(MeshWall& m, std::size_t g, const Vec3& xb, const std::vector<MeshTouch>& touches);
+  double move_meshes(double dt);
+  template <NormalModel N, RollingModel R>
+  void mesh_forces();
   PairConstants pair_constants(std::size_t i, std::size_t j, bool jkr) const;
   template <NormalModel N, RollingModel R, bool Threaded>
   std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
@@ -321,6 +369,8 @@ class World {
   Particles p_;
   std::vector<std::uint32_t> slot_;  // stable id -> slot
   std::vector<Wall> walls_;
+  std::vector<MeshWall> meshes_;
+  std::vector<MeshTouch> mesh_touches_;  // scratch of mesh_forces
   std::vector<TemplateData> templates_;
   std::vector<Clump> clumps_;
   std::vector<Load> clump_loads_;  // scratch of step()

@@ -254,6 +254,7 @@ void World::compute_forces() {
   dispatch(settings_.models, [&]<NormalModel N, RollingModel R>() {
     pair_forces<N, R>();
     wall_forces<N, R>();
+    mesh_forces<N, R>();  // core/world_mesh.cpp
   });
   bond_forces();
 }

@@ -27,6 +27,7 @@ void World::rebuild_neighbors() {
         saved_wall[w].save_key(p_.id[walls_[w].candidates[k]], walls_[w].history[k]);
     saved_wall[w].finish();
   }
+  const std::vector<SavedHistory> saved_mesh = save_mesh_histories();  // core/world_mesh.cpp
 
   // 2. sort particles by cell
   double r_max = 0.0, reach_max = 0.0;
@@ -39,6 +40,7 @@ void World::rebuild_neighbors() {
   // 3. the half pair list, 4. the wall candidates, then the thread chunks
   build_pair_list(saved);
   find_wall_candidates(saved_wall, r_max);
+  find_mesh_candidates(saved_mesh, r_max);
   partition_rows();
   travel_since_build_m_ = 0.0;
   wall_travel_since_build_m_ = 0.0;
