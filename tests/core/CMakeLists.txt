@@ -12,6 +12,7 @@ soilcal_test(core_tests
   wall_cells_test.cpp
   range_error_test.cpp
   mesh_wall_test.cpp
+  liggghts_mesh_test.cpp
 )
 target_link_libraries(core_tests PRIVATE soilcal_core)
 target_compile_definitions(core_tests PRIVATE SOILCAL_CORE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
