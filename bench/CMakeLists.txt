@@ -7,6 +7,11 @@ target_link_libraries(soilcal_bench_settle PRIVATE soilcal_core)
 add_executable(soilcal_bench_rig rig_main.cpp)
 target_link_libraries(soilcal_bench_rig PRIVATE soilcal_core)
 
+# Mesh wall cost of issue 18: an open box of rectangles against closed triangle-mesh boxes
+# (docs/MESH.md).
+add_executable(soilcal_bench_mesh_wall mesh_wall_main.cpp)
+target_link_libraries(soilcal_bench_mesh_wall PRIVATE soilcal_core)
+
 # Resolution study of issue 14: the quick AoR preset rescaled to a particle radius
 # (bench/aor_resolution.sh, docs/RESOLUTION.md).
 # It prints the result through service/json/rig_json.cpp (compiled in: that file needs only

@@ -190,18 +190,23 @@ void World::mesh_forces() {
       const double ri = p_.radius_m[i];
       const PairLaw& law = laws_[p_.material[i] * nm + m.material];
       const Vec3 xb = rotate_inverse(m.orientation, p_.position_m[i] - m.position_m);
+      const double touch2 = (ri + law.max_gap_m) * (ri + law.max_gap_m);
       touches.clear();
       for (std::uint32_t e = m.first[g]; e < m.first[g + 1]; ++e) {
         const TrianglePoint tp = m.mesh.closest(m.triangle[e], xb);
-        const double d = norm(tp.point - xb);
-        if (d < ri + law.max_gap_m) touches.push_back({m.triangle[e], tp, d, e, false});
+        const double d2 = norm_squared(tp.point - xb);
+        if (d2 < touch2) touches.push_back({m.triangle[e], tp, std::sqrt(d2), e, false});
       }
-      m.mesh.select_contacts(touches);
-      hand_over_histories(m, g, xb, touches);
-      for (std::uint32_t e = m.first[g]; e < m.first[g + 1]; ++e) m.history[e].active = false;  // set again below
-      for (const MeshTouch& t : touches) {
+      if (!touches.empty()) {
+        m.mesh.select_contacts(touches);
+        hand_over_histories(m, g, xb, touches);
+      }
+      for (MeshTouch& t : touches) {
         ContactHistory& h = m.history[t.tag];
-        if (!t.keep || !(t.distance_m > 0.0)) continue;
+        if (!t.keep || !(t.distance_m > 0.0)) {
+          t.keep = false;
+          continue;
+        }
         const Vec3 n = rotate(m.orientation, (t.closest.point - xb) * (1.0 / t.distance_m));  // centre to wall
         const double li = t.distance_m;
         const Vec3 contact_point = p_.position_m[i] + li * n;
@@ -221,6 +226,7 @@ void World::mesh_forces() {
         in.radius_j_m = 0.0;
         in.dt_s = dt_;
         const ContactOutput out = resolve_contact<N, R>(law, in, h);
+        t.keep = out.in_contact;  // from here: in contact this step
         if (!out.in_contact) continue;
         ++m.contacts;
         if (in.overlap_m > settings_.max_overlap_fraction * ri) [[unlikely]]
@@ -235,9 +241,14 @@ void World::mesh_forces() {
         m.force_N -= out.force_N;
         m.torque_Nm -= cross(contact_point - m.position_m, out.force_N);
       }
-      // dropped and out-of-reach entries lose their spring (unless handed over above)
-      for (std::uint32_t e = m.first[g]; e < m.first[g + 1]; ++e)
-        if (!m.history[e].active) m.history[e] = ContactHistory{};
+      // the entries not in contact now lose their spring (unless handed over above)
+      for (std::uint32_t e = m.first[g]; e < m.first[g + 1]; ++e) {
+        ContactHistory& h = m.history[e];
+        if (!(h.active || h.touched)) continue;
+        bool in_contact = false;
+        for (const MeshTouch& t : touches) in_contact = in_contact || (t.tag == e && t.keep);
+        if (!in_contact) h = ContactHistory{};
+      }
     }
     wall_contacts_ += m.contacts;
   }
