@@ -18,28 +18,6 @@ using namespace soilcal::core;
 
 namespace {
 
-// The box [lo, hi] with each face cut into n x n squares of two triangles.
-std::vector<Triangle> box_mesh(const Vec3& lo, const Vec3& hi, int n) {
-  std::vector<Triangle> t;
-  auto face = [&](const Vec3& o, const Vec3& u, const Vec3& v) {
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        const Vec3 a = o + (double(i) / n) * u + (double(j) / n) * v, b = a + (1.0 / n) * u, c = b + (1.0 / n) * v,
-                   d = a + (1.0 / n) * v;
-        t.push_back({a, b, c});
-        t.push_back({a, c, d});
-      }
-  };
-  const Vec3 e = hi - lo, ex{e.x, 0, 0}, ey{0, e.y, 0}, ez{0, 0, e.z};
-  face(lo, ey, ex);
-  face(lo + ez, ex, ey);
-  face(lo, ex, ez);
-  face(lo + ey, ez, ex);
-  face(lo, ez, ey);
-  face(lo + ex, ey, ez);
-  return t;
-}
-
 // kind 0: rectangles, 1: 12 triangles, 2: the fine mesh. Returns seconds per particle-step.
 double run(int kind, int particles, int steps, int fine) {
   World w;
@@ -57,7 +35,7 @@ double run(int kind, int particles, int steps, int fine) {
     w.add_sphere({{2.2 * r * (i + 0.5) + jitter(rng), 2.2 * r * (j + 0.5) + jitter(rng), 2.2 * r * (l + 0.5)}, r, 0});
   }
   if (kind == 0) w.add_open_box("box", lo, hi, 1);
-  else w.add_mesh("box", box_mesh(lo, hi, kind == 1 ? 1 : fine), 1);
+  else w.add_mesh("box", box_triangles(lo, hi, kind == 1 ? 1 : fine), 1);
   w.initialize();
   w.advance(0.05);  // fall and pack first
   const auto t0 = std::chrono::steady_clock::now();

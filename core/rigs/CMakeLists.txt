@@ -10,4 +10,5 @@ target_sources(soilcal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/shear_rig.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/bonding.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/svg.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/tillage_rig.cpp
 )

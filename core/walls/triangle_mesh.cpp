@@ -9,6 +9,28 @@
 
 namespace soilcal::core {
 
+std::vector<Triangle> box_triangles(const Vec3& lo, const Vec3& hi, int cuts) {
+  std::vector<Triangle> t;
+  const double step = 1.0 / cuts;
+  // one face from corner o spanned by u and v, normal u x v
+  auto face = [&](const Vec3& o, const Vec3& u, const Vec3& v) {
+    for (int i = 0; i < cuts; ++i)
+      for (int j = 0; j < cuts; ++j) {
+        const Vec3 a = o + (i * step) * u + (j * step) * v, b = a + step * u, c = b + step * v, d = a + step * v;
+        t.push_back({a, b, c});
+        t.push_back({a, c, d});
+      }
+  };
+  const Vec3 e = hi - lo, ex{e.x, 0, 0}, ey{0, e.y, 0}, ez{0, 0, e.z};
+  face(lo, ey, ex);       // bottom, -z
+  face(lo + ez, ex, ey);  // top, +z
+  face(lo, ex, ez);       // -y
+  face(lo + ey, ez, ex);  // +y
+  face(lo, ez, ey);       // -x
+  face(lo + ex, ey, ez);  // +x
+  return t;
+}
+
 TriangleMesh::TriangleMesh(std::vector<Triangle> triangles) : triangles_(std::move(triangles)) {
   // weld: STL repeats a shared vertex with the same coordinates in each triangle
   std::map<std::tuple<double, double, double>, std::uint32_t> vertex_of;

@@ -55,6 +55,10 @@ struct MeshTouch {
   bool keep = false;        ///< set by select_contacts
 };
 
+/// The closed box [lo, hi] as triangles, each face cut into cuts x cuts squares of two
+/// (normals outward). A tool part, a bin, a test fixture.
+std::vector<Triangle> box_triangles(const Vec3& lo_m, const Vec3& hi_m, int cuts = 1);
+
 class TriangleMesh {
  public:
   TriangleMesh() = default;

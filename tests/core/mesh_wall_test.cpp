@@ -335,18 +335,6 @@ TEST(MeshWall, BinsFindEveryTriangleInReach) {
   EXPECT_GT(found, 20u);
 }
 
-// The 12 triangles of the closed box [lo, hi].
-std::vector<Triangle> closed_box(const Vec3& lo, const Vec3& hi) {
-  auto corner = [&](int k) { return Vec3{k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z}; };
-  const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
-  std::vector<Triangle> t;
-  for (const auto& f : faces) {
-    t.push_back({corner(f[0]), corner(f[1]), corner(f[2])});
-    t.push_back({corner(f[0]), corner(f[2]), corner(f[3])});
-  }
-  return t;
-}
-
 struct Settled {
   double mean_z_m = 0.0, top_z_m = 0.0;
   bool contained = true;
@@ -364,7 +352,7 @@ Settled settle_in_box(bool mesh, std::uint64_t seed) {
       for (int k = 0; k < 5; ++k)
         w.add_sphere(
             {{2.5e-3 + 4e-3 * i + jitter(rng), 2.5e-3 + 4e-3 * j + jitter(rng), 3e-3 + 4.5e-3 * k}, kR, kSoil});
-  if (mesh) w.add_mesh("box", closed_box(lo, hi), kSteel);
+  if (mesh) w.add_mesh("box", box_triangles(lo, hi), kSteel);
   else w.add_open_box("box", lo, hi, kSteel);
   w.initialize();
   EXPECT_TRUE(w.advance(0.4));

@@ -10,6 +10,7 @@ soilcal_test(rigs_tests
   shear_rig_test.cpp
   bonding_test.cpp
   vtk_output_test.cpp
+  tillage_rig_test.cpp
 )
 # soilcal_doe: the shear rig's envelope is doe::fit_envelope's (the one Mohr-Coulomb fit)
 target_link_libraries(rigs_tests PRIVATE soilcal_core soilcal_doe nlohmann_json::nlohmann_json)

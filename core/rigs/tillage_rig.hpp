@@ -1,0 +1,101 @@
+#pragma once
+/// The tillage rig (issue 18): a soil bin rained full by the packing code with the calibrated
+/// soil and settled, and a tool mesh (default: a subsoiler shank with a wing, built here;
+/// or any STL, core/walls/stl.hpp) pulled through it along +x at a working depth and speed.
+/// Records the force the soil exerts on the tool (draft = -F_x against the travel, vertical
+/// F_z, lateral F_y) as a time series, and their mean and sd over the stationary part.
+///
+/// Scale (default): a 0.30 x 0.12 x 0.06 m bin of 4 mm spheres (~4,800) and a half-size tool
+/// (8 mm shank, 40 mm wing, 30 mm deep) at 0.5 m/s for 0.15 m: about 0.8 s of simulated time
+/// (fill and pull), a minute on one core. The bin is 7.5 shank widths wide, so the side walls
+/// stay outside the furrow's disturbed zone (about 3 x depth at the surface for a winged
+/// tine); the tool enters through the rear end wall (walls do not touch walls) and the second
+/// half of the travel is taken as stationary (the soil failure pattern repeats every few tool
+/// widths). Not yet: compaction to a target bulk density (the fill is the rained density,
+/// reported), bonds, the furrow profile, SVG and VTK output.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/rigs/aor_rig.hpp"
+#include "core/rigs/packing.hpp"
+#include "core/rigs/run_control.hpp"
+#include "core/rigs/soil_parameters.hpp"
+#include "core/walls/stl.hpp"
+
+namespace soilcal::core {
+
+/// The default tool: a vertical shank plate with a flat wing at its foot, tip at the origin,
+/// leading face at x = 0, travelling +x, symmetric about y = 0.
+struct SubsoilerShape {
+  double shank_thickness_m = 0.008;  ///< along y
+  double shank_length_m = 0.030;     ///< along x
+  double shank_height_m = 0.080;     ///< from the tip up (sticks out of the soil)
+  double wing_span_m = 0.040;        ///< along y
+  double wing_length_m = 0.035;      ///< along x, from 5 mm ahead of the shank's face back
+  double wing_thickness_m = 0.006;   ///< along z
+  /// Throws std::invalid_argument naming the field and its allowed range.
+  void validate() const;
+};
+
+/// The subsoiler's triangles (two closed boxes, 24 triangles).
+std::vector<Triangle> subsoiler_triangles(const SubsoilerShape& shape);
+
+struct TillageSpec {
+  double bin_length_m = 0.30;  ///< along x, the travel
+  double bin_width_m = 0.12;
+  double bin_height_m = 0.06;  ///< fill height aimed at (the settled surface is measured)
+  SizeDistribution sizes = SizeDistribution::single(4e-3);
+  double surface_energy_scale = 1.0;  ///< Bond-number scaling (presets.hpp)
+  RollingChoice rolling = RollingChoice::constant_torque;
+  double time_step_fraction = 0.25;
+  int threads = 1;
+  SettleCriterion fill_settle;
+  /// The tool in its own frame (tip at z = 0, leading face at x = 0, moving +x); empty: the
+  /// default subsoiler.
+  std::vector<Triangle> tool;
+  SubsoilerShape subsoiler;
+  double working_depth_m = 0.03;     ///< tool tip below the settled surface
+  double speed_m_s = 0.5;            ///< travel speed
+  double travel_m = 0.15;            ///< from the rear wall
+  double record_interval_s = 0.005;  ///< each sample: the mean force over the interval
+  double stationary_fraction = 0.5;  ///< the last part of the travel taken as stationary, (0, 1]
+  /// Throws std::invalid_argument naming the field and the allowed range.
+  void validate() const;
+};
+
+struct TillageSample {
+  double time_s = 0.0;      ///< since the pull began (end of the interval)
+  double distance_m = 0.0;  ///< travelled by the tool
+  double draft_N = 0.0;     ///< -F_x, mean over the interval
+  double vertical_N = 0.0;  ///< F_z (> 0: the soil pushes the tool up)
+  double lateral_N = 0.0;   ///< F_y
+};
+
+struct MeanSd {
+  double mean = 0.0, sd = 0.0;
+  std::size_t samples = 0;
+};
+
+struct TillageResult {
+  bool ok = false;
+  std::string error;
+  std::vector<std::string> warnings;
+  std::size_t particles = 0;
+  std::uint64_t steps = 0;
+  double time_step_s = 0.0;
+  double surface_z_m = 0.0;               ///< settled surface (median of the column tops)
+  double bulk_density_kg_m3 = 0.0;        ///< particle mass / (bin floor x surface height)
+  std::vector<TillageSample> series;      ///< during the pull
+  MeanSd draft_N, vertical_N, lateral_N;  ///< over the stationary part
+  double wall_s = 0.0;
+  bool cancelled = false;
+};
+
+/// One run; never throws for a simulation failure (ok = false, error says why), throws
+/// std::invalid_argument for an invalid spec or parameters.
+TillageResult run_tillage(const TillageSpec& spec, const SoilParameters& params, std::uint64_t seed,
+                          const RunControl& control = {});
+
+}  // namespace soilcal::core

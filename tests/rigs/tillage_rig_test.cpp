@@ -1,0 +1,71 @@
+// The tillage rig (core/rigs/tillage_rig.*): a small bin of coarse spheres (about 800 of 5 mm,
+// under a second each) and the default subsoiler pulled at two depths.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/rigs/tillage_rig.hpp"
+
+namespace soilcal::core {
+namespace {
+
+TillageSpec small_bin(double depth_m) {
+  TillageSpec s;
+  s.bin_length_m = 0.2;
+  s.bin_width_m = 0.08;
+  s.bin_height_m = 0.045;
+  s.sizes = SizeDistribution::single(5e-3);
+  s.travel_m = 0.1;
+  s.working_depth_m = depth_m;
+  return s;
+}
+
+// The draft is zero while the tool is behind the rear wall, then the soil resists; a tool twice
+// as deep moves about twice the soil cross-section and more than that of the draft (measured
+// 6.7 +- 4.6 N at 15 mm and 17.4 +- 10.3 N at 30 mm; required: 1.5x).
+TEST(TillageRig, DraftRisesWithWorkingDepth) {
+  const SoilParameters soil;  // Table 6
+  const TillageResult shallow = run_tillage(small_bin(0.015), soil, 1);
+  const TillageResult deep = run_tillage(small_bin(0.03), soil, 1);
+  for (const TillageResult* r : {&shallow, &deep}) {
+    ASSERT_TRUE(r->ok) << r->error;
+    EXPECT_GT(r->particles, 500u);
+    ASSERT_GE(r->series.size(), 20u);
+    EXPECT_EQ(r->series.front().draft_N, 0.0);  // not in the soil yet
+    EXPECT_GT(r->draft_N.samples, 5u);
+    EXPECT_GT(r->bulk_density_kg_m3, 800.0);
+    EXPECT_LT(r->bulk_density_kg_m3, 2650.0);
+  }
+  std::printf("draft at 15 mm %.2f +- %.2f N, at 30 mm %.2f +- %.2f N (%zu particles, %.1f s + %.1f s)\n",
+              shallow.draft_N.mean, shallow.draft_N.sd, deep.draft_N.mean, deep.draft_N.sd, deep.particles,
+              shallow.wall_s, deep.wall_s);
+  EXPECT_GT(shallow.draft_N.mean, 0.5);
+  EXPECT_GT(deep.draft_N.mean, 1.5 * shallow.draft_N.mean);
+}
+
+TEST(TillageRig, BadSpecNamesTheField) {
+  auto message = [](const TillageSpec& s) {
+    try {
+      run_tillage(s, SoilParameters{}, 1);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  TillageSpec s = small_bin(0.05);  // deeper than the bin
+  EXPECT_NE(message(s).find("working_depth_m"), std::string::npos);
+  s = small_bin(0.02);
+  s.travel_m = 0.3;
+  EXPECT_NE(message(s).find("travel_m"), std::string::npos);
+  s = small_bin(0.02);
+  s.subsoiler.wing_span_m = 0.0;
+  EXPECT_NE(message(s).find("subsoiler.wing_span_m"), std::string::npos);
+  s = small_bin(0.02);
+  s.tool = {{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}};  // degenerate
+  EXPECT_NE(message(s).find("triangle 0: degenerate"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace soilcal::core
