@@ -11,6 +11,9 @@ target_link_libraries(soilcal_bench_rig PRIVATE soilcal_core)
 # (docs/MESH.md).
 add_executable(soilcal_bench_mesh_wall mesh_wall_main.cpp)
 target_link_libraries(soilcal_bench_mesh_wall PRIVATE soilcal_core)
+# Draft-force benchmark of the default tillage bin (issue 18, docs/MESH.md).
+add_executable(soilcal_bench_tillage tillage_main.cpp)
+target_link_libraries(soilcal_bench_tillage PRIVATE soilcal_core)
 
 # Resolution study of issue 14: the quick AoR preset rescaled to a particle radius
 # (bench/aor_resolution.sh, docs/RESOLUTION.md).

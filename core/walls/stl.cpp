@@ -93,6 +93,7 @@ class Tokens {
     while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
   }
   [[nodiscard]] int line() const { return line_; }
+  [[nodiscard]] bool at_end() const { return pos_ == text_.size(); }
 
  private:
   std::string_view text_;
@@ -153,6 +154,8 @@ class AsciiParser {
     return v;
   }
   [[noreturn]] void fail(std::size_t k, const std::string& what) const {
+    // a wrong last word with nothing after it is a file cut short
+    if (tokens_.at_end()) bad(name_, triangle_label(k) + ": truncated (the file ends inside the facet)");
     bad(name_, triangle_label(k) + ": " + what + " (line " + std::to_string(tokens_.line()) + ")");
   }
 

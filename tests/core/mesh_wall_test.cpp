@@ -100,20 +100,24 @@ TEST(Stl, BadFilesNameFileTriangleAndProblem) {
   std::string binary_nan = binary_bytes;
   const float nan = std::nanf("");
   std::memcpy(binary_nan.data() + 84 + 2 * 50 + 12 + 12, &nan, 4);  // triangle 2, vertex b.x
+  const std::string two = ascii_facets({good, g1, g2, good, g1, g2});
+  const std::string cut_at_word = two.substr(0, two.rfind("endloop"));  // ends after a vertex line
   const std::vector<Case> cases = {
       {"degenerate.stl", ascii_facets({good, g1, g2, good, g1, "2 0 0"}), "triangle 1", "degenerate"},
       {"nan.stl", ascii_facets({good, g1, g2, good, g1, g2, good, "nan 0 0", g2}), "triangle 2", "not finite"},
       {"binary_nan.stl", binary_nan, "triangle 2", "vertex 1 is not finite"},
       {"truncated_binary.stl", binary_bytes.substr(0, 84 + 2 * 50 + 20), "triangle 2", "truncated"},
-      {"truncated_ascii.stl", ascii_facets({good, g1, g2, good, g1, g2}).substr(0, 200), "triangle 1", "truncated"},
+      {"truncated_ascii.stl", two.substr(0, 200), "triangle 1", "truncated"},
+      {"truncated_ascii_word.stl", cut_at_word, "triangle 1", "truncated"},
       {"not_a_number.stl", ascii_facets({good, "1 zero 0", g2}), "triangle 0", "'zero' is not a number"},
       {"keyword.stl", "solid x\n facet normal 0 0 1\n  outer lop\n", "triangle 0", "expected 'loop'"},
       {"header.stl", std::string("\x01\x02garbage", 9), "bytes", "bad header"},
       {"count.stl", binary_bytes + std::string(50, '\0') + "x", "declares 4 triangles", "bad header"},
       {"empty.stl", "solid e\nendsolid e\n", "", "no triangles"},
   };
-  for (const Case& c : cases) {
-    const std::string path = temp_path(c.name);
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    const std::string path = temp_path("bad_" + std::to_string(k) + ".stl");  // no problem words in the path
     write_file(path, c.bytes);
     const std::string msg = error_of([&] { load_stl(path); });
     std::printf("%s\n", msg.c_str());
