@@ -5,14 +5,14 @@
 /// Records the force the soil exerts on the tool (draft = -F_x against the travel, vertical
 /// F_z, lateral F_y) as a time series, and their mean and sd over the stationary part.
 ///
-/// Scale (default): a 0.30 x 0.12 x 0.06 m bin of 4 mm spheres (~4,800) and a half-size tool
-/// (8 mm shank, 40 mm wing, 30 mm deep) at 0.5 m/s for 0.15 m: about 0.8 s of simulated time
-/// (fill and pull), a minute on one core. The bin is 7.5 shank widths wide, so the side walls
-/// stay outside the furrow's disturbed zone (about 3 x depth at the surface for a winged
-/// tine); the tool enters through the rear end wall (walls do not touch walls) and the second
-/// half of the travel is taken as stationary (the soil failure pattern repeats every few tool
-/// widths). Not yet: compaction to a target bulk density (the fill is the rained density,
-/// reported), bonds, the furrow profile, SVG and VTK output.
+/// Scale (default): a 0.30 x 0.12 x 0.06 m bin of 4 mm spheres (~4,700) and a small tool (8 mm
+/// shank, 40 mm wing, 30 mm deep) at 0.5 m/s for 0.15 m: about 0.8 s of simulated time (fill
+/// and pull), some 10 s on one core. The bin is 3 wing spans wide, about the width a winged tine
+/// at that depth disturbs at the surface, so the side walls are at the edge of the disturbed
+/// zone (chosen for the run time; docs/MESH.md). The tool enters through the rear end wall
+/// (walls do not touch walls) and the second half of the travel is taken as stationary (the
+/// soil failure pattern repeats every few tool widths). Not yet: compaction to a target bulk
+/// density (the fill is the rained density, reported), bonds, the furrow profile, SVG and VTK.
 
 #include <cstdint>
 #include <string>
