@@ -1,18 +1,28 @@
 #pragma once
 /// The engine's own threads (issue 15): persistent workers that run the tasks of one parallel
 /// loop, handed out one at a time through an atomic counter, the calling thread taking part.
-/// A waiting thread spins for a few microseconds (the gap between the loops of one step) and then
-/// sleeps in the kernel (std::atomic::wait, a futex on Linux). libgomp's default instead spins
-/// ~300,000 iterations at every barrier, so a thread whose partner waited for a core burnt the
-/// core that partner needed: two threads ran 2-30x slower than one on a loaded machine unless
-/// OMP_WAIT_POLICY=passive was set before the program started (docs/PERFORMANCE.md).
+///
+/// Waiting (docs/PERFORMANCE.md, "Two threads that help"): a futex wake-up costs 30-300 us on this
+/// VM, longer than the gap between the loops of a step (a few us to a few hundred), so a worker
+/// that slept between loops arrived after the caller had run every task. A worker therefore spins
+/// through the gaps, up to kSpinBudget, and then sleeps in the kernel (std::atomic::wait). While
+/// spinning it watches the clock: a jump means it lost its core to another process, and then it
+/// stops spinning for a back-off (doubling up to a second), so that on a loaded core it neither
+/// burns the time the other process (or the caller) needs nor gets preempted in the middle of a
+/// task it claimed. libgomp's default spun ~300,000 iterations at every barrier whatever the load:
+/// two threads ran 2-30x slower than one on a loaded machine (OMP_WAIT_POLICY=passive fixed that
+/// but then the wake-ups made two threads no faster than one).
 ///
 /// The caller never waits for a worker that has not woken up: it runs every task no worker has
-/// claimed, so on a loaded machine the team degrades to one thread instead of waiting for a core.
+/// claimed. It does wait for a task a worker claimed and then lost its core in the middle of, which
+/// on a loaded machine costs a scheduler time slice; so run() also measures whether handing tasks
+/// out pays (the workers' tasks at the caller's pace against the caller's wait at the end) and,
+/// when it did not over a window, runs the loops alone for a back-off before it tries again.
 /// Which thread runs a task is not fixed; results that must not depend on it are per task
 /// (the World's chunks and their halo buffers) and combined in task order by the caller.
 
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <thread>
@@ -31,8 +41,13 @@ class ThreadTeam {
 
   [[nodiscard]] int size() const { return static_cast<int>(workers_.size()) + 1; }
 
-  /// Runs task(k) for every k in [0, tasks) on the team and returns when all have run. `task`
-  /// must not throw. One run() at a time per team.
+  static constexpr std::size_t kMaxTasks = 0xffff;
+
+  /// Runs task(k) for every k in [0, tasks) on the team and returns when all have run; tasks <=
+  /// kMaxTasks (else std::length_error). `task` must not throw. One run() at a time per team.
+  /// The caller takes tasks from the front, the first worker from the back: with two threads each
+  /// keeps about the same half of every loop from step to step, and with it that half's particles
+  /// in its core's caches.
   template <class F>
   void run(std::size_t tasks, F&& task) {
     run_erased(
@@ -41,21 +56,35 @@ class ThreadTeam {
 
  private:
   using Call = void (*)(void*, std::size_t);
+  using Clock = std::chrono::steady_clock;
+  // Whether handing tasks out pays, measured by the caller over windows of runs.
+  struct Gate {
+    Clock::time_point closed_until{};  // run alone until then
+    Clock::duration backoff{}, window{}, saved{}, stalled{};
+    void record(Clock::time_point start, Clock::time_point mine_done, Clock::time_point all_done,
+                Clock::duration worker_busy);
+  };
   void run_erased(std::size_t tasks, Call call, void* context);
-  void work(std::uint32_t generation);  // claims and runs this generation's tasks until none is left
-  void worker_loop();
+  // Claims and runs this generation's tasks until none is left, from the front or the back;
+  // `timed`: adds their time to worker_busy_ns_ (the workers, for the gate).
+  void work(std::uint32_t generation, bool from_back, bool timed);
+  void worker_loop(bool from_back);
 
   std::vector<std::thread> workers_;
-  // A task is claimed by advancing ticket_ = generation << 32 | next task index, so a thread that
-  // wakes late claims nothing of a finished generation, and run() waits only for claimed tasks:
-  // never for a worker that has not woken up.
-  std::atomic<std::uint64_t> ticket_{0};
-  std::atomic<std::uint32_t> generation_{0};  // what sleeping workers wait on
-  std::atomic<std::uint32_t> done_{0};        // tasks of this generation finished
+  // A task is claimed by moving one end of ticket_ = generation << 32 | front << 16 | back (the
+  // tasks not yet claimed are [front, back)), so a thread that wakes late claims nothing of a
+  // finished generation, and run() waits only for claimed tasks: never for a worker that has not
+  // woken up. Each counter has its own cache line: the workers
+  // spin on generation_ while the claims and completions write the other two.
+  alignas(64) std::atomic<std::uint64_t> ticket_{0};
+  alignas(64) std::atomic<std::uint32_t> generation_{0};  // what waiting workers watch
   std::atomic<std::size_t> tasks_{0};
   std::atomic<Call> call_{nullptr};
   std::atomic<void*> context_{nullptr};
   std::atomic<bool> stop_{false};
+  alignas(64) std::atomic<std::uint32_t> done_{0};  // tasks of this generation finished
+  std::atomic<Clock::rep> worker_busy_ns_{0};       // the workers' time in this generation's tasks
+  Gate gate_;                                       // the caller's only
 };
 
 }  // namespace soilcal::core

@@ -258,6 +258,11 @@ class World {
   [[nodiscard]] const PairLaw& pair_law(MaterialId a, MaterialId b) const { return laws_[a * materials_.size() + b]; }
 
  private:
+  struct WallResponse {  // one candidate's wall contact, computed apart from its application
+    Vec3 normal{}, force_N{}, tangential_N{}, rolling_torque_Nm{};
+    double lever_m = 0.0, overlap_m = 0.0, rolling_magnitude_Nm = 0.0;
+    bool in_contact = false;  // threads: whether the rest holds a contact
+  };
   struct Wall {
     std::string name;
     WallShape shape;
@@ -268,6 +273,10 @@ class World {
     Vec3 torque_Nm{};
     std::vector<std::uint32_t> candidates;  ///< particle slots within reach (rebuilt with the list)
     std::vector<ContactHistory> history;    ///< parallel to candidates, particle's view
+    std::vector<WallResponse> responses;    ///< parallel to candidates, threads only (wall_forces)
+  };
+  struct WallPiece {  // candidates [begin, end) of one wall: part of a task of the threaded wall loop
+    std::uint32_t wall = 0, begin = 0, end = 0;
   };
   struct MeshWall {
     std::string name;
@@ -305,17 +314,8 @@ class World {
     double value = 0.0;
   };
 
-  struct Chunk {  // rows [begin, end) of one work unit; reactions on [end, halo_end) go to its halo
+  struct Chunk {  // rows [begin, end) of one work unit; its reactions reach rows up to halo_end
     std::uint32_t begin = 0, end = 0, halo_end = 0;
-  };
-  struct Scratch {  // one chunk's halo buffers
-    std::vector<Vec3> force_N, torque_Nm;
-    std::vector<double> rolling_Nm;
-    void zero() {
-      std::fill(force_N.begin(), force_N.end(), Vec3{});
-      std::fill(torque_Nm.begin(), torque_Nm.end(), Vec3{});
-      std::fill(rolling_Nm.begin(), rolling_Nm.end(), 0.0);
-    }
   };
 
   ParticleId push_sphere(const SphereSpec& s, double mass, double inertia, bool integrated, std::uint32_t body);
@@ -330,6 +330,7 @@ class World {
   void build_pair_list(const SavedHistory& saved);
   void find_wall_candidates(const std::vector<SavedHistory>& saved_wall, double r_max);
   void partition_rows();
+  void partition_walls();
   std::vector<SavedHistory> save_mesh_histories() const;
   void find_mesh_candidates(const std::vector<SavedHistory>& saved, double r_max);
   void hand_over_histories(MeshWall& m, std::size_t g, const Vec3& xb, const std::vector<MeshTouch>& touches);
@@ -337,10 +338,10 @@ class World {
   template <NormalModel N, RollingModel R>
   void mesh_forces();
   PairConstants pair_constants(std::size_t i, std::size_t j, bool jkr) const;
-  template <NormalModel N, RollingModel R, bool Threaded>
-  std::size_t pair_rows(const Chunk& chunk, Scratch& halo);
-  template <NormalModel N, RollingModel R, bool Threaded>
-  std::size_t resolve_and_scatter(const PairLaw& law, const Chunk& chunk, Scratch& halo, ContactBatch& b);
+  template <NormalModel N, RollingModel R>
+  std::size_t pair_rows(const Chunk& chunk);
+  template <NormalModel N, RollingModel R>
+  std::size_t resolve_and_scatter(const PairLaw& law, ContactBatch& b);
   void compute_forces();
   double particle_pass(std::size_t begin, std::size_t end, double kick);
   ThreadTeam& team();
@@ -355,6 +356,14 @@ class World {
   void pair_forces();
   template <NormalModel N, RollingModel R>
   void wall_forces();
+  template <NormalModel N, RollingModel R, class Shape>
+  bool wall_response(Wall& wall, const Shape& shape, std::size_t k, WallResponse& c);
+  template <RollingModel R>
+  void apply_wall_response(Wall& wall, std::uint32_t i, const WallResponse& c, const Vec3& ref);
+  template <NormalModel N, RollingModel R>
+  void wall_piece(const WallPiece& piece);
+  template <RollingModel R>
+  void apply_wall_responses();
   Vec3 rolling_torque(std::size_t slot) const;
   Vec3 velocity_at(std::size_t slot) const;
   Vec3 omega_at(std::size_t slot) const;
@@ -377,11 +386,12 @@ class World {
   PairList pairs_;
   BondList bonds_;
   BondBreakage broken_;
-  std::vector<Chunk> chunks_;
-  std::vector<Scratch> scratch_;
-  std::vector<std::size_t> chunk_contacts_;  // per chunk, summed in chunk order
-  std::vector<double> block_max_v2_;         // per particle block of the fused pass
-  std::unique_ptr<ThreadTeam> team_;         // settings_.threads > 1 only, made on first use
+  std::vector<Chunk> chunks_;                   // partition_rows(): two colours, even and odd chunks
+  std::vector<WallPiece> wall_pieces_;          // threads only (partition_walls)
+  std::vector<std::uint32_t> wall_task_first_;  // the pieces of each wall task, threads only
+  std::vector<std::size_t> chunk_contacts_;     // per chunk, summed in chunk order
+  std::vector<double> block_max_v2_;            // per particle block of the fused pass
+  std::unique_ptr<ThreadTeam> team_;            // settings_.threads > 1 only, made on first use
   CellGrid grid_;
   bool initialized_ = false;
   bool rebuild_requested_ = false;

@@ -73,35 +73,37 @@ ThreadTeam& World::team() {
   return *team_;
 }
 
+// Threads: the chunks in two colours, even chunks first, then odd ones with the walls in pieces
+// (partition_rows): a chunk writes its reactions only on its own rows and the next chunk's, so
+// the chunks of one colour never write the same particle, and the wall pieces write only their
+// candidates' responses, applied afterwards in wall order (apply_wall_responses). Each particle's
+// forces are then summed in an order fixed by the partition, whichever thread ran which task:
+// bitwise reproducible for a given thread count.
 template <NormalModel N, RollingModel R>
 void World::pair_forces() {
-  std::size_t contacts_total = 0;
   if (settings_.threads == 1) {
-    contacts_total = pair_rows<N, R, false>(chunks_[0], scratch_[0]);
-  } else {
-    chunk_contacts_.assign(chunks_.size(), 0);
-    team().run(chunks_.size(),
-               [&](std::size_t k) { chunk_contacts_[k] = pair_rows<N, R, true>(chunks_[k], scratch_[k]); });
-    for (std::size_t c : chunk_contacts_) contacts_total += c;
+    contacts_ += pair_rows<N, R>(chunks_[0]);
+    return;
   }
-  // halo reactions, in chunk order
-  for (std::size_t t = 0; t < chunks_.size(); ++t) {
-    const Chunk& c = chunks_[t];
-    Scratch& h = scratch_[t];
-    for (std::uint32_t j = c.end; j < c.halo_end; ++j) {
-      p_.force_N[j] += h.force_N[j - c.end];
-      p_.torque_Nm[j] += h.torque_Nm[j - c.end];
-      p_.rolling_magnitude_Nm[j] += h.rolling_Nm[j - c.end];
+  chunk_contacts_.assign(chunks_.size(), 0);
+  const std::size_t even = (chunks_.size() + 1) / 2, odd = chunks_.size() / 2;
+  team().run(even, [&](std::size_t k) { chunk_contacts_[2 * k] = pair_rows<N, R>(chunks_[2 * k]); });
+  team().run(odd + wall_task_first_.size() - 1, [&](std::size_t k) {
+    if (k < odd) {
+      chunk_contacts_[2 * k + 1] = pair_rows<N, R>(chunks_[2 * k + 1]);
+      return;
     }
-  }
-  contacts_ += contacts_total;
+    for (std::uint32_t p = wall_task_first_[k - odd]; p < wall_task_first_[k - odd + 1]; ++p)
+      wall_piece<N, R>(wall_pieces_[p]);
+  });
+  for (std::size_t c : chunk_contacts_) contacts_ += c;
 }
 
 // The pair loop in three passes over batches of pairs (contact_batch.hpp): gather the pairs in
 // reach of one material pair (rejecting the rest first), resolve the batch in one vectorised
 // loop, scatter its forces, torques and histories.
-template <NormalModel N, RollingModel R, bool Threaded>
-std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
+template <NormalModel N, RollingModel R>
+std::size_t World::pair_rows(const Chunk& chunk) {
   const std::size_t nm = materials_.size();
   const Vec3* const pos = p_.position_m.data();
   const double* const rad = p_.radius_m.data();
@@ -116,7 +118,6 @@ std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
   batch.size = 0;
   const PairLaw* batch_law = nullptr;
   std::size_t contacts = 0;
-  if constexpr (Threaded) halo.zero();
   for (std::uint32_t i = chunk.begin; i < chunk.end; ++i) {
     const Vec3 xi = pos[i];
     const double ri = rad[i];
@@ -143,20 +144,20 @@ std::size_t World::pair_rows(const Chunk& chunk, Scratch& halo) {
       }
       const PairLaw& law = row_laws[mat[j]];
       if (&law != batch_law || batch.size == ContactBatch::kCapacity) {
-        if (batch.size > 0) contacts += resolve_and_scatter<N, R, Threaded>(*batch_law, chunk, halo, batch);
+        if (batch.size > 0) contacts += resolve_and_scatter<N, R>(*batch_law, batch);
         batch_law = &law;
       }
       gather_pair<R>(batch, e, i, j, d, r, overlap, ri, rj, constants[e], p_, h);
     }
   }
-  if (batch.size > 0) contacts += resolve_and_scatter<N, R, Threaded>(*batch_law, chunk, halo, batch);
+  if (batch.size > 0) contacts += resolve_and_scatter<N, R>(*batch_law, batch);
   return contacts;
 }
 
-// Resolves the batch and scatters its results: forces and torques on i and j (j past the
-// chunk's end into the halo buffer, threads only), the histories. Returns the contacts.
-template <NormalModel N, RollingModel R, bool Threaded>
-std::size_t World::resolve_and_scatter(const PairLaw& law, const Chunk& chunk, Scratch& halo, ContactBatch& b) {
+// Resolves the batch and scatters its results: forces and torques on i and j, the histories.
+// Returns the contacts.
+template <NormalModel N, RollingModel R>
+std::size_t World::resolve_and_scatter(const PairLaw& law, ContactBatch& b) {
   resolve_batch<N, R>(law, dt_, b);
   const double overlap_bound = settings_.max_overlap_fraction;
   Vec3* const force = p_.force_N.data();
@@ -177,74 +178,114 @@ std::size_t World::resolve_and_scatter(const PairLaw& law, const Chunk& chunk, S
     force[i] += f;
     torque[i] += b.torque_i.get(k);
     if constexpr (R == RollingModel::constant_torque) roll[i] += b.rolling_i_Nm[k];
-    if (!Threaded || j < chunk.end) {
-      force[j] -= f;
-      torque[j] += b.torque_j.get(k);
-      if constexpr (R == RollingModel::constant_torque) roll[j] += b.rolling_j_Nm[k];
-    } else {
-      halo.force_N[j - chunk.end] -= f;
-      halo.torque_Nm[j - chunk.end] += b.torque_j.get(k);
-      if constexpr (R == RollingModel::constant_torque) halo.rolling_Nm[j - chunk.end] += b.rolling_j_Nm[k];
-    }
+    force[j] -= f;
+    torque[j] += b.torque_j.get(k);
+    if constexpr (R == RollingModel::constant_torque) roll[j] += b.rolling_j_Nm[k];
   }
   const std::size_t n = b.size;
   b.size = 0;
   return n;
 }
 
+// One candidate k of a wall: its contact with the wall, not applied, into `c` (and its history
+// updated). Returns whether they touch (else `c` is not written).
+template <NormalModel N, RollingModel R, class Shape>
+[[gnu::always_inline]] inline bool World::wall_response(Wall& wall, const Shape& shape, std::size_t k,
+                                                        WallResponse& c) {
+  const std::uint32_t i = wall.candidates[k];
+  const double ri = p_.radius_m[i];
+  const PairLaw& law = laws_[p_.material[i] * materials_.size() + wall.material];
+  ContactHistory& h = wall.history[k];
+  const WallPoint wp = closest_point(shape, p_.position_m[i]);
+  if (!wp.valid || wp.distance_m >= ri + law.max_gap_m) {
+    if (h.active) h = ContactHistory{};
+    return false;
+  }
+  ContactInput in;
+  in.normal = wp.normal;
+  in.overlap_m = ri - wp.distance_m;
+  in.effective_radius_m = ri;  // Liu et al. 2023, Eq. 7 with R_wall = infinity
+  in.effective_mass_kg = p_.inv_mass[i] > 0.0 ? p_.mass_kg[i] : 0.0;
+  const double li = wp.distance_m;  // centre to the wall surface
+  in.velocity_m_s = p_.velocity_m_s[i] - wall.velocity_m_s + cross(li * p_.omega_rad_s[i], in.normal);
+  if constexpr (R == RollingModel::epsd) {
+    in.omega_rel_rad_s = p_.omega_rad_s[i];
+    in.rolling_inertia_kg_m2 = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
+  }
+  in.radius_i_m = ri;
+  in.radius_j_m = 0.0;
+  in.dt_s = dt_;
+  const ContactOutput out = resolve_contact<N, R>(law, in, h);
+  if (!out.in_contact) return false;
+  c.normal = in.normal;
+  c.lever_m = li;
+  c.overlap_m = in.overlap_m;
+  c.force_N = out.force_N;
+  c.tangential_N = out.tangential_N;
+  if constexpr (R == RollingModel::constant_torque) c.rolling_magnitude_Nm = out.rolling_magnitude_i_Nm;
+  if constexpr (R == RollingModel::epsd) c.rolling_torque_Nm = out.rolling_torque_Nm;
+  return true;
+}
+
+// Adds a contact to particle i and, as the reaction, to the wall (torque about `ref`).
+template <RollingModel R>
+void World::apply_wall_response(Wall& wall, std::uint32_t i, const WallResponse& c, const Vec3& ref) {
+  ++wall_contacts_;
+  if (c.overlap_m > settings_.max_overlap_fraction * p_.radius_m[i]) [[unlikely]]
+    record(SimulationError::Kind::overlap, i, c.overlap_m);
+  p_.force_N[i] += c.force_N;
+  p_.torque_Nm[i] += c.lever_m * cross(c.normal, c.tangential_N);
+  if constexpr (R == RollingModel::constant_torque) {
+    p_.rolling_magnitude_Nm[i] += c.rolling_magnitude_Nm;
+  } else if constexpr (R == RollingModel::epsd) {
+    p_.torque_Nm[i] += c.rolling_torque_Nm;
+  }
+  const Vec3 contact_point = p_.position_m[i] + c.lever_m * c.normal;
+  wall.force_N -= c.force_N;
+  wall.torque_Nm -= cross(contact_point - ref, c.force_N);
+}
+
+// The walls on one thread: each contact applied as it is found. With threads the responses come
+// from wall_piece (in parallel with the pair chunks) and are applied here in the same order.
 template <NormalModel N, RollingModel R>
 void World::wall_forces() {
-  const std::size_t nm = materials_.size();
+  if (settings_.threads > 1) {
+    apply_wall_responses<R>();
+    return;
+  }
   for (Wall& wall : walls_) {
     wall.force_N = {};
     wall.torque_Nm = {};
     const Vec3 ref = reference_point(wall.shape);
-    std::size_t contacts = 0;
     std::visit(
         [&](const auto& shape) {
-          for (std::size_t k = 0; k < wall.candidates.size(); ++k) {
-            const std::uint32_t i = wall.candidates[k];
-            const double ri = p_.radius_m[i];
-            const PairLaw& law = laws_[p_.material[i] * nm + wall.material];
-            ContactHistory& h = wall.history[k];
-            const WallPoint wp = closest_point(shape, p_.position_m[i]);
-            if (!wp.valid || wp.distance_m >= ri + law.max_gap_m) {
-              if (h.active) h = ContactHistory{};
-              continue;
-            }
-            ContactInput in;
-            in.normal = wp.normal;
-            in.overlap_m = ri - wp.distance_m;
-            in.effective_radius_m = ri;  // Liu et al. 2023, Eq. 7 with R_wall = infinity
-            in.effective_mass_kg = p_.inv_mass[i] > 0.0 ? p_.mass_kg[i] : 0.0;
-            const double li = wp.distance_m;  // centre to the wall surface
-            in.velocity_m_s = p_.velocity_m_s[i] - wall.velocity_m_s + cross(li * p_.omega_rad_s[i], in.normal);
-            if constexpr (R == RollingModel::epsd) {
-              in.omega_rel_rad_s = p_.omega_rad_s[i];
-              in.rolling_inertia_kg_m2 = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
-            }
-            in.radius_i_m = ri;
-            in.radius_j_m = 0.0;
-            in.dt_s = dt_;
-            const ContactOutput out = resolve_contact<N, R>(law, in, h);
-            if (!out.in_contact) continue;
-            ++contacts;
-            if (in.overlap_m > settings_.max_overlap_fraction * ri) [[unlikely]]
-              record(SimulationError::Kind::overlap, i, in.overlap_m);
-            p_.force_N[i] += out.force_N;
-            p_.torque_Nm[i] += li * cross(in.normal, out.tangential_N);
-            if constexpr (R == RollingModel::constant_torque) {
-              p_.rolling_magnitude_Nm[i] += out.rolling_magnitude_i_Nm;
-            } else if constexpr (R == RollingModel::epsd) {
-              p_.torque_Nm[i] += out.rolling_torque_Nm;
-            }
-            const Vec3 contact_point = p_.position_m[i] + li * in.normal;
-            wall.force_N -= out.force_N;
-            wall.torque_Nm -= cross(contact_point - ref, out.force_N);
-          }
+          WallResponse c;
+          for (std::size_t k = 0; k < wall.candidates.size(); ++k)
+            if (wall_response<N, R>(wall, shape, k, c)) apply_wall_response<R>(wall, wall.candidates[k], c, ref);
         },
         wall.shape);
-    wall_contacts_ += contacts;
+  }
+}
+
+template <NormalModel N, RollingModel R>
+void World::wall_piece(const WallPiece& piece) {
+  Wall& wall = walls_[piece.wall];
+  std::visit(
+      [&](const auto& shape) {
+        for (std::size_t k = piece.begin; k < piece.end; ++k)
+          wall.responses[k].in_contact = wall_response<N, R>(wall, shape, k, wall.responses[k]);
+      },
+      wall.shape);
+}
+
+template <RollingModel R>
+void World::apply_wall_responses() {
+  for (Wall& wall : walls_) {
+    wall.force_N = {};
+    wall.torque_Nm = {};
+    const Vec3 ref = reference_point(wall.shape);
+    for (std::size_t k = 0; k < wall.candidates.size(); ++k)
+      if (wall.responses[k].in_contact) apply_wall_response<R>(wall, wall.candidates[k], wall.responses[k], ref);
   }
 }
 

@@ -129,36 +129,61 @@ PairConstants World::pair_constants(std::size_t i, std::size_t j, bool jkr) cons
 }
 
 // Splits the pair rows into contiguous chunks of about equal work (rows plus list entries): one
-// chunk on one thread, else kChunksPerThread per thread, handed out dynamically so that a thread
-// whose core is shared with other work takes fewer of them. A chunk writes reactions on slots
-// inside it directly, and on slots past its end (the next cells, rows are cell-sorted) into its
-// own halo buffer, added afterwards in chunk order: no atomics, and a fixed summation order for
-// a given thread count (the chunks do not depend on which thread runs them).
+// chunk on one thread, else about kChunksPerColour per thread and colour, handed out dynamically
+// so that a thread whose core is shared with other work takes fewer of them. The rows are
+// cell-sorted and the list is a half list (j > i), so a chunk's reactions reach past its end by
+// about one layer of cells (to its halo_end); each chunk is made to cover the reach of the one
+// before, so a chunk writes only on its own rows and the next chunk's, and the chunks of one
+// colour (even, odd) never write the same particle: no atomics, no buffers (pair_forces).
 void World::partition_rows() {
-  constexpr std::size_t kChunksPerThread = 8;
-  const auto t_count = static_cast<std::size_t>(settings_.threads);
-  const std::size_t k_count = t_count == 1 ? 1 : kChunksPerThread * t_count;
-  const std::size_t n = p_.size();
-  chunks_.assign(k_count, {});
+  constexpr std::size_t kChunksPerColour = 4;
+  const auto n = static_cast<std::uint32_t>(p_.size());
+  chunks_.clear();
+  wall_pieces_.clear();
+  if (settings_.threads == 1) {
+    chunks_.push_back({0, n, n});
+    return;
+  }
+  partition_walls();
+  const std::size_t k_count = 2 * kChunksPerColour * static_cast<std::size_t>(settings_.threads);
   const double total = static_cast<double>(n + pairs_.other.size());
-  std::size_t row = 0;
-  for (std::size_t t = 0; t < k_count; ++t) {
-    Chunk& c = chunks_[t];
-    c.begin = static_cast<std::uint32_t>(row);
-    const double target = total * static_cast<double>(t + 1) / static_cast<double>(k_count);
-    while (row < n && (t + 1 == k_count || static_cast<double>(row + pairs_.first[row]) < target)) ++row;
-    c.end = static_cast<std::uint32_t>(row);
-    c.halo_end = c.end;
+  std::uint32_t row = 0, reach = 0;  // reach: the previous chunk's halo_end
+  while (row < n) {
+    Chunk c;
+    c.begin = row;
+    const double target = total * static_cast<double>(chunks_.size() + 1) / static_cast<double>(k_count);
+    do ++row;
+    while (row < n && (row < reach || static_cast<double>(row + pairs_.first[row]) < target));
+    c.end = c.halo_end = row;
     for (std::uint32_t e = pairs_.first[c.begin]; e < pairs_.first[c.end]; ++e)
       c.halo_end = std::max(c.halo_end, pairs_.other[e] + 1);
+    reach = c.halo_end;
+    chunks_.push_back(c);
   }
-  scratch_.resize(k_count);
-  for (std::size_t t = 0; t < k_count; ++t) {
-    const std::size_t h = chunks_[t].halo_end - chunks_[t].end;
-    scratch_[t].force_N.assign(h, {});
-    scratch_[t].torque_Nm.assign(h, {});
-    scratch_[t].rolling_Nm.assign(h, 0.0);
+}
+
+// The walls' candidates in pieces of at most kPiece (a long wall split, short ones, such as the
+// facets of a cylinder, grouped), the wall tasks of the threaded pair loop: task t is pieces
+// [wall_task_first_[t], wall_task_first_[t + 1]).
+void World::partition_walls() {
+  constexpr std::uint32_t kPiece = 512;
+  wall_task_first_.assign(1, 0);
+  std::uint32_t in_task = 0;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto n = static_cast<std::uint32_t>(walls_[w].candidates.size());
+    walls_[w].responses.resize(n);
+    for (std::uint32_t b = 0; b < n;) {
+      const std::uint32_t e = std::min(n, b + kPiece - in_task);
+      wall_pieces_.push_back({static_cast<std::uint32_t>(w), b, e});
+      in_task += e - b;
+      b = e;
+      if (in_task == kPiece) {
+        wall_task_first_.push_back(static_cast<std::uint32_t>(wall_pieces_.size()));
+        in_task = 0;
+      }
+    }
   }
+  if (in_task > 0) wall_task_first_.push_back(static_cast<std::uint32_t>(wall_pieces_.size()));
 }
 
 }  // namespace soilcal::core
