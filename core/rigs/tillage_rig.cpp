@@ -21,22 +21,46 @@ void check_positive(std::string_view field, double v) {
   if (!(v > 0.0) || !std::isfinite(v)) throw_out_of_range(field, v, {'(', 0, kInf, ')'});
 }
 
-// Median over a grid of columns (cells of 4 r_max) of the highest particle top: the surface a
-// tool depth is measured from (robust to a few particles resting on the walls' rims).
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// The highest particle top of each column over [x0, x1] x [0, width]: nx x ny columns (index
+// iy * nx + ix), empty columns at 0.
+std::vector<double> column_tops(const World& world, const std::vector<ParticleId>& ids, double x0, double x1,
+                                double width, int nx, int ny) {
+  std::vector<double> top(static_cast<std::size_t>(nx * ny), 0.0);
+  for (const ParticleId id : ids) {
+    const Vec3 x = world.position_m(id);
+    if (x.x < x0 || x.x >= x1) continue;
+    const int ix = std::clamp(static_cast<int>((x.x - x0) / (x1 - x0) * nx), 0, nx - 1);
+    const int iy = std::clamp(static_cast<int>(x.y / width * ny), 0, ny - 1);
+    double& t = top[static_cast<std::size_t>(iy * nx + ix)];
+    t = std::max(t, x.z + world.radius_m(id));
+  }
+  return top;
+}
+
+// Median over columns of 4 r_max of the highest particle top: the surface a tool depth is
+// measured from (robust to a few particles resting on the walls' rims).
 double settled_surface_z(const World& world, const std::vector<ParticleId>& ids, const TillageSpec& spec) {
   const double cell = 4.0 * spec.sizes.max_radius_m();
   const int nx = std::max(1, static_cast<int>(spec.bin_length_m / cell));
   const int ny = std::max(1, static_cast<int>(spec.bin_width_m / cell));
-  std::vector<double> top(static_cast<std::size_t>(nx * ny), 0.0);
-  for (const ParticleId id : ids) {
-    const Vec3 x = world.position_m(id);
-    const int ix = std::clamp(static_cast<int>(x.x / spec.bin_length_m * nx), 0, nx - 1);
-    const int iy = std::clamp(static_cast<int>(x.y / spec.bin_width_m * ny), 0, ny - 1);
-    double& t = top[static_cast<std::size_t>(iy * nx + ix)];
-    t = std::max(t, x.z + world.radius_m(id));
-  }
-  std::nth_element(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(top.size() / 2), top.end());
-  return top[top.size() / 2];
+  return median(column_tops(world, ids, 0.0, spec.bin_length_m, spec.bin_width_m, nx, ny));
+}
+
+// The surface per y bin (2 r_max) of the strip [x0, x1], median over x bins (2 r_max).
+std::vector<double> surface_across(const World& world, const std::vector<ParticleId>& ids, const TillageSpec& spec,
+                                   double x0, double x1) {
+  const double cell = 2.0 * spec.sizes.max_radius_m();
+  const int nx = std::max(1, static_cast<int>((x1 - x0) / cell));
+  const int ny = std::max(1, static_cast<int>(spec.bin_width_m / cell));
+  const std::vector<double> top = column_tops(world, ids, x0, x1, spec.bin_width_m, nx, ny);
+  std::vector<double> across;
+  for (int iy = 0; iy < ny; ++iy) across.push_back(median({top.begin() + iy * nx, top.begin() + (iy + 1) * nx}));
+  return across;
 }
 
 MeanSd mean_sd(const std::vector<double>& v) {
@@ -163,6 +187,15 @@ TillageResult run_tillage(const TillageSpec& spec, const SoilParameters& params,
   if (!fill.settled) res.warnings.push_back("the fill did not settle within fill_settle.max_time_s");
   control.phase_done("filling", world);
   res.surface_z_m = settled_surface_z(world, ids, spec);
+  // the furrow strip: passed by the whole tool (its tail is the rearmost vertex) by the end
+  double tail_x = kInf;
+  for (const Triangle& t : tool) tail_x = std::min({tail_x, t.a.x, t.b.x, t.c.x});
+  FurrowProfile& furrow = res.furrow;
+  furrow.x_from_m = 4.0 * r_max;  // two diameters clear of the rear wall
+  furrow.x_to_m = tail_x + spec.travel_m - 4.0 * r_max;
+  const bool furrow_ok = furrow.x_to_m > furrow.x_from_m + 4.0 * r_max;
+  if (furrow_ok) furrow.before_z_m = surface_across(world, ids, spec, furrow.x_from_m, furrow.x_to_m);
+  else res.warnings.push_back("travel_m too short for a furrow profile behind the tool");
   double mass = 0.0;
   for (const ParticleId id : ids) mass += world.mass_kg(id);
   res.bulk_density_kg_m3 = mass / (spec.bin_length_m * spec.bin_width_m * res.surface_z_m);
@@ -200,6 +233,11 @@ TillageResult run_tillage(const TillageSpec& spec, const SoilParameters& params,
   }
   control.phase_done("pulling", world);
   stationary_statistics(spec, res);
+  if (furrow_ok) {
+    furrow.after_z_m = surface_across(world, ids, spec, furrow.x_from_m, furrow.x_to_m);
+    const double dy = spec.bin_width_m / static_cast<double>(furrow.after_z_m.size());
+    for (std::size_t k = 0; k < furrow.after_z_m.size(); ++k) furrow.y_m.push_back((static_cast<double>(k) + 0.5) * dy);
+  }
   res.steps = world.steps();
   res.ok = true;
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -12,7 +12,7 @@
 /// zone (chosen for the run time; docs/MESH.md). The tool enters through the rear end wall
 /// (walls do not touch walls) and the second half of the travel is taken as stationary (the
 /// soil failure pattern repeats every few tool widths). Not yet: compaction to a target bulk
-/// density (the fill is the rained density, reported), bonds, the furrow profile, SVG and VTK.
+/// density (the fill is the rained density, reported), bonds, SVG and VTK output.
 
 #include <cstdint>
 #include <string>
@@ -73,6 +73,13 @@ struct TillageSample {
   double lateral_N = 0.0;   ///< F_y
 };
 
+/// Soil surface across the bin (y) in the strip the whole tool has passed, before and after the
+/// pull: per y bin of 2 r_max, the median over x bins of the highest particle top.
+struct FurrowProfile {
+  std::vector<double> y_m, before_z_m, after_z_m;
+  double x_from_m = 0.0, x_to_m = 0.0;  ///< the strip
+};
+
 struct MeanSd {
   double mean = 0.0, sd = 0.0;
   std::size_t samples = 0;
@@ -88,6 +95,7 @@ struct TillageResult {
   double surface_z_m = 0.0;               ///< settled surface (median of the column tops)
   double bulk_density_kg_m3 = 0.0;        ///< particle mass / (bin floor x surface height)
   std::vector<TillageSample> series;      ///< during the pull
+  FurrowProfile furrow;                   ///< the soil disturbance across the track
   MeanSd draft_N, vertical_N, lateral_N;  ///< over the stationary part
   double wall_s = 0.0;
   bool cancelled = false;

@@ -1,5 +1,5 @@
 // The tillage rig (core/rigs/tillage_rig.*): a small bin of coarse spheres (about 800 of 5 mm,
-// under a second each) and the default subsoiler pulled at two depths.
+// about 1.3 s a run) and the default subsoiler pulled at two depths.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,14 +17,14 @@ TillageSpec small_bin(double depth_m) {
   s.bin_width_m = 0.08;
   s.bin_height_m = 0.045;
   s.sizes = SizeDistribution::single(5e-3);
-  s.travel_m = 0.1;
+  s.travel_m = 0.14;  // the whole tool passes 55 mm of the bin: the furrow strip
   s.working_depth_m = depth_m;
   return s;
 }
 
 // The draft is zero while the tool is behind the rear wall, then the soil resists; a tool twice
 // as deep moves about twice the soil cross-section and more than that of the draft (measured
-// 6.7 +- 4.6 N at 15 mm and 17.4 +- 10.3 N at 30 mm; required: 1.5x).
+// 7.6 +- 4.8 N at 15 mm and 16.4 +- 11.0 N at 30 mm, 28 samples each; required: 1.5x).
 TEST(TillageRig, DraftRisesWithWorkingDepth) {
   const SoilParameters soil;  // Table 6
   const TillageResult shallow = run_tillage(small_bin(0.015), soil, 1);
@@ -43,6 +43,27 @@ TEST(TillageRig, DraftRisesWithWorkingDepth) {
               shallow.wall_s, deep.wall_s);
   EXPECT_GT(shallow.draft_N.mean, 0.5);
   EXPECT_GT(deep.draft_N.mean, 1.5 * shallow.draft_N.mean);
+}
+
+// Behind the deep tool the surface over its track has dropped by at least half the working
+// depth, and more than twice as much as at the bin's side walls (measured: 42 mm at the centre,
+// 11 mm at the walls; the 80 mm bin is only two wing spans wide, so the furrow reaches them).
+TEST(TillageRig, FurrowBehindTheTool) {
+  const TillageResult r = run_tillage(small_bin(0.03), SoilParameters{}, 1);
+  ASSERT_TRUE(r.ok) << r.error;
+  const FurrowProfile& f = r.furrow;
+  ASSERT_GE(f.y_m.size(), 6u);
+  ASSERT_EQ(f.before_z_m.size(), f.y_m.size());
+  ASSERT_EQ(f.after_z_m.size(), f.y_m.size());
+  double centre_drop = 0.0, side_change = 0.0;
+  for (std::size_t k = 0; k < f.y_m.size(); ++k) {
+    const double off = std::abs(f.y_m[k] - 0.04), drop = f.before_z_m[k] - f.after_z_m[k];
+    std::printf("  y %.3f m: %.1f -> %.1f mm\n", f.y_m[k], 1e3 * f.before_z_m[k], 1e3 * f.after_z_m[k]);
+    if (off < 0.006) centre_drop = std::max(centre_drop, drop);
+    if (k == 0 || k + 1 == f.y_m.size()) side_change = std::max(side_change, std::abs(drop));
+  }
+  EXPECT_GT(centre_drop, 0.015);
+  EXPECT_GT(centre_drop, 2.0 * side_change);
 }
 
 TEST(TillageRig, BadSpecNamesTheField) {
