@@ -5,7 +5,7 @@
 # mean, seed sd and within-heap spread per estimator between the markers of docs/RESOLUTION.md.
 #
 # Usage: bench/aor_resolution.sh [--radii "4 3 2.5 2 1.5"] [--seeds "1 2 3 4 5 6"]
-#          [--points "table6 gamma-low gamma-high"] [--gamma-exponent 2] [--csv FILE]
+#          [--points "table6 gamma-low gamma-high"] [--gamma-exponent 2] [--rolling epsd|type_a] [--csv FILE]
 #          [--md FILE] [--heaps DIR] [--no-run]
 #   SOILCAL_BENCH_AOR: the bench binary (default build-h4/, build/ of the repo, first found).
 # Runs are sequential under `nice`. Each run leaves its result line and its settled heap in
@@ -22,6 +22,7 @@ radii="4"
 seeds="1 2 3 4 5 6"
 points="table6 gamma-low gamma-high"
 exponent=2
+rolling=epsd
 csv="$repo/docs/resolution/aor_resolution.csv"
 md="$repo/docs/RESOLUTION.md"
 heaps="$repo/build-h4/aor_heaps"
@@ -32,6 +33,7 @@ while [[ $# -gt 0 ]]; do
     --seeds) seeds=$2; shift 2 ;;
     --points) points=$2; shift 2 ;;
     --gamma-exponent) exponent=$2; shift 2 ;;
+    --rolling) rolling=$2; shift 2 ;;
     --csv) csv=$2; shift 2 ;;
     --md) md=$2; shift 2 ;;
     --heaps) heaps=$2; shift 2 ;;
@@ -61,6 +63,8 @@ surface_energy() {
 
 estimators="sectors silhouette flanks views envelope centroid"
 mkdir -p "$(dirname "$csv")" "$heaps"
+rolling_arg=()  # EPSD runs call the binary as before (older study binaries have no --rolling)
+[[ "$rolling" == epsd ]] || rolling_arg=(--rolling "$rolling")
 
 if [[ $run -eq 1 ]]; then
   for r in $radii; do
@@ -68,12 +72,14 @@ if [[ $run -eq 1 ]]; then
       gamma=$(surface_energy "$p")
       for s in $seeds; do
         key="$heaps/r${r}_k${exponent}_${p}_s${s}"
+        [[ "$rolling" == epsd ]] || key+="_${rolling}"  # the EPSD runs keep their names
         [[ -s "$key.json" ]] && continue
-        echo "radius $r mm, gamma exponent $exponent, $p (gamma $gamma J/m^2), seed $s ..." >&2
+        echo "radius $r mm, gamma exponent $exponent, $p (gamma $gamma J/m^2), rolling $rolling, seed $s ..." >&2
         nice -n ${SOILCAL_STUDY_NICE:-10} "$bin" --radius-mm "$r" --gamma-exponent "$exponent" --surface-energy "$gamma" --seed "$s" \
-          --heap-out "$key.heap" >"$key.tmp" || true
+          ${rolling_arg[@]+"${rolling_arg[@]}"} --heap-out "$key.heap" >"$key.tmp" || true
         if [[ -s "$key.tmp" ]]; then
-          jq -c --arg r "$r" --arg k "$exponent" --arg p "$p" '. + {bench_radius: $r, bench_exponent: $k, bench_point: $p}' \
+          jq -c --arg r "$r" --arg k "$exponent" --arg p "$p" --arg roll "$rolling" \
+            '. + {bench_radius: $r, bench_exponent: $k, bench_point: $p, bench_rolling: $roll}' \
             "$key.tmp" >"$key.json"
           jq -r '"  ok \(.ok), \(.cpu_s | round) s CPU, sectors \(.aor_deg | . * 10 | round / 10) deg"' "$key.json" >&2
         else
@@ -88,7 +94,7 @@ fi
 # one CSV row per run in $heaps, estimators re-measured on the saved heap
 runs=("$heaps"/*.json)
 if [[ -e "${runs[0]}" ]]; then
-  header="radius_mm,gamma_exponent,point,surface_energy_J_m2,seed,ok,settled,particles,steps,cpu_s,heap_height_mm"
+  header="radius_mm,gamma_exponent,rolling,point,surface_energy_J_m2,seed,ok,settled,particles,steps,cpu_s,heap_height_mm"
   for e in $estimators; do header+=",${e}_deg,${e}_spread_deg"; done
   {
     echo "$header"
@@ -102,7 +108,7 @@ if [[ -e "${runs[0]}" ]]; then
       jq -r -s --arg est "$estimators" '
         def f: if . == null then "" else tostring end;
         .[0] as $run | .[1] as $m |
-        [$run.bench_radius, $run.bench_exponent, $run.bench_point, ($run.surface_energy_J_m2|f), ($run.seed|f),
+        [$run.bench_radius, $run.bench_exponent, ($run.bench_rolling // "epsd"), $run.bench_point, ($run.surface_energy_J_m2|f), ($run.seed|f),
          ($run.ok|f), ($run.settled|f), ($run.particles|f), ($run.steps|f), ($run.cpu_s * 100 | round / 100 | f),
          ($m.heap_height_m * 1000 * 100 | round / 100 | f)]
         + ([$est | split(" ")[] as $e | $m.estimators[$e] // {} | [(.deg | f), (.spread_deg | f)]] | add)
@@ -123,11 +129,11 @@ rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["ok"] == "true"]
 est = ["sectors", "silhouette", "flanks", "views", "envelope", "centroid"]
 groups = defaultdict(list)
 for r in rows:
-    groups[(float(r["radius_mm"]), float(r["gamma_exponent"]), r["point"])].append(r)
+    groups[(float(r["radius_mm"]), float(r["gamma_exponent"]), r["point"], r.get("rolling", "epsd"))].append(r)
 order = {"table6": 0, "gamma-low": 1, "gamma-high": 2}
-print("| radius mm | gamma ~ s^K | point | seeds | CPU s/run | " + " | ".join(est) + " |")
-print("|---|---|---|---|---|" + "---|" * len(est))
-for key in sorted(groups, key=lambda k: (-k[0], k[1], order.get(k[2], 9))):
+print("| radius mm | gamma ~ s^K | rolling | point | seeds | CPU s/run | " + " | ".join(est) + " |")
+print("|---|---|---|---|---|---|" + "---|" * len(est))
+for key in sorted(groups, key=lambda k: (-k[0], k[1], k[3], order.get(k[2], 9))):
     g = groups[key]
     cells = []
     for e in est:
@@ -140,7 +146,7 @@ for key in sorted(groups, key=lambda k: (-k[0], k[1], order.get(k[2], 9))):
         spread = statistics.mean(sp) if sp and e not in ("envelope", "centroid") else None
         cells.append(f"{statistics.mean(v):.1f} ± **{sd:.2f}**" + (f" ({spread:.1f})" if spread is not None else ""))
     cpu = statistics.mean(float(r["cpu_s"]) for r in g)
-    print(f"| {key[0]:g} | {key[1]:g} | {key[2]} | {len(g)} | {cpu:.1f} | " + " | ".join(cells) + " |")
+    print(f"| {key[0]:g} | {key[1]:g} | {key[3]} | {key[2]} | {len(g)} | {cpu:.1f} | " + " | ".join(cells) + " |")
 EOF
 )
 begin="<!-- aor_resolution table: begin (bench/aor_resolution.sh writes it) -->"

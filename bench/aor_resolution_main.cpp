@@ -5,6 +5,7 @@
 //
 // Usage: soilcal_bench_aor_resolution [--radius-mm R] [--gamma-exponent K] [--params FILE]
 //          [--surface-energy J_m2] [--seed S] [--threads N] [--heap-out FILE]
+//          [--rolling epsd|type_a]
 //        soilcal_bench_aor_resolution --remeasure FILE
 // --heap-out writes the settled heap (one sphere a line: x y z radius, m); --remeasure reads
 // such a file and prints the heap estimators of the current code without simulating (the
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
   std::string params_file, heap_out, remeasure_file;
   std::uint64_t seed = 1;
   int threads = 1;
+  std::string rolling = "epsd";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) {
@@ -97,6 +99,7 @@ int main(int argc, char** argv) {
     else if (a == "--threads") threads = std::atoi(v);
     else if (a == "--heap-out") heap_out = v;
     else if (a == "--remeasure") remeasure_file = v;
+    else if (a == "--rolling") rolling = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -116,6 +119,7 @@ int main(int argc, char** argv) {
     if (surface_energy) core::set_parameter(params, "jkr_surface_energy_J_m2", *surface_energy);
     core::AorSpec spec = rescaled_spec(1e-3 * radius_mm, gamma_exponent);
     spec.threads = threads;
+    spec.rolling = core::rolling_choice_from_name(rolling);
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpu_s();
     const core::AorResult r = core::run_aor(spec, params, seed);
@@ -123,6 +127,7 @@ int main(int argc, char** argv) {
     nlohmann::json j = service::to_json(r, false);
     j["radius_mm"] = radius_mm;
     j["gamma_exponent"] = gamma_exponent;
+    j["rolling"] = rolling;
     j["surface_energy_J_m2"] = params.jkr_surface_energy_J_m2;
     j["surface_energy_scale"] = spec.surface_energy_scale;
     j["cpu_s"] = cpu_s() - c0;

@@ -364,7 +364,7 @@ class World {
   void wall_piece(const WallPiece& piece);
   template <RollingModel R>
   void apply_wall_responses();
-  Vec3 rolling_torque(std::size_t slot) const;
+  Vec3 rolling_torque(std::size_t slot, double kick_s) const;
   Vec3 velocity_at(std::size_t slot) const;
   Vec3 omega_at(std::size_t slot) const;
   bool finish_step();

@@ -29,10 +29,10 @@ double World::particle_pass(std::size_t begin, std::size_t end, double kick) {
   double* const roll = p_.rolling_magnitude_Nm.data();
   double max_v2 = 0.0;
   for (std::size_t i = begin; i < end; ++i) {
-    Vec3 tau = torque[i];
-    if (constant_torque && roll[i] > 0.0) tau += limited_rolling_torque(roll[i], omega[i], p_.inertia_kg_m2[i], dt);
     const Vec3 v = vel[i] + (kick * p_.inv_mass[i]) * force[i];
-    const Vec3 w = omega[i] + (kick * p_.inv_inertia[i]) * tau;
+    Vec3 w = omega[i] + (kick * p_.inv_inertia[i]) * torque[i];
+    if (constant_torque && roll[i] > 0.0)  // against the spin the kick gives (rolling_constant_torque.hpp)
+      w += (kick * p_.inv_inertia[i]) * limited_rolling_torque(roll[i], w, p_.inertia_kg_m2[i], kick);
     const double v2 = norm_squared(v);
     if (!(v2 <= vmax2) || !std::isfinite(norm_squared(w))) [[unlikely]]
       record(std::isfinite(v2) && std::isfinite(norm_squared(w)) ? SimulationError::Kind::speed
@@ -151,7 +151,7 @@ World::Load World::clump_load(const Clump& c) const {
   for (const ParticleId id : c.members) {
     const std::uint32_t k = slot_[id];
     l.force_N += p_.force_N[k];
-    l.torque_Nm += p_.torque_Nm[k] + rolling_torque(k) + cross(p_.position_m[k] - c.position_m, p_.force_N[k]);
+    l.torque_Nm += p_.torque_Nm[k] + rolling_torque(k, dt_) + cross(p_.position_m[k] - c.position_m, p_.force_N[k]);
   }
   return l;
 }
@@ -201,11 +201,13 @@ double World::integrate_clumps(const std::vector<Load>& loads, double kick) {
   return max_v2;
 }
 
-// Constant-torque rolling of particle slot i: one limited torque from the summed magnitude
-// (rolling_constant_torque.hpp), evaluated with the spin the forces saw (mid-step).
-Vec3 World::rolling_torque(std::size_t i) const {
+// Constant-torque rolling of particle slot i over a kick of `kick_s`: one limited torque from
+// the summed magnitude against the spin the other torques give (rolling_constant_torque.hpp),
+// as particle_pass applies it.
+Vec3 World::rolling_torque(std::size_t i, double kick_s) const {
   if (settings_.models.rolling != RollingModel::constant_torque || !(p_.rolling_magnitude_Nm[i] > 0.0)) return {};
-  return limited_rolling_torque(p_.rolling_magnitude_Nm[i], p_.omega_rad_s[i], p_.inertia_kg_m2[i], dt_);
+  const Vec3 w = p_.omega_rad_s[i] + (kick_s * p_.inv_inertia[i]) * p_.torque_Nm[i];
+  return limited_rolling_torque(p_.rolling_magnitude_Nm[i], w, p_.inertia_kg_m2[i], kick_s);
 }
 
 Vec3 World::velocity_at(std::size_t i) const {
@@ -215,7 +217,7 @@ Vec3 World::velocity_at(std::size_t i) const {
 
 Vec3 World::omega_at(std::size_t i) const {
   if (synchronized_) return p_.omega_rad_s[i];
-  return p_.omega_rad_s[i] + (0.5 * dt_ * p_.inv_inertia[i]) * (p_.torque_Nm[i] + rolling_torque(i));
+  return p_.omega_rad_s[i] + (0.5 * dt_ * p_.inv_inertia[i]) * (p_.torque_Nm[i] + rolling_torque(i, 0.5 * dt_));
 }
 
 Vec3 World::clump_velocity_m_s(ClumpId id) const {

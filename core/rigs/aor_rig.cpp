@@ -27,6 +27,14 @@ double highest_top_m(const World& w, const std::vector<ParticleId>& ids) {
 
 }  // namespace
 
+RollingChoice rolling_choice_from_name(std::string_view name) {
+  if (name == "epsd") return RollingChoice::epsd;
+  if (name == "type_a") return RollingChoice::constant_torque;
+  throw std::invalid_argument("rolling model '" + std::string(name) + "' is not known (allowed: epsd, type_a)");
+}
+
+std::string_view rolling_choice_name(RollingChoice r) { return r == RollingChoice::epsd ? "epsd" : "type_a"; }
+
 RigContactSetup rig_contacts(const SoilParameters& p, double scale, RollingChoice rolling) {
   RigContactSetup c;
   c.models.normal = NormalModel::jkr;
@@ -91,6 +99,7 @@ void AorSpec::validate() const {
   if (!(rolling_damping_ratio >= 0.0 && rolling_damping_ratio <= 1.0))
     fail("rolling_damping_ratio", rolling_damping_ratio, "[0, 1]");
   if (!(max_lift_time_s > 0.0 && max_lift_time_s <= 1e3)) fail("max_lift_time_s", max_lift_time_s, "(0, 1e3]");
+  if (!(rest_check_s >= 0.0 && rest_check_s <= 10.0)) fail("rest_check_s", rest_check_s, "[0, 10]");
   shapes.validate("aor.shapes");
   if (!(2.0 * largest_bounding_radius_m(sizes, shapes) * 4.0 < cylinder_diameter_m))
     fail("sizes.radii_m (largest bounding radius)", largest_bounding_radius_m(sizes, shapes),
@@ -249,8 +258,29 @@ struct AorRun {
     return std::nullopt;
   }
 
+  // the settled heap is left alone for `seconds` and measured again (AorSpec::rest_check_s)
+  Stop rest_check(double seconds) {
+    const double before = *res.response_deg;
+    const auto steps = static_cast<std::uint64_t>(std::llround(seconds / world.time_step_s()));
+    for (std::uint64_t k = 0; k < steps; ++k) {
+      if (control.cancelled()) {
+        res.cancelled = true;
+        return "cancelled";
+      }
+      if (!world.step()) return engine_error();
+      control.stepped("settling", world);
+    }
+    res.rest_check_ke_per_particle_J = kinetic_energy_per_particle_J(world, b.bodies);
+    if (Stop why = measure()) return why;
+    res.rest_drift_deg = *res.response_deg - before;
+    return std::nullopt;
+  }
+
   Stop measure() {
     control.report("measuring", 0.95);
+    res.positions_m.clear();
+    res.radii_m.clear();
+    res.silhouette_flanks_deg.clear();
     res.positions_m.reserve(b.ids.size());
     res.radii_m.reserve(b.ids.size());
     for (ParticleId id : b.ids) {
@@ -333,6 +363,7 @@ AorResult run_aor(const AorSpec& spec, const SoilParameters& params, std::uint64
   if (!stop) stop = run.lift(tube);
   if (!stop) stop = run.settle_heap();
   if (!stop) stop = run.measure();
+  if (!stop && spec.rest_check_s > 0.0) stop = run.rest_check(spec.rest_check_s);
   res.ok = !stop;
   if (stop) res.error = *stop;
   res.sim_time_s = world.time_s();

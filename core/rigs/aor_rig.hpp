@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/rigs/heap_measure.hpp"
@@ -22,11 +23,14 @@ namespace soilcal::core {
 ///  - `epsd` (default): the engine's EPSD model (Ai et al. 2011) with the soil-soil coefficient
 ///    doubled, so that its limiting torque mu_r' R* F_n equals EDEM's mu_r R F_n for equal
 ///    spheres (R* = R/2); soil-wall contacts have R* = R and keep mu_r. It holds a heap at rest.
-///  - `constant_torque`: EDEM's type A as the engine implements it. In this engine version a
-///    particle under a steady external torque keeps a residual spin omega = T dt / I (the
-///    at-rest limiter acts on the spin before the step's torques), so heaps creep at a rate
-///    proportional to the step and never settle; kept for comparison.
+///  - `constant_torque`: EDEM's type A (the paper's model), mu_r as given. Its at-rest limiter
+///    acts on the spin the step's torques produce, so it holds a heap at rest like static
+///    friction (tests/core/liggghts_rolling_test.cpp, AorRig.TypeARollingHoldsTheHeapAtRest).
 enum class RollingChoice { epsd, constant_torque };
+/// "epsd" or "type_a" (constant_torque: EDEM's name for it); throws std::invalid_argument
+/// naming the allowed values.
+RollingChoice rolling_choice_from_name(std::string_view name);
+std::string_view rolling_choice_name(RollingChoice r);
 
 /// Engine contact settings of a rig from its rolling choice, with the pair properties adjusted.
 struct RigContactSetup {
@@ -79,7 +83,11 @@ struct AorSpec {
   SettleCriterion fill_settle;   ///< after rain insertion
   SettleCriterion final_settle;  ///< after lifting
   double max_lift_time_s = 5.0;  ///< cap on the lifting phase
-  HeapMeasureSpec measure;       ///< sectors, flank rule
+  /// After the heap settled and was measured, simulate this much longer and measure again
+  /// (AorResult::rest_drift_deg): a heap that creeps (e.g. rolling friction that cannot hold a
+  /// spin at rest) changes its angle. 0 = no check. [0, 10] s.
+  double rest_check_s = 0.0;
+  HeapMeasureSpec measure;  ///< sectors, flank rule
   /// The estimator reported as the run's angle (AorResult::response_deg); the others stay in
   /// AorResult::estimates.
   HeapEstimator response = HeapEstimator::sectors;
@@ -125,7 +133,11 @@ struct AorResult {
   double settle_time_s = 0.0;
   bool fill_settled = false;  ///< KE criterion met before the cap
   bool final_settled = false;
-  double final_ke_per_particle_J = 0.0;  ///< translational, at the end
+  double final_ke_per_particle_J = 0.0;  ///< translational, after settling (before any rest check)
+  /// With AorSpec::rest_check_s > 0: the response angle after the check minus the one before
+  /// (the reported angles are the later ones), and the kinetic energy per particle at its end.
+  std::optional<double> rest_drift_deg;
+  double rest_check_ke_per_particle_J = 0.0;
   double final_rotational_ke_per_particle_J = 0.0;
   HeapMeasurement measurement;    ///< profiles and fits (for the picture)
   std::vector<Vec3> positions_m;  ///< final sphere centres, clump members included

@@ -63,8 +63,19 @@ ShapeMix shape_mix_from_name(std::string_view name) {
 CoarseGraining aor_coarse_graining(Preset p) {
   switch (p) {
     case Preset::quick: return {quick_particle_radius_m, 2.0, HeapEstimator::sectors};
-    case Preset::standard: return {standard_particle_radius_m, 1.0, HeapEstimator::envelope};
+    case Preset::standard: return {standard_particle_radius_m, 1.5, HeapEstimator::envelope};
     case Preset::paper: return {paper_particle_radius_m, 1.0, HeapEstimator::envelope};
+  }
+  return {};
+}
+
+// The resolution study's means (docs/RESOLUTION.md; PresetBias.IsTheResolutionStudys recomputes
+// them from docs/resolution/aor_resolution.csv): quick in `sectors`, standard in `envelope`.
+ResolutionBias aor_resolution_bias(Preset p) {
+  switch (p) {
+    case Preset::quick: return {9.69, std::nullopt, 19.63, 6, 2};
+    case Preset::standard: return {-0.41, std::nullopt, -6.33, 6, 2};
+    case Preset::paper: return {0.0, 0.0, 0.0, 0, 0};
   }
   return {};
 }

@@ -15,15 +15,17 @@
 /// same tube, surface energies x (R / 1.5 mm)^K. The JKR pull-off force is 3 pi gamma R*, so
 /// K = 1 keeps the adhesive force ~ d^2 and with it the bulk cohesive stress (Thakur et al.,
 /// Powder Technol. 2016); K = 2 keeps each particle's Bond number (pull-off / weight) but raises
-/// the bulk cohesive stress by R / 1.5 mm. Measured: with K = 2 the 4 mm heaps stand
-/// flat-topped, 11 deg above the paper preset at Table 6, and 4 of 6 seeds leave a standing
-/// column at the screening's high surface energy; with K = 1 the 3 mm heaps are cones within
-/// 0.4 deg of the paper preset's angle at Table 6, but ~8 deg below it at gamma = 1 J/m^2 (one
-/// 1.5 mm seed): the exponent that holds for strong cohesion lies between 1 and 2 and is not
-/// settled. The standard preset is K = 1 at 3 mm (the better of the two measured, and far less
-/// noisy than quick), its response the `envelope` estimator (the lowest seed sd of the six,
-/// unbiased on synthetic cones). quick keeps K = 2 and the sector angles: it is the smoke test
-/// the CI tests were written against, not a calibration.
+/// the bulk cohesive stress by R / 1.5 mm. Measured (`envelope`, EPSD rolling, 6 seeds against
+/// the 1.5 mm runs, aor_resolution_bias): with K = 2 the 4 mm heaps stand flat-topped, 11 deg
+/// above the paper preset at Table 6 (`sectors`), and 4 of 6 seeds leave a standing column at
+/// the screening's high surface energy; with K = 1 the 3 mm heaps are cones within 0.4 deg of
+/// the 1.5 mm angle at Table 6 but ~6 deg below it at gamma = 1 J/m^2; K = 1.5 keeps Table 6
+/// (+0.1 deg) and comes within ~1 deg at gamma = 1 J/m^2. The data support K = 1.5 between the
+/// two scaling laws (Thakur et al.'s d^2 force and the constant Bond number); the 1.5 mm
+/// reference has 2-3 seeds per point, so this is the best measured, not a settled law. The
+/// standard preset is K = 1.5 at 3 mm, its response the `envelope` estimator (the lowest seed
+/// sd of the six, unbiased on synthetic cones). quick keeps K = 2 and the sector angles: it is
+/// the smoke test the CI tests were written against, not a calibration.
 
 #include <cstdint>
 #include <optional>
@@ -60,9 +62,8 @@ inline constexpr double standard_particle_radius_m = 3.0e-3;
 /// tube) and the particles grow to `radius_m`; surface energies are multiplied by
 /// (radius_m / paper radius)^gamma_exponent. K = 2 keeps each particle's Bond number; K = 1
 /// keeps the adhesive force ~ d^2 (Thakur et al., Powder Technol. 2016), so the bulk cohesive
-/// stress of the fine scale. The resolution study (docs/RESOLUTION.md) supports K = 1: with K = 2
-/// the coarse heaps stand flat-topped, 11 deg above the paper preset at Table 6, and columns
-/// stand at the high surface energy of the screening.
+/// stress of the fine scale. The resolution study (docs/RESOLUTION.md) supports K = 1.5 at 3 mm
+/// (above): K = 2 over-sticks, K = 1 loses the strong cohesion of the fine scale.
 struct CoarseGraining {
   double radius_m = paper_particle_radius_m;
   double gamma_exponent = 1.0;
@@ -73,6 +74,19 @@ struct CoarseGraining {
 /// The AoR coarse graining of a preset. quick keeps K = 2 and the sector angles: its CI tests
 /// were written against that heap, and it is a smoke test, not a calibration.
 CoarseGraining aor_coarse_graining(Preset p);
+
+/// A preset's AoR bias against the finest resolution the study ran (the paper's 1.5 mm
+/// particles): mean(preset) - mean(1.5 mm), in deg, in the preset's own estimator with EPSD
+/// rolling, at Table 6 and at Table 6 with the surface energy at its PB low / high level (0.1
+/// and 1.0 J/m^2). Measured by the resolution study (docs/RESOLUTION.md, the CSV in
+/// docs/resolution/ that a test checks these numbers against); nullopt where the 1.5 mm
+/// reference was not run. The paper preset is the reference (0 by definition).
+struct ResolutionBias {
+  std::optional<double> table6_deg, gamma_low_deg, gamma_high_deg;
+  int seeds = 0;            ///< seeds of the preset per point (the fewest)
+  int reference_seeds = 0;  ///< seeds of the 1.5 mm reference per point (the fewest)
+};
+ResolutionBias aor_resolution_bias(Preset p);
 
 /// The AoR rig at any coarse graining (the presets and the resolution study share it): the
 /// paper geometry and protocol with radii r (1 +- 10 %), surface energy x (r / R_paper)^K,

@@ -164,6 +164,7 @@ void read_identity(Reader& r, const json& body, CampaignSpec& spec) {
   }
   r.choice(&body, "rig", "rig", spec.rig, {"aor"});
   r.choice(&body, "preset", "preset", spec.preset, {"quick", "standard", "paper"});
+  r.choice(&body, "rolling", "rolling", spec.rolling, {"epsd", "type_a"});
   if (body.contains("seed")) {
     if (!body["seed"].is_number_unsigned() && !(body["seed"].is_number_integer() && body["seed"].get<long long>() >= 0))
       r.error("seed", "must be a non-negative integer");
@@ -409,8 +410,8 @@ std::variant<CampaignSpec, std::vector<FieldError>> parse_campaign_spec(const js
   Reader r(errors);
   CampaignSpec spec;
   r.only(body, "",
-         {"name", "rig", "preset", "seed", "factors", "fixed", "target", "plan", "execution", "calibrated_parameters",
-          "measurements"});
+         {"name", "rig", "preset", "rolling", "seed", "factors", "fixed", "target", "plan", "execution",
+          "calibrated_parameters", "measurements"});
   read_identity(r, body, spec);
   read_factors(r, body, spec);
   if (const json* fixed = r.object(body, "fixed", "fixed")) read_parameter_values(r, *fixed, "fixed", spec.fixed);
@@ -437,6 +438,7 @@ json to_json(const CampaignSpec& s) {
       {"name", s.name},
       {"rig", s.rig},
       {"preset", s.preset},
+      {"rolling", s.rolling},
       {"seed", s.seed},
       {"factors", factors},
       {"fixed", s.fixed},

@@ -24,6 +24,10 @@ struct CampaignSpec {
   std::string name = "campaign";
   std::string rig = "aor";
   std::string preset = "standard";  ///< quick (smoke test, not a calibration), standard, paper
+  /// Rolling resistance of every run (core RollingChoice name): "epsd" (default: the presets'
+  /// coarse graining and the resolution study were measured with it) or "type_a" (EDEM's
+  /// constant directional torque, the paper's model; docs/RESOLUTION.md compares them).
+  std::string rolling = "epsd";
   std::uint64_t seed = 1;
   std::vector<FactorSpec> factors;      ///< default: Liu et al. 2023, Table 1
   std::map<std::string, double> fixed;  ///< values of parameters that are not factors (default Table 6)

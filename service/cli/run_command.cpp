@@ -49,6 +49,7 @@ const char* kRunUsage =
     "  --shapes spheres|mix|ellipsoids|cones   particle shapes (aor)\n"
     "  --normal-stress 50,100,200,300          normal stresses in kPa (shear, at least 2)\n"
     "  --threads N                 engine threads (default 1)\n"
+    "  --rolling epsd|type_a       rolling resistance (default epsd; type_a: EDEM's, the paper's)\n"
     "  --svg FILE                  a picture of the heap profile or the shear curves\n"
     "  --vtk DIR                   ParaView files in DIR: the state at the end of each phase\n"
     "                              (the last is the final state) as <rig>_particles_NNNNN.vtu\n"
@@ -115,9 +116,9 @@ class VtkRecorder {
 }  // namespace
 
 int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv,
-                       {"preset", "params", "seed", "svg", "normal-stress", "shapes", "threads", "vtk", "vtk-every"},
-                       {"points", "describe"}, kRunUsage);
+  const Arguments args(
+      argv, {"preset", "params", "seed", "svg", "normal-stress", "shapes", "threads", "rolling", "vtk", "vtk-every"},
+      {"points", "describe"}, kRunUsage);
   const std::string rig = args.positionals().size() == 1 ? args.positionals()[0] : "";
   if (rig != "aor" && rig != "shear")
     throw std::invalid_argument("run: which rig? (available: aor, shear; --help for the usage)");
@@ -128,6 +129,7 @@ int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
   const core::Preset preset = core::preset_from_name(args.value_or("preset", "quick"));
   const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, (1L << 62)));
   const int threads = static_cast<int>(args.integer("threads", 1, 1, 256));
+  const core::RollingChoice rolling = core::rolling_choice_from_name(args.value_or("rolling", "epsd"));
   ConsoleProgress progress = ConsoleProgress::on_stderr();
   core::RunControl control;
   control.progress = [&](std::string_view phase, double f) { progress.update(phase, f); };
@@ -156,6 +158,7 @@ int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
   if (rig == "aor") {
     core::AorSpec spec = core::aor_preset(preset, core::shape_mix_from_name(args.value_or("shapes", "spheres")));
     spec.threads = threads;
+    spec.rolling = rolling;
     if (describe(core::describe_aor(spec, params))) return 0;
     VtkRecorder vtk(args, {"aor"});
     vtk.attach(control);
@@ -169,6 +172,7 @@ int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
   const std::vector<double> sigma_Pa = normal_stresses_Pa(args);
   core::ShearSpec spec = core::shear_preset(preset);
   spec.threads = threads;
+  spec.rolling = rolling;
   if (describe(core::describe_shear(spec, params, sigma_Pa.front()))) return 0;
   std::vector<std::string> stems;
   for (double s : sigma_Pa) stems.push_back("shear_" + kPa_label(s));

@@ -20,6 +20,7 @@ json to_json(const PointJob& j) {
           {"time_limit_s", j.time_limit_s},
           {"normal_stress_kPa", j.normal_stress_kPa},
           {"aor_estimator", j.aor_estimator},
+          {"rolling", j.rolling},
           {"attempt", j.attempt}};
 }
 
@@ -35,6 +36,7 @@ PointJob point_job_from_json(const json& j) {
     p.time_limit_s = j.value("time_limit_s", 900.0);
     p.normal_stress_kPa = j.value("normal_stress_kPa", 0.0);
     p.aor_estimator = j.value("aor_estimator", std::string());
+    p.rolling = j.value("rolling", std::string());
     p.attempt = j.value("attempt", 1);
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("point spec: ") + e.what());
@@ -73,6 +75,7 @@ PointResult run_point(const PointJob& job, const ProgressSink& progress, const s
     if (job.rig == "aor") {
       core::AorSpec spec = core::aor_preset(preset);
       if (!job.aor_estimator.empty()) spec.response = core::heap_estimator_from_name(job.aor_estimator);
+      if (!job.rolling.empty()) spec.rolling = core::rolling_choice_from_name(job.rolling);
       const core::AorResult r = core::run_aor(spec, params, job.seed, control);
       out.result = to_json(r);
       out.result["provenance"] = run_provenance(spec.threads, job.attempt);
@@ -82,7 +85,8 @@ PointResult run_point(const PointJob& job, const ProgressSink& progress, const s
     } else {
       if (!(job.normal_stress_kPa > 0.0 && job.normal_stress_kPa <= 10000.0))
         throw std::invalid_argument("normal_stress_kPa must be in (0, 10000] for the shear rig");
-      const core::ShearSpec spec = core::shear_preset(preset);
+      core::ShearSpec spec = core::shear_preset(preset);
+      if (!job.rolling.empty()) spec.rolling = core::rolling_choice_from_name(job.rolling);
       const core::ShearResult r = core::run_shear(spec, params, 1e3 * job.normal_stress_kPa, job.seed, control);
       out.result = to_json(r);
       out.result["provenance"] = run_provenance(spec.threads, job.attempt);

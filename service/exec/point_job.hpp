@@ -14,6 +14,7 @@ struct PointJob {
   std::string rig = "aor", preset = "quick";             ///< aor, or shear (one direct shear test)
   double normal_stress_kPa = 0;                          ///< shear: the consolidation stress
   std::string aor_estimator;                             ///< aor: the response's heap estimator; empty: the preset's
+  std::string rolling;                                   ///< core RollingChoice name; empty: the preset's (epsd)
   nlohmann::json parameters = nlohmann::json::object();  ///< complete parameter set (paper names)
   std::uint64_t seed = 1;
   double time_limit_s = 900;

@@ -235,9 +235,16 @@ json openapi_document() {
                {{"type", "string"},
                 {"enum", {"quick", "standard", "paper"}},
                 {"description",
-                 "standard (default): 3 mm particles, surface energy ~ R, the heap read by its envelope "
+                 "standard (default): 3 mm particles, surface energy ~ R^1.5, the heap read by its envelope "
                  "(docs/RESOLUTION.md); quick: a smoke test, not a calibration (seed sd 2-7 deg); paper: 1.5 mm "
-                 "particles"}}}}}}}}}}}};
+                 "particles"}}},
+              {"rolling",
+               {{"type", "string"},
+                {"enum", {"epsd", "type_a"}},
+                {"description",
+                 "Rolling resistance: epsd (default; the presets were measured with it) or type_a (EDEM's constant "
+                 "directional torque, the paper's model; it holds heaps at rest and gives steeper heaps, "
+                 "docs/RESOLUTION.md)"}}}}}}}}}}}};
   return {{"openapi", "3.0.3"},
           {"info",
            {{"title", "soilcal"},

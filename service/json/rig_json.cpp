@@ -69,6 +69,8 @@ json to_json(const core::AorResult& r, bool heap_points) {
   j["estimators"] = est;
   j["response_estimator"] = core::heap_estimator_name(r.response);
   j["response_deg"] = r.response_deg ? json(*r.response_deg) : json();
+  if (r.rest_drift_deg)
+    j["rest_check"] = {{"drift_deg", *r.rest_drift_deg}, {"ke_per_particle_J", r.rest_check_ke_per_particle_J}};
   if (!r.ok) j["error"] = r.error;
   if (heap_points) {
     json pts = json::array();

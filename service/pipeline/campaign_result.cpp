@@ -1,4 +1,5 @@
 // The result document of a finished campaign (what GET /api/campaigns/{id}/parameters serves).
+#include "core/rigs/presets.hpp"
 #include "service/pipeline/stages.hpp"
 
 namespace soilcal::service {
@@ -25,7 +26,35 @@ json verified_result(const CampaignSpec& spec, const CampaignHistory& history, c
   return result;
 }
 
+json optional_deg(const std::optional<double>& v) { return v ? json(*v) : json(); }
+
 }  // namespace
+
+// What the preset's coarse particles read against the paper's 1.5 mm ones (presets.hpp,
+// docs/RESOLUTION.md): the calibrated parameters carry this bias of the virtual test.
+json preset_bias(const CampaignSpec& spec) {
+  core::Preset preset = core::Preset::standard;
+  try {
+    preset = core::preset_from_name(spec.preset);
+  } catch (const std::invalid_argument&) {
+    return nullptr;
+  }
+  const core::ResolutionBias b = core::aor_resolution_bias(preset);
+  const std::string estimator(core::heap_estimator_name(core::aor_coarse_graining(preset).response));
+  json j{{"against", "1.5 mm particles (the paper preset)"},
+         {"estimator", estimator},
+         {"rolling", "epsd"},
+         {"table6_deg", optional_deg(b.table6_deg)},
+         {"gamma_low_deg", optional_deg(b.gamma_low_deg)},
+         {"gamma_high_deg", optional_deg(b.gamma_high_deg)},
+         {"seeds", b.seeds},
+         {"reference_seeds", b.reference_seeds},
+         {"source", "docs/RESOLUTION.md (bench/aor_resolution.sh)"}};
+  if (spec.rolling != "epsd" || spec.target.aor_estimator != estimator)
+    j["note"] = "measured with EPSD rolling and the " + estimator + " estimator; this campaign uses " + spec.rolling +
+                " and " + spec.target.aor_estimator + ", for which no bias was measured";
+  return j;
+}
 
 json campaign_result(const store::CampaignRecord& c, const CampaignSpec& spec, const CampaignHistory& history) {
   json result;
@@ -56,6 +85,7 @@ json campaign_result(const store::CampaignRecord& c, const CampaignSpec& spec, c
   }
   provenance["method"] = method;
   result["provenance"] = provenance;
+  result["preset_bias"] = preset_bias(spec);
   return result;
 }
 

@@ -122,6 +122,7 @@ void Orchestrator::dispatch() {
     job.rig = test.value("rig", spec.rig);
     job.preset = test.value("preset", spec.preset);
     job.aor_estimator = test.value("estimator", spec.target.aor_estimator);
+    job.rolling = test.value("rolling", spec.rolling);
     job.normal_stress_kPa = test.value("normal_stress_kPa", 0.0);
     job.parameters = json::parse(run.params_json);
     job.seed = static_cast<std::uint64_t>(run.seed);

@@ -104,6 +104,9 @@ nlohmann::json verification_diagnosis(const CampaignSpec& spec, const CampaignHi
 /// The campaign's result document: the parameter set to use (the recalibrated one if the
 /// validation added an effect, else the verified or given one), the AoR verification, the
 /// validation report, and the provenance.
+/// The preset's AoR bias against the 1.5 mm particles (core aor_resolution_bias) as the report
+/// states it, with a note when the campaign's rolling model or estimator was not measured.
+nlohmann::json preset_bias(const CampaignSpec& spec);
 nlohmann::json campaign_result(const store::CampaignRecord& campaign, const CampaignSpec& spec,
                                const CampaignHistory& history);
 

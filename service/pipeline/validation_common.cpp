@@ -7,12 +7,13 @@
 namespace soilcal::service::validation {
 using nlohmann::json;
 
+// the rolling model and the estimator are part of the test: runs that roll or read the heap
+// another way are not twins
 json shear_test(const CampaignSpec& spec, double sigma_kPa) {
-  return {{"rig", "shear"}, {"preset", spec.preset}, {"normal_stress_kPa", sigma_kPa}};
+  return {{"rig", "shear"}, {"preset", spec.preset}, {"rolling", spec.rolling}, {"normal_stress_kPa", sigma_kPa}};
 }
-// the estimator is part of the test: runs that read the heap another way are not twins
 json aor_test(const CampaignSpec& spec) {
-  return {{"rig", "aor"}, {"preset", spec.preset}, {"estimator", spec.target.aor_estimator}};
+  return {{"rig", "aor"}, {"preset", spec.preset}, {"rolling", spec.rolling}, {"estimator", spec.target.aor_estimator}};
 }
 
 store::NewPoint point(const json& coded, const ParameterSet& params, std::vector<std::int64_t> seeds,

@@ -7,6 +7,7 @@ soilcal_test(core_tests
   lammps_jkr_test.cpp
   servo_vtk_test.cpp
   liggghts_restitution_test.cpp
+  liggghts_rolling_test.cpp
   settle_scene_test.cpp
   bond_test.cpp
   wall_cells_test.cpp

@@ -36,7 +36,7 @@ TEST(AorRig, SameSeedSameResult) {
   EXPECT_GT(a.base_radius_m, 0.04);  // wider than the cylinder
   EXPECT_GT(a.particles, 500u);
   EXPECT_LT(a.particles, 3000u);
-  EXPECT_GT(a.lift_time_s, 0.5);     // lifted at 0.1 m/s past the heap top
+  EXPECT_GT(a.lift_time_s, 0.5);  // lifted at 0.1 m/s past the heap top
   EXPECT_NEAR(a.sim_time_s, a.fill_time_s + a.lift_time_s + a.settle_time_s, 1e-3);
   // every heap estimator reads the heap (issue 14), the same for the same seed
   ASSERT_EQ(a.estimates.size(), all_heap_estimators.size());
@@ -48,6 +48,39 @@ TEST(AorRig, SameSeedSameResult) {
     EXPECT_LT(*a.estimates[k].deg, 75.0) << name;
     EXPECT_EQ(a.estimates[k].deg, b.estimates[k].deg) << name;
   }
+}
+
+// EDEM's type A rolling (issue 14, part 4): a heap that flowed settles (kinetic energy below the
+// criterion) and stays: 0.5 s more changes its angle by less than 0.5 deg and its kinetic energy
+// stays below the criterion. Before the limiter acted on the step's torques the heap crept.
+TEST(AorRig, TypeARollingHoldsTheHeapAtRest) {
+  AorSpec spec = aor_preset(Preset::quick);
+  spec.rolling = RollingChoice::constant_torque;
+  spec.rest_check_s = 0.5;
+  spec.response = HeapEstimator::envelope;  // the standard preset's reading of the heap
+  // cohesionless (gamma = 0, the rest at the PB centre): the column collapses into a flowing
+  // heap (on quick, Table 6's scaled cohesion holds the column standing under type A)
+  SoilParameters p = pb_center();
+  p.jkr_surface_energy_J_m2 = 0.0;
+  const AorResult r = run_aor(spec, p, 1);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.rest_drift_deg);
+  std::printf(
+      "type A heap: %.2f deg (%s), settled %d after %.2f s, KE %.2e J; after 0.5 s more: drift %+.3f deg, KE %.2e J\n",
+      *r.response_deg, std::string(heap_estimator_name(r.response)).c_str(), r.final_settled ? 1 : 0, r.settle_time_s,
+      r.final_ke_per_particle_J, *r.rest_drift_deg, r.rest_check_ke_per_particle_J);
+  EXPECT_TRUE(r.final_settled);
+  EXPECT_LT(std::abs(*r.rest_drift_deg), 0.5);
+  EXPECT_LT(r.rest_check_ke_per_particle_J, spec.final_settle.ke_per_particle_J);
+  EXPECT_GT(*r.response_deg, 15.0);
+  EXPECT_LT(*r.response_deg, 75.0);
+  // the same heap with EPSD rolling, for the record (the rigs' default)
+  spec.rolling = RollingChoice::epsd;
+  const AorResult e = run_aor(spec, p, 1);
+  ASSERT_TRUE(e.ok) << e.error;
+  std::printf("EPSD heap: %.2f deg, settled %d after %.2f s; after 0.5 s more: drift %+.3f deg, KE %.2e J\n",
+              *e.response_deg, e.final_settled ? 1 : 0, e.settle_time_s, *e.rest_drift_deg,
+              e.rest_check_ke_per_particle_J);
 }
 
 TEST(AorRig, ProgressPhasesAndCancel) {
@@ -105,7 +138,6 @@ TEST(AorRig, BadInputIsRefusedBeforeRunning) {
   EXPECT_THROW(run_aor(aor_preset(Preset::quick), p, 1), std::invalid_argument);
 }
 
-
 // heap_measure takes clump spheres as spheres: a synthetic 35-degree cone whose surface is
 // covered with randomly turned ellipsoid and cone clumps measures ~35 degrees.
 TEST(HeapMeasureClumps, ConeOfClumpsMeasuresItsAngle) {
@@ -122,8 +154,10 @@ TEST(HeapMeasureClumps, ConeOfClumpsMeasuresItsAngle) {
     for (int j = 0, n = std::max(1, static_cast<int>(2 * std::numbers::pi * rr / (1.5 * r))); j < n; ++j, ++k) {
       const double phi = 2 * std::numbers::pi * (j + 0.5 * (k % 2)) / n;
       const Vec3 c{rr * std::cos(phi), rr * std::sin(phi), (base - rr) * std::tan(angle)};
-      const Quaternion q = normalized({uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5});
-      const ClumpId id = w.add_clump({.shape = k % 2 ? ell : cone, .position_m = c, .orientation = q, .material = soil, .scale = r});
+      const Quaternion q =
+          normalized({uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5});
+      const ClumpId id =
+          w.add_clump({.shape = k % 2 ? ell : cone, .position_m = c, .orientation = q, .material = soil, .scale = r});
       for (ParticleId m : w.clump_spheres(id)) {
         x.push_back(w.position_m(m));
         rad.push_back(w.radius_m(m));
@@ -132,8 +166,8 @@ TEST(HeapMeasureClumps, ConeOfClumpsMeasuresItsAngle) {
   HeapMeasureSpec spec;
   spec.bin_width_m = r;  // one body radius, as the rig sets it for clumps
   const HeapMeasurement m = measure_heap(x, rad, spec);
-  std::printf("cone of %d clumps (%zu spheres): %.2f +- %.2f deg (silhouette %.2f), sectors %d\n", k, x.size(), m.aor_deg,
-              m.aor_sd_deg, m.silhouette_deg, m.valid_sectors);
+  std::printf("cone of %d clumps (%zu spheres): %.2f +- %.2f deg (silhouette %.2f), sectors %d\n", k, x.size(),
+              m.aor_deg, m.aor_sd_deg, m.silhouette_deg, m.valid_sectors);
   EXPECT_EQ(m.valid_sectors, 8);
   EXPECT_NEAR(m.aor_deg, 35.0, 2.0);
   EXPECT_NEAR(m.silhouette_deg, 35.0, 2.5);
@@ -145,10 +179,11 @@ TEST(HeapMeasureClumps, ConeOfClumpsMeasuresItsAngle) {
 TEST(AorRigShapes, QuickPresetWithAClumpMixGivesAFiniteAngle) {
   const AorSpec spec = aor_preset(Preset::quick, shape_mix_from_name("mix"));
   const AorResult r = run_aor(spec, pb_center(), 1);
-  std::printf("quick preset, shape mix, PB centre, seed 1: ok %d, AoR %.2f +- %.2f deg (silhouette %.2f), %zu bodies "
-              "(%zu clumps, %zu spheres), %llu steps of %.3g s, %.1f s wall, settled %d/%d\n",
-              r.ok, r.aor_deg, r.aor_sd_deg, r.silhouette_deg, r.particles, r.clump_count, r.sphere_count,
-              static_cast<unsigned long long>(r.steps), r.time_step_s, r.wall_s, r.fill_settled, r.final_settled);
+  std::printf(
+      "quick preset, shape mix, PB centre, seed 1: ok %d, AoR %.2f +- %.2f deg (silhouette %.2f), %zu bodies "
+      "(%zu clumps, %zu spheres), %llu steps of %.3g s, %.1f s wall, settled %d/%d\n",
+      r.ok, r.aor_deg, r.aor_sd_deg, r.silhouette_deg, r.particles, r.clump_count, r.sphere_count,
+      static_cast<unsigned long long>(r.steps), r.time_step_s, r.wall_s, r.fill_settled, r.final_settled);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_TRUE(std::isfinite(r.aor_deg));
   EXPECT_GT(r.aor_deg, 15.0);

@@ -202,7 +202,7 @@ TEST(Presets, AreOneCoarseGrainingAtThreeRadii) {
     EXPECT_NEAR(s.fill_settle.ke_per_particle_J, 0.5 * m * 0.0004 * 9.81 * 2.0 * r,
                 1e-9 * s.fill_settle.ke_per_particle_J);
   }
-  EXPECT_DOUBLE_EQ(aor_coarse_graining(Preset::standard).gamma_exponent, 1.0);
+  EXPECT_DOUBLE_EQ(aor_coarse_graining(Preset::standard).gamma_exponent, 1.5);
   EXPECT_EQ(aor_coarse_graining(Preset::quick).response, HeapEstimator::sectors);
   EXPECT_EQ(aor_coarse_graining(Preset::standard).response, HeapEstimator::envelope);
   // the coarse graining at any radius: the quick preset's spec is the 4 mm, K = 2 point

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
 #include "../doe/paper_tables.hpp"
+#include "core/rigs/presets.hpp"
 #include "service/campaign/campaign_spec.hpp"
+#include "service/exec/point_job.hpp"
+#include "service/pipeline/stages.hpp"
+#include "service/pipeline/validation_common.hpp"
 
 namespace soilcal::service {
 namespace {
@@ -64,6 +68,41 @@ TEST(CampaignSpec, ThePresetDecidesTheEstimatorAndThePilotUnlessTheBodyDoes) {
   EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(asked)))), to_json(asked));
   EXPECT_TRUE(
       has_error(errors_of(json{{"target", {{"aor_estimator", "highest"}}}}), "target.aor_estimator", "envelope"));
+}
+
+// issue 14, part 4: the spec chooses the rolling model; it is part of every validation test (no
+// twins across models) and of the job, and an unknown name is an error result, not a crash
+TEST(CampaignSpec, TheRollingModelIsChosenAndCarriedToTheRuns) {
+  EXPECT_EQ(std::get<CampaignSpec>(parse_campaign_spec(json::object())).rolling, "epsd");
+  const auto a = std::get<CampaignSpec>(parse_campaign_spec(json{{"rolling", "type_a"}}));
+  EXPECT_EQ(a.rolling, "type_a");
+  EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(a)))), to_json(a));
+  EXPECT_TRUE(has_error(errors_of(json{{"rolling", "spring"}}), "rolling", "type_a"));
+  EXPECT_EQ(validation::aor_test(a)["rolling"], "type_a");
+  EXPECT_EQ(validation::shear_test(a, 100.0)["rolling"], "type_a");
+  PointJob job;
+  job.rolling = "type_a";
+  EXPECT_EQ(point_job_from_json(to_json(job)).rolling, "type_a");
+  job.rolling = "spring";
+  const PointResult r = run_point(job, {}, std::atomic<bool>{false});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("type_a"), std::string::npos) << r.error;
+}
+
+// issue 14: the campaign's result states the preset's bias against the 1.5 mm particles, and
+// says when the campaign's rolling model or estimator is not the one measured
+TEST(CampaignResult, StatesThePresetsBiasAgainstTheFinestResolution) {
+  const auto spec = std::get<CampaignSpec>(parse_campaign_spec(json::object()));
+  const json r = campaign_result(store::CampaignRecord{}, spec, CampaignHistory({}));
+  const json& b = r.at("preset_bias");
+  const core::ResolutionBias expected = core::aor_resolution_bias(core::Preset::standard);
+  EXPECT_EQ(b.at("estimator"), "envelope");
+  ASSERT_TRUE(expected.table6_deg);
+  EXPECT_EQ(b.at("table6_deg"), *expected.table6_deg);
+  EXPECT_EQ(b.at("gamma_high_deg").is_null(), !expected.gamma_high_deg);
+  EXPECT_FALSE(b.contains("note"));
+  const auto type_a = std::get<CampaignSpec>(parse_campaign_spec(json{{"rolling", "type_a"}}));
+  EXPECT_NE(preset_bias(type_a).at("note").get<std::string>().find("type_a"), std::string::npos);
 }
 
 TEST(CampaignSpec, EveryProblemIsReportedWithItsFieldAndRange) {
