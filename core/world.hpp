@@ -287,8 +287,14 @@ class World {
     MeshMotion motion;
     Vec3 force_N{}, torque_Nm{};
     std::size_t contacts = 0;
-    // candidates (rebuilt with the lists): particle slots, each with the triangles in reach
-    // [first[g], first[g + 1]) and one history per (particle, triangle), particle's view
+    // its own Verlet skin check (refresh_moved_meshes): the candidates are refound when the
+    // mesh's fastest point plus the particles have travelled a skin since they were found
+    double grow_m = 0.0;                      // r_max + the largest reach to this mesh
+    double travel_m = 0.0;                    // of the fastest mesh point since then
+    double particle_travel_at_build_m = 0.0;  // travel_since_build_m_ then
+    // candidates (rebuilt with the lists or by refresh_moved_meshes): particle slots, each with
+    // the triangles in reach [first[g], first[g + 1]) and one history per (particle, triangle),
+    // particle's view
     std::vector<std::uint32_t> particle, first, triangle;
     std::vector<ContactHistory> history;
   };
@@ -333,8 +339,11 @@ class World {
   void partition_walls();
   std::vector<SavedHistory> save_mesh_histories() const;
   void find_mesh_candidates(const std::vector<SavedHistory>& saved, double r_max);
+  SavedHistory save_mesh_history(const MeshWall& m) const;
+  void find_candidates_of(MeshWall& m, const SavedHistory& saved, double particle_travel_m);
+  void refresh_moved_meshes();
   void hand_over_histories(MeshWall& m, std::size_t g, const Vec3& xb, const std::vector<MeshTouch>& touches);
-  double move_meshes(double dt);
+  void move_meshes(double dt);
   template <NormalModel N, RollingModel R>
   void mesh_forces();
   PairConstants pair_constants(std::size_t i, std::size_t j, bool jkr) const;
@@ -380,6 +389,7 @@ class World {
   std::vector<Wall> walls_;
   std::vector<MeshWall> meshes_;
   std::vector<MeshTouch> mesh_touches_;  // scratch of mesh_forces
+  std::vector<std::uint32_t> mesh_near_;  // scratch of find_candidates_of
   std::vector<TemplateData> templates_;
   std::vector<Clump> clumps_;
   std::vector<Load> clump_loads_;  // scratch of step()

@@ -90,7 +90,7 @@ bool World::step() {
     if (norm_squared(wall.velocity_m_s) > 0.0) translate(wall.shape, dt * wall.velocity_m_s);
     wall_speed = std::max(wall_speed, norm(wall.velocity_m_s));
   }
-  wall_speed = std::max(wall_speed, move_meshes(dt));  // core/world_mesh.cpp
+  move_meshes(dt);  // core/world_mesh.cpp (meshes have their own skin check)
   time_s_ += dt;
   ++steps_;
   if (failure_.set) [[unlikely]]

@@ -71,82 +71,101 @@ std::vector<Triangle> World::mesh_triangles_m(MeshId mesh) const {
   return out;
 }
 
-// Prescribed motion: translate, then turn about the reference point. Returns the fastest
-// point's speed (the Verlet skin check adds it to the walls' travel).
-double World::move_meshes(double dt) {
-  double fastest = 0.0;
+// Prescribed motion: translate, then turn about the reference point; the fastest point's
+// travel feeds the mesh's own skin check (refresh_moved_meshes), not the world's rebuild.
+void World::move_meshes(double dt) {
   for (MeshWall& m : meshes_) {
     m.position_m += dt * m.motion.velocity_m_s;
     const double w = norm(m.motion.angular_velocity_rad_s);
     if (w > 0.0)
       m.orientation = normalized(axis_angle(m.motion.angular_velocity_rad_s * (1.0 / w), w * dt) * m.orientation);
-    fastest = std::max(fastest, norm(m.motion.velocity_m_s) + w * m.mesh.bounding_radius_m());
+    m.travel_m += (norm(m.motion.velocity_m_s) + w * m.mesh.bounding_radius_m()) * dt;
   }
-  return fastest;
 }
 
-std::vector<SavedHistory> World::save_mesh_histories() const {
-  std::vector<SavedHistory> saved(meshes_.size());
-  for (std::size_t w = 0; w < meshes_.size(); ++w) {
-    const MeshWall& m = meshes_[w];
-    for (std::size_t g = 0; g < m.particle.size(); ++g)
-      for (std::uint32_t e = m.first[g]; e < m.first[g + 1]; ++e)
-        if (m.history[e].active || m.history[e].touched)
-          saved[w].save_key(mesh_key(p_.id[m.particle[g]], m.triangle[e]), m.history[e]);
-    saved[w].finish();
-  }
+SavedHistory World::save_mesh_history(const MeshWall& m) const {
+  SavedHistory saved;
+  for (std::size_t g = 0; g < m.particle.size(); ++g)
+    for (std::uint32_t e = m.first[g]; e < m.first[g + 1]; ++e)
+      if (m.history[e].active || m.history[e].touched)
+        saved.save_key(mesh_key(p_.id[m.particle[g]], m.triangle[e]), m.history[e]);
+  saved.finish();
   return saved;
 }
 
-// Per mesh: the particles in the cells around its (posed) box, and for each the triangles of
-// the bins around it whose closest point is within the particle's reach (radius, max gap and
-// skin), in triangle order; histories come back from `saved`. The bins are in the mesh frame, so
-// they are built once (cells of about one reach diameter) and never rebuilt as the mesh moves.
+std::vector<SavedHistory> World::save_mesh_histories() const {
+  std::vector<SavedHistory> saved;
+  for (const MeshWall& m : meshes_) saved.push_back(save_mesh_history(m));
+  return saved;
+}
+
+// At a neighbour rebuild (particles just sorted into the cell grid): every mesh's candidates.
+// The bins are in the mesh frame, so they are built once (cells of about one reach diameter)
+// and never rebuilt as the mesh moves.
 void World::find_mesh_candidates(const std::vector<SavedHistory>& saved, double r_max) {
   const std::size_t nm = materials_.size();
-  std::vector<std::uint32_t> near;
   for (std::size_t w = 0; w < meshes_.size(); ++w) {
     MeshWall& m = meshes_[w];
-    m.particle.clear();
-    m.first.clear();
-    m.triangle.clear();
-    m.history.clear();
-    double grow = 0.0;
-    for (std::size_t a = 0; a < nm; ++a) grow = std::max(grow, reach_[a * nm + m.material]);
-    grow += r_max;
-    if (!m.mesh.binned()) m.mesh.bin(2.0 * grow);
-    constexpr double inf = kInf;
-    Vec3 lo{inf, inf, inf}, hi{-inf, -inf, -inf};
-    const WallBounds& b = m.mesh.bounds();
-    for (int k = 0; k < 8; ++k) {  // the posed corners of the body-frame box
-      const Vec3 c{k & 1 ? b.hi_m.x : b.lo_m.x, k & 2 ? b.hi_m.y : b.lo_m.y, k & 4 ? b.hi_m.z : b.lo_m.z};
-      const Vec3 x = m.position_m + rotate(m.orientation, c);
-      lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
-      hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
-    }
-    const CellRange cells = cells_overlapping(grid_, lo - Vec3{grow, grow, grow}, hi + Vec3{grow, grow, grow});
-    for (int z = cells.lo[2]; z <= cells.hi[2]; ++z)
-      for (int y = cells.lo[1]; y <= cells.hi[1]; ++y)
-        for (int x = cells.lo[0]; x <= cells.hi[0]; ++x) {
-          const int cell = grid_.cell_index(x, y, z);
-          for (std::uint32_t i = grid_.cell_start[cell]; i < grid_.cell_start[cell + 1]; ++i) {
-            const Vec3 xb = rotate_inverse(m.orientation, p_.position_m[i] - m.position_m);
-            const double reach = p_.radius_m[i] + reach_[p_.material[i] * nm + m.material];
-            near.clear();
-            m.mesh.near(xb, reach, near);
-            const auto start = static_cast<std::uint32_t>(m.triangle.size());
-            for (const std::uint32_t k : near) {
-              if (norm_squared(m.mesh.closest(k, xb).point - xb) >= reach * reach) continue;
-              m.triangle.push_back(k);
-              m.history.push_back(saved[w].load_key(mesh_key(p_.id[i], k)));
-            }
-            if (m.triangle.size() == start) continue;
-            m.particle.push_back(i);
-            m.first.push_back(start);
-          }
-        }
-    m.first.push_back(static_cast<std::uint32_t>(m.triangle.size()));
+    m.grow_m = 0.0;
+    for (std::size_t a = 0; a < nm; ++a) m.grow_m = std::max(m.grow_m, reach_[a * nm + m.material]);
+    m.grow_m += r_max;
+    if (!m.mesh.binned()) m.mesh.bin(2.0 * m.grow_m);
+    find_candidates_of(m, saved[w], 0.0);
   }
+}
+
+// Between rebuilds a mesh that has moved (with the particles) a skin since its candidates were
+// found gets new ones, so a fast tool does not force the whole pair list to be rebuilt.
+void World::refresh_moved_meshes() {
+  for (MeshWall& m : meshes_)
+    if (m.travel_m + (travel_since_build_m_ - m.particle_travel_at_build_m) > skin_)
+      find_candidates_of(m, save_mesh_history(m), travel_since_build_m_);
+}
+
+// The particles in the cells around the mesh's posed box, and for each the triangles of the
+// bins around it whose closest point is within the particle's reach (radius, max gap and skin),
+// in triangle order; histories come back from `saved`. `particle_travel_m` bounds how far the
+// particles have moved since they were sorted into the cells: the cell search grows by it.
+void World::find_candidates_of(MeshWall& m, const SavedHistory& saved, double particle_travel_m) {
+  const std::size_t nm = materials_.size();
+  m.particle.clear();
+  m.first.clear();
+  m.triangle.clear();
+  m.history.clear();
+  Vec3 lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
+  const WallBounds& b = m.mesh.bounds();
+  for (int k = 0; k < 8; ++k) {  // the posed corners of the body-frame box
+    const Vec3 c{k & 1 ? b.hi_m.x : b.lo_m.x, k & 2 ? b.hi_m.y : b.lo_m.y, k & 4 ? b.hi_m.z : b.lo_m.z};
+    const Vec3 x = m.position_m + rotate(m.orientation, c);
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+  }
+  const double g = m.grow_m + particle_travel_m;
+  const CellRange cells = cells_overlapping(grid_, lo - Vec3{g, g, g}, hi + Vec3{g, g, g});
+  std::vector<std::uint32_t>& near = mesh_near_;
+  for (int z = cells.lo[2]; z <= cells.hi[2]; ++z)
+    for (int y = cells.lo[1]; y <= cells.hi[1]; ++y)
+      for (int x = cells.lo[0]; x <= cells.hi[0]; ++x) {
+        const int cell = grid_.cell_index(x, y, z);
+        for (std::uint32_t i = grid_.cell_start[cell]; i < grid_.cell_start[cell + 1]; ++i) {
+          const Vec3 xb = rotate_inverse(m.orientation, p_.position_m[i] - m.position_m);
+          const double reach = p_.radius_m[i] + reach_[p_.material[i] * nm + m.material];
+          near.clear();
+          m.mesh.near(xb, reach, near);
+          const auto start = static_cast<std::uint32_t>(m.triangle.size());
+          for (const std::uint32_t k : near) {
+            if (norm_squared(m.mesh.closest(k, xb).point - xb) >= reach * reach) continue;
+            m.triangle.push_back(k);
+            m.history.push_back(saved.load_key(mesh_key(p_.id[i], k)));
+          }
+          if (m.triangle.size() == start) continue;
+          m.particle.push_back(i);
+          m.first.push_back(start);
+        }
+      }
+  m.first.push_back(static_cast<std::uint32_t>(m.triangle.size()));
+  m.travel_m = 0.0;
+  m.particle_travel_at_build_m = particle_travel_m;
 }
 
 // Hands the spring of a contact that ended this step to a kept contact that starts now (see
@@ -181,6 +200,7 @@ template <NormalModel N, RollingModel R>
 void World::mesh_forces() {
   const std::size_t nm = materials_.size();
   std::vector<MeshTouch>& touches = mesh_touches_;
+  refresh_moved_meshes();
   for (MeshWall& m : meshes_) {
     m.force_N = {};
     m.torque_Nm = {};

@@ -1,5 +1,5 @@
-// The tillage rig (core/rigs/tillage_rig.*): a small bin of coarse spheres (about 800 of 5 mm,
-// about 1.3 s a run) and the default subsoiler pulled at two depths.
+// The tillage rig (core/rigs/tillage_rig.*): a small bin of coarse spheres (about 1,000 of 5 mm,
+// about 1.5 s a run) and the default subsoiler pulled at two depths.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,7 +13,7 @@ namespace {
 
 TillageSpec small_bin(double depth_m) {
   TillageSpec s;
-  s.bin_length_m = 0.2;
+  s.bin_length_m = 0.25;  // the tool stops 115 mm short of the front wall
   s.bin_width_m = 0.08;
   s.bin_height_m = 0.045;
   s.sizes = SizeDistribution::single(5e-3);
@@ -24,7 +24,7 @@ TillageSpec small_bin(double depth_m) {
 
 // The draft is zero while the tool is behind the rear wall, then the soil resists; a tool twice
 // as deep moves about twice the soil cross-section and more than that of the draft (measured
-// 7.6 +- 4.8 N at 15 mm and 16.4 +- 11.0 N at 30 mm, 28 samples each; required: 1.5x).
+// 6.5 +- 5.8 N at 15 mm and 13.9 +- 6.1 N at 30 mm, 28 samples each; required: 1.5x).
 TEST(TillageRig, DraftRisesWithWorkingDepth) {
   const SoilParameters soil;  // Table 6
   const TillageResult shallow = run_tillage(small_bin(0.015), soil, 1);
@@ -46,8 +46,8 @@ TEST(TillageRig, DraftRisesWithWorkingDepth) {
 }
 
 // Behind the deep tool the surface over its track has dropped by at least half the working
-// depth, and more than twice as much as at the bin's side walls (measured: 42 mm at the centre,
-// 11 mm at the walls; the 80 mm bin is only two wing spans wide, so the furrow reaches them).
+// depth, and more than twice as much as at the bin's side walls (measured: 35 mm at the centre,
+// 4 mm at the walls of the 80 mm bin, two wing spans wide).
 TEST(TillageRig, FurrowBehindTheTool) {
   const TillageResult r = run_tillage(small_bin(0.03), SoilParameters{}, 1);
   ASSERT_TRUE(r.ok) << r.error;
