@@ -1,14 +1,20 @@
 // Draft-force benchmark of the default tillage bin (issue 18): one run of core::run_tillage on
 // Table 6 soil, printing particles, steps, wall and CPU time, cost per particle-step, the
 // stationary draft, vertical and lateral forces and the force series.
-//   soilcal_bench_tillage [depth_m=0.03] [speed_m_s=0.5] [seed=1] [--series]
+//   soilcal_bench_tillage [depth_m=0.03] [speed_m_s=0.5] [seed=1] [--series] [--out DIR]
+// --out writes DIR/tillage.svg (forces and furrow) and, at the end of the fill and of the pull,
+// DIR/tillage_<phase>_{particles,walls,tool}.vtk for ParaView.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <fstream>
 #include <string>
 
+#include "core/rigs/svg.hpp"
 #include "core/rigs/tillage_rig.hpp"
+#include "core/vtk_writer.hpp"
+#include "core/walls/mesh_vtk.hpp"
 
 using namespace soilcal::core;
 
@@ -17,9 +23,24 @@ int main(int argc, char** argv) {
   if (argc > 1) spec.working_depth_m = std::atof(argv[1]);
   if (argc > 2) spec.speed_m_s = std::atof(argv[2]);
   const std::uint64_t seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1;
-  const bool series = argc > 4 && std::string(argv[4]) == "--series";
+  bool series = false;
+  std::string out_dir;
+  for (int i = 4; i < argc; ++i) {
+    if (std::string(argv[i]) == "--series") series = true;
+    if (std::string(argv[i]) == "--out" && i + 1 < argc) out_dir = argv[++i];
+  }
+  RunControl control;
+  if (!out_dir.empty())
+    control.snapshot = [&](std::string_view phase, const World& world) {
+      const std::string stem = out_dir + "/tillage_" + std::string(phase);
+      std::ofstream particles(stem + "_particles.vtk"), walls(stem + "_walls.vtk"), tool(stem + "_tool.vtk");
+      write_particles_vtk(particles, world);
+      write_walls_vtk(walls, world);
+      write_meshes_vtk(tool, world);
+    };
   const std::clock_t c0 = std::clock();
-  const TillageResult r = run_tillage(spec, SoilParameters{}, seed);
+  const TillageResult r = run_tillage(spec, SoilParameters{}, seed, control);
+  if (!out_dir.empty()) std::ofstream(out_dir + "/tillage.svg") << tillage_svg(r);
   const double cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   if (!r.ok) {
     std::fprintf(stderr, "failed: %s\n", r.error.c_str());

@@ -14,6 +14,7 @@ add_library(soilcal_core
   world_mesh.cpp
   walls/stl.cpp
   walls/triangle_mesh.cpp
+  walls/mesh_vtk.cpp
   thread_team.cpp
   vtk_writer.cpp
   scenes/settle_scene.cpp

@@ -201,4 +201,54 @@ std::string shear_svg(const ShearSeriesResult& r, const EnvelopeLine& peak, cons
   return o.str();
 }
 
+std::string tillage_svg(const TillageResult& r) {
+  std::ostringstream o;
+  const double W = 900, H = 380;
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' viewBox='0 0 " << W << " " << H
+    << "' font-family='sans-serif'>\n<rect width='100%' height='100%' fill='white'/>\n";
+  o << "<text x='10' y='18' font-size='13'>Tillage: draft " << f2(r.draft_N.mean) << " +- " << f2(r.draft_N.sd)
+    << " N, vertical " << f2(r.vertical_N.mean) << " N, lateral " << f2(r.lateral_N.mean) << " N (" << r.particles
+    << " particles, bulk " << f1(r.bulk_density_kg_m3) << " kg/m^3)</text>\n";
+  double dmax = 1e-3, fmin = 0.0, fmax = 1.0;
+  for (const TillageSample& s : r.series) {
+    dmax = std::max(dmax, s.distance_m);
+    fmin = std::min({fmin, s.vertical_N, s.lateral_N});
+    fmax = std::max({fmax, s.draft_N, s.vertical_N, s.lateral_N});
+  }
+  const Panel force{60, 40, 360, 280, 0, dmax * 1e3, fmin * 1.1, fmax * 1.1};
+  axes(o, force, "travel [mm]", "force on the tool [N]");
+  const struct {
+    const char* name;
+    double TillageSample::*value;
+    const MeanSd& stat;
+  } series[] = {{"draft", &TillageSample::draft_N, r.draft_N},
+                {"vertical", &TillageSample::vertical_N, r.vertical_N},
+                {"lateral", &TillageSample::lateral_N, r.lateral_N}};
+  for (std::size_t k = 0; k < 3; ++k) {
+    o << "<polyline fill='none' stroke='" << kColors[k] << "' stroke-width='1.5' points='";
+    for (const TillageSample& s : r.series)
+      o << f1(force.px(s.distance_m * 1e3)) << "," << f1(force.py(s.*series[k].value)) << " ";
+    o << "'/>\n<line x1='" << f1(force.px(0)) << "' y1='" << f1(force.py(series[k].stat.mean)) << "' x2='"
+      << f1(force.px(dmax * 1e3)) << "' y2='" << f1(force.py(series[k].stat.mean)) << "' stroke='" << kColors[k]
+      << "' stroke-dasharray='4,3'/>\n<text x='" << force.x0 + 8 << "' y='" << force.y0 + 14 + 13.0 * k
+      << "' font-size='11' fill='" << kColors[k] << "'>" << series[k].name << "</text>\n";
+  }
+  const FurrowProfile& f = r.furrow;
+  if (f.y_m.empty()) return o.str() + "</svg>\n";
+  double zmax = 0.0;
+  for (std::size_t k = 0; k < f.y_m.size(); ++k) zmax = std::max({zmax, f.before_z_m[k], f.after_z_m[k]});
+  const Panel cut{500, 40, 360, 280, 0, f.y_m.back() * 1e3 + f.y_m.front() * 1e3, 0, zmax * 1.1e3};
+  axes(o, cut, "across the bin [mm]", "surface height [mm]");
+  const char* names[] = {"before", "after"};
+  for (int k = 0; k < 2; ++k) {
+    const std::vector<double>& z = k == 0 ? f.before_z_m : f.after_z_m;
+    o << "<polyline fill='none' stroke='" << kColors[k + 3] << "' stroke-width='1.5' points='";
+    for (std::size_t i = 0; i < f.y_m.size(); ++i)
+      o << f1(cut.px(f.y_m[i] * 1e3)) << "," << f1(cut.py(z[i] * 1e3)) << " ";
+    o << "'/>\n<text x='" << cut.x0 + 8 << "' y='" << cut.y0 + 14 + 13.0 * k << "' font-size='11' fill='"
+      << kColors[k + 3] << "'>" << names[k] << " the pull</text>\n";
+  }
+  return o.str() + "</svg>\n";
+}
+
 }  // namespace soilcal::core

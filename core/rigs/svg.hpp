@@ -7,6 +7,7 @@
 #include "core/rigs/aor_rig.hpp"
 #include "core/rigs/heap_measure.hpp"
 #include "core/rigs/shear_rig.hpp"
+#include "core/rigs/tillage_rig.hpp"
 
 namespace soilcal::core {
 
@@ -28,5 +29,9 @@ struct EnvelopeLine {
 /// Shear stress against displacement (one curve per normal stress) and the tau-sigma plane with
 /// the peak and residual points and their Mohr-Coulomb lines (c, phi, R^2).
 std::string shear_svg(const ShearSeriesResult& r, const EnvelopeLine& peak, const EnvelopeLine& residual);
+
+/// Draft, vertical and lateral force on the tool against travel (the stationary means as
+/// dashed lines) and the furrow cross-section before and after the pull.
+std::string tillage_svg(const TillageResult& r);
 
 }  // namespace soilcal::core

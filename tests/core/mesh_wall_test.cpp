@@ -9,10 +9,12 @@
 #include <iterator>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "core/walls/mesh_vtk.hpp"
 #include "core/walls/stl.hpp"
 #include "core/walls/triangle_mesh.hpp"
 #include "core/world.hpp"
@@ -308,6 +310,14 @@ TEST(MeshWall, PrescribedTranslationAndRotation) {
   EXPECT_GT(std::abs(plane.force_N(0).x), 0.4 * plane.force_N(0).z);  // dragged to the Coulomb limit
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(relative_gap(moving.mesh_force_N(a), -moving.force_N(0)), 1e-12);
+  // where the mesh is now, as ParaView reads it: the turned square's corner
+  const std::vector<Triangle> now = turning.mesh_triangles_m(b);
+  const double angle = omega * turning.time_s();
+  EXPECT_NEAR(now[0].a.x, 0.02 * (std::sin(angle) - std::cos(angle)), 1e-12);
+  std::ostringstream vtk;
+  write_meshes_vtk(vtk, turning);
+  EXPECT_NE(vtk.str().find("POLYGONS 2 8\n3 0 1 2\n3 3 4 5\n"), std::string::npos);
+  EXPECT_NE(vtk.str().find("SCALARS mesh int 1"), std::string::npos);
 }
 
 // The bins return every triangle within reach (the candidate search relies on it).

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/rigs/svg.hpp"
 #include "core/rigs/tillage_rig.hpp"
 
 namespace soilcal::core {
@@ -64,6 +65,13 @@ TEST(TillageRig, FurrowBehindTheTool) {
   }
   EXPECT_GT(centre_drop, 0.015);
   EXPECT_GT(centre_drop, 2.0 * side_change);
+  // the picture: three force curves and the two surfaces
+  const std::string svg = tillage_svg(r);
+  std::size_t polylines = 0;
+  for (std::size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) ++polylines;
+  EXPECT_EQ(polylines, 5u);
+  EXPECT_NE(svg.find("before the pull"), std::string::npos);
+  EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
 }
 
 TEST(TillageRig, BadSpecNamesTheField) {
