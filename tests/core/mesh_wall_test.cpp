@@ -228,6 +228,38 @@ TEST(MeshWall, RollingAcrossASharedEdgeFeelsNoJump) {
   EXPECT_LT(largest_jump, 1e-3);
 }
 
+// The same across every contact model of the engine: Hertz or JKR (with soil-steel adhesion),
+// no rolling resistance, constant torque or EPSD; the mesh is the plane wall step by step.
+TEST(MeshWall, EveryContactModelMatchesThePlaneWall) {
+  for (const NormalModel normal : {NormalModel::hertz, NormalModel::jkr})
+    for (const RollingModel rolling : {RollingModel::none, RollingModel::constant_torque, RollingModel::epsd}) {
+      WorldSettings s;
+      s.models.normal = normal;
+      s.models.rolling = rolling;
+      World plane(s), mesh(s);
+      for (World* w : {&plane, &mesh}) {
+        w->add_material({"soil", 5e7, 0.3, 2500.0});
+        w->add_material({"steel", 2e11, 0.3, 7800.0});
+        w->set_pair_properties(kSoil, kSoil, {0.3, 0.5, 0.1, 0.2, 0.3});
+        w->set_pair_properties(kSoil, kSteel, {0.5, 0.5, 0.2, 0.1, 0.3});
+        w->add_sphere({{1.2e-3, 2e-3, kR}, kR, kSoil, {0.2, 0, 0}, {0, 0.1 / kR, 0}});
+      }
+      plane.add_wall("floor", PlaneWall{{0, 0, 0}, {0, 0, 1}}, kSteel);
+      mesh.add_mesh("floor", square(0.02), kSteel);
+      plane.initialize();
+      mesh.initialize();
+      const double weight = plane.mass_kg(0) * 9.81;
+      double worst = 0.0;
+      for (int k = 0; k < 6000; ++k) {
+        ASSERT_TRUE(plane.step() && mesh.step());
+        worst = std::max(worst, norm(plane.force_N(0) - mesh.force_N(0)) / weight);
+        worst = std::max(worst, norm(plane.angular_velocity_rad_s(0) - mesh.angular_velocity_rad_s(0)) * kR / 0.2);
+      }
+      EXPECT_GT(mesh.position_m(0).x, 2e-3);  // crossed the diagonal
+      EXPECT_LT(worst, 1e-9) << "normal " << int(normal) << " rolling " << int(rolling);
+    }
+}
+
 // The overlap-driven normal force of a fixed sphere at `centre` against a mesh, with its count.
 struct Pressed {
   Vec3 force_N{};
