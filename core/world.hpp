@@ -334,6 +334,7 @@ class World {
   void choose_time_step(const std::vector<char>& used_mat, const std::vector<double>& r_min_of);
   void rebuild_neighbors();
   void build_pair_list(const SavedHistory& saved);
+  void list_rows(std::uint32_t begin, std::uint32_t end, const SavedHistory& saved, PairList& out) const;
   void find_wall_candidates(const std::vector<SavedHistory>& saved_wall, double r_max);
   void partition_rows();
   void partition_walls();
@@ -399,6 +400,7 @@ class World {
   std::vector<Chunk> chunks_;                   // partition_rows(): two colours, even and odd chunks
   std::vector<WallPiece> wall_pieces_;          // threads only (partition_walls)
   std::vector<std::uint32_t> wall_task_first_;  // the pieces of each wall task, threads only
+  std::vector<PairList> list_blocks_;           // threads: the rows of each block (build_pair_list)
   std::vector<std::size_t> chunk_contacts_;     // per chunk, summed in chunk order
   std::vector<double> block_max_v2_;            // per particle block of the fused pass
   std::unique_ptr<ThreadTeam> team_;            // settings_.threads > 1 only, made on first use

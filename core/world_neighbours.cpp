@@ -48,35 +48,80 @@ void World::rebuild_neighbors() {
   ++rebuilds_;
 }
 
-// The half list over the 27-cell stencil (j > i), with the pair's own reach; histories of the
-// pairs still in reach come back from `saved`.
-void World::build_pair_list(const SavedHistory& saved) {
-  const std::size_t n = p_.size();
+namespace {
+void clear_list(PairList& l) {
+  l.first.clear();
+  l.other.clear();
+  l.history.clear();
+  l.active.clear();
+  l.constants.clear();
+  l.reach2_m2.clear();
+}
+}  // namespace
+
+// Appends rows [begin, end) of the half list over the 27-cell stencil (j > i) to `out`, each pair
+// with its own reach; histories of the pairs still in reach come back from `saved`. out.first
+// gets each row's start within `out`.
+void World::list_rows(std::uint32_t begin, std::uint32_t end, const SavedHistory& saved, PairList& out) const {
   const std::size_t nm = materials_.size();
-  pairs_.first.assign(n + 1, 0);
-  pairs_.other.clear();
-  pairs_.history.clear();
-  pairs_.active.clear();
-  pairs_.constants.clear();
-  pairs_.reach2_m2.clear();
   const bool jkr = settings_.models.normal == NormalModel::jkr;
-  for (std::size_t i = 0; i < n; ++i) {
-    pairs_.first[i] = static_cast<std::uint32_t>(pairs_.other.size());
+  for (std::uint32_t i = begin; i < end; ++i) {
+    out.first.push_back(static_cast<std::uint32_t>(out.other.size()));
     const Vec3 xi = p_.position_m[i];
-    for_each_later_in_stencil(grid_, static_cast<std::uint32_t>(i), [&](std::uint32_t j) {
+    for_each_later_in_stencil(grid_, i, [&](std::uint32_t j) {
       if (p_.body[i] != Particles::kNoBody && p_.body[i] == p_.body[j]) return;  // same clump
       const double reach = p_.radius_m[i] + p_.radius_m[j] + reach_[p_.material[i] * nm + p_.material[j]];
       if (norm_squared(p_.position_m[j] - xi) < reach * reach) {
-        pairs_.other.push_back(j);
-        pairs_.history.push_back(saved.load(p_.id[i], p_.id[j]));
-        pairs_.active.push_back(pairs_.history.back().active || pairs_.history.back().touched ? 1 : 0);
-        pairs_.constants.push_back(pair_constants(i, j, jkr));
+        out.other.push_back(j);
+        out.history.push_back(saved.load(p_.id[i], p_.id[j]));
+        out.active.push_back(out.history.back().active || out.history.back().touched ? 1 : 0);
+        out.constants.push_back(pair_constants(i, j, jkr));
         const double touch = p_.radius_m[i] + p_.radius_m[j] + laws_[p_.material[i] * nm + p_.material[j]].max_gap_m;
-        pairs_.reach2_m2.push_back(touch * touch);
+        out.reach2_m2.push_back(touch * touch);
       }
     });
   }
-  pairs_.first[n] = static_cast<std::uint32_t>(pairs_.other.size());
+}
+
+// The half list. With threads the rows are listed in blocks in parallel, each block into a list of
+// its own, and then copied into place in parallel: the same list as on one thread.
+void World::build_pair_list(const SavedHistory& saved) {
+  const auto n = static_cast<std::uint32_t>(p_.size());
+  if (settings_.threads == 1) {
+    clear_list(pairs_);
+    list_rows(0, n, saved, pairs_);
+    pairs_.first.push_back(static_cast<std::uint32_t>(pairs_.other.size()));
+    return;
+  }
+  const std::size_t blocks = 4 * static_cast<std::size_t>(settings_.threads);
+  const auto row = [&](std::size_t b) { return static_cast<std::uint32_t>(n * b / blocks); };
+  list_blocks_.resize(blocks);
+  team().run(blocks, [&](std::size_t b) {
+    clear_list(list_blocks_[b]);
+    list_rows(row(b), row(b + 1), saved, list_blocks_[b]);
+  });
+  std::vector<std::size_t> offset(blocks + 1, 0);
+  for (std::size_t b = 0; b < blocks; ++b) offset[b + 1] = offset[b] + list_blocks_[b].other.size();
+  const std::size_t total = offset[blocks];
+  // resize, not clear: only the growth is initialised (serially); the copies below overwrite
+  pairs_.first.resize(n + 1);
+  pairs_.other.resize(total);
+  pairs_.history.resize(total);
+  pairs_.active.resize(total);
+  pairs_.constants.resize(total);
+  pairs_.reach2_m2.resize(total);
+  team().run(blocks, [&](std::size_t b) {
+    const PairList& l = list_blocks_[b];
+    const auto at = static_cast<std::ptrdiff_t>(offset[b]);
+    for (std::size_t r = 0; r < l.first.size(); ++r)
+      pairs_.first[row(b) + r] = static_cast<std::uint32_t>(offset[b]) + l.first[r];
+    std::copy(l.other.begin(), l.other.end(), pairs_.other.begin() + at);
+    std::copy(l.history.begin(), l.history.end(), pairs_.history.begin() + at);
+    std::copy(l.active.begin(), l.active.end(), pairs_.active.begin() + at);
+    std::copy(l.constants.begin(), l.constants.end(), pairs_.constants.begin() + at);
+    std::copy(l.reach2_m2.begin(), l.reach2_m2.end(), pairs_.reach2_m2.begin() + at);
+  });
+  pairs_.first[n] = static_cast<std::uint32_t>(total);
 }
 
 // Wall candidates: only the cells that overlap the wall's box grown by the farthest reach (cells
