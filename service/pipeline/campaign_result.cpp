@@ -76,11 +76,22 @@ json campaign_result(const store::CampaignRecord& c, const CampaignSpec& spec, c
     result["validation"] = report;
     method += " -> direct shear validation";
     if (!report.at("added_effect").is_null()) {
-      result["parameters_before_validation"] = result["parameters"];
-      result["parameters"] = report.at("after").at("parameters");
       result["added_effect"] = report.at("added_effect");
       method += " -> residual attribution -> recalibration of " +
                 report.at("added_effect").at("name").get<std::string>() + " -> confirmation";
+      // the recalibrated set replaces the verified one only when its confirmation passed every
+      // test; otherwise both are given and the choice is left to the user, with the reason
+      const json* after = report.contains("after") ? &report.at("after") : nullptr;
+      if (after && report.value("validated", false)) {
+        result["parameters_before_validation"] = result["parameters"];
+        result["parameters"] = after->at("parameters");
+      } else {
+        if (after) result["recalibrated_parameters"] = after->at("parameters");
+        result["parameters_choice"] =
+            after ? "undetermined: the recalibrated set did not pass its confirmation (failed tests in "
+                    "validation.failed_tests_after); the verified set is kept as parameters"
+                  : "undetermined: the recalibrated set was not confirmed; the verified set is kept as parameters";
+      }
     }
   }
   provenance["method"] = method;

@@ -101,12 +101,13 @@ nlohmann::json validation_report(const CampaignHistory& history);
 /// the plan ({field, value, why}) sized from that noise.
 nlohmann::json verification_diagnosis(const CampaignSpec& spec, const CampaignHistory& history);
 
-/// The campaign's result document: the parameter set to use (the recalibrated one if the
-/// validation added an effect, else the verified or given one), the AoR verification, the
-/// validation report, and the provenance.
 /// The preset's AoR bias against the 1.5 mm particles (core aor_resolution_bias) as the report
 /// states it, with a note when the campaign's rolling model or estimator was not measured.
 nlohmann::json preset_bias(const CampaignSpec& spec);
+/// The campaign's result document: the parameter set to use (the recalibrated one if the
+/// validation added an effect and its confirmation passed every test, else the verified or
+/// given one, with the recalibrated set beside it and `parameters_choice` saying why), the AoR
+/// verification, the validation report, the preset's bias and the provenance.
 nlohmann::json campaign_result(const store::CampaignRecord& campaign, const CampaignSpec& spec,
                                const CampaignHistory& history);
 

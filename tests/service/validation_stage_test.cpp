@@ -72,7 +72,7 @@ TEST(ValidationStages, DsPlansEveryMeasuredStressWithItsOwnTestAndSeeds) {
   const StagePlan plan = plan_shear_validation(spec, {base, offset_measurements(0), std::nullopt});
   ASSERT_EQ(plan.points.size(), 5u);  // 4 stresses + the AoR of the given set
   EXPECT_EQ(json::parse(plan.points[0].test_json),
-            (json{{"rig", "shear"}, {"preset", "quick"}, {"normal_stress_kPa", 50.0}}));
+            (json{{"rig", "shear"}, {"preset", "quick"}, {"rolling", "epsd"}, {"normal_stress_kPa", 50.0}}));
   EXPECT_EQ(json::parse(plan.points[4].test_json)["rig"], "aor");
   EXPECT_EQ(plan.points[0].replicate_seeds.size(), 2u);
   EXPECT_NE(plan.points[0].replicate_seeds[0], plan.points[1].replicate_seeds[0]);
@@ -136,6 +136,36 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   EXPECT_EQ(report["outcome"], "identified");
   EXPECT_TRUE(report["validated"].get<bool>()) << report["after"]["residual"].dump(2);
   EXPECT_EQ(report["attribution"]["chosen"], "bonds");
+
+  // The campaign's result uses the recalibrated set because its confirmation passed; a
+  // confirmation that fails (an engine without the bonds' cohesion) keeps the verified set and
+  // says the choice is undetermined (issue 16).
+  auto record = [](StageKind kind, const json& analysis) {
+    store::StageRecord r;
+    r.name = stage_name(kind);
+    r.state = store::to_string(store::StageState::done);
+    r.analysis_json = analysis.dump();
+    return r;
+  };
+  auto result_with = [&](const Confirmation& c) {
+    return campaign_result(
+        store::CampaignRecord{}, spec,
+        CampaignHistory(
+            {record(StageKind::shear_validation, json(*a.analysis)), record(StageKind::effects, json(*e.analysis)),
+             record(StageKind::recalibration, json(*rc.analysis)), record(StageKind::confirmation, json(c))}));
+  };
+  const json applied = result_with(*cf.analysis);
+  EXPECT_EQ(applied["parameters"], cf.analysis->parameters);
+  EXPECT_FALSE(applied.contains("parameters_choice"));
+  auto no_bonds = [](const json&, double s) { return 0.5 * s; };
+  const auto failed = analyse_confirmation(spec, runs_of(confirm, no_bonds, aor),
+                                           confirm.design.get<ConfirmationDesign>(), *a.analysis);
+  ASSERT_FALSE(failed.failed) << failed.message;
+  ASSERT_TRUE(failed.analysis->residual.significant);
+  const json kept = result_with(*failed.analysis);
+  EXPECT_EQ(kept["parameters"], base);
+  EXPECT_EQ(kept["recalibrated_parameters"], failed.analysis->parameters);
+  EXPECT_NE(kept["parameters_choice"].get<std::string>().find("undetermined"), std::string::npos);
 }
 
 // Shear agrees, the AoR does not: the ds stage fails the AoR test and names it, and the report
