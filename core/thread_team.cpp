@@ -1,5 +1,7 @@
 #include "core/thread_team.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -21,9 +23,10 @@ constexpr microseconds kPreempted{40};
 // ms), sleep instead of spinning for a back-off, doubling (up to kBackoffMax) while that keeps
 // happening.
 constexpr milliseconds kJudge{20}, kBackoffFirst{20}, kBackoffMax{1000};
-// The gate: runs are judged over windows this long; when handing out lost time in a window, the
-// caller runs alone for a back-off (doubling up to kGateBackoffMax while handing out loses).
-constexpr milliseconds kGateWindow{10}, kGateBackoffFirst{50}, kGateBackoffMax{2000};
+// The gate: a window of runs handed out and one of runs alone, each kGateWindow of run time; the
+// faster way (handing out must be 3 % faster) is then kept for a hold, doubling up to
+// kGateHoldMax while the verdict stays the same.
+constexpr milliseconds kGateWindow{20}, kGateHoldFirst{200}, kGateHoldMax{3000};
 
 inline void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -102,8 +105,9 @@ ThreadTeam::~ThreadTeam() {
 void ThreadTeam::run_erased(std::size_t tasks, Call call, void* context) {
   if (tasks > kMaxTasks) throw std::length_error("ThreadTeam::run: more than 65,535 tasks");
   const Clock::time_point start = Clock::now();
-  if (start < gate_.closed_until) {
+  if (!gate_.hand_out(start)) {
     for (std::size_t k = 0; k < tasks; ++k) call(context, k);
+    gate_.record(false, Clock::now() - start);
     return;
   }
   // all tasks of the last generation are done: nobody reads these until the ticket moves on
@@ -111,62 +115,80 @@ void ThreadTeam::run_erased(std::size_t tasks, Call call, void* context) {
   call_.store(call, std::memory_order_relaxed);
   context_.store(context, std::memory_order_relaxed);
   done_.store(0, std::memory_order_relaxed);
-  worker_busy_ns_.store(0, std::memory_order_relaxed);
+  caller_cpu_.store(sched_getcpu(), std::memory_order_relaxed);
   const std::uint32_t g = generation_.load(std::memory_order_relaxed) + 1;
   ticket_.store(static_cast<std::uint64_t>(g) << 32 | tasks, std::memory_order_release);
   generation_.store(g, std::memory_order_release);
   generation_.notify_all();  // a system call only if a worker sleeps (libstdc++ counts waiters)
-  work(g, false, false);
-  const Clock::time_point mine_done = Clock::now();
+  (void)work(g, false, false);
   const auto all = static_cast<std::uint32_t>(tasks);
   thread_local SpinPolicy policy;
   std::uint32_t d = done_.load(std::memory_order_acquire);
   while (d != all) d = wait_for_change(done_, d, policy);
-  const Clock::duration worker_busy{worker_busy_ns_.load(std::memory_order_relaxed)};
-  gate_.record(start, mine_done, Clock::now(), std::chrono::duration_cast<Clock::duration>(worker_busy));
+  gate_.record(true, Clock::now() - start);
 }
 
-// Saved: the time the workers spent in tasks (the caller would have spent it); stalled: the
-// caller's wait for the workers' last tasks. A worker that loses its core inside a task adds the
-// lost time to both, so the window then shows no gain.
-void ThreadTeam::Gate::record(Clock::time_point start, Clock::time_point mine_done, Clock::time_point all_done,
-                              Clock::duration worker_busy) {
-  saved += worker_busy;
-  stalled += all_done - mine_done;
-  window += all_done - start;
-  if (window < kGateWindow) return;
-  if (backoff == Clock::duration{}) backoff = kGateBackoffFirst;
-  if (stalled > saved) {
-    closed_until = all_done + backoff;
-    backoff = std::min<Clock::duration>(2 * backoff, kGateBackoffMax);
-  } else {
-    backoff = kGateBackoffFirst;
+// Measured, not estimated: on this VM tasks run concurrently on two vCPUs can cost up to twice
+// the CPU time they cost alone (docs/PERFORMANCE.md), so the workers' task time says nothing of
+// what the caller saved; the run times of the two ways, over the same kind of windows, do.
+bool ThreadTeam::Gate::hand_out(Clock::time_point now) {
+  if (phase == Phase::hold && now >= phase_end) phase = Phase::try_open;
+  if (phase == Phase::try_open && time[0] >= kGateWindow) phase = Phase::try_alone;
+  if (phase == Phase::try_alone && time[1] >= kGateWindow) {
+    const double open = std::chrono::duration<double>(time[0]).count() / static_cast<double>(runs[0]);
+    const double alone = std::chrono::duration<double>(time[1]).count() / static_cast<double>(runs[1]);
+    const bool verdict = open < 0.97 * alone;
+    hold = verdict == held_open && hold > Clock::duration{} ? std::min<Clock::duration>(2 * hold, kGateHoldMax)
+                                                            : Clock::duration{kGateHoldFirst};
+    held_open = verdict;
+    phase = Phase::hold;
+    phase_end = now + hold;
+    time[0] = time[1] = {};
+    runs[0] = runs[1] = 0;
   }
-  window = saved = stalled = {};
+  return phase == Phase::try_open || (phase == Phase::hold && held_open);
 }
 
-void ThreadTeam::work(std::uint32_t generation, bool from_back, bool timed) {
+void ThreadTeam::Gate::record(bool handed_out, Clock::duration run_time) {
+  if (phase == Phase::try_open && handed_out) {
+    time[0] += run_time;
+    ++runs[0];
+  } else if (phase == Phase::try_alone && !handed_out) {
+    time[1] += run_time;
+    ++runs[1];
+  }
+}
+
+bool ThreadTeam::work(std::uint32_t generation, bool from_back, bool worker) {
   std::uint64_t t = ticket_.load(std::memory_order_acquire);
   while (static_cast<std::uint32_t>(t >> 32) == generation) {
     const std::uint64_t front = (t >> 16) & 0xffffu, back = t & 0xffffu;
-    if (front >= back) return;
+    if (front >= back) return true;
+    // a worker on the caller's core would only take turns with it (and hold it up with the tasks
+    // it claimed): leave them to the caller (sched_getcpu reads the vDSO, ~20 ns)
+    if (worker && sched_getcpu() == caller_cpu_.load(std::memory_order_relaxed)) return false;
     const std::uint64_t claimed = from_back ? t - 1 : t + (std::uint64_t{1} << 16);
     if (!ticket_.compare_exchange_weak(t, claimed, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
-    const Clock::time_point t0 = timed ? Clock::now() : Clock::time_point{};
     call_.load(std::memory_order_relaxed)(context_.load(std::memory_order_relaxed), from_back ? back - 1 : front);
-    if (timed) worker_busy_ns_.fetch_add((Clock::now() - t0).count(), std::memory_order_relaxed);
     if (done_.fetch_add(1, std::memory_order_acq_rel) + 1 == tasks_.load(std::memory_order_relaxed)) done_.notify_one();
     t = ticket_.load(std::memory_order_acquire);
   }
+  return true;
 }
 
 void ThreadTeam::worker_loop(bool from_back) {
   std::uint32_t seen = 0;
   SpinPolicy policy;
+  bool shared = false;  // the last generation found this worker on the caller's CPU
   for (;;) {
-    seen = wait_for_change(generation_, seen, policy);
+    if (shared) {  // do not spin on the caller's CPU: sleep until the next loop
+      while (generation_.load(std::memory_order_acquire) == seen) generation_.wait(seen, std::memory_order_acquire);
+      seen = generation_.load(std::memory_order_acquire);
+    } else {
+      seen = wait_for_change(generation_, seen, policy);
+    }
     if (stop_.load(std::memory_order_relaxed)) return;
-    work(seen, from_back, true);
+    shared = !work(seen, from_back, true);
   }
 }
 

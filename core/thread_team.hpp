@@ -57,17 +57,22 @@ class ThreadTeam {
  private:
   using Call = void (*)(void*, std::size_t);
   using Clock = std::chrono::steady_clock;
-  // Whether handing tasks out pays, measured by the caller over windows of runs.
+  // Whether handing tasks out pays: the caller times a window of runs handed out against one of
+  // runs alone, then keeps the faster way for a hold (thread_team.cpp).
   struct Gate {
-    Clock::time_point closed_until{};  // run alone until then
-    Clock::duration backoff{}, window{}, saved{}, stalled{};
-    void record(Clock::time_point start, Clock::time_point mine_done, Clock::time_point all_done,
-                Clock::duration worker_busy);
+    enum class Phase { try_open, try_alone, hold };
+    Phase phase = Phase::try_open;
+    bool held_open = true;
+    Clock::time_point phase_end{};
+    Clock::duration hold{}, time[2]{};  // time[0]: runs handed out, time[1]: runs alone
+    std::size_t runs[2]{};
+    bool hand_out(Clock::time_point now);
+    void record(bool handed_out, Clock::duration run_time);
   };
   void run_erased(std::size_t tasks, Call call, void* context);
   // Claims and runs this generation's tasks until none is left, from the front or the back;
-  // `timed`: adds their time to worker_busy_ns_ (the workers, for the gate).
-  void work(std::uint32_t generation, bool from_back, bool timed);
+  // `worker`: stops claiming while on the caller's CPU (then returns false).
+  bool work(std::uint32_t generation, bool from_back, bool worker);
   void worker_loop(bool from_back);
 
   std::vector<std::thread> workers_;
@@ -82,8 +87,8 @@ class ThreadTeam {
   std::atomic<Call> call_{nullptr};
   std::atomic<void*> context_{nullptr};
   std::atomic<bool> stop_{false};
+  std::atomic<int> caller_cpu_{-1};                 // where the caller of run() is
   alignas(64) std::atomic<std::uint32_t> done_{0};  // tasks of this generation finished
-  std::atomic<Clock::rep> worker_busy_ns_{0};       // the workers' time in this generation's tasks
   Gate gate_;                                       // the caller's only
 };
 
