@@ -6,20 +6,19 @@
 /// VM, longer than the gap between the loops of a step (a few us to a few hundred), so a worker
 /// that slept between loops arrived after the caller had run every task. A worker therefore spins
 /// through the gaps, up to kSpinBudget, and then sleeps in the kernel (std::atomic::wait). While
-/// spinning it watches the clock: a jump means it lost its core to another process, and then it
+/// spinning it watches the clock: when it loses much of its spinning to other work on its core it
 /// stops spinning for a back-off (doubling up to a second), so that on a loaded core it neither
-/// burns the time the other process (or the caller) needs nor gets preempted in the middle of a
-/// task it claimed. libgomp's default spun ~300,000 iterations at every barrier whatever the load:
-/// two threads ran 2-30x slower than one on a loaded machine (OMP_WAIT_POLICY=passive fixed that
-/// but then the wake-ups made two threads no faster than one).
+/// burns the time the other process needs nor gets preempted in the middle of a task it claimed;
+/// a worker that finds itself on the caller's CPU claims nothing (it would only take turns with the
+/// caller). libgomp's default spun ~300,000 iterations at every barrier whatever the load: two
+/// threads ran 2-30x slower than one on a loaded machine.
 ///
 /// The caller never waits for a worker that has not woken up: it runs every task no worker has
-/// claimed. It does wait for a task a worker claimed and then lost its core in the middle of, which
-/// on a loaded machine costs a scheduler time slice; so run() also measures whether handing tasks
-/// out pays (the workers' tasks at the caller's pace against the caller's wait at the end) and,
-/// when it did not over a window, runs the loops alone for a back-off before it tries again.
-/// Which thread runs a task is not fixed; results that must not depend on it are per task
-/// (the World's chunks and their halo buffers) and combined in task order by the caller.
+/// claimed. It does wait for a task a worker claimed and then lost its core in the middle of, and
+/// on this VM tasks run on both vCPUs at once can cost up to twice their CPU time alone; so run()
+/// also times windows of runs handed out against windows of runs alone and keeps the faster way
+/// for a while (Gate). Which thread runs a task is not fixed; results that must not depend on it
+/// are per task (the World's chunks, one colour at a time) and combined in task order by the caller.
 
 #include <atomic>
 #include <chrono>
