@@ -73,8 +73,8 @@ CoarseGraining aor_coarse_graining(Preset p) {
 // them from docs/resolution/aor_resolution.csv): quick in `sectors`, standard in `envelope`.
 ResolutionBias aor_resolution_bias(Preset p) {
   switch (p) {
-    case Preset::quick: return {9.69, std::nullopt, 20.59, 6, 2};
-    case Preset::standard: return {0.06, std::nullopt, 0.01, 6, 2};
+    case Preset::quick: return {9.69, 2.86, 20.59, 6, 2};
+    case Preset::standard: return {0.06, 2.18, 0.01, 6, 2};
     case Preset::paper: return {0.0, 0.0, 0.0, 0, 0};
   }
   return {};

@@ -19,10 +19,12 @@
 /// the 1.5 mm runs, aor_resolution_bias): with K = 2 the 4 mm heaps stand flat-topped, 11 deg
 /// above the paper preset at Table 6 (`sectors`), and 4 of 6 seeds leave a standing column at
 /// the screening's high surface energy; with K = 1 the 3 mm heaps are cones within 0.4 deg of
-/// the 1.5 mm angle at Table 6 but ~6 deg below it at gamma = 1 J/m^2; K = 1.5 keeps Table 6
-/// (+0.1 deg) and comes within ~1 deg at gamma = 1 J/m^2. The data support K = 1.5 between the
-/// two scaling laws (Thakur et al.'s d^2 force and the constant Bond number); the 1.5 mm
-/// reference has 2-3 seeds per point, so this is the best measured, not a settled law. The
+/// the 1.5 mm angle at Table 6 but 5.3 deg below it at gamma = 1 J/m^2; K = 1.5 keeps Table 6
+/// (+0.1 deg) and matches gamma = 1 J/m^2 (0.0 deg). At gamma = 0.1 every coarse set reads ~2
+/// deg above the fine heaps (K = 1.5: +2.2; weak cohesion leaves the particle size itself). The
+/// data support K = 1.5 between the two scaling laws (Thakur et al.'s d^2 force and the constant
+/// Bond number); the 1.5 mm reference has 2-3 seeds per point, so this is the best measured, not
+/// a settled law, and no radius meets 1.5 deg at all three points. The
 /// standard preset is K = 1.5 at 3 mm, its response the `envelope` estimator (the lowest seed
 /// sd of the six, unbiased on synthetic cones). quick keeps K = 2 and the sector angles: it is
 /// the smoke test the CI tests were written against, not a calibration.
