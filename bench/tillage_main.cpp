@@ -67,14 +67,14 @@ int main(int argc, char** argv) {
     std::string phase;
     double cpu_s;
     std::uint64_t steps, rebuilds;
-    std::size_t pair_contacts;
+    std::size_t pair_contacts, wall_contacts;
   };
   std::vector<PhaseCost> phases;
   const std::clock_t c0 = std::clock();
   control.observer = [&](const Observation& o) {
     if (!o.phase_end) return;
     phases.push_back({std::string(o.phase), static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC, o.world.steps(),
-                      o.world.neighbor_rebuilds(), o.world.pair_contact_count()});
+                      o.world.neighbor_rebuilds(), o.world.pair_contact_count(), o.world.wall_contact_count()});
   };
   SoilParameters soil;                  // Table 6
   if (bonds) soil.bonds_enabled = 1.0;  // Table 6 bonds (Liu et al. 2023, Sec. 3.5)
@@ -99,16 +99,18 @@ int main(int argc, char** argv) {
       r.bulk_density_kg_m3, r.compaction.fill_bulk_density_kg_m3, r.compaction.presses, r.compaction.time_s,
       r.compaction.peak_stress_Pa, r.bonds_formed, r.bonds_broken, r.draft_N.mean, r.draft_N.sd, r.vertical_N.mean,
       r.vertical_N.sd, r.lateral_N.mean, r.lateral_N.sd, r.draft_N.samples);
-  PhaseCost last{"start", 0.0, 0, 0, 0};
+  PhaseCost last{"start", 0.0, 0, 0, 0, 0};
   for (const PhaseCost& p : phases) {
     const double steps = static_cast<double>(p.steps - last.steps);
     if (steps == 0.0) continue;  // a phase with nothing to do (the fill already at the target density)
     std::fprintf(
         stderr,
-        "  %-11s %6.0f steps %6.2f s CPU %6.1f ns/particle-step, a rebuild every %5.1f steps, %zu pair contacts\n",
+        "  %-11s %6.0f steps %6.2f s CPU %6.1f ns/particle-step, a rebuild every %5.1f steps, %zu pair and %zu wall "
+        "contacts\n",
         p.phase.c_str(), steps, p.cpu_s - last.cpu_s,
         1e9 * (p.cpu_s - last.cpu_s) / (steps * static_cast<double>(r.particles)),
-        steps / static_cast<double>(std::max<std::uint64_t>(1, p.rebuilds - last.rebuilds)), p.pair_contacts);
+        steps / static_cast<double>(std::max<std::uint64_t>(1, p.rebuilds - last.rebuilds)), p.pair_contacts,
+        p.wall_contacts);
     last = p;
   }
   std::fprintf(stderr, "  furrow (y mm: before -> after mm):");

@@ -161,8 +161,8 @@ class World {
   /// moving with `motion`; torques and the spin axis refer to `reference_point_m` (default: the
   /// centre of the mesh's box). Contacts go through the wall laws, one per touched surface patch
   /// (TriangleMesh::select_contacts). The energy readout leaves meshes out.
-  MeshId add_mesh(std::string name, const std::vector<Triangle>& triangles, MaterialId material,
-                  MeshMotion motion = {}, std::optional<Vec3> reference_point_m = {});
+  MeshId add_mesh(std::string name, const std::vector<Triangle>& triangles, MaterialId material, MeshMotion motion = {},
+                  std::optional<Vec3> reference_point_m = {});
 
   /// Validates the scene, fixes the time step, builds neighbour lists and the first forces.
   void initialize();
@@ -333,8 +333,9 @@ class World {
   void make_pair_laws(const std::vector<char>& used_mat, double r_max);
   void choose_time_step(const std::vector<char>& used_mat, const std::vector<double>& r_min_of);
   void rebuild_neighbors();
-  void build_pair_list(const SavedHistory& saved);
-  void list_rows(std::uint32_t begin, std::uint32_t end, const SavedHistory& saved, PairList& out) const;
+  void build_pair_list();
+  void list_rows(std::uint32_t begin, std::uint32_t end, PairList& out) const;
+  ContactHistory previous_history(std::uint32_t id_view, std::uint32_t id_other) const;
   void find_wall_candidates(const std::vector<SavedHistory>& saved_wall, double r_max);
   void partition_rows();
   void partition_walls();
@@ -389,12 +390,16 @@ class World {
   std::vector<std::uint32_t> slot_;  // stable id -> slot
   std::vector<Wall> walls_;
   std::vector<MeshWall> meshes_;
-  std::vector<MeshTouch> mesh_touches_;  // scratch of mesh_forces
+  std::vector<MeshTouch> mesh_touches_;   // scratch of mesh_forces
   std::vector<std::uint32_t> mesh_near_;  // scratch of find_candidates_of
   std::vector<TemplateData> templates_;
   std::vector<Clump> clumps_;
   std::vector<Load> clump_loads_;  // scratch of step()
   PairList pairs_;
+  // the list before the last rebuild and its slots: histories carry over by a look into the old
+  // row (a few entries), not a sort of every contact (rebuild_neighbors)
+  PairList previous_pairs_;
+  std::vector<std::uint32_t> previous_slot_;
   BondList bonds_;
   BondBreakage broken_;
   std::vector<Chunk> chunks_;                   // partition_rows(): two colours, even and odd chunks

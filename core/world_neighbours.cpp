@@ -14,12 +14,10 @@ using detail::kInf;
 
 void World::rebuild_neighbors() {
   const std::size_t n = p_.size();
-  // 1. save active histories under stable keys
-  SavedHistory saved;
-  for (std::size_t i = 0; i + 1 < pairs_.first.size(); ++i)
-    for (std::uint32_t e = pairs_.first[i]; e < pairs_.first[i + 1]; ++e)
-      if (pairs_.active[e]) saved.save(p_.id[i], p_.id[pairs_.other[e]], pairs_.history[e]);
-  saved.finish();
+  // 1. keep the pair list as it is (its histories are looked up by the new one), save the wall
+  // and mesh histories under stable keys
+  std::swap(pairs_, previous_pairs_);
+  previous_slot_ = slot_;
   std::vector<SavedHistory> saved_wall(walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     for (std::size_t k = 0; k < walls_[w].candidates.size(); ++k)
@@ -38,7 +36,7 @@ void World::rebuild_neighbors() {
   for (std::size_t k = 0; k < n; ++k) slot_[p_.id[k]] = static_cast<std::uint32_t>(k);
 
   // 3. the half pair list, 4. the wall candidates, then the thread chunks
-  build_pair_list(saved);
+  build_pair_list();
   find_wall_candidates(saved_wall, r_max);
   find_mesh_candidates(saved_mesh, r_max);
   partition_rows();
@@ -59,10 +57,27 @@ void clear_list(PairList& l) {
 }
 }  // namespace
 
+// The history the pair of stable ids (id_view, id_other) had in the previous list, seen from
+// id_view; fresh if the pair was not listed or not in use. The previous list is a half list
+// too, so the pair sits in the row of whichever of the two came first then.
+ContactHistory World::previous_history(std::uint32_t id_view, std::uint32_t id_other) const {
+  const PairList& old = previous_pairs_;
+  if (id_view >= previous_slot_.size() || id_other >= previous_slot_.size()) return {};  // added since
+  const std::uint32_t a = previous_slot_[id_view], b = previous_slot_[id_other];
+  const std::uint32_t row = std::min(a, b), col = std::max(a, b);
+  if (row + 1 >= old.first.size()) return {};
+  for (std::uint32_t e = old.first[row]; e < old.first[row + 1]; ++e)
+    if (old.other[e] == col) {
+      if (!old.active[e]) return {};
+      return row == a ? old.history[e] : old.history[e].reversed();
+    }
+  return {};
+}
+
 // Appends rows [begin, end) of the half list over the 27-cell stencil (j > i) to `out`, each pair
-// with its own reach; histories of the pairs still in reach come back from `saved`. out.first
-// gets each row's start within `out`.
-void World::list_rows(std::uint32_t begin, std::uint32_t end, const SavedHistory& saved, PairList& out) const {
+// with its own reach; histories of the pairs still in reach come from the previous list.
+// out.first gets each row's start within `out`.
+void World::list_rows(std::uint32_t begin, std::uint32_t end, PairList& out) const {
   const std::size_t nm = materials_.size();
   const bool jkr = settings_.models.normal == NormalModel::jkr;
   for (std::uint32_t i = begin; i < end; ++i) {
@@ -73,7 +88,7 @@ void World::list_rows(std::uint32_t begin, std::uint32_t end, const SavedHistory
       const double reach = p_.radius_m[i] + p_.radius_m[j] + reach_[p_.material[i] * nm + p_.material[j]];
       if (norm_squared(p_.position_m[j] - xi) < reach * reach) {
         out.other.push_back(j);
-        out.history.push_back(saved.load(p_.id[i], p_.id[j]));
+        out.history.push_back(previous_history(p_.id[i], p_.id[j]));
         out.active.push_back(out.history.back().active || out.history.back().touched ? 1 : 0);
         out.constants.push_back(pair_constants(i, j, jkr));
         const double touch = p_.radius_m[i] + p_.radius_m[j] + laws_[p_.material[i] * nm + p_.material[j]].max_gap_m;
@@ -85,11 +100,11 @@ void World::list_rows(std::uint32_t begin, std::uint32_t end, const SavedHistory
 
 // The half list. With threads the rows are listed in blocks in parallel, each block into a list of
 // its own, and then copied into place in parallel: the same list as on one thread.
-void World::build_pair_list(const SavedHistory& saved) {
+void World::build_pair_list() {
   const auto n = static_cast<std::uint32_t>(p_.size());
   if (settings_.threads == 1) {
     clear_list(pairs_);
-    list_rows(0, n, saved, pairs_);
+    list_rows(0, n, pairs_);
     pairs_.first.push_back(static_cast<std::uint32_t>(pairs_.other.size()));
     return;
   }
@@ -98,7 +113,7 @@ void World::build_pair_list(const SavedHistory& saved) {
   list_blocks_.resize(blocks);
   team().run(blocks, [&](std::size_t b) {
     clear_list(list_blocks_[b]);
-    list_rows(row(b), row(b + 1), saved, list_blocks_[b]);
+    list_rows(row(b), row(b + 1), list_blocks_[b]);
   });
   std::vector<std::size_t> offset(blocks + 1, 0);
   for (std::size_t b = 0; b < blocks; ++b) offset[b + 1] = offset[b] + list_blocks_[b].other.size();

@@ -1,6 +1,7 @@
 #pragma once
-/// Verlet half list of particle pairs (CSR by the first slot) with the per-contact history,
-/// and the carry-over of that history across rebuilds, keyed by a stable pair id.
+/// Verlet half list of particle pairs (CSR by the first slot) with the per-contact history, and
+/// the carry-over of wall and mesh contact histories across rebuilds, keyed by stable ids. (Pair
+/// histories carry over by a look into the previous list's row: World::previous_history.)
 
 #include <algorithm>
 #include <cstdint>
@@ -10,12 +11,6 @@
 #include "core/contact/contact_types.hpp"
 
 namespace soilcal::core {
-
-/// Stable key of a contact: the two stable particle ids (smaller first), or particle and wall.
-inline std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
-  const std::uint32_t lo = std::min(id_a, id_b), hi = std::max(id_a, id_b);
-  return (static_cast<std::uint64_t>(lo) << 32) | hi;
-}
 
 /// Constants of a listed pair that only change with the radii and masses, i.e. never between
 /// rebuilds: computed once per rebuild instead of once per contact and step (same expressions,
@@ -38,14 +33,11 @@ struct PairList {
   std::vector<double> reach2_m2;
 };
 
-/// Active histories saved across a rebuild, in the canonical view (smaller stable id), sorted.
+/// Active wall or mesh contact histories saved across a rebuild under a stable key (the
+/// particle's id, with the triangle for a mesh), always in the particle's view; sorted.
 class SavedHistory {
  public:
   void clear() { items_.clear(); }
-  /// Stores `h` seen from body `id_view` of the pair (id_view, id_other).
-  void save(std::uint32_t id_view, std::uint32_t id_other, const ContactHistory& h) {
-    items_.emplace_back(pair_key(id_view, id_other), id_view < id_other ? h : h.reversed());
-  }
   /// Stores `h` under `key` without a change of view (wall contacts: always the particle's view).
   void save_key(std::uint64_t key, const ContactHistory& h) { items_.emplace_back(key, h); }
   [[nodiscard]] ContactHistory load_key(std::uint64_t key) const {
@@ -55,14 +47,6 @@ class SavedHistory {
   }
   void finish() {
     std::sort(items_.begin(), items_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  }
-  /// The saved history seen from `id_view`, or a fresh one.
-  [[nodiscard]] ContactHistory load(std::uint32_t id_view, std::uint32_t id_other) const {
-    const std::uint64_t key = pair_key(id_view, id_other);
-    auto it =
-        std::lower_bound(items_.begin(), items_.end(), key, [](const auto& a, std::uint64_t k) { return a.first < k; });
-    if (it == items_.end() || it->first != key) return {};
-    return id_view < id_other ? it->second : it->second.reversed();
   }
   [[nodiscard]] std::size_t size() const { return items_.size(); }
 
