@@ -220,8 +220,34 @@ void check_options(const EvidenceOptions& o) {
   require(o.interval_level > 0 && o.interval_level < 1, "interval_level must be in (0, 1)");
 }
 
+// Whether the residual left after a candidate is still significant at every value of its range
+// with the candidate's own signature variance there added to each observable's: if not, its
+// signature is too noisy to rule it out, whatever the shared-sigma fit says. The variance goes
+// where residual_variance reads it (the simulated sd from 2 seeds on, else the measured sd); it is
+// taken as known, so the sd's df grows by Satterthwaite's rule, v'^2 / df' = v^2 / df (a signature
+// SE pooled over many seeds and levels is well determined; the replicates' is not). Checked at 33
+// points evenly spread over the range and at the fitted value x.
+bool rules_out(const std::vector<Observable>& obs, const SignatureCurve& curve, double x, double alpha) {
+  constexpr int kPoints = 32;
+  auto significant_at = [&](double at) {
+    std::vector<Observable> left = obs;
+    for (std::size_t i = 0; i < left.size(); ++i) {
+      left[i].measured.mean -= curve.change(i, at);
+      SampleSummary& s = left[i].simulated.n >= 2 ? left[i].simulated : left[i].measured;
+      const double v = s.sd * s.sd, v_added = v + s.n * curve.variance(i, at);
+      s.df = static_cast<int>(std::min(1e6, std::round(sd_df(s) * (v_added / v) * (v_added / v))));
+      s.sd = std::sqrt(v_added);
+    }
+    return check_residual(left, alpha).significant;
+  };
+  if (!significant_at(x)) return false;
+  for (int k = 0; k <= kPoints; ++k)
+    if (!significant_at(curve.lo() + (curve.hi() - curve.lo()) * k / kPoints)) return false;
+  return true;
+}
+
 CandidateEvidence evaluate(const CandidateSignature& s, const SignatureCurve& curve, const Data& d,
-                           const std::vector<Observable>& obs, double base_ll) {
+                           const std::vector<Observable>& obs, double base_ll, double alpha) {
   const int n = static_cast<int>(obs.size());
   const Fit f = fit_candidate(d, curve);
   CandidateEvidence e;
@@ -242,6 +268,7 @@ CandidateEvidence evaluate(const CandidateSignature& s, const SignatureCurve& cu
   e.explained_fraction = explained_fraction(d, curve, f.x);
   for (std::size_t i = 0; i < obs.size(); ++i) e.predicted_change.push_back(curve.change(i, f.x));
   e.precision = signature_precision(obs, curve);
+  e.ruled_out = rules_out(obs, curve, f.x, alpha);
   return e;
 }
 
@@ -280,9 +307,24 @@ void decide(EvidenceReport& r, const Draws& draws, const std::vector<std::size_t
   std::string failed;
   for (const auto& t : r.residual.failed_tests) failed += (failed.empty() ? "" : ", ") + t;
   if (r.candidates.empty() || !r.candidates.front().explains) {
-    r.outcome = EvidenceOutcome::unexplained;
-    r.reason = "the residual is significant (" + failed + ") but no candidate beats the base model by " +
-               number(opt.support_delta_aicc) + " in AICc while explaining part of it";
+    // Unexplained only if every candidate is ruled out; one whose signature noise could hide the
+    // residual is a contender (the seeds its signature needs: precision.seeds_needed).
+    std::string open;
+    for (const auto& c : r.candidates)
+      if (!c.ruled_out) {
+        r.contenders.push_back(c.name);
+        open += (open.empty() ? "" : ", ") + c.name;
+      }
+    const std::string lead = "the residual is significant (" + failed + ") but no candidate beats the base model by " +
+                             number(opt.support_delta_aicc) + " in AICc while explaining part of it";
+    if (r.contenders.empty()) {
+      r.outcome = EvidenceOutcome::unexplained;
+      r.reason = lead + ", and every one leaves a significant residual within its signature's noise";
+    } else {
+      r.outcome = EvidenceOutcome::undetermined;
+      r.reason = lead + "; the signatures of " + open +
+                 " are too noisy to rule them out (the residual each leaves is within its noise)";
+    }
     return;
   }
   const CandidateEvidence& best = r.candidates.front();
@@ -344,7 +386,7 @@ EvidenceReport weigh_evidence(const std::vector<Observable>& obs, const std::vec
 
   std::vector<CandidateEvidence> all;
   for (std::size_t c = 0; c < sigs.size(); ++c)
-    all.push_back(evaluate(sigs[c], curves[c], d, obs, r.base_log_likelihood));
+    all.push_back(evaluate(sigs[c], curves[c], d, obs, r.base_log_likelihood, opt.alpha));
   const Draws draws = bootstrap(obs, sigs, opt);
   summarise_draws(all, draws, curves, opt);
   std::vector<std::size_t> order(sigs.size());
@@ -360,10 +402,12 @@ EvidenceReport weigh_evidence(const std::vector<Observable>& obs, const std::vec
   if (r.outcome != EvidenceOutcome::undetermined) return r;
   SeparationOptions so = opt.separation;
   so.alpha = opt.alpha;
-  const std::size_t a = order[0];  // the best, contenders[0]
-  for (std::size_t p = 1; p < order.size(); ++p) {
-    const std::size_t b = order[p];
-    if (std::find(r.contenders.begin() + 1, r.contenders.end(), all[b].name) == r.contenders.end()) continue;
+  const auto listed = [&](std::size_t c) {
+    return std::find(r.contenders.begin(), r.contenders.end(), all[c].name) != r.contenders.end();
+  };
+  const std::size_t a = *std::find_if(order.begin(), order.end(), listed);  // contenders[0]
+  for (std::size_t b : order) {
+    if (b == a || !listed(b)) continue;
     r.separations.push_back(separate(obs, all[a].name, curves[a], curves[a].to_axis(all[a].value), all[b].name,
                                      curves[b], curves[b].to_axis(all[b].value), so));
   }

@@ -23,7 +23,9 @@
 /// Decision: nothing_to_add when the residual is not significant; unexplained when it is but no
 /// candidate *explains* it (beats the base model by support_delta_aicc with an explained
 /// fraction > 0: the heavy-tailed t alone would let a candidate fit some levels and call the
-/// rest outliers); identified when the best explaining candidate is off its bounds, every other
+/// rest outliers) and every candidate is `ruled_out`; undetermined, with the others as the
+/// contenders, when no candidate explains but some signature is too noisy to rule its candidate
+/// out; identified when the best explaining candidate is off its bounds, every other
 /// explaining one is >= identify_delta_aicc worse, and the bootstrap interval of (best -
 /// runner-up) explained fraction excludes 0; otherwise undetermined, naming the contenders and
 /// what would separate them.
@@ -56,6 +58,10 @@ struct CandidateEvidence {
   bool explains = false;                        ///< gain_over_base >= support_delta_aicc and explained_fraction > 0
   std::vector<double> predicted_change;         ///< d_i at value, per observable
   SignaturePrecision precision;
+  /// The residual left after it is still significant (check_residual) at every value of its
+  /// simulated range, its signature's variance there added: it cannot explain the residual even
+  /// allowing for its signature's noise.
+  bool ruled_out = true;
 };
 
 enum class EvidenceOutcome { identified, nothing_to_add, undetermined, unexplained };

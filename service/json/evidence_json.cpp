@@ -99,7 +99,8 @@ void to_json(json& j, const CandidateEvidence& c) {
        {"selection_frequency", c.selection_frequency},
        {"explains", c.explains},
        {"predicted_change", c.predicted_change},
-       {"precision", c.precision}};
+       {"precision", c.precision},
+       {"ruled_out", c.ruled_out}};
 }
 
 void to_json(json& j, const EvidenceReport& r) {

@@ -300,7 +300,57 @@ TEST(EffectEvidence, SignificantResidualNoCandidateFitsIsUnexplained) {
   const EvidenceReport r = weigh_evidence(measured({0, 6, -6, 6, -6}), signatures(catalogue()));
   EXPECT_TRUE(r.residual.significant);
   EXPECT_EQ(r.outcome, EvidenceOutcome::unexplained) << r.reason;
+  for (const auto& c : r.candidates) {
+    EXPECT_FALSE(c.explains) << c.name;
+    EXPECT_TRUE(c.ruled_out) << c.name;  // sharp signatures (SE 0.3): none can hide a 6 kPa zigzag
+  }
+}
+
+TEST(EffectEvidence, ASignatureTooNoisyToRuleOutMakesItUndeterminedNotUnexplained) {
+  // Bonds at 150 hidden, every signature from one noisy seed (SE 40 kPa, 40 deg): the shared
+  // sigma swamps the 14 kPa residual, so no candidate explains it, yet none can be ruled out
+  // either: the data cannot tell, which is undetermined, not "nothing fits".
+  auto sigs = signatures(catalogue());
+  for (auto& sig : sigs)
+    for (auto& row : sig.standard_error) std::fill(row.begin(), row.end(), 40.0);
+  const EvidenceReport r = weigh_evidence(measured(bonds().change(150)), sigs);
+  ASSERT_TRUE(r.residual.significant);
   for (const auto& c : r.candidates) EXPECT_FALSE(c.explains) << c.name;
+  ASSERT_EQ(r.outcome, EvidenceOutcome::undetermined) << r.reason;
+  EXPECT_TRUE(contains(r.contenders, "bonds"));
+  EXPECT_NE(r.reason.find("too noisy"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.separations.size(), r.contenders.size() - 1);
+  for (const auto& c : r.candidates) EXPECT_TRUE(c.precision.too_noisy) << c.name;
+}
+
+TEST(EffectEvidence, OnlyTheNoisySignatureStaysAContenderForAResidualNoneFits) {
+  // The zigzag again, bonds' signature now noisy (SE 20 kPa): the sharp ones are ruled out, bonds
+  // are not.
+  auto sigs = signatures(catalogue());
+  for (auto& row : sigs[0].standard_error) std::fill(row.begin(), row.end(), 20.0);
+  const EvidenceReport r = weigh_evidence(measured({0, 6, -6, 6, -6}), sigs);
+  ASSERT_TRUE(r.residual.significant);
+  ASSERT_EQ(r.outcome, EvidenceOutcome::undetermined) << r.reason;
+  EXPECT_EQ(r.contenders, std::vector<std::string>{"bonds"});
+  EXPECT_TRUE(r.separations.empty());
+  for (const auto& c : r.candidates) EXPECT_EQ(c.ruled_out, c.name != "bonds") << c.name;
+}
+
+TEST(EffectEvidence, AnAorResidualBondsCannotReachRulesThemOut) {
+  // The AoR 10 deg high, bonds alone offered: they move the heap by at most 2 deg over their
+  // range, known to SE 1 deg, so even their noisiest value leaves the AoR failing: unexplained.
+  auto obs = measured(std::vector<double>(5, 0.0));
+  obs[0].measured.mean = 46.0;
+  auto sigs = signatures({bonds()});
+  for (auto& row : sigs[0].standard_error) std::fill(row.begin(), row.end(), 1.0);
+  const EvidenceReport r = weigh_evidence(obs, sigs);
+  EXPECT_EQ(r.outcome, EvidenceOutcome::unexplained) << r.reason;
+  EXPECT_TRUE(r.candidates[0].ruled_out);
+  // A signature so noisy (SE 10 deg) that bonds might yet move the heap 10 deg cannot rule out.
+  for (auto& row : sigs[0].standard_error) std::fill(row.begin(), row.end(), 10.0);
+  const EvidenceReport noisy = weigh_evidence(obs, sigs);
+  EXPECT_EQ(noisy.outcome, EvidenceOutcome::undetermined) << noisy.reason;
+  EXPECT_FALSE(noisy.candidates[0].ruled_out);
 }
 
 TEST(EffectEvidence, StudentTDoesNotTrustTwoSpecimenSds) {
