@@ -24,8 +24,8 @@ struct NormalResult {
 };
 
 /// What a contact remembers between steps.
-/// Sign rule: vectors are stored as seen from the body with the smaller stable id (for a wall
-/// contact, from the particle). Seen from the other body, `shear_m` and `roll_torque_Nm` change
+/// Sign rule: vectors are stored as seen from one body, in a pair list the row's particle (for a
+/// wall contact, the particle). Seen from the other body, `shear_m` and `roll_torque_Nm` change
 /// sign; the scalars do not. `reversed()` gives that view.
 struct ContactHistory {
   Vec3 shear_m{};                    ///< Mindlin tangential spring displacement of i relative to j
