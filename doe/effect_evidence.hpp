@@ -23,9 +23,9 @@
 /// Decision: nothing_to_add when the residual is not significant; unexplained when it is but no
 /// candidate *explains* it (beats the base model by support_delta_aicc with an explained
 /// fraction > 0: the heavy-tailed t alone would let a candidate fit some levels and call the
-/// rest outliers) and every candidate is `ruled_out`; undetermined, with the others as the
-/// contenders, when no candidate explains but some signature is too noisy to rule its candidate
-/// out; identified when the best explaining candidate is off its bounds, every other
+/// rest outliers) and every candidate is `ruled_out`; undetermined, with the candidates not ruled
+/// out as the contenders, when none explains but some signature is too noisy to rule its
+/// candidate out; identified when the best explaining candidate is off its bounds, every other
 /// explaining one is >= identify_delta_aicc worse, and the bootstrap interval of (best -
 /// runner-up) explained fraction excludes 0; otherwise undetermined, naming the contenders and
 /// what would separate them.
