@@ -29,6 +29,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "core/rigs/presets.hpp"
@@ -36,29 +40,49 @@
 namespace soilcal::core {
 namespace {
 
+// One parameter setting's replicate angles (one per seed) and their summary.
 struct Level {
-  double mean = 0.0, min = 1e9, max = -1e9;
+  std::vector<double> deg;
+  double mean() const { return std::accumulate(deg.begin(), deg.end(), 0.0) / static_cast<double>(deg.size()); }
+  double sd() const {
+    double ss = 0.0;
+    for (double d : deg) ss += (d - mean()) * (d - mean());
+    return std::sqrt(ss / static_cast<double>(deg.size() - 1));
+  }
+  double se() const { return sd() / std::sqrt(static_cast<double>(deg.size())); }
+  double min() const { return *std::min_element(deg.begin(), deg.end()); }
+  double max() const { return *std::max_element(deg.begin(), deg.end()); }
+  std::string str() const {
+    std::string s = std::to_string(mean()).substr(0, 5) + " +- " + std::to_string(sd()).substr(0, 4) + " [";
+    for (double d : deg) s += std::to_string(d).substr(0, 5) + " ";
+    return s + "]";
+  }
 };
 
-Level run_level(const SoilParameters& p, const std::vector<std::uint64_t>& seeds) {
+// Seeds 1..n on the quick preset, read by `estimator` (the quick response is `sectors`).
+Level run_level(const SoilParameters& p, int seeds, HeapEstimator estimator = HeapEstimator::sectors) {
   Level l;
-  for (std::uint64_t s : seeds) {
-    const AorResult r = run_aor(aor_preset(Preset::quick), p, s);
+  for (int s = 1; s <= seeds; ++s) {
+    const AorResult r = run_aor(aor_preset(Preset::quick), p, static_cast<std::uint64_t>(s));
     EXPECT_TRUE(r.ok) << r.error;
-    l.mean += r.aor_deg / static_cast<double>(seeds.size());
-    l.min = std::min(l.min, r.aor_deg);
-    l.max = std::max(l.max, r.aor_deg);
+    const std::optional<double> deg = r.angle_deg(estimator);
+    EXPECT_TRUE(deg.has_value()) << "seed " << s;
+    l.deg.push_back(deg.value_or(0.0));
   }
   return l;
 }
 
-// the effect must exceed the larger within-level range of the replicates
-void expect_growth(const Level& lo, const Level& hi) {
-  const double spread = std::max(lo.max - lo.min, hi.max - hi.min);
-  EXPECT_GT(hi.mean - lo.mean, spread) << "low " << lo.mean << " [" << lo.min << ", " << lo.max << "], high " << hi.mean
-                                       << " [" << hi.min << ", " << hi.max << "]";
-  ::testing::Test::RecordProperty("low_mean_deg", std::to_string(lo.mean));
-  ::testing::Test::RecordProperty("high_mean_deg", std::to_string(hi.mean));
+// An effect judged against the seed scatter, not against one trajectory: the rise must exceed
+// three standard errors of the difference of the seed means (Welch's, unequal variances) and
+// `min_deg`. With 3-4 seeds per level that is a clear separation rather than a calibrated p
+// (the sd itself is uncertain). A claim about one seed's outcome flips whenever the engine's
+// bits change (the heap is chaotic); this one holds while the physics does.
+void expect_growth(const Level& lo, const Level& hi, double min_deg) {
+  const double se = std::hypot(lo.se(), hi.se());
+  EXPECT_GT(hi.mean() - lo.mean(), 3.0 * se) << "low " << lo.str() << ", high " << hi.str();
+  EXPECT_GT(hi.mean() - lo.mean(), min_deg) << "low " << lo.str() << ", high " << hi.str();
+  ::testing::Test::RecordProperty("low_deg", lo.str());
+  ::testing::Test::RecordProperty("high_deg", hi.str());
 }
 
 SoilParameters cohesionless() {
@@ -67,36 +91,44 @@ SoilParameters cohesionless() {
   return p;
 }
 
+// The friction effects on cohesionless heaps are a few degrees against a sector-angle scatter of
+// 0.4-3 deg between seeds, so they are read by the whole-heap `envelope` estimator, the lowest
+// seed sd of the resolution study (docs/RESOLUTION.md), over 4 seeds.
 TEST(AorEffects, RollingFrictionRaisesTheAngle) {
   SoilParameters lo = cohesionless(), hi = cohesionless();
   lo.soil_soil_rolling_friction = 0.1;
   hi.soil_soil_rolling_friction = 0.3;
-  expect_growth(run_level(lo, {1, 2}), run_level(hi, {1, 2}));
+  expect_growth(run_level(lo, 4, HeapEstimator::envelope), run_level(hi, 4, HeapEstimator::envelope), 2.0);
 }
 
+// Surface energy dominates (cohesive heaps scatter by 4-8 deg, so 4 seeds per level), and the
+// target lies between its low and high levels: reachable by continuity in gamma. The bracket is
+// on the means, at least two standard errors inside.
 TEST(AorEffects, SurfaceEnergyRaisesTheAngleAndBracketsTheTarget) {
-  const Level lo = run_level(at_pb_level(pb_center(), "I", -1.0), {1, 2});
-  const Level hi = run_level(at_pb_level(pb_center(), "I", 1.0), {1, 2});
-  expect_growth(lo, hi);
-  // 44.32 deg lies between two points inside the PB box: reachable by continuity in gamma
-  EXPECT_LT(lo.max, 44.32);
-  EXPECT_GT(hi.min, 44.32);
+  const Level lo = run_level(at_pb_level(pb_center(), "I", -1.0), 4);
+  const Level hi = run_level(at_pb_level(pb_center(), "I", 1.0), 4);
+  expect_growth(lo, hi, 20.0);
+  EXPECT_LT(lo.mean() + 2.0 * lo.se(), 44.32) << lo.str();
+  EXPECT_GT(hi.mean() - 2.0 * hi.se(), 44.32) << hi.str();
 }
 
+// gamma = 0.325 J/m^2 (I at -0.5 coded, close to Table 6's 0.33), the rest at the PB centre: the
+// quick heap lands within 5 deg plus two standard errors of the seed mean of the paper's 44.32
+// deg. Not a fidelity claim (quick reads ~10 deg above the 1.5 mm particles at Table 6,
+// aor_resolution_bias): it keeps the target inside the quick preset's PB box, which the CI
+// campaigns are written against.
 TEST(AorEffects, TargetReachedNearTable6SurfaceEnergy) {
-  // gamma = 0.325 J/m^2 (I at -0.5 coded, close to Table 6's 0.33), the rest at the PB centre
-  const Level l = run_level(at_pb_level(pb_center(), "I", -0.5), {1, 2});
-  EXPECT_NEAR(l.mean, 44.32, 4.0) << "[" << l.min << ", " << l.max << "]";
+  const Level l = run_level(at_pb_level(pb_center(), "I", -0.5), 4);
+  EXPECT_NEAR(l.mean(), 44.32, 5.0 + 2.0 * l.se()) << l.str();
+  RecordProperty("aor_deg", l.str());
 }
 
 TEST(AorEffects, SlidingFrictionEffectOnCohesionlessSpheres) {
   SoilParameters lo = cohesionless(), hi = cohesionless();
   lo.soil_soil_static_friction = 0.3;
   hi.soil_soil_static_friction = 0.9;
-  const Level l = run_level(lo, {1, 2}), h = run_level(hi, {1, 2});
   // positive in our engine (see the header comment), unlike the paper's PB
-  EXPECT_GT(h.mean - l.mean, 2.0) << l.mean << " -> " << h.mean;
-  RecordProperty("effect_deg", std::to_string(h.mean - l.mean));
+  expect_growth(run_level(lo, 4, HeapEstimator::envelope), run_level(hi, 4, HeapEstimator::envelope), 2.0);
 }
 
 }  // namespace

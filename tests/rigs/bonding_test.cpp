@@ -26,8 +26,8 @@ TEST(Bonding, CoarsePresetScalesTheDiskRadiusOnly) {
   const double s = bond_length_scale(quick_shear_particle_radius_m);
   EXPECT_NEAR(s, 2.0 / 1.5, 1e-12);
   const BondProperties b = soil_bond_properties(p, s);
-  EXPECT_NEAR(b.disk_radius_m, 5e-3 * 2.0 / 1.5, 1e-15);       // geometric similarity
-  EXPECT_DOUBLE_EQ(b.critical_normal_stress_Pa, 2e4);           // stress similarity
+  EXPECT_NEAR(b.disk_radius_m, 5e-3 * 2.0 / 1.5, 1e-15);  // geometric similarity
+  EXPECT_DOUBLE_EQ(b.critical_normal_stress_Pa, 2e4);     // stress similarity
   EXPECT_DOUBLE_EQ(b.critical_shear_stress_Pa, 2e4);
   EXPECT_DOUBLE_EQ(b.normal_stiffness_N_m3, 5e6);
   EXPECT_DOUBLE_EQ(b.shear_stiffness_N_m3, 5e6);
@@ -49,7 +49,8 @@ TEST(Bonding, TimeStepCheckRefusesStiffBondsBeforeSimulating) {
   EXPECT_NE(refused->find("R_b = 0.00666667"), std::string::npos) << *refused;  // says what was applied
   EXPECT_FALSE(check_soil_bonds(bonded(2e4, 5e6), s, spec.sizes.min_radius_m(), 9.5e-6));
   EXPECT_FALSE(check_soil_bonds(bonded(2e4, 5e7), s, spec.sizes.min_radius_m(), 2.0e-6));  // a finer step carries it
-  EXPECT_FALSE(check_soil_bonds(SoilParameters{}, s, spec.sizes.min_radius_m(), 8.5e-6));   // bonds off: nothing to check
+  EXPECT_FALSE(
+      check_soil_bonds(SoilParameters{}, s, spec.sizes.min_radius_m(), 8.5e-6));  // bonds off: nothing to check
   SoilParameters bad = bonded(2e4, 5e6);
   bad.bond_disk_radius_m = 0.0;
   EXPECT_THROW(check_soil_bonds(bad, s, spec.sizes.min_radius_m(), 8.5e-6), std::invalid_argument);
@@ -123,9 +124,11 @@ namespace {
 // The DS rig with bonds on the quick preset (100 kPa, 3 mm of shear, seed 1). Bonds off gives
 // exactly the unbonded run whatever the bond fields say; bonds at sigma_max = tau_max = 2e4 Pa,
 // S_n = S_t = 5e6 N/m^3 (5e7 is refused by the time step on this preset) form after
-// consolidation, some break while shearing, and the peak rises by far more than the seed scatter
-// (quick preset, Table 6, 100 kPa, seeds 1 / 2: see shear_rig_test.cpp, |d tau_peak| < 6 kPa).
-TEST(ShearRigBonds, BondsFormBreakAndRaiseThePeak) {
+// consolidation and raise the peak by far more than the seed scatter (quick preset, Table 6,
+// 100 kPa, seeds 1 / 2: see shear_rig_test.cpp, |d tau_peak| < 6 kPa). Such soft bonds stretch
+// sigma_max / S_n = 4 mm before they break, more than a particle radius: in 3 mm of shear almost
+// none do (0 or 1, depending on the trajectory), so breaking is shown on stiff bonds below.
+TEST(ShearRigBonds, BondsFormAndRaiseThePeak) {
   ShearSpec spec = shear_preset(Preset::quick);
   spec.shear_displacement_m = 0.003;
   const ShearResult plain = run_shear(spec, SoilParameters{}, 100e3, 1);
@@ -144,15 +147,37 @@ TEST(ShearRigBonds, BondsFormBreakAndRaiseThePeak) {
   ASSERT_TRUE(b.ok) << b.error;
   EXPECT_TRUE(b.bonds_enabled);
   EXPECT_GT(b.bonds_formed, 2 * b.particles);  // ~2.4 bonds per sphere (coordination ~5)
-  EXPECT_GT(b.bonds_broken, 0u);               // the DS rig shows bonds breaking
   EXPECT_EQ(b.bonds_broken, b.bonds_broken_normal + b.bonds_broken_shear);
-  EXPECT_LT(b.bonds_broken, b.bonds_formed);
+  EXPECT_LT(b.bonds_broken, b.bonds_formed / 100);
   EXPECT_NEAR(b.bond_disk_radius_m, 5e-3 * 2.0 / 1.5, 1e-12);
   ASSERT_EQ(b.intact_bonds.size(), b.curve.size());
-  for (std::size_t i = 1; i < b.intact_bonds.size(); ++i) EXPECT_LE(b.intact_bonds[i], b.intact_bonds[i - 1]);
   EXPECT_EQ(b.intact_bonds.back(), b.bonds_formed - b.bonds_broken);
   EXPECT_GT(b.peak_shear_Pa, plain.peak_shear_Pa + 20e3) << plain.peak_shear_Pa << " -> " << b.peak_shear_Pa;
   EXPECT_NEAR(b.specimen_height_m, plain.specimen_height_m, 1e-12);  // same consolidation: bonds form after it
+}
+
+// Stiff, thin bonds like the effect catalogue's (S = 4e8 N/m^3, R_b = 1 mm before scaling) at
+// sigma_max = tau_max = 1e5 Pa stretch 0.25 mm before they break: the shear band breaks them in
+// numbers, in both modes' sum, and the intact count only falls.
+TEST(ShearRigBonds, StiffBondsBreakInTheShearBand) {
+  ShearSpec spec = shear_preset(Preset::quick);
+  spec.shear_displacement_m = 0.003;
+  SoilParameters p = bonded(1e5, 4e8);
+  p.bond_disk_radius_m = 1e-3;
+  for (const std::uint64_t seed : {1u, 2u}) {
+    const ShearResult b = run_shear(spec, p, 100e3, seed);
+    ASSERT_TRUE(b.ok) << b.error;
+    EXPECT_GT(b.bonds_formed, 2 * b.particles) << seed;
+    EXPECT_GT(b.bonds_broken, b.bonds_formed / 50) << seed << ": " << b.bonds_broken << " of " << b.bonds_formed;
+    EXPECT_LT(b.bonds_broken, b.bonds_formed) << seed;
+    EXPECT_EQ(b.bonds_broken, b.bonds_broken_normal + b.bonds_broken_shear) << seed;
+    ASSERT_EQ(b.intact_bonds.size(), b.curve.size());
+    for (std::size_t i = 1; i < b.intact_bonds.size(); ++i) EXPECT_LE(b.intact_bonds[i], b.intact_bonds[i - 1]);
+    EXPECT_EQ(b.intact_bonds.back(), b.bonds_formed - b.bonds_broken) << seed;
+    RecordProperty("broken_seed_" + std::to_string(seed), std::to_string(b.bonds_broken) + " of " +
+                                                              std::to_string(b.bonds_formed) + " (normal " +
+                                                              std::to_string(b.bonds_broken_normal) + ")");
+  }
 }
 
 // A bond set stiffer than the contact step allows is run with a shorter step, said in a warning
