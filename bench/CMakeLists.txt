@@ -32,3 +32,8 @@ target_link_libraries(soilcal_bench_shear_resolution PRIVATE soilcal_core)
 # builds for different ISAs by bench/reproducibility.sh.
 add_executable(soilcal_bench_doe_bits doe_bits_main.cpp)
 target_link_libraries(soilcal_bench_doe_bits PRIVATE soilcal_doe)
+
+# The AoR rig against LAMMPS on the same settled fill (issue 15; bench/aor_lammps.sh,
+# docs/PERFORMANCE.md "The AoR against LAMMPS").
+add_executable(soilcal_bench_aor_lammps aor_lammps_main.cpp)
+target_link_libraries(soilcal_bench_aor_lammps PRIVATE soilcal_core)
