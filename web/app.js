@@ -295,7 +295,8 @@ function drawValidation(r) {
       <td>${fmt(r.after.angle_of_repose.mean_deg)} ${r.after.angle_of_repose.within_measured_sd ? "(within sd)" : "(outside sd)"}</td></tr>` : ""}
     </tbody></table>
     <p class="${r.residual_significant ? "bad" : "ok"}">${r.residual_significant ? "Significant residual" : "No significant residual"}
-      (joint p = ${Number(b.joint_p).toPrecision(3)})${r.attribution ? ": " + escape(r.attribution.reason) : ""}.</p>`;
+      (joint p = ${Number(b.joint_p).toPrecision(3)})${r.attribution ? ": " + escape(r.attribution.reason) : ""}.</p>
+    ${r.attribution?.seeds ? `<p id="effect-seeds">Evidence on ${escape(r.attribution.seeds.reason)}.</p>` : ""}`;
   const m = r.measured.direct_shear_points;
   const line = (env, name, color) => {
     const xs = [0, Math.max(...r.measured.levels_kPa) * 1.05];
@@ -319,7 +320,7 @@ function drawValidation(r) {
     plot("plot-evidence", [{ type: "bar", x: cs.map((k) => k.name), y: cs.map((k) => Math.max(0, k.explained_fraction)),
       marker: { color: cs.map((k) => (k.name === r.attribution.chosen ? "#2d7d46" : "#9aa5b1")) },
       hovertext: cs.map((k) => `${k.parameter} = ${Number(k.value).toPrecision(3)}, AoR ${fmt(k.aor_predicted_deg)}°${k.aor_within_sd ? "" : " (AoR limit!)"}`) }],
-      layout(`chosen: ${r.attribution.chosen ?? "none"}`, "", "fraction of residual explained", { yaxis: { range: [0, 1], title: { text: "fraction explained" } } }));
+      layout(`chosen: ${r.attribution.chosen ?? "none"}${r.attribution.seeds ? ` (${r.attribution.seeds.seeds} seed${r.attribution.seeds.seeds === 1 ? "" : "s"} per value)` : ""}`, "", "fraction of residual explained", { yaxis: { range: [0, 1], title: { text: "fraction explained" } } }));
   }
 }
 

@@ -315,7 +315,7 @@ void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   if (!v) return;
   r.only(*v, "plan.validate",
          {"enabled", "replicates", "aor_replicates", "alpha", "min_explained_fraction", "candidates",
-          "confirm_replicates", "effect_seeds"});
+          "confirm_replicates", "effect_seeds", "max_effect_seeds"});
   if (v->contains("enabled")) {
     if (!(*v)["enabled"].is_boolean()) r.error("plan.validate.enabled", "must be true or false");
     else spec.validate.enabled = (*v)["enabled"].get<bool>();
@@ -324,6 +324,7 @@ void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   r.integer(v, "aor_replicates", "plan.validate.aor_replicates", spec.validate.aor_replicates, 2, 20);
   r.integer(v, "confirm_replicates", "plan.validate.confirm_replicates", spec.validate.confirm_replicates, 1, 10);
   r.integer(v, "effect_seeds", "plan.validate.effect_seeds", spec.validate.effect_seeds, 1, 10);
+  r.integer(v, "max_effect_seeds", "plan.validate.max_effect_seeds", spec.validate.max_effect_seeds, 1, 10);
   r.number(v, "alpha", "plan.validate.alpha", spec.validate.alpha, 1e-4, 0.5);
   r.number(v, "min_explained_fraction", "plan.validate.min_explained_fraction", spec.validate.min_explained_fraction,
            0.05, 1.0);
@@ -478,7 +479,8 @@ json to_json(const CampaignSpec& s) {
                              {"min_explained_fraction", s.validate.min_explained_fraction},
                              {"candidates", s.validate.candidates},
                              {"confirm_replicates", s.validate.confirm_replicates},
-                             {"effect_seeds", s.validate.effect_seeds}};
+                             {"effect_seeds", s.validate.effect_seeds},
+                             {"max_effect_seeds", s.validate.max_effect_seeds}};
   if (!s.calibrated.empty()) out["calibrated_parameters"] = s.calibrated;
   if (!s.measurements.is_null()) out["measurements"] = s.measurements;
   return out;

@@ -448,13 +448,21 @@ void from_json(const json& j, ShearValidation& v) {
 
 // ---- effects ----
 
+void to_json(json& j, const EffectSeeds& s) { j = {{"seeds", s.seeds}, {"reason", s.reason}}; }
+void from_json(const json& j, EffectSeeds& s) {
+  read(j, "seeds", s.seeds);
+  read(j, "reason", s.reason);
+}
+
 void to_json(json& j, const EffectsDesign& d) {
-  j = {{"candidates", d.candidates}};
+  j = {{"candidates", d.candidates}, {"seeds", d.seeds}};
   if (!d.values.empty()) j["values"] = d.values;
 }
+// Stages stored before the follow-up (effects_2) existed have no "seeds": one seed, as then.
 void from_json(const json& j, EffectsDesign& d) {
   read(j, "candidates", d.candidates);
   d.values = j.value("values", std::map<std::string, std::vector<double>>{});
+  d.seeds = j.value("seeds", EffectSeeds{});
 }
 
 void to_json(json& j, const EffectsAnalysis& a) {
@@ -469,7 +477,9 @@ void to_json(json& j, const EffectsAnalysis& a) {
        {"skipped", a.skipped},
        {"reason", a.reason},
        {"base_aor_seed0_deg", a.base_aor_seed0_deg},
-       {"chosen", a.chosen ? json(*a.chosen) : json(nullptr)}};
+       {"chosen", a.chosen ? json(*a.chosen) : json(nullptr)},
+       {"seeds", a.seeds},
+       {"too_noisy", a.too_noisy}};
   if (a.chosen_value) j["chosen_value"] = *a.chosen_value;
 }
 void from_json(const json& j, EffectsAnalysis& a) {
@@ -490,6 +500,8 @@ void from_json(const json& j, EffectsAnalysis& a) {
   a.base_aor_seed0_deg = number_at(j, "base_aor_seed0_deg");
   a.chosen = j.at("chosen").is_null() ? std::nullopt : std::optional<std::string>(j.at("chosen").get<std::string>());
   a.chosen_value = j.contains("chosen_value") ? std::optional<double>(number_at(j, "chosen_value")) : std::nullopt;
+  a.seeds = j.value("seeds", EffectSeeds{});  // absent in stages stored before effects_2
+  a.too_noisy = j.value("too_noisy", std::map<std::string, int>{});
 }
 
 // ---- recal ----

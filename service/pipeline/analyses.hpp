@@ -180,9 +180,15 @@ struct ShearValidation {
 };
 
 // ---- effects ----
+/// Seeds per signature value of an effects stage (the ds stage's first ones), and why so many.
+struct EffectSeeds {
+  int seeds = 1;
+  std::string reason;
+};
 struct EffectsDesign {
   std::vector<std::string> candidates;
   std::map<std::string, std::vector<double>> values;  ///< candidate -> signature values
+  EffectSeeds seeds;
 };
 struct EffectsAnalysis {
   doe::EvidenceOutcome outcome = doe::EvidenceOutcome::nothing_to_add;  ///< doe::weigh_evidence
@@ -197,6 +203,8 @@ struct EffectsAnalysis {
   double base_aor_seed0_deg = 0;      ///< AoR of the base set with the first seed
   std::optional<std::string> chosen;  ///< only when identified: it goes on to the recalibration
   std::optional<double> chosen_value;
+  EffectSeeds seeds;                     ///< the seeds the evidence was weighed on (the design's)
+  std::map<std::string, int> too_noisy;  ///< candidate -> seeds per value its signature needs, if too noisy
 };
 
 // ---- recal ----

@@ -1,6 +1,7 @@
 // Stage 6 (effects): every candidate effect of the catalogue at its signature values, and the
 // evidence for each in the residual of every measured test (Liu et al. 2023, Sec. 3.5: the
 // missing bonds; doe/effect_evidence.hpp and docs/EVIDENCE.md: the model and the decision).
+#include <algorithm>
 #include <cmath>
 
 #include "doe/effect_evidence.hpp"
@@ -119,23 +120,23 @@ std::string precision_note(const doe::EvidenceReport& report) {
       note += (note.empty() ? "" : ", ") + c.name + " (SE/residual " +
               std::to_string(c.precision.worst_ratio).substr(0, 4) + " at " + c.precision.worst_test + ", " +
               std::to_string(c.precision.seeds_needed) + " seeds)";
-  return note.empty() ? note : "; signatures too noisy: " + note + " (plan.validate.effect_seeds)";
+  return note.empty() ? note : "; signatures too noisy: " + note + " (plan.validate.effect_seeds, max_effect_seeds)";
 }
 
-}  // namespace
-
-StagePlan plan_effects(const CampaignSpec& spec, const ShearValidation& ds) {
+// Every candidate at each of its signature values on `seeds.seeds` seeds: the ds stage's first
+// ones (shear_seeds, aor_seeds), so a later stage with more seeds finds its first runs cached.
+StagePlan effects_plan(const CampaignSpec& spec, const ShearValidation& ds, StageId id, const EffectSeeds& seeds) {
   const ParameterSet& base = ds.design.parameters;
   const auto& levels = ds.design.levels_kPa;
-  const int seeds = spec.validate.effect_seeds;
-  EffectsDesign design{spec.validate.candidates, {}};
-  StagePlan plan{StageId{StageKind::effects}, json(), {}};
+  const int n = seeds.seeds;
+  EffectsDesign design{spec.validate.candidates, {}, seeds};
+  StagePlan plan{id, json(), {}};
   auto add_set = [&](const std::string& candidate, double value, const ParameterSet& params) {
     for (std::size_t j = 0; j < levels.size(); ++j)
       plan.points.push_back(point({{"candidate", candidate}, {"value", value}, {"level", j}}, params,
-                                  shear_seeds(spec, j, seeds), shear_test(spec, levels[j])));
-    plan.points.push_back(point({{"candidate", candidate}, {"value", value}, {"level", -1}}, params,
-                                aor_seeds(spec, seeds), aor_test(spec)));
+                                  shear_seeds(spec, j, n), shear_test(spec, levels[j])));
+    plan.points.push_back(
+        point({{"candidate", candidate}, {"value", value}, {"level", -1}}, params, aor_seeds(spec, n), aor_test(spec)));
   };
   add_set(kBase, 0.0, base);  // the ds runs with the first seeds: reused from the cache
   for (const auto& name : spec.validate.candidates) {
@@ -150,7 +151,53 @@ StagePlan plan_effects(const CampaignSpec& spec, const ShearValidation& ds) {
   return plan;
 }
 
-Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& runs, const ShearValidation& ds) {
+// The contenders whose signature is too noisy to tell them apart, and the most seeds one needs.
+// Only an undetermined outcome has contenders: unexplained already allows every candidate its
+// signature's noise and rules each out anyway, so more seeds could only sharpen that.
+std::pair<std::string, int> noisy_contenders(const EffectsAnalysis& last) {
+  std::string names;
+  int needed = 0;
+  if (last.outcome != doe::EvidenceOutcome::undetermined) return {names, needed};
+  for (const auto& name : last.contenders)
+    if (const auto it = last.too_noisy.find(name); it != last.too_noisy.end()) {
+      names += (names.empty() ? "" : ", ") + name;
+      needed = std::max(needed, it->second);
+    }
+  return {names, needed};
+}
+
+}  // namespace
+
+StagePlan plan_effects(const CampaignSpec& spec, const ShearValidation& ds) {
+  const int n = spec.validate.effect_seeds;
+  return effects_plan(
+      spec, ds, StageId{StageKind::effects},
+      {n, std::to_string(n) + " seed" + (n == 1 ? "" : "s") + " per value (plan.validate.effect_seeds)"});
+}
+
+std::optional<StagePlan> plan_more_effect_seeds(const CampaignSpec& spec, const ShearValidation& ds,
+                                                const EffectsAnalysis& last, int attempt) {
+  const auto [names, needed] = noisy_contenders(last);
+  if (needed == 0) return std::nullopt;
+  const StageId id{StageKind::effects, attempt};
+  const int per_seed = static_cast<int>(effects_plan(spec, ds, id, {}).points.size());
+  const int by_runs = spec.max_runs / per_seed;
+  const int seeds = std::min({needed, spec.validate.max_effect_seeds, by_runs});
+  if (seeds <= last.seeds.seeds) return std::nullopt;
+  const std::string cap = seeds == needed    ? "as many as they need"
+                          : seeds == by_runs ? "capped by plan.max_runs = " + std::to_string(spec.max_runs) + " (" +
+                                                   std::to_string(per_seed) + " runs a seed)"
+                                             : "capped by plan.validate.max_effect_seeds = " + std::to_string(seeds);
+  const std::string before = std::to_string(last.seeds.seeds);
+  const std::string reason = std::to_string(seeds) + " seeds per value (the first " + before +
+                             " as before, from the cache): undetermined on " + before + ", the signatures of " + names +
+                             " too noisy to rule out or separate (up to " + std::to_string(needed) +
+                             " seeds needed); " + cap;
+  return effects_plan(spec, ds, id, {seeds, reason});
+}
+
+Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& runs, const ShearValidation& ds,
+                                          const EffectsDesign& design) {
   const Responses base_r = responses(runs, [](const json& c) { return c.at("candidate") == kBase; });
   if (base_r.shear.size() != ds.design.levels_kPa.size() || base_r.aor.empty())
     return analysis_failed<EffectsAnalysis>("effects: the base runs did not all finish");
@@ -173,6 +220,9 @@ Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& 
     a.outcome = report.outcome;
     a.contenders = report.contenders;
     a.reason = report.reason + precision_note(report);
+    a.seeds = design.seeds;
+    for (const auto& c : report.candidates)
+      if (c.precision.too_noisy) a.too_noisy[c.name] = c.precision.seeds_needed;
     a.evidence = evidence_json(report, set, ds, signatures);
     if (report.winner >= 0) {
       const auto& winner = report.candidates[static_cast<std::size_t>(report.winner)];
@@ -183,7 +233,8 @@ Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& 
     return analysis_failed<EffectsAnalysis>(std::string("effects: ") + e.what());
   }
   a.base_aor_seed0_deg = base_r.aor.front();
-  const std::string message = std::string("evidence: ") + doe::to_string(a.outcome) + ": " + a.reason;
+  const std::string message =
+      std::string("evidence: ") + doe::to_string(a.outcome) + ": " + a.reason + " [" + a.seeds.reason + "]";
   return {std::move(a), false, message};
 }
 

@@ -28,8 +28,10 @@ std::string_view base_name(StageKind kind) {
   return "?";
 }
 
-// The kinds a campaign can run more than once: verify_2, ..., tillage_2, ...
-bool numbered(StageKind kind) { return kind == StageKind::verification || kind == StageKind::tillage; }
+// The kinds a campaign can run more than once: verify_2, ..., effects_2, ..., tillage_2, ...
+bool numbered(StageKind kind) {
+  return kind == StageKind::verification || kind == StageKind::effects || kind == StageKind::tillage;
+}
 
 // "<base>_<attempt>" with attempt >= 2 and no leading zero
 std::optional<int> attempt_suffix(std::string_view name, std::string_view base) {

@@ -16,22 +16,22 @@ enum class StageKind {
   surface,           ///< bb: Box-Behnken, quadratic fit, ANOVA, solve (Tables 4-5)
   verification,      ///< verify, verify_2, ...: replicate runs of one solution (Sec. 3.3)
   shear_validation,  ///< ds: the calibrated set on the direct shear test (Sec. 3.4)
-  effects,           ///< effects: each candidate effect's signature, attribution of the residual
+  effects,           ///< effects, effects_2, ...: each candidate's signature (more seeds each time), the evidence
   recalibration,     ///< recal: the chosen effect's value fitted to both tests
   confirmation,      ///< confirm: the recalibrated set on fresh runs of both tests
   tillage,           ///< tillage, tillage_2, ...: the calibrated soil in the subsoiler bin (on request)
 };
 
 /// One stage of a campaign: its kind and, for verification, which solution (1-based) it tries
-/// (for tillage: which request, 1-based).
+/// (for effects: which round of seeds; for tillage: which request, 1-based).
 struct StageId {
   StageKind kind = StageKind::screening;
   int attempt = 1;
   bool operator==(const StageId&) const = default;
 };
 
-/// The stored name: "pb", "sa", "bb", "verify", "verify_2", "ds", "effects", "recal", "confirm",
-/// "tillage", "tillage_2".
+/// The stored name: "pb", "sa", "bb", "verify", "verify_2", "ds", "effects", "effects_2", "recal",
+/// "confirm", "tillage", "tillage_2".
 std::string stage_name(StageId id);
 inline std::string stage_name(StageKind kind) { return stage_name(StageId{kind, 1}); }
 /// The inverse of stage_name; nullopt for a name no stage has.

@@ -136,18 +136,26 @@ StageDefinition shear_validation() {
           validates};
 }
 
+// An identified effect is recalibrated; an undetermined one whose contenders' signatures are too
+// noisy is weighed again on more seeds (effects_2, ...: each has more seeds than the one before,
+// at most plan.validate.max_effect_seeds, so the chain is bounded); otherwise the loop ends.
+NextStage after_effects(const StageContext& c) {
+  const auto e = analysis_of<EffectsAnalysis>(c);
+  const auto ds = c.history.analysis<ShearValidation>(StageKind::shear_validation);
+  if (e.chosen) return then(plan_recalibration(c.spec, ds, e));
+  const int attempt = parse_stage_name(c.stage.name).value().attempt + 1;
+  if (auto more = plan_more_effect_seeds(c.spec, ds, e, attempt)) return then(std::move(*more));
+  return done();
+}
+
 StageDefinition effects() {
   return {
       StageKind::effects,
       [](const StageContext& c) {
-        return stored(
-            analyse_effects(c.spec, c.runs, c.history.analysis<ShearValidation>(StageKind::shear_validation)));
+        return stored(analyse_effects(c.spec, c.runs, c.history.analysis<ShearValidation>(StageKind::shear_validation),
+                                      design_of<EffectsDesign>(c)));
       },
-      [](const StageContext& c) {
-        const auto e = analysis_of<EffectsAnalysis>(c);
-        if (!e.chosen) return done();
-        return then(plan_recalibration(c.spec, c.history.analysis<ShearValidation>(StageKind::shear_validation), e));
-      },
+      after_effects,
       [](const CampaignSpec& s) {
         return (1 + 2 * static_cast<int>(s.validate.candidates.size())) * (shear_levels(s) + 1) *
                s.validate.effect_seeds;

@@ -10,6 +10,7 @@
 ///   effects  every catalogue candidate at its signature values, seed-paired with the ds stage
 ///            (plan.validate.effect_seeds seeds); analysis: doe weigh_evidence (AICc, intervals,
 ///            bound flags) ending identified, nothing_to_add, undetermined or unexplained.
+///            effects_2, ...: the same on more seeds when undetermined on too noisy signatures.
 ///   recal    the identified effect at three values around its attributed value; analysis:
 ///            fitted curves per normal stress and NLopt on the joint misfit of both tests.
 ///   confirm  the recalibrated set on fresh seeds (its own seed key); analysis: the errors and
@@ -77,8 +78,17 @@ Analysed<ShearValidation> analyse_shear_validation(const CampaignSpec& spec, con
                                                    const ShearValidationDesign& design);
 
 // ---- effects ----
+/// Every candidate at its signature values on the ds stage's first plan.validate.effect_seeds seeds.
 StagePlan plan_effects(const CampaignSpec& spec, const ShearValidation& ds);
-Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& runs, const ShearValidation& ds);
+/// After an effects stage that ended undetermined with a contender's signature too noisy: the
+/// same points as effects_<attempt> on the most seeds such a contender needs, capped by
+/// plan.validate.max_effect_seeds and plan.max_runs (the first seeds the same: the cache serves
+/// them). nullopt when no contender is too noisy or the caps allow no more seeds than `last` had.
+std::optional<StagePlan> plan_more_effect_seeds(const CampaignSpec& spec, const ShearValidation& ds,
+                                                const EffectsAnalysis& last, int attempt);
+/// The evidence on every seed of `design` (doe weigh_evidence).
+Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& runs, const ShearValidation& ds,
+                                          const EffectsDesign& design);
 
 // ---- recal ----
 StagePlan plan_recalibration(const CampaignSpec& spec, const ShearValidation& ds, const EffectsAnalysis& effects);

@@ -67,6 +67,7 @@ json attribution(const EffectsAnalysis& e) {
           {"chosen", e.chosen ? json(*e.chosen) : json(nullptr)},
           {"contenders", e.contenders},
           {"reason", e.reason},
+          {"seeds", e.seeds},  // per signature value, and why (effects_2, ...: more when too noisy)
           {"skipped", e.skipped}};
 }
 
@@ -109,6 +110,7 @@ json validation_report(const std::optional<ShearValidation>& ds, const std::opti
   return report;
 }
 
+// The last effects stage's evidence (effects_2, ... weigh again on more seeds) is the one that counts.
 json validation_report(const CampaignHistory& history) {
   return validation_report(history.analysis_if<ShearValidation>(StageKind::shear_validation),
                            history.analysis_if<EffectsAnalysis>(StageKind::effects),

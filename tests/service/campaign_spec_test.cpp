@@ -156,5 +156,24 @@ TEST(CampaignSpec, ValidationFieldsAreCheckedAndNamed) {
   EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(spec)))), to_json(spec));
 }
 
+// The cap of a follow-up effects stage's seeds (effects_2): on by default at 2, the seed that pairs.
+TEST(CampaignSpec, MaxEffectSeedsHasADefaultRoundTripsAndABadValueIsNamed) {
+  const auto defaults = std::get<CampaignSpec>(parse_campaign_spec(json::object()));
+  EXPECT_EQ(defaults.validate.effect_seeds, 1);
+  EXPECT_EQ(defaults.validate.max_effect_seeds, 2);
+  EXPECT_EQ(to_json(defaults)["plan"]["validate"]["max_effect_seeds"], 2);
+  const auto given = std::get<CampaignSpec>(
+      parse_campaign_spec(json::parse(R"({"plan": {"validate": {"effect_seeds": 2, "max_effect_seeds": 5}}})")));
+  EXPECT_EQ(given.validate.max_effect_seeds, 5);
+  EXPECT_EQ(to_json(given)["plan"]["validate"]["max_effect_seeds"], 5);
+  EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(given)))), to_json(given));
+  for (const json& bad : {json(0), json(11), json(2.5), json("3"), json(nullptr)}) {
+    SCOPED_TRACE(bad.dump());
+    const auto e = errors_of({{"plan", {{"validate", {{"max_effect_seeds", bad}}}}}});
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_TRUE(has_error(e, "plan.validate.max_effect_seeds", "[1, 10]")) << e[0].field << ": " << e[0].problem;
+  }
+}
+
 }  // namespace
 }  // namespace soilcal::service

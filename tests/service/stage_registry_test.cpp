@@ -23,9 +23,11 @@ TEST(StageRegistry, EveryKindHasOneRowAndANameThatParsesBack) {
   EXPECT_EQ(parse_stage_name("verify_3"), (StageId{StageKind::verification, 3}));
   EXPECT_EQ(stage_name(StageId{StageKind::tillage, 2}), "tillage_2");
   EXPECT_EQ(parse_stage_name("tillage_12"), (StageId{StageKind::tillage, 12}));
-  EXPECT_EQ(stage_name(StageId{StageKind::screening, 2}), "pb");  // only verify and tillage are numbered
+  EXPECT_EQ(stage_name(StageId{StageKind::effects, 2}), "effects_2");  // more seeds (plan.validate.max_effect_seeds)
+  EXPECT_EQ(parse_stage_name("effects_2"), (StageId{StageKind::effects, 2}));
+  EXPECT_EQ(stage_name(StageId{StageKind::screening, 2}), "pb");  // only verify, effects and tillage are numbered
   for (const char* bad : {"", "verify_", "verify_1", "verify_0", "verify_02", "verify_x", "PB", "pb ", "verify_2a",
-                          "pb_2", "tillage_1", "tillage_", "ds_2"})
+                          "pb_2", "tillage_1", "tillage_", "ds_2", "effects_1", "recal_2"})
     EXPECT_FALSE(parse_stage_name(bad)) << bad;
 }
 
@@ -118,9 +120,16 @@ TEST(StageDocuments, SurviveTheirJsonRoundTrip) {
   e.reason = "bonds explain 90 %";
   e.chosen = "bonds";
   e.chosen_value = 2e5;
+  e.seeds = {2, "2 seeds per value"};
+  e.too_noisy = {{"surface_energy", 12}};
   expect_round_trip(e);
   EXPECT_EQ(json(e).get<EffectsAnalysis>().signatures.at("bonds").name, "bonds");
-  expect_round_trip(EffectsDesign{{"bonds"}, {{"bonds", {0, 1e5}}}});
+  EXPECT_EQ(json(e).get<EffectsAnalysis>().too_noisy.at("surface_energy"), 12);
+  expect_round_trip(EffectsDesign{{"bonds"}, {{"bonds", {0, 1e5}}}, {2, "2 seeds per value"}});
+  // stored before effects_2 existed: no seeds, one seed as then
+  json old_design = EffectsDesign{{"bonds"}, {{"bonds", {0, 1e5}}}, {3, "x"}};
+  old_design.erase("seeds");
+  EXPECT_EQ(old_design.get<EffectsDesign>().seeds.seeds, 1);
   expect_round_trip(RecalibrationDesign{"bonds", "p", {1, 2, 3}});
   expect_round_trip(Recalibration{
       "bonds", "p", 2, {1, 2}, 44, 0.1, true, false, {1, 2, 3}, {44, 44, 44}, {{1, 2}, {1, 2}, {1, 2}}, {{"p", 2}}});

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "service/pipeline/effect_catalogue.hpp"
+#include "service/pipeline/stage_registry.hpp"
 #include "service/pipeline/stages.hpp"
 
 namespace soilcal::service {
@@ -96,10 +97,11 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   EXPECT_EQ(a.analysis->residual.failed_tests, std::vector<std::string>{"direct_shear"});
 
   const StagePlan effects = plan_effects(spec, *a.analysis);
-  const auto e = analyse_effects(spec, runs_of(effects, tau, aor), *a.analysis);
+  const auto e = analyse_effects(spec, runs_of(effects, tau, aor), *a.analysis, effects.design.get<EffectsDesign>());
   ASSERT_FALSE(e.failed) << e.message;
   EXPECT_EQ(e.analysis->outcome, doe::EvidenceOutcome::identified) << e.message;
   EXPECT_EQ(e.analysis->chosen.value_or(""), "bonds") << json(*e.analysis).dump(2);
+  EXPECT_FALSE(plan_more_effect_seeds(spec, *a.analysis, *e.analysis, 2));  // identified: no more seeds
   // The evidence the page shows: criterion, intervals, bound flag and signature precision.
   const json& best = e.analysis->evidence.at("candidates").at(0);
   EXPECT_EQ(best["name"], "bonds");
@@ -188,6 +190,19 @@ TEST(ValidationStages, AWrongAorIsASignificantResidualNamedByItsTest) {
   const json report = validation_report(a.analysis, std::nullopt, std::nullopt, std::nullopt);
   EXPECT_FALSE(report["validated"].get<bool>());
   EXPECT_EQ(report["failed_tests"], json::array({"aor"}));
+  // Bonds leave the heap alone: unexplained, and no round of more seeds even if their signature
+  // were noisy (unexplained already allows every candidate its signature's noise).
+  const StagePlan effects = plan_effects(spec, *a.analysis);
+  const auto e = analyse_effects(spec,
+                                 runs_of(
+                                     effects, [](const json& p, double s) { return bonds_cohesion(p) + 0.5 * s; },
+                                     [](const json&) { return 42.0; }),
+                                 *a.analysis, effects.design.get<EffectsDesign>());
+  ASSERT_FALSE(e.failed) << e.message;
+  ASSERT_EQ(e.analysis->outcome, doe::EvidenceOutcome::unexplained) << e.message;
+  EffectsAnalysis noisy = *e.analysis;
+  noisy.too_noisy = {{"bonds", 20}};
+  EXPECT_FALSE(plan_more_effect_seeds(spec, *a.analysis, noisy, 2));
 }
 
 // Two candidates that shift the envelope alike: undetermined, both named, none recalibrated.
@@ -202,7 +217,7 @@ TEST(ValidationStages, TwoCandidatesThatExplainAlikeAreUndetermined) {
   const auto a = analyse_shear_validation(spec, runs_of(ds, tau, aor), ds.design.get<ShearValidationDesign>());
   ASSERT_FALSE(a.failed) << a.message;
   const StagePlan effects = plan_effects(spec, *a.analysis);
-  const auto e = analyse_effects(spec, runs_of(effects, tau, aor), *a.analysis);
+  const auto e = analyse_effects(spec, runs_of(effects, tau, aor), *a.analysis, effects.design.get<EffectsDesign>());
   ASSERT_FALSE(e.failed) << e.message;
   EXPECT_EQ(e.analysis->outcome, doe::EvidenceOutcome::undetermined) << e.analysis->evidence.dump(2);
   EXPECT_EQ(std::set<std::string>(e.analysis->contenders.begin(), e.analysis->contenders.end()),
@@ -213,6 +228,190 @@ TEST(ValidationStages, TwoCandidatesThatExplainAlikeAreUndetermined) {
   EXPECT_EQ(report["outcome"], "undetermined");
   EXPECT_FALSE(report["validated"].get<bool>());
   EXPECT_TRUE(report["added_effect"].is_null());
+}
+
+// A seed effect: every shear run on a level's first seed reads `seed_effect_kPa` high, on its
+// second as much low, whatever the parameters (common random numbers, as in the rigs). The ds
+// stage's two seeds average it out. At 5.5 kPa one seed per signature value leaves bonds and
+// sliding friction undetermined and two seed-paired ones identify bonds (at 4 kPa one seed
+// identifies them, at 7 sliding friction no longer explains part of the residual).
+template <class Tau, class Aor>
+std::vector<store::RunRecord> noisy_runs_of(const StagePlan& plan, Tau tau, Aor aor, double seed_effect_kPa = 5.5) {
+  auto runs = runs_of(plan, tau, aor);
+  for (auto& r : runs)
+    if (json::parse(r.test_json)["rig"] == "shear")
+      *r.response += r.replicate == 0 ? seed_effect_kPa : -seed_effect_kPa;
+  return runs;
+}
+
+store::StageRecord stage_record(StageId id, const json& design, const json& analysis) {
+  store::StageRecord r;
+  r.name = stage_name(id);
+  r.state = store::to_string(store::StageState::done);
+  r.design_json = design.dump();
+  r.analysis_json = analysis.dump();
+  return r;
+}
+
+// The next stage as the orchestrator asks for it: the row of `stage`'s kind, the history so far.
+NextStage next_after(const CampaignSpec& spec, const std::vector<store::StageRecord>& stages, const Runs& runs) {
+  const CampaignHistory history(stages);
+  const StageContext c{spec, history, stages.back(), runs, [] { return Measurements{}; }};
+  return stage_definition(stages.back()).next(c);
+}
+
+TEST(ValidationStages, AnUndeterminedOutcomeOnNoisySignaturesIsWeighedAgainOnMoreSeeds) {
+  const CampaignSpec spec = spec_with({"sliding_friction", "bonds"});
+  const StagePlan ds_plan =
+      plan_shear_validation(spec, {parameter_set(spec, spec.calibrated), offset_measurements(20.0), std::nullopt});
+  auto tau = [](const json& p, double s) {
+    return bonds_cohesion(p) + (0.5 + 0.2 * (p["soil_soil_static_friction"].get<double>() - 0.734)) * s;
+  };
+  auto aor = [](const json&) { return 42.0; };
+  const auto ds_a =
+      analyse_shear_validation(spec, noisy_runs_of(ds_plan, tau, aor), ds_plan.design.get<ShearValidationDesign>());
+  ASSERT_FALSE(ds_a.failed) << ds_a.message;
+  ASSERT_TRUE(ds_a.analysis->significant);
+  const ShearValidation& ds = *ds_a.analysis;
+
+  const StagePlan first = plan_effects(spec, ds);
+  const Runs first_runs = noisy_runs_of(first, tau, aor);
+  const auto e1 = analyse_effects(spec, first_runs, ds, first.design.get<EffectsDesign>());
+  ASSERT_FALSE(e1.failed) << e1.message;
+  ASSERT_EQ(e1.analysis->outcome, doe::EvidenceOutcome::undetermined) << e1.message;
+  EXPECT_EQ(e1.analysis->seeds.seeds, 1);
+  EXPECT_NE(e1.message.find("plan.validate.effect_seeds"), std::string::npos) << e1.message;
+  int needed = 0;  // the most seeds a contender's signature asks for
+  for (const auto& name : e1.analysis->contenders)
+    if (e1.analysis->too_noisy.count(name)) needed = std::max(needed, e1.analysis->too_noisy.at(name));
+  ASSERT_GT(needed, 2) << json(*e1.analysis).dump(1);
+
+  // effects_2: the same points on 2 seeds (the default cap), the first the same as before, so
+  // the cache (parameters, test, seed) serves every first-round run.
+  const std::vector<store::StageRecord> after_first{
+      stage_record(StageId{StageKind::shear_validation}, ds_plan.design, json(ds)),
+      stage_record(first.id, first.design, json(*e1.analysis))};
+  const NextStage next = next_after(spec, after_first, first_runs);
+  ASSERT_TRUE(next.plan);
+  const StagePlan& second = *next.plan;
+  EXPECT_EQ(stage_name(second.id), "effects_2");
+  ASSERT_EQ(second.points.size(), first.points.size());
+  for (std::size_t i = 0; i < first.points.size(); ++i) {
+    EXPECT_EQ(second.points[i].params_json, first.points[i].params_json);
+    EXPECT_EQ(second.points[i].test_json, first.points[i].test_json);
+    ASSERT_EQ(second.points[i].replicate_seeds.size(), 2u);
+    EXPECT_EQ(second.points[i].replicate_seeds[0], first.points[i].replicate_seeds[0]);
+    EXPECT_NE(second.points[i].replicate_seeds[1], first.points[i].replicate_seeds[0]);
+  }
+  const auto design2 = second.design.get<EffectsDesign>();
+  EXPECT_EQ(design2.seeds.seeds, 2);
+  EXPECT_NE(design2.seeds.reason.find("plan.validate.max_effect_seeds = 2"), std::string::npos) << design2.seeds.reason;
+  EXPECT_NE(design2.seeds.reason.find(std::to_string(needed) + " seeds needed"), std::string::npos)
+      << design2.seeds.reason;
+
+  // Weighed again on both seeds: seed-paired signatures, bonds identified.
+  const Runs second_runs = noisy_runs_of(second, tau, aor);
+  const auto e2 = analyse_effects(spec, second_runs, ds, design2);
+  ASSERT_FALSE(e2.failed) << e2.message;
+  EXPECT_EQ(e2.analysis->seeds.seeds, 2);
+  EXPECT_NE(e2.message.find("2 seeds per value"), std::string::npos) << e2.message;
+  ASSERT_EQ(e2.analysis->outcome, doe::EvidenceOutcome::identified) << e2.message;
+  EXPECT_EQ(e2.analysis->chosen.value_or(""), "bonds");
+
+  // Identified: no further round, the recalibration follows and reads effects_2's analysis. The
+  // first round is stored as if its bonds runs had failed (skipped, no signature), so a
+  // recalibration that read it could not fit.
+  EffectsAnalysis stale = *e1.analysis;
+  stale.signatures.clear();
+  stale.skipped = {"sliding_friction", "bonds"};
+  std::vector<store::StageRecord> stages{after_first[0], stage_record(first.id, first.design, json(stale)),
+                                         stage_record(second.id, second.design, json(*e2.analysis))};
+  EXPECT_FALSE(plan_more_effect_seeds(spec, ds, *e2.analysis, 3));
+  const NextStage recal = next_after(spec, stages, second_runs);
+  ASSERT_TRUE(recal.plan);
+  EXPECT_EQ(recal.plan->id.kind, StageKind::recalibration);
+  const CampaignHistory history(stages);
+  EXPECT_EQ(history.analysis<EffectsAnalysis>(StageKind::effects).seeds.seeds, 2);
+  stages.push_back(stage_record(recal.plan->id, recal.plan->design, json()));
+  const Runs recal_runs = noisy_runs_of(*recal.plan, tau, aor);
+  const CampaignHistory with_recal(stages);
+  const StageContext rc{spec, with_recal, stages.back(), recal_runs, [] { return Measurements{}; }};
+  const StageAnalysis fitted = stage_definition(StageKind::recalibration).analyse(rc);
+  ASSERT_FALSE(fitted.failed) << fitted.message;
+  EXPECT_EQ(fitted.analysis.at("candidate"), "bonds");
+  const json report = validation_report(history);
+  EXPECT_EQ(report["outcome"], "identified");
+  EXPECT_EQ(report["attribution"]["seeds"]["seeds"], 2);
+}
+
+// Candidates alike in every test stay undetermined on any number of seeds: the loop asks for
+// more only up to the cap (and plan.max_runs), and not when no contender is too noisy.
+TEST(ValidationStages, NoFurtherEffectSeedsAtTheCapOrWithoutANoisyContender) {
+  const CampaignSpec spec = spec_with({"bonds", "surface_energy"});
+  const StagePlan ds_plan =
+      plan_shear_validation(spec, {parameter_set(spec, spec.calibrated), offset_measurements(20.0), std::nullopt});
+  auto tau = [](const json& p, double s) {
+    return 0.5 * s + bonds_cohesion(p) + 40.0 * (p["jkr_surface_energy_J_m2"].get<double>() - 0.33);
+  };
+  auto aor = [](const json&) { return 42.0; };
+  const auto ds =
+      analyse_shear_validation(spec, noisy_runs_of(ds_plan, tau, aor), ds_plan.design.get<ShearValidationDesign>());
+  ASSERT_FALSE(ds.failed) << ds.message;
+  const StagePlan first = plan_effects(spec, *ds.analysis);
+  const auto e = analyse_effects(spec, noisy_runs_of(first, tau, aor), *ds.analysis, first.design.get<EffectsDesign>());
+  ASSERT_FALSE(e.failed) << e.message;
+  ASSERT_EQ(e.analysis->outcome, doe::EvidenceOutcome::undetermined) << e.message;
+  int needed = 0;
+  for (const auto& name : e.analysis->contenders)
+    if (e.analysis->too_noisy.count(name)) needed = std::max(needed, e.analysis->too_noisy.at(name));
+  ASSERT_GT(needed, 3) << e.message;
+
+  const auto second = plan_more_effect_seeds(spec, *ds.analysis, *e.analysis, 2);
+  ASSERT_TRUE(second);
+  const auto e2 =
+      analyse_effects(spec, noisy_runs_of(*second, tau, aor), *ds.analysis, second->design.get<EffectsDesign>());
+  ASSERT_FALSE(e2.failed) << e2.message;
+  ASSERT_EQ(e2.analysis->outcome, doe::EvidenceOutcome::undetermined) << e2.message;
+  // seed-paired, the signatures are sharp: more seeds would not separate them
+  for (const auto& name : e2.analysis->contenders) EXPECT_FALSE(e2.analysis->too_noisy.count(name)) << name;
+  CampaignSpec wide = spec;
+  wide.validate.max_effect_seeds = 10;
+  EXPECT_FALSE(plan_more_effect_seeds(wide, *ds.analysis, *e2.analysis, 3));
+  EffectsAnalysis still_noisy = *e2.analysis;  // were they still too noisy, the cap of 2 stops
+  still_noisy.too_noisy = e.analysis->too_noisy;
+  EXPECT_FALSE(plan_more_effect_seeds(spec, *ds.analysis, still_noisy, 3));
+
+  CampaignSpec off = spec;  // the follow-up switched off
+  off.validate.max_effect_seeds = 1;
+  EXPECT_FALSE(plan_more_effect_seeds(off, *ds.analysis, *e.analysis, 2));
+  EffectsAnalysis quiet = *e.analysis;  // undetermined, but no contender's signature too noisy
+  quiet.too_noisy.clear();
+  EXPECT_FALSE(plan_more_effect_seeds(spec, *ds.analysis, quiet, 2));
+
+  // A higher cap: as many as the noisiest contender asks for, up to plan.max_runs; a third round
+  // keeps the second's seeds first.
+  const auto third = plan_more_effect_seeds(wide, *ds.analysis, still_noisy, 3);
+  ASSERT_TRUE(third);
+  EXPECT_EQ(stage_name(third->id), "effects_3");
+  const int third_seeds = third->design.get<EffectsDesign>().seeds.seeds;
+  EXPECT_GT(third_seeds, 2);
+  EXPECT_LE(third_seeds, 10);
+  for (std::size_t i = 0; i < third->points.size(); ++i) {
+    ASSERT_EQ(third->points[i].replicate_seeds.size(), static_cast<std::size_t>(third_seeds));
+    EXPECT_EQ(std::vector<std::int64_t>(third->points[i].replicate_seeds.begin(),
+                                        third->points[i].replicate_seeds.begin() + 2),
+              second->points[i].replicate_seeds);
+  }
+  EXPECT_EQ(plan_more_effect_seeds(wide, *ds.analysis, *e.analysis, 2)->design.get<EffectsDesign>().seeds.seeds,
+            std::min(needed, 10));
+  wide.max_runs = 3 * static_cast<int>(first.points.size()) + 1;
+  const auto capped = plan_more_effect_seeds(wide, *ds.analysis, *e.analysis, 2);
+  ASSERT_TRUE(capped);
+  const EffectSeeds s = capped->design.get<EffectsDesign>().seeds;
+  EXPECT_EQ(s.seeds, 3);
+  EXPECT_NE(s.reason.find("plan.max_runs"), std::string::npos) << s.reason;
+  wide.max_runs = static_cast<int>(first.points.size());  // room for one seed: no more than before
+  EXPECT_FALSE(plan_more_effect_seeds(wide, *ds.analysis, *e.analysis, 2));
 }
 
 TEST(ValidationStages, NoResidualAddsNothing) {
