@@ -85,8 +85,8 @@ struct CampaignSpec {
     /// >= 2 gives the seed-paired SE of each change (docs/EVIDENCE.md, Sec. 4).
     int effect_seeds = 1;
     /// Seeds per value a follow-up effects stage (effects_2, ...) may run when the evidence is
-    /// undetermined and a contender's signature is too noisy; <= effect_seeds: no follow-up. The
-    /// second seed is the one that pairs (docs/EVIDENCE.md, "More seeds when the signatures are too noisy").
+    /// undetermined and a contender's signature is too noisy; <= effect_seeds: no follow-up. 2 by
+    /// default: the second seed is the one that pairs (docs/EVIDENCE.md, Sec. 5).
     int max_effect_seeds = 2;
   } validate;
   /// A calibrated parameter set to validate directly (the AoR stages are skipped); empty: calibrate.
