@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "core/contact/jkr_normal.hpp"
 #include "core/rigs/aor_rig.hpp"
 #include "core/rigs/heap_measure.hpp"
 #include "core/rigs/presets.hpp"
@@ -78,7 +79,9 @@ std::string granular_model(double e_star_Pa, double g_star_Pa, const PairPropert
   const double q = g_star_Pa / e_star_Pa;
   const double nu = (4.0 * q - 1.0) / (2.0 * q - 1.0);
   const double e_Pa = 2.0 * (1.0 - nu * nu) * e_star_Pa;
-  const double a0 = std::cbrt(9.0 * std::numbers::pi * p.surface_energy_J_m2 * r_star_m * r_star_m / e_star_Pa);
+  // k_n at the adhesive contact's own size; a contact without adhesion (the steel) at a = R*/1000,
+  // the order of a Hertz contact under a few grains' weight
+  const double a0 = jkr_zero_load_contact_radius_m(p.surface_energy_J_m2, r_star_m, e_star_Pa);
   const double k_n = 4.0 / 3.0 * e_star_Pa * std::max(a0, 1e-3 * r_star_m);
   const double mu_r = p.rolling_friction;
   const double k_roll = 2.25 * mu_r * mu_r * k_n;  // EPSD's k_r = k_roll R*^2

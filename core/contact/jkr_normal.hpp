@@ -163,6 +163,13 @@ inline double jkr_zero_load_overlap_m(double surface_energy_J_m2, double effecti
   return std::cbrt(3.0 * std::numbers::pi * std::numbers::pi * g * g * effective_radius_m / (e * e));
 }
 
+/// Contact radius at zero force (Eq. 1 with F = 0): a0 = (9 pi gamma R*^2 / E*)^(1/3).
+inline double jkr_zero_load_contact_radius_m(double surface_energy_J_m2, double effective_radius_m,
+                                             double effective_youngs_modulus_Pa) {
+  return std::cbrt(9.0 * std::numbers::pi * surface_energy_J_m2 * effective_radius_m * effective_radius_m /
+                   effective_youngs_modulus_Pa);
+}
+
 /// Critical separation (turning point of Eq. 2): delta_c = -3 (pi^2 gamma^2 R* / (16 E*^2))^(1/3).
 inline double jkr_critical_overlap_m(double surface_energy_J_m2, double effective_radius_m,
                                      double effective_youngs_modulus_Pa) {

@@ -59,7 +59,7 @@ double rig_time_step_s(const Material& soil, const PairProperties& ss, double r_
     const double e_star = effective_youngs_modulus_Pa(soil, soil);
     const double r_star = 0.5 * r_min;
     const double m_star = 0.5 * soil.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * r_min * r_min * r_min;
-    const double a0 = std::cbrt(9.0 * std::numbers::pi * ss.surface_energy_J_m2 * r_star * r_star / e_star);
+    const double a0 = jkr_zero_load_contact_radius_m(ss.surface_energy_J_m2, r_star, e_star);
     dt = std::min(dt, 0.2 * std::sqrt(m_star / (2.0 * e_star * a0)));
   }
   return dt;
