@@ -20,6 +20,7 @@ add_library(soilcal_doe
   effect_attribution.cpp
   power.cpp
   residual_check.cpp
+  agreement.cpp
   signature_curve.cpp
   evidence_planning.cpp
   effect_evidence.cpp

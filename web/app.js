@@ -296,6 +296,8 @@ function drawValidation(r) {
     </tbody></table>
     <p class="${r.residual_significant ? "bad" : "ok"}">${r.residual_significant ? "Significant residual" : "No significant residual"}
       (joint p = ${Number(b.joint_p).toPrecision(3)})${r.attribution ? ": " + escape(r.attribution.reason) : ""}.</p>
+    ${r.agreement ? `<p id="agreement" class="${r.validated ? "ok" : r.agreement.verdict === "fails" ? "bad" : "warn"}">${r.validated ? "Validated" : r.agreement.verdict === "fails" ? "Not validated" : "Agreement undetermined"}
+      (each test within &plusmn;tolerance at ${Math.round(100 * (1 - 2 * r.agreement.alpha))} %): ${escape(r.agreement_summary)}.</p>` : ""}
     ${r.attribution?.seeds ? `<p id="effect-seeds">Evidence on ${escape(r.attribution.seeds.reason)}.</p>` : ""}`;
   const m = r.measured.direct_shear_points;
   const line = (env, name, color) => {

@@ -315,7 +315,7 @@ void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   if (!v) return;
   r.only(*v, "plan.validate",
          {"enabled", "replicates", "aor_replicates", "alpha", "min_explained_fraction", "candidates",
-          "confirm_replicates", "effect_seeds", "max_effect_seeds"});
+          "confirm_replicates", "effect_seeds", "max_effect_seeds", "aor_tolerance_deg", "shear_tolerance"});
   if (v->contains("enabled")) {
     if (!(*v)["enabled"].is_boolean()) r.error("plan.validate.enabled", "must be true or false");
     else spec.validate.enabled = (*v)["enabled"].get<bool>();
@@ -326,6 +326,8 @@ void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   r.integer(v, "effect_seeds", "plan.validate.effect_seeds", spec.validate.effect_seeds, 1, 10);
   r.integer(v, "max_effect_seeds", "plan.validate.max_effect_seeds", spec.validate.max_effect_seeds, 1, 10);
   r.number(v, "alpha", "plan.validate.alpha", spec.validate.alpha, 1e-4, 0.5);
+  r.number(v, "aor_tolerance_deg", "plan.validate.aor_tolerance_deg", spec.validate.aor_tolerance_deg, 0.1, 45.0);
+  r.number(v, "shear_tolerance", "plan.validate.shear_tolerance", spec.validate.shear_tolerance, 0.01, 1.0);
   r.number(v, "min_explained_fraction", "plan.validate.min_explained_fraction", spec.validate.min_explained_fraction,
            0.05, 1.0);
   if (v->contains("candidates")) read_candidates(r, (*v)["candidates"], spec);
@@ -480,7 +482,9 @@ json to_json(const CampaignSpec& s) {
                              {"candidates", s.validate.candidates},
                              {"confirm_replicates", s.validate.confirm_replicates},
                              {"effect_seeds", s.validate.effect_seeds},
-                             {"max_effect_seeds", s.validate.max_effect_seeds}};
+                             {"max_effect_seeds", s.validate.max_effect_seeds},
+                             {"aor_tolerance_deg", s.validate.aor_tolerance_deg},
+                             {"shear_tolerance", s.validate.shear_tolerance}};
   if (!s.calibrated.empty()) out["calibrated_parameters"] = s.calibrated;
   if (!s.measurements.is_null()) out["measurements"] = s.measurements;
   return out;

@@ -88,6 +88,10 @@ struct CampaignSpec {
     /// undetermined and a contender's signature is too noisy; <= effect_seeds: no follow-up. 2 by
     /// default: the second seed is the one that pairs (docs/EVIDENCE.md, Sec. 5).
     int max_effect_seeds = 2;
+    /// Agreement (doe/agreement.hpp): a test is validated only when its residual's interval lies
+    /// within +- its tolerance; a residual that is merely not significant is undetermined.
+    double aor_tolerance_deg = 3.0;  ///< 1.5x the paper's measured AoR sd (44.32 +- 2.0 deg, Sec. 3.1)
+    double shear_tolerance = 0.15;   ///< fraction of the measured strength at each normal stress
   } validate;
   /// A calibrated parameter set to validate directly (the AoR stages are skipped); empty: calibrate.
   std::map<std::string, double> calibrated;

@@ -428,12 +428,25 @@ void from_json(const json& j, ShearValidationDesign& d) {
       j.at("aor_base").is_null() ? std::nullopt : std::optional<SampleStats>(j.at("aor_base").get<SampleStats>());
 }
 
+namespace {
+// Analyses stored before agreement existed (issue 16): a residual that passed is undetermined.
+void read_agreement(const json& j, const doe::ResidualCheck& residual, doe::AgreementCheck& out) {
+  if (j.contains("agreement")) {
+    j.at("agreement").get_to(out);
+    return;
+  }
+  out.alpha = residual.alpha;
+  out.verdict = residual.significant ? doe::Agreement::fails : doe::Agreement::undetermined;
+}
+}  // namespace
+
 void to_json(json& j, const ShearValidation& v) {
   j = v.design;
   j["before"] = v.before;
   j["simulated_points"] = v.simulated_points;
   j["significant"] = v.significant;
   j["residual"] = v.residual;
+  j["agreement"] = v.agreement;
   j["unchecked"] = v.unchecked;
 }
 void from_json(const json& j, ShearValidation& v) {
@@ -443,6 +456,7 @@ void from_json(const json& j, ShearValidation& v) {
   read(j, "simulated_points", v.simulated_points);
   read(j, "significant", v.significant);
   if (j.contains("residual")) read(j, "residual", v.residual);  // not stored before issue 16
+  read_agreement(j, v.residual, v.agreement);
   v.unchecked = j.value("unchecked", std::vector<std::string>{});
 }
 
@@ -476,7 +490,7 @@ void to_json(json& j, const EffectsAnalysis& a) {
        {"signatures", table},
        {"skipped", a.skipped},
        {"reason", a.reason},
-       {"base_aor_seed0_deg", a.base_aor_seed0_deg},
+       {"base_aor_mean_deg", a.base_aor_mean_deg},
        {"chosen", a.chosen ? json(*a.chosen) : json(nullptr)},
        {"seeds", a.seeds},
        {"too_noisy", a.too_noisy}};
@@ -497,7 +511,8 @@ void from_json(const json& j, EffectsAnalysis& a) {
   }
   read(j, "skipped", a.skipped);
   read(j, "reason", a.reason);
-  a.base_aor_seed0_deg = number_at(j, "base_aor_seed0_deg");
+  // stored before the recalibration ran every seed of the evidence: one seed's, the first
+  a.base_aor_mean_deg = number_at(j, j.contains("base_aor_mean_deg") ? "base_aor_mean_deg" : "base_aor_seed0_deg");
   a.chosen = j.at("chosen").is_null() ? std::nullopt : std::optional<std::string>(j.at("chosen").get<std::string>());
   a.chosen_value = j.contains("chosen_value") ? std::optional<double>(number_at(j, "chosen_value")) : std::nullopt;
   a.seeds = j.value("seeds", EffectSeeds{});  // absent in stages stored before effects_2
@@ -551,7 +566,8 @@ void from_json(const json& j, ConfirmationDesign& d) { d.parameters = j.at("para
 
 void to_json(json& j, const Confirmation& c) {
   j = {{"after", c.after},           {"simulated_points", c.simulated_points}, {"aor", c.aor},
-       {"parameters", c.parameters}, {"aor_within_sd", c.aor_within_sd},       {"residual", c.residual}};
+       {"parameters", c.parameters}, {"aor_within_sd", c.aor_within_sd},       {"residual", c.residual},
+       {"agreement", c.agreement}};
 }
 void from_json(const json& j, Confirmation& c) {
   read(j, "after", c.after);
@@ -560,6 +576,7 @@ void from_json(const json& j, Confirmation& c) {
   c.parameters = j.at("parameters");
   read(j, "aor_within_sd", c.aor_within_sd);
   if (j.contains("residual")) read(j, "residual", c.residual);  // not stored before issue 16
+  read_agreement(j, c.residual, c.agreement);
 }
 
 }  // namespace soilcal::service

@@ -58,6 +58,48 @@ void from_json(const json& j, ResidualCheck& c) {
   c.alpha = number_at(j, "alpha");
 }
 
+void to_json(json& j, const ObservableAgreement& a) {
+  j = {{"test", a.test},
+       {"normal_stress_kPa", a.normal_stress_kPa},
+       {"interval", json::array({a.low, a.high})},
+       {"standard_error", a.standard_error},
+       {"tolerance", a.tolerance},
+       {"within", a.within},
+       {"standard_error_needed", a.standard_error_needed}};
+}
+void from_json(const json& j, ObservableAgreement& a) {
+  j.at("test").get_to(a.test);
+  a.normal_stress_kPa = number_at(j, "normal_stress_kPa");
+  a.low = j.at("interval").at(0).get<double>();
+  a.high = j.at("interval").at(1).get<double>();
+  a.standard_error = number_at(j, "standard_error");
+  a.tolerance = number_at(j, "tolerance");
+  j.at("within").get_to(a.within);
+  a.standard_error_needed = number_at(j, "standard_error_needed");
+}
+
+void to_json(json& j, const TestAgreement& t) { j = {{"test", t.test}, {"verdict", to_string(t.verdict)}}; }
+void from_json(const json& j, TestAgreement& t) {
+  j.at("test").get_to(t.test);
+  t.verdict = agreement(j.at("verdict").get<std::string>());
+}
+
+void to_json(json& j, const AgreementCheck& c) {
+  j = {{"verdict", to_string(c.verdict)}, {"tests", c.tests}, {"observables", c.observables}, {"alpha", c.alpha}};
+}
+void from_json(const json& j, AgreementCheck& c) {
+  c.verdict = agreement(j.at("verdict").get<std::string>());
+  j.at("tests").get_to(c.tests);
+  j.at("observables").get_to(c.observables);
+  c.alpha = number_at(j, "alpha");
+}
+
+Agreement agreement(const std::string& name) {
+  for (Agreement a : {Agreement::agrees, Agreement::undetermined, Agreement::fails})
+    if (name == to_string(a)) return a;
+  throw std::invalid_argument("unknown agreement verdict '" + name + "'");
+}
+
 void to_json(json& j, const Interval& i) { j = json::array({i.low, i.high}); }
 
 void to_json(json& j, const SignaturePrecision& p) {

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "doe/agreement.hpp"
 #include "doe/effect_evidence.hpp"
 #include "doe/residual_check.hpp"
 
@@ -17,6 +18,13 @@ void from_json(const nlohmann::json& j, TestResidual& t);
 void to_json(nlohmann::json& j, const ResidualCheck& c);
 void from_json(const nlohmann::json& j, ResidualCheck& c);
 
+void to_json(nlohmann::json& j, const ObservableAgreement& a);
+void from_json(const nlohmann::json& j, ObservableAgreement& a);
+void to_json(nlohmann::json& j, const TestAgreement& t);
+void from_json(const nlohmann::json& j, TestAgreement& t);
+void to_json(nlohmann::json& j, const AgreementCheck& c);
+void from_json(const nlohmann::json& j, AgreementCheck& c);
+
 void to_json(nlohmann::json& j, const Interval& i);  ///< [low, high]
 void to_json(nlohmann::json& j, const SignaturePrecision& p);
 void to_json(nlohmann::json& j, const SeparationPoint& p);
@@ -27,5 +35,7 @@ void to_json(nlohmann::json& j, const CandidateSignature& s);
 
 /// The outcome's name back (to_string's inverse); throws std::invalid_argument for another name.
 EvidenceOutcome evidence_outcome(const std::string& name);
+/// The verdict's name back (to_string's inverse); throws std::invalid_argument for another name.
+Agreement agreement(const std::string& name);
 
 }  // namespace soilcal::doe

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "doe/agreement.hpp"
 #include "doe/effect_attribution.hpp"
 #include "doe/effect_evidence.hpp"
 #include "doe/residual_check.hpp"
@@ -175,6 +176,8 @@ struct ShearValidation {
   bool significant = false;  ///< residual.significant: a measured test fails, or the joint test
   /// Every measured test (AoR and each normal stress), per test and jointly (doe/residual_check).
   doe::ResidualCheck residual;
+  /// Whether each test agrees within plan.validate's tolerances (doe/agreement): validated needs it.
+  doe::AgreementCheck agreement;
   std::vector<std::string> unchecked;  ///< observables left out of the check, and why
   const SampleStats& aor_base() const { return *design.aor_base; }
 };
@@ -196,11 +199,12 @@ struct EffectsAnalysis {
   /// The doe::EvidenceReport as JSON (criterion, intervals, bound flags, signature precision,
   /// separations), for the page and the API; later stages read only the typed fields.
   nlohmann::json evidence;
-  /// First-seed signatures (the recalibration fits them with its own first-seed runs).
+  /// Signatures as means over the stage's seeds (the recalibration fits them beside its own runs
+  /// on the same seeds: common random numbers).
   std::map<std::string, doe::EffectSignature> signatures;
   std::vector<std::string> skipped;  ///< candidates whose signature runs did not all finish
   std::string reason;
-  double base_aor_seed0_deg = 0;      ///< AoR of the base set with the first seed
+  double base_aor_mean_deg = 0;       ///< AoR of the base set, mean over the stage's seeds
   std::optional<std::string> chosen;  ///< only when identified: it goes on to the recalibration
   std::optional<double> chosen_value;
   EffectSeeds seeds;                     ///< the seeds the evidence was weighed on (the design's)
@@ -233,7 +237,8 @@ struct Confirmation {
   SampleStats aor;
   ParameterSet parameters;
   bool aor_within_sd = false;
-  doe::ResidualCheck residual;  ///< every measured test after, on seeds the recalibration never saw
+  doe::ResidualCheck residual;    ///< every measured test after, on seeds the recalibration never saw
+  doe::AgreementCheck agreement;  ///< the same observables within plan.validate's tolerances
 };
 
 // ---- tillage ----

@@ -86,10 +86,11 @@ json campaign_result(const store::CampaignRecord& c, const CampaignSpec& spec, c
       result["added_effect"] = report.at("added_effect");
       method += " -> residual attribution -> recalibration of " +
                 report.at("added_effect").at("name").get<std::string>() + " -> confirmation";
-      // the recalibrated set replaces the verified one only when its confirmation passed every
-      // test; otherwise both are given and the choice is left to the user, with the reason
+      // the recalibrated set replaces the verified one only when no test failed its confirmation
+      // (validated needs agreement within the tolerances too, which a noisy preset rarely gives);
+      // otherwise both are given and the choice is left to the user, with the reason
       const json* after = report.contains("after") ? &report.at("after") : nullptr;
-      if (after && report.value("validated", false)) {
+      if (after && !after->at("residual").at("significant").get<bool>()) {
         result["parameters_before_validation"] = result["parameters"];
         result["parameters"] = after->at("parameters");
       } else {

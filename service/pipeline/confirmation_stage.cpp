@@ -37,7 +37,10 @@ Analysed<Confirmation> analyse_confirmation(const CampaignSpec& spec, const Runs
     c.after = cmp.comparison;
     c.simulated_points = std::move(cmp.simulated);
     const ObservableSet set = observables(ds.design, r.shear, c.aor);
-    if (!set.observables.empty()) c.residual = doe::check_residual(set.observables, spec.validate.alpha);
+    if (!set.observables.empty()) {
+      c.residual = doe::check_residual(set.observables, spec.validate.alpha);
+      c.agreement = agreement(spec, set, c.residual);
+    }
   } catch (const std::exception& e) {
     return analysis_failed<Confirmation>(std::string("confirmation: ") + e.what());
   }
@@ -48,7 +51,7 @@ Analysed<Confirmation> analyse_confirmation(const CampaignSpec& spec, const Runs
   std::snprintf(line, sizeof line,
                 "confirmation (fresh seeds): direct shear RMSE %.2f -> %.2f kPa, AoR %.2f deg (target %.2f +- %.2f); ",
                 ds.before.rmse_kPa, c.after.rmse_kPa, c.aor.mean, target.mean, target.sd);
-  const std::string message = line + residual_summary(c.residual);
+  const std::string message = line + residual_summary(c.residual) + "; agreement: " + agreement_summary(c.agreement);
   return {std::move(c), false, message};
 }
 

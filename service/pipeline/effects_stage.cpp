@@ -33,7 +33,7 @@ std::optional<std::vector<ValueRuns>> value_runs(const EffectCandidate& c, const
     Responses r = v == b ? base_r : responses(runs, [&](const json& k) {
       return k.at("candidate") == c.name && same_value(k.at("value").get<double>(), v);
     });
-    if (r.shear.size() != levels || r.first_shear(levels).empty() || r.aor.empty()) return std::nullopt;
+    if (r.shear.size() != levels || r.mean_shear(levels).empty() || r.aor.empty()) return std::nullopt;
     out.push_back({v, std::move(r)});
   }
   return out;
@@ -46,14 +46,14 @@ std::size_t base_index(const EffectCandidate& c, const ShearValidation& ds, cons
   return 0;
 }
 
-// The first-seed signature the recalibration fits beside its own first-seed runs.
-doe::EffectSignature first_seed_signature(const EffectCandidate& c, const ShearValidation& ds,
-                                          const std::vector<ValueRuns>& vr) {
+// The signature as seed means, which the recalibration fits beside its own runs on the same seeds.
+doe::EffectSignature seed_mean_signature(const EffectCandidate& c, const ShearValidation& ds,
+                                         const std::vector<ValueRuns>& vr) {
   doe::EffectSignature s{c.name, c.parameter, c.log_scale, {}, base_index(c, ds, vr), {}, {}};
   for (const auto& [v, r] : vr) {
     s.values.push_back(v);
-    s.shear_kPa.push_back(r.first_shear(ds.design.levels_kPa.size()));
-    s.aor_deg.push_back(r.aor.front());
+    s.shear_kPa.push_back(r.mean_shear(ds.design.levels_kPa.size()));
+    s.aor_deg.push_back(r.mean_aor());
   }
   return s;
 }
@@ -151,14 +151,16 @@ StagePlan effects_plan(const CampaignSpec& spec, const ShearValidation& ds, Stag
   return plan;
 }
 
-// The contenders whose signature is too noisy to tell them apart, and the most seeds one needs.
-// Only an undetermined outcome has contenders: unexplained already allows every candidate its
-// signature's noise and rules each out anyway, so more seeds could only sharpen that.
+// The contenders whose signature is too noisy to tell them apart (or the identified effect's,
+// too noisy to pin its value), and the most seeds one needs. Unexplained already allows every
+// candidate its signature's noise and rules each out anyway, so more seeds could only sharpen that.
 std::pair<std::string, int> noisy_contenders(const EffectsAnalysis& last) {
   std::string names;
   int needed = 0;
-  if (last.outcome != doe::EvidenceOutcome::undetermined) return {names, needed};
-  for (const auto& name : last.contenders)
+  std::vector<std::string> noisy = last.contenders;
+  if (last.outcome == doe::EvidenceOutcome::identified && last.chosen) noisy = {*last.chosen};
+  else if (last.outcome != doe::EvidenceOutcome::undetermined) return {names, needed};
+  for (const auto& name : noisy)
     if (const auto it = last.too_noisy.find(name); it != last.too_noisy.end()) {
       names += (names.empty() ? "" : ", ") + name;
       needed = std::max(needed, it->second);
@@ -189,9 +191,11 @@ std::optional<StagePlan> plan_more_effect_seeds(const CampaignSpec& spec, const 
                                                    std::to_string(per_seed) + " runs a seed)"
                                              : "capped by plan.validate.max_effect_seeds = " + std::to_string(seeds);
   const std::string before = std::to_string(last.seeds.seeds);
+  const std::string why =
+      last.chosen ? "identified on " + before + ", the signature of " + names + " too noisy to pin its value"
+                  : "undetermined on " + before + ", the signatures of " + names + " too noisy to rule out or separate";
   const std::string reason = std::to_string(seeds) + " seeds per value (the first " + before +
-                             " as before, from the cache): undetermined on " + before + ", the signatures of " + names +
-                             " too noisy to rule out or separate (up to " + std::to_string(needed) +
+                             " as before, from the cache): " + why + " (up to " + std::to_string(needed) +
                              " seeds needed); " + cap;
   return effects_plan(spec, ds, id, {seeds, reason});
 }
@@ -212,7 +216,7 @@ Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& 
         a.skipped.push_back(name);
         continue;
       }
-      a.signatures.emplace(name, first_seed_signature(c, ds, *vr));
+      a.signatures.emplace(name, seed_mean_signature(c, ds, *vr));
       signatures.push_back(evidence_signature(c, ds, set, *vr));
     }
     if (signatures.empty()) return analysis_failed<EffectsAnalysis>("effects: no candidate's signature finished");
@@ -232,7 +236,7 @@ Analysed<EffectsAnalysis> analyse_effects(const CampaignSpec& spec, const Runs& 
   } catch (const std::exception& e) {
     return analysis_failed<EffectsAnalysis>(std::string("effects: ") + e.what());
   }
-  a.base_aor_seed0_deg = base_r.aor.front();
+  a.base_aor_mean_deg = base_r.mean_aor();
   const std::string message =
       std::string("evidence: ") + doe::to_string(a.outcome) + ": " + a.reason + " [" + a.seeds.reason + "]";
   return {std::move(a), false, message};

@@ -1,5 +1,6 @@
-// Stage 7 (recal): the chosen effect at three values around its attributed one, its curves per
-// normal stress fitted, and its value solved on the joint misfit of both tests (NLopt).
+// Stage 7 (recal): the chosen effect at three values around its attributed one, on the seeds its
+// evidence was weighed on (the last effects stage's), its curves per normal stress fitted to the
+// seed means, and its value solved on the joint misfit of both tests (NLopt).
 #include <algorithm>
 #include <cmath>
 
@@ -42,9 +43,9 @@ std::map<double, EffectPoint> fit_points(const EffectCandidate& c, const Recalib
   std::map<double, EffectPoint> points;
   for (double v : design.values) {
     const Responses r = responses(runs, [&](const json& k) { return same_value(k.at("value").get<double>(), v); });
-    const std::vector<double> row = r.first_shear(levels);
+    const std::vector<double> row = r.mean_shear(levels);
     if (r.shear.size() != levels || row.empty() || r.aor.empty()) continue;
-    points[v] = {row, r.aor.front()};
+    points[v] = {row, r.mean_aor()};
   }
   if (points.size() < 2) return points;
   const double lo = points.begin()->first, hi = points.rbegin()->first;
@@ -73,13 +74,14 @@ StagePlan plan_recalibration(const CampaignSpec& spec, const ShearValidation& ds
   const EffectCandidate& c = effect_candidate(effects.chosen.value());
   const RecalibrationDesign design{c.name, c.parameter, design_values(c, effects.chosen_value.value())};
   const auto& levels = ds.design.levels_kPa;
+  const int n = effects.seeds.seeds;
   StagePlan plan{StageId{StageKind::recalibration}, design, {}};
   for (double x : design.values) {
     const ParameterSet params = c.apply(ds.design.parameters, x);
     for (std::size_t j = 0; j < levels.size(); ++j)
       plan.points.push_back(
-          point({{"value", x}, {"level", j}}, params, {shear_seed(spec, j, 0)}, shear_test(spec, levels[j])));
-    plan.points.push_back(point({{"value", x}, {"level", -1}}, params, {aor_seed(spec, 0)}, aor_test(spec)));
+          point({{"value", x}, {"level", j}}, params, shear_seeds(spec, j, n), shear_test(spec, levels[j])));
+    plan.points.push_back(point({{"value", x}, {"level", -1}}, params, aor_seeds(spec, n), aor_test(spec)));
   }
   return plan;
 }
@@ -89,8 +91,9 @@ Analysed<Recalibration> analyse_recalibration(const CampaignSpec&, const Runs& r
   const EffectCandidate& c = effect_candidate(design.candidate);
   const std::map<double, EffectPoint> points = fit_points(c, design, ds, effects, runs);
   if (points.size() < 2) return analysis_failed<Recalibration>("recalibration: fewer than 2 design values finished");
-  // The design's AoR is one seed's; shift it by the base model's (mean of replicates - seed 0).
-  const double aor_shift = ds.aor_base().mean - effects.base_aor_seed0_deg;
+  // The design's AoR is the mean of the evidence's seeds; shift it by the base model's (mean of
+  // all its replicates - mean of those seeds).
+  const double aor_shift = ds.aor_base().mean - effects.base_aor_mean_deg;
   doe::EffectDesign d{c.parameter, c.log_scale, {}, {}, {}};
   for (const auto& [v, p] : points) {
     d.values.push_back(v);

@@ -88,6 +88,7 @@ Analysed<ShearValidation> analyse_shear_validation(const CampaignSpec& spec, con
       return analysis_failed<ShearValidation>("direct shear validation: no measured test can be checked (" +
                                               set.left_out.front() + ")");
     v.residual = doe::check_residual(set.observables, spec.validate.alpha);
+    v.agreement = agreement(spec, set, v.residual);
     v.unchecked = set.left_out;
   } catch (const std::exception& e) {
     return analysis_failed<ShearValidation>(std::string("direct shear validation: ") + e.what());
@@ -97,7 +98,8 @@ Analysed<ShearValidation> analyse_shear_validation(const CampaignSpec& spec, con
   std::snprintf(line, sizeof line, "direct shear validation: RMSE %.2f kPa, cohesion offset %.2f kPa; ",
                 v.before.rmse_kPa, v.before.cohesion_offset_kPa);
   const std::string message = line + residual_summary(v.residual) +
-                              (v.significant ? ": significant residual" : ": no significant residual on any test");
+                              (v.significant ? ": significant residual" : ": no significant residual on any test") +
+                              "; agreement: " + agreement_summary(v.agreement);
   return {std::move(v), false, message};
 }
 

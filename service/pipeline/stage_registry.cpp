@@ -136,15 +136,16 @@ StageDefinition shear_validation() {
           validates};
 }
 
-// An identified effect is recalibrated; an undetermined one whose contenders' signatures are too
-// noisy is weighed again on more seeds (effects_2, ...: each has more seeds than the one before,
-// at most plan.validate.max_effect_seeds, so the chain is bounded); otherwise the loop ends.
+// An effect identified on a signature too noisy to pin its value, or an undetermined outcome whose
+// contenders' signatures are too noisy, is weighed again on more seeds (effects_2, ...: each has
+// more seeds than the one before, at most plan.validate.max_effect_seeds, so the chain is
+// bounded); an identified effect is then recalibrated; otherwise the loop ends.
 NextStage after_effects(const StageContext& c) {
   const auto e = analysis_of<EffectsAnalysis>(c);
   const auto ds = c.history.analysis<ShearValidation>(StageKind::shear_validation);
-  if (e.chosen) return then(plan_recalibration(c.spec, ds, e));
   const int attempt = parse_stage_name(c.stage.name).value().attempt + 1;
   if (auto more = plan_more_effect_seeds(c.spec, ds, e, attempt)) return then(std::move(*more));
+  if (e.chosen) return then(plan_recalibration(c.spec, ds, e));
   return done();
 }
 
@@ -174,7 +175,8 @@ StageDefinition recalibration() {
             return then(plan_confirmation(c.spec, c.history.analysis<ShearValidation>(StageKind::shear_validation),
                                           analysis_of<Recalibration>(c)));
           },
-          [](const CampaignSpec& s) { return 3 * (shear_levels(s) + 1); }, only_on_finding};
+          [](const CampaignSpec& s) { return 3 * (shear_levels(s) + 1) * s.validate.max_effect_seeds; },
+          only_on_finding};
 }
 
 StageDefinition confirmation() {

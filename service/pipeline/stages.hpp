@@ -80,7 +80,8 @@ Analysed<ShearValidation> analyse_shear_validation(const CampaignSpec& spec, con
 // ---- effects ----
 /// Every candidate at its signature values on the ds stage's first plan.validate.effect_seeds seeds.
 StagePlan plan_effects(const CampaignSpec& spec, const ShearValidation& ds);
-/// After an effects stage that ended undetermined with a contender's signature too noisy: the
+/// After an effects stage that ended undetermined with a contender's signature too noisy, or
+/// identified an effect whose signature is too noisy: the
 /// same points as effects_<attempt> on the most seeds such a contender needs, capped by
 /// plan.validate.max_effect_seeds and plan.max_runs (the first seeds the same: the cache serves
 /// them). nullopt when no contender is too noisy or the caps allow no more seeds than `last` had.

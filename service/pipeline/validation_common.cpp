@@ -39,15 +39,17 @@ std::vector<std::int64_t> aor_seeds(const CampaignSpec& spec, int n) {
   return seeds;
 }
 
-std::vector<double> Responses::first_shear(std::size_t levels) const {
+std::vector<double> Responses::mean_shear(std::size_t levels) const {
   std::vector<double> row;
   for (std::size_t j = 0; j < levels; ++j) {
     const auto it = shear.find(static_cast<int>(j));
     if (it == shear.end() || it->second.empty()) return {};
-    row.push_back(it->second.front());
+    row.push_back(sample_stats(it->second).mean);
   }
   return row;
 }
+
+double Responses::mean_aor() const { return aor.empty() ? std::nan("") : sample_stats(aor).mean; }
 
 bool same_value(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)); }
 
@@ -133,6 +135,14 @@ ObservableSet observables(const ShearValidation& ds) {
   return observables(ds.design, shear, ds.aor_base());
 }
 
+doe::AgreementCheck agreement(const CampaignSpec& spec, const ObservableSet& set, const doe::ResidualCheck& check) {
+  std::vector<double> tolerances;
+  for (const auto& o : set.observables)
+    tolerances.push_back(o.test == kAorTest ? spec.validate.aor_tolerance_deg
+                                            : std::max(spec.validate.shear_tolerance * std::abs(o.measured.mean), 0.1));
+  return doe::check_agreement(check, tolerances);
+}
+
 std::vector<std::vector<double>> replicates_on(const ObservableSet& set, const Responses& r) {
   std::vector<std::vector<double>> out;
   for (int level : set.level) {
@@ -152,6 +162,30 @@ std::string residual_summary(const doe::ResidualCheck& check) {
   }
   std::snprintf(buf, sizeof buf, "; joint p = %.3g", check.joint_p);
   return line + buf;
+}
+
+// The first level of each undetermined test that does not fit, and what standard error would.
+std::string agreement_summary(const doe::AgreementCheck& check) {
+  std::string line;
+  for (const auto& t : check.tests) {
+    line += (line.empty() ? "" : "; ") + t.test + " " + doe::to_string(t.verdict);
+    if (t.verdict != doe::Agreement::undetermined) continue;
+    const auto o = std::find_if(check.observables.begin(), check.observables.end(),
+                                [&](const auto& x) { return x.test == t.test && !x.within; });
+    if (o == check.observables.end()) continue;
+    char buf[200];
+    const std::string where =
+        o->test == kAorTest ? "" : " at " + std::to_string(std::lround(o->normal_stress_kPa)) + " kPa";
+    std::snprintf(buf, sizeof buf, ":%s the residual's %.0f %% interval [%.3g, %.3g] exceeds +- %.3g", where.c_str(),
+                  100 * (1 - 2 * check.alpha), o->low, o->high, o->tolerance);
+    line += buf;
+    if (o->standard_error_needed > 0)
+      std::snprintf(buf, sizeof buf, " (its standard error %.3g would need <= %.3g: more specimens or seeds)",
+                    o->standard_error, o->standard_error_needed);
+    else std::snprintf(buf, sizeof buf, " (the residual %.3g itself is beyond it)", 0.5 * (o->low + o->high));
+    line += buf;
+  }
+  return line;
 }
 
 std::vector<std::int64_t> fresh_seeds(const CampaignSpec& spec, StageKind stage, int point, int n) {

@@ -26,8 +26,9 @@ std::vector<std::int64_t> aor_seeds(const CampaignSpec& spec, int n);
 struct Responses {
   std::map<int, std::vector<double>> shear;
   std::vector<double> aor;
-  /// The first replicate at each level, in level order (empty when a level is missing).
-  std::vector<double> first_shear(std::size_t levels) const;
+  /// The mean over the replicates at each level, in level order (empty when a level is missing).
+  std::vector<double> mean_shear(std::size_t levels) const;
+  double mean_aor() const;  ///< NaN without an AoR run
 };
 template <class Select>
 Responses responses(const Runs& runs, Select select) {
@@ -73,10 +74,16 @@ ObservableSet observables(const ShearValidationDesign& ds, const std::map<int, s
                           const SampleStats& aor);
 /// The ds stage's observables: its simulated points and the calibrated set's AoR.
 ObservableSet observables(const ShearValidation& ds);
+/// Agreement of a checked set within plan.validate's tolerances: the AoR's in deg, a shear level's
+/// as a fraction of its measured strength.
+doe::AgreementCheck agreement(const CampaignSpec& spec, const ObservableSet& set, const doe::ResidualCheck& check);
 /// The responses of `r` on each observable of `set` (level replicates, or the AoR's).
 std::vector<std::vector<double>> replicates_on(const ObservableSet& set, const Responses& r);
 /// One line: each test's p, which fail, the joint p.
 std::string residual_summary(const doe::ResidualCheck& check);
+/// "aor agrees; direct_shear undetermined: at 50 kPa the residual's 90 % interval [-4.1, 9.3] kPa
+/// exceeds +- 6.0 (its SE 3.2 would need <= 1.1)".
+std::string agreement_summary(const doe::AgreementCheck& check);
 
 /// Seeds no earlier stage used (the confirmation's: a set is not confirmed on the seeds it was
 /// fitted on): keyed by the stage's seed key, the AoR as point `levels`.

@@ -4,6 +4,7 @@
 #include "service/json/analysis_json.hpp"
 #include "service/pipeline/effect_catalogue.hpp"
 #include "service/pipeline/stages.hpp"
+#include "service/pipeline/validation_common.hpp"
 
 namespace soilcal::service {
 using nlohmann::json;
@@ -47,16 +48,22 @@ json added_effect(const ShearValidation& ds, const Recalibration& recal) {
           {"at_design_edge", recal.at_bound}};
 }
 
-// What the loop concluded: validated when the set it ends with passes every measured test.
+// What the loop concluded. Validated only when the set it ends with agrees with every measured
+// test within plan.validate's tolerances (doe/agreement): a residual that is merely not
+// significant leaves the agreement undetermined, and `agreement_summary` says which test's
+// interval is too wide and what standard error would decide it.
 json conclusion(const ShearValidation& ds, const std::optional<EffectsAnalysis>& effects,
                 const std::optional<Confirmation>& confirm) {
-  json c{{"validated", false}, {"outcome", nullptr}, {"failed_tests", ds.residual.failed_tests}};
-  if (!ds.significant) return {{"validated", true}, {"outcome", "nothing_to_add"}, {"failed_tests", json::array()}};
+  const doe::AgreementCheck& last = confirm ? confirm->agreement : ds.agreement;
+  json c{{"validated", last.verdict == doe::Agreement::agrees},
+         {"outcome", ds.significant ? json(nullptr) : json("nothing_to_add")},
+         {"failed_tests", ds.significant ? json(ds.residual.failed_tests) : json::array()},
+         {"agreement", last},
+         {"agreement_summary", validation::agreement_summary(last)}};
+  if (!ds.significant) return c;
   if (effects) c["outcome"] = doe::to_string(effects->outcome);
-  if (confirm) {
-    c["validated"] = !confirm->residual.significant;
-    c["failed_tests_after"] = confirm->residual.failed_tests;
-  }
+  if (confirm) c["failed_tests_after"] = confirm->residual.failed_tests;
+  else c["validated"] = false;  // the set it ends with is the one that failed
   return c;
 }
 

@@ -110,7 +110,8 @@ void print_outcome(const std::string& name, const json& r) {
     std::cout << "  added " << r["added_effect"]["name"] << " = " << r["added_effect"]["value"] << ", rmse "
               << r["before"]["direct_shear"]["rmse_kPa"] << " -> " << r["after"]["direct_shear"]["rmse_kPa"]
               << ", AoR after " << r["after"]["angle_of_repose"]["mean_deg"] << " within sd "
-              << r["after"]["angle_of_repose"]["within_measured_sd"] << ", validated " << r["validated"] << "\n";
+              << r["after"]["angle_of_repose"]["within_measured_sd"] << "\n";
+  std::cout << "  validated " << r["validated"] << ": " << r["agreement_summary"] << "\n";
   std::cout << std::flush;
 }
 
@@ -119,6 +120,8 @@ void print_outcome(const std::string& name, const json& r) {
 // identified, never a failing test reported as validated.
 void expect_acceptable(const json& r, const Truth& truth) {
   const std::string outcome = r["outcome"].is_null() ? "" : r["outcome"].get<std::string>();
+  // validated means agreement within the tolerances, not merely no significant residual
+  EXPECT_EQ(r["validated"].get<bool>(), r["agreement"]["verdict"] == "agrees") << r["agreement_summary"];
   if (r["validated"].get<bool>() && r.contains("after")) {
     EXPECT_FALSE(r["after"]["residual"]["significant"].get<bool>());
   }
@@ -200,7 +203,9 @@ TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAddsNothingAndNeverPassesAWron
     const json r = run_campaign(c, "hidden-none", none_data["measurements"], kCiCandidates);
     print_outcome("nothing hidden", r);
     EXPECT_FALSE(r["residual_significant"].get<bool>()) << r["before"]["residual"].dump(2);
-    EXPECT_TRUE(r["validated"].get<bool>());
+    // three AoR specimens with the quick preset's ~7 deg scatter cannot show agreement within
+    // 3 deg: undetermined, never failed
+    EXPECT_NE(r["agreement"]["verdict"], "fails");
     expect_acceptable(r, {});
     EXPECT_FALSE(r.contains("after"));
   }
@@ -214,17 +219,26 @@ TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAddsNothingAndNeverPassesAWron
   {
     // The shear data of the nothing-hidden soil with its AoR 30 deg higher (a hidden surface-energy
     // rise gave 39 deg, issue 16; the quick preset's AoR seed sd of ~6 deg over 3 seeds hides 10):
-    // the envelope agrees, the AoR fails. Bonds alone are offered: they do not change the AoR (the
-    // heap forms none), so nothing explains it, and every run it needs is in the cache.
+    // the envelope agrees, the AoR does not. Three scattered specimens may leave even 30 deg not
+    // significant (p 0.011 on one engine build, 0.030 on another): then the AoR is undetermined,
+    // never agreeing. Bonds alone are offered: they do not change the AoR (the heap forms none),
+    // so nothing explains it, and every run it needs is in the cache.
     SCOPED_TRACE("wrong AoR");
     json m = none_data["measurements"];
     for (auto& a : m["angle_of_repose"]["replicates_deg"]) a = a.get<double>() + 30.0;
     const json r = run_campaign(c, "wrong-aor", m, {"bonds"});
     print_outcome("wrong AoR", r);
-    EXPECT_TRUE(r["residual_significant"].get<bool>());
-    EXPECT_EQ(r["failed_tests"], json::array({"aor"}));
-    EXPECT_EQ(r["outcome"], "unexplained");
     EXPECT_FALSE(r["validated"].get<bool>()) << "a wrong AoR reported as validated";
+    const json& aor_verdict = r["agreement"]["tests"].back();
+    EXPECT_EQ(aor_verdict["test"], "aor");
+    if (r["residual_significant"].get<bool>()) {
+      EXPECT_EQ(r["failed_tests"], json::array({"aor"}));
+      EXPECT_EQ(r["outcome"], "unexplained");
+      EXPECT_EQ(aor_verdict["verdict"], "fails");
+    } else {
+      EXPECT_EQ(aor_verdict["verdict"], "undetermined");
+      EXPECT_NE(r["agreement_summary"].get<std::string>().find("aor undetermined"), std::string::npos);
+    }
   }
 }
 

@@ -108,7 +108,10 @@ TEST(StageDocuments, SurviveTheirJsonRoundTrip) {
   check.tests.push_back({"aor", 1, 5.4, 0.02, true});
   check.failed_tests = {"aor"};
   check.significant = true;
-  ShearValidation v{d, cmp, {{100, 50}}, true, check, {"direct_shear at 50 kPa: fewer than 2 specimens measured"}};
+  doe::AgreementCheck agreement = doe::check_agreement(check, {3.0});
+  EXPECT_EQ(agreement.verdict, doe::Agreement::fails);
+  ShearValidation v{
+      d, cmp, {{100, 50}}, true, check, agreement, {"direct_shear at 50 kPa: fewer than 2 specimens measured"}};
   v.design.aor_base = SampleStats{44, 1, 3, {43, 44, 45}};
   expect_round_trip(v);
 
@@ -134,7 +137,13 @@ TEST(StageDocuments, SurviveTheirJsonRoundTrip) {
   expect_round_trip(Recalibration{
       "bonds", "p", 2, {1, 2}, 44, 0.1, true, false, {1, 2, 3}, {44, 44, 44}, {{1, 2}, {1, 2}, {1, 2}}, {{"p", 2}}});
   expect_round_trip(ConfirmationDesign{{{"p", 2}}});
-  expect_round_trip(Confirmation{cmp, {{100, 59}}, {44, 1, 2, {43, 45}}, {{"p", 2}}, true, check});
+  expect_round_trip(Confirmation{cmp, {{100, 59}}, {44, 1, 2, {43, 45}}, {{"p", 2}}, true, check, agreement});
+  // stored before agreement existed: a passing residual reads back undetermined, never agreement
+  json old_ds = v;
+  old_ds.erase("agreement");
+  EXPECT_EQ(old_ds.get<ShearValidation>().agreement.verdict, doe::Agreement::fails);
+  old_ds["residual"]["significant"] = false;
+  EXPECT_EQ(old_ds.get<ShearValidation>().agreement.verdict, doe::Agreement::undetermined);
 }
 
 TEST(StageDocuments, AMissingFieldIsNamed) {

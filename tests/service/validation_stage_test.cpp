@@ -25,7 +25,7 @@ Measurements offset_measurements(double offset_kPa) {
   Measurements m;
   for (double s : {50.0, 100.0, 200.0, 300.0})
     m.direct_shear.push_back({s, {offset_kPa + 0.5 * s - 1, offset_kPa + 0.5 * s + 1}});
-  m.aor_deg = {40, 42, 44};
+  m.aor_deg = {40, 41, 42, 43, 44};  // enough specimens to agree within 3 deg (sd 1.6, interval +- 1.5)
   return m;
 }
 
@@ -101,7 +101,12 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   ASSERT_FALSE(e.failed) << e.message;
   EXPECT_EQ(e.analysis->outcome, doe::EvidenceOutcome::identified) << e.message;
   EXPECT_EQ(e.analysis->chosen.value_or(""), "bonds") << json(*e.analysis).dump(2);
-  EXPECT_FALSE(plan_more_effect_seeds(spec, *a.analysis, *e.analysis, 2));  // identified: no more seeds
+  // Identified on one seed, but the signature's noise (no seed sd yet: the measured sd stands in)
+  // is too large to pin the value: weighed again on more seeds before the recalibration.
+  ASSERT_TRUE(e.analysis->too_noisy.count("bonds"));
+  const auto again = plan_more_effect_seeds(spec, *a.analysis, *e.analysis, 2);
+  ASSERT_TRUE(again);
+  EXPECT_NE(again->design.get<EffectsDesign>().seeds.reason.find("identified on 1"), std::string::npos);
   // The evidence the page shows: criterion, intervals, bound flag and signature precision.
   const json& best = e.analysis->evidence.at("candidates").at(0);
   EXPECT_EQ(best["name"], "bonds");
@@ -115,6 +120,8 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   EXPECT_NEAR(e.analysis->chosen_value.value(), 2e5, 0.35 * 2e5);
 
   const StagePlan recal = plan_recalibration(spec, *a.analysis, *e.analysis);
+  for (const auto& pt : recal.points)  // the seeds the evidence was weighed on
+    EXPECT_EQ(pt.replicate_seeds.size(), static_cast<std::size_t>(e.analysis->seeds.seeds));
   const auto rc = analyse_recalibration(spec, runs_of(recal, tau, aor), recal.design.get<RecalibrationDesign>(),
                                         *a.analysis, *e.analysis);
   ASSERT_FALSE(rc.failed) << rc.message;
@@ -429,6 +436,32 @@ TEST(ValidationStages, NoResidualAddsNothing) {
   EXPECT_TRUE(report["added_effect"].is_null());
   EXPECT_EQ(report["outcome"], "nothing_to_add");
   EXPECT_TRUE(report["validated"].get<bool>());
+}
+
+// Not significant is not validated (issue 16): an AoR 30 deg off on three scattered specimens
+// passes the residual check (p ~ 0.07) but is nowhere near agreeing within 3 deg.
+TEST(ValidationStages, AResidualTheDataCannotSeeLeavesTheAgreementUndetermined) {
+  const CampaignSpec spec = spec_with({"bonds"});
+  const json base = parameter_set(spec, spec.calibrated);
+  Measurements m = offset_measurements(0.0);
+  m.aor_deg = {52, 72, 92};
+  const StagePlan ds = plan_shear_validation(spec, {base, m, std::nullopt});
+  const auto a =
+      analyse_shear_validation(spec,
+                               runs_of(
+                                   ds, [](const json&, double s) { return 0.5 * s; }, [](const json&) { return 42.0; }),
+                               ds.design.get<ShearValidationDesign>());
+  ASSERT_FALSE(a.failed);
+  ASSERT_FALSE(a.analysis->significant) << a.analysis->residual.observables.back().p;
+  const json report = validation_report(a.analysis, std::nullopt, std::nullopt, std::nullopt);
+  EXPECT_EQ(report["outcome"], "nothing_to_add");
+  EXPECT_FALSE(report["validated"].get<bool>());
+  EXPECT_EQ(report["agreement"]["verdict"], "undetermined");
+  EXPECT_EQ(report["agreement"]["tests"][0]["verdict"], "agrees");  // the shear envelope
+  const std::string why = report["agreement_summary"];
+  EXPECT_NE(why.find("aor undetermined"), std::string::npos) << why;
+  EXPECT_NE(why.find("beyond"), std::string::npos) << why;
+  EXPECT_NE(a.message.find("aor undetermined"), std::string::npos) << a.message;
 }
 
 TEST(ValidationStages, DivergingHighStressRunsAreExplained) {

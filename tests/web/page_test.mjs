@@ -190,6 +190,10 @@ try {
   check(envelopePoints === expected && report.before.simulated_points.length >= 4,
         `the envelope plot shows every measured and simulated point (${envelopePoints} of ${expected})`);
   check(/RMSE/.test(await page.$eval("#plot-residual", (e) => e.textContent)), "the residual plot names the RMSE");
+  // validated means agreement within the tolerances; the page says which, and why not
+  const agreement = await page.$eval("#agreement", (e) => e.textContent).catch(() => "");
+  check(/^(Validated|Not validated|Agreement undetermined)/.test(agreement.trim()) && /aor (agrees|undetermined|fails)/.test(agreement),
+        `the page states the agreement per test (${agreement.trim().slice(0, 120)})`);
   await page.screenshot({ path: path.join(artifacts, "validation_page.png"), fullPage: true });
   await fetch(`${url}api/campaigns/${id}/cancel`, { method: "POST" });
 } catch (e) {
