@@ -32,20 +32,24 @@ double interpolate(const std::vector<double>& xs, const std::vector<double>& ys,
 
 /// Minimises f over [lo, hi] subject to g(x) <= 0: a grid for the global picture (the
 /// interpolated curves are only piecewise smooth), then NLopt COBYLA from the best feasible
-/// grid point. Returns the best x; `feasible` says whether g <= 0 could be met at all.
+/// grid point. Returns the best x; `feasible` says whether g <= 0 could be met at all. When it
+/// cannot, the constraint is dropped and f alone decides: f weighs the AoR already, while the
+/// point nearest to meeting g would ignore every shear level (a hidden friction of 0.1 was
+/// recalibrated to its range's end, 0.05, so).
 double minimise_1d(const std::function<double(double)>& f, const std::function<double(double)>& g, double lo, double hi,
                    bool& feasible) {
   constexpr int grid = 400;
   double best_x = lo, best_f = std::numeric_limits<double>::infinity();
-  double least_g_x = lo, least_g = std::numeric_limits<double>::infinity();
   feasible = false;
   for (int i = 0; i <= grid; ++i) {
     const double x = lo + (hi - lo) * i / grid;
-    const double gx = g(x);
-    if (gx < least_g) least_g = gx, least_g_x = x;
-    if (gx <= 0 && f(x) < best_f) best_f = f(x), best_x = x, feasible = true;
+    if (g(x) <= 0 && f(x) < best_f) best_f = f(x), best_x = x, feasible = true;
   }
-  if (!feasible) return least_g_x;  // the constraint cannot be met: closest to meeting it
+  if (!feasible) {
+    bool ignored = false;
+    return minimise_1d(
+        f, [](double) { return -1.0; }, lo, hi, ignored);
+  }
   if (hi <= lo) return best_x;
   struct Data {
     const std::function<double(double)>* f;

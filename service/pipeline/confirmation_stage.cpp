@@ -1,6 +1,7 @@
 // Stage 8 (confirm): the recalibrated set on both tests with seeds of its own, and the errors
 // after (Liu et al. 2023, Sec. 3.5: the error before and after the bonds). The recalibration was
 // fitted on the ds stage's first seeds; a set confirmed on those would be judged on its own fit.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -9,6 +10,21 @@
 namespace soilcal::service {
 using nlohmann::json;
 using namespace validation;
+
+namespace {
+
+// The AoR after is read against the measured band (within its sd, and agreement within the
+// tolerance): enough seeds that the simulated mean's standard error is a third of the measured
+// sd, from the calibrated set's seed sd (e.g. 20 for the quick preset's ~7 deg against a measured
+// 4-7 deg), at least plan.validate.aor_replicates and at most 20 (a quick AoR run is ~3 s).
+int aor_seeds_after(const CampaignSpec& spec, const ShearValidation& ds) {
+  constexpr int kMaxSeeds = 20;
+  const double ratio = ds.aor_base().sd / aor_sd_floor(ds.design.aor_target);
+  const double wanted = std::ceil(9.0 * ratio * ratio);
+  return std::max(spec.validate.aor_replicates, static_cast<int>(std::min(wanted, double{kMaxSeeds})));
+}
+
+}  // namespace
 
 StagePlan plan_confirmation(const CampaignSpec& spec, const ShearValidation& ds, const Recalibration& recal) {
   const ConfirmationDesign design{recal.parameters};
@@ -21,7 +37,7 @@ StagePlan plan_confirmation(const CampaignSpec& spec, const ShearValidation& ds,
               shear_test(spec, levels[j])));
   plan.points.push_back(
       point({{"level", -1}}, design.parameters,
-            fresh_seeds(spec, StageKind::confirmation, static_cast<int>(levels.size()), spec.validate.aor_replicates),
+            fresh_seeds(spec, StageKind::confirmation, static_cast<int>(levels.size()), aor_seeds_after(spec, ds)),
             aor_test(spec)));
   return plan;
 }

@@ -14,20 +14,20 @@ using namespace validation;
 
 namespace {
 
-// Three values around the attributed one; at a bound the design moves inside rather than
-// collapse onto it.
+// Three values around the attributed one, the attributed one among them (the evidence's best
+// estimate: a design centred elsewhere fits a curve that may not pass near it); an end beyond
+// the candidate's range is cut to it, and a value on a bound gets two neighbours inside.
 std::vector<double> design_values(const EffectCandidate& c, double v) {
-  std::vector<double> values;
-  if (c.multiplicative) {
-    const double centre = std::clamp(v, c.design_floor / 0.7, c.upper / 1.4);
-    for (double f : {0.7, 1.0, 1.4}) values.push_back(centre * f);
-  } else {
-    const double step = 0.1 * (c.upper - c.lower);
-    const double centre = std::clamp(v, c.lower + step, c.upper - step);
-    for (double f : {-1.0, 0.0, 1.0}) values.push_back(centre + f * step);
-  }
+  const bool m = c.multiplicative;
+  const double lower = m ? c.design_floor : c.lower, step = 0.1 * (c.upper - c.lower);
+  const double centre = std::clamp(v, lower, c.upper);
+  auto down = [&](double x, double k) { return std::max(lower, m ? x * std::pow(0.7, k) : x - k * step); };
+  auto up = [&](double x, double k) { return std::min(c.upper, m ? x * std::pow(1.4, k) : x + k * step); };
+  std::vector<double> values{down(centre, 1), centre, up(centre, 1)};
+  if (values.front() == centre) values.push_back(up(centre, 2));
+  if (values.back() == centre) values.push_back(down(centre, 2));
   std::sort(values.begin(), values.end());
-  values.erase(std::unique(values.begin(), values.end()), values.end());
+  values.erase(std::unique(values.begin(), values.end(), same_value), values.end());
   return values;
 }
 
@@ -54,7 +54,8 @@ std::map<double, EffectPoint> fit_points(const EffectCandidate& c, const Recalib
     const double v = sig.values[i];
     const bool near =
         c.multiplicative ? (v >= lo / 2.5 && v <= hi * 2.5 && v > 0) : (v >= lo - (hi - lo) && v <= hi + (hi - lo));
-    if (near && !points.count(v)) points[v] = {sig.shear_kPa.at(i), sig.aor_deg.at(i)};
+    const bool known = std::any_of(points.begin(), points.end(), [&](const auto& p) { return same_value(p.first, v); });
+    if (near && !known) points[v] = {sig.shear_kPa.at(i), sig.aor_deg.at(i)};
   }
   return points;
 }

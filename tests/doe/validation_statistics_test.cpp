@@ -217,6 +217,13 @@ TEST(EffectAttribution, SolveEffectFindsTheQuadraticOptimumUnderTheAorLimit) {
   const EffectSolution bound = solve_effect(d, m);
   EXPECT_LE(bound.predicted_aor_deg, 42.0 + 1e-6);
   EXPECT_NEAR(bound.value, 2e4, 500.0);
+  // an AoR band no value reaches (measured 60 +- 2, the design 41-45): the constraint is dropped
+  // and the shear levels still decide, not the end nearest the band
+  m.aor_mean_deg = 60.0;
+  const EffectSolution unreachable = solve_effect(d, m);
+  EXPECT_FALSE(unreachable.aor_within_sd);
+  EXPECT_NEAR(unreachable.value, 3e4, 2e3);
+  EXPECT_FALSE(unreachable.at_bound);
 }
 
 }  // namespace

@@ -175,5 +175,27 @@ TEST(CampaignSpec, MaxEffectSeedsHasADefaultRoundTripsAndABadValueIsNamed) {
   }
 }
 
+TEST(CampaignSpec, AgreementTolerancesHaveDefaultsRoundTripAndABadValueIsNamed) {
+  const auto defaults = std::get<CampaignSpec>(parse_campaign_spec(json::object()));
+  EXPECT_EQ(to_json(defaults)["plan"]["validate"]["aor_tolerance_deg"], 3.0);
+  EXPECT_EQ(to_json(defaults)["plan"]["validate"]["shear_tolerance"], 0.15);
+  const auto given = std::get<CampaignSpec>(parse_campaign_spec(
+      json::parse(R"({"plan": {"validate": {"aor_tolerance_deg": 1.5, "shear_tolerance": 0.1}}})")));
+  EXPECT_EQ(given.validate.aor_tolerance_deg, 1.5);
+  EXPECT_EQ(given.validate.shear_tolerance, 0.1);
+  EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(given)))), to_json(given));
+  for (const auto& [field, bad] : std::vector<std::pair<std::string, json>>{{"aor_tolerance_deg", 0.0},
+                                                                            {"aor_tolerance_deg", 90},
+                                                                            {"aor_tolerance_deg", "3"},
+                                                                            {"shear_tolerance", -0.1},
+                                                                            {"shear_tolerance", 2.0},
+                                                                            {"shear_tolerance", nullptr}}) {
+    SCOPED_TRACE(field + " " + bad.dump());
+    const auto e = errors_of({{"plan", {{"validate", {{field, bad}}}}}});
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_TRUE(has_error(e, "plan.validate." + field, "[")) << e[0].field << ": " << e[0].problem;
+  }
+}
+
 }  // namespace
 }  // namespace soilcal::service

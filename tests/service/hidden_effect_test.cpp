@@ -55,7 +55,10 @@ struct Truth {
 };
 
 // `soilcal synth` data (kept in SOILCAL_HIDDEN_DATA when set, so a rerun does not redo it).
-json synthesize(const std::string& hidden, int seed, int specimens) {
+// SOILCAL_HIDDEN_SEED_OFFSET shifts every data seed: the same cases on other synthetic data
+// (bench/hidden_effects.sh --data-seeds), which the loop was not tuned to.
+json synthesize(const std::string& hidden, int case_seed, int specimens) {
+  const int seed = case_seed + std::stoi(env_or("SOILCAL_HIDDEN_SEED_OFFSET", "0"));
   const std::string tag = hidden + "_s" + std::to_string(specimens) + "_" + std::to_string(seed);
   const std::string keep = env_or("SOILCAL_HIDDEN_DATA", "");
   const std::filesystem::path kept = keep.empty() ? "" : std::filesystem::path(keep) / (tag + ".json");

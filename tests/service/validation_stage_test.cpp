@@ -129,6 +129,15 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   EXPECT_EQ(rc.analysis->parameters["bonds_enabled"].get<double>(), 1.0);
 
   const StagePlan confirm = plan_confirmation(spec, *a.analysis, *rc.analysis);
+  // The AoR after gets seeds enough for a simulated SE of a third of the measured sd: none
+  // beyond plan.validate.aor_replicates here (the fake engine has no seed scatter); 20 (the cap)
+  // when the seeds scatter twice as much as the specimens; 9 x 1.2^2 = 13 at 1.2x.
+  EXPECT_EQ(confirm.points.back().replicate_seeds.size(), static_cast<std::size_t>(spec.validate.aor_replicates));
+  for (const auto& [ratio, seeds] : std::vector<std::pair<double, std::size_t>>{{2.0, 20}, {1.2, 13}}) {
+    ShearValidation noisy = *a.analysis;
+    noisy.design.aor_base->sd = ratio * noisy.design.aor_target.sd;
+    EXPECT_EQ(plan_confirmation(spec, noisy, *rc.analysis).points.back().replicate_seeds.size(), seeds) << ratio;
+  }
   // Confirmed on seeds neither the ds stage nor the recalibration ran.
   std::set<std::int64_t> used;
   for (const StagePlan* p : {&ds, &effects, &recal})
@@ -462,6 +471,42 @@ TEST(ValidationStages, AResidualTheDataCannotSeeLeavesTheAgreementUndetermined) 
   EXPECT_NE(why.find("aor undetermined"), std::string::npos) << why;
   EXPECT_NE(why.find("beyond"), std::string::npos) << why;
   EXPECT_NE(a.message.find("aor undetermined"), std::string::npos) << a.message;
+}
+
+// The recalibration's design keeps the evidence's value (a hidden friction of 0.1 attributed at
+// 0.108 was once designed around 0.145 and recalibrated to 0.05), stays inside the candidate's
+// range, and runs the seeds the evidence was weighed on.
+TEST(ValidationStages, TheRecalibrationDesignKeepsTheAttributedValueInsideTheRange) {
+  const CampaignSpec spec = spec_with({"sliding_friction", "bonds"});
+  const json base = parameter_set(spec, spec.calibrated);
+  const StagePlan ds = plan_shear_validation(spec, {base, offset_measurements(0.0), std::nullopt});
+  const auto a =
+      analyse_shear_validation(spec,
+                               runs_of(
+                                   ds, [](const json&, double s) { return 0.5 * s; }, [](const json&) { return 42.0; }),
+                               ds.design.get<ShearValidationDesign>());
+  ASSERT_FALSE(a.failed);
+  for (const auto& [name, value, lower, upper] :
+       std::vector<std::tuple<std::string, double, double, double>>{{"sliding_friction", 0.108, 0.05, 1.0},
+                                                                    {"sliding_friction", 0.05, 0.05, 1.0},
+                                                                    {"sliding_friction", 1.0, 0.05, 1.0},
+                                                                    {"sliding_friction", 0.5, 0.05, 1.0}}) {
+    SCOPED_TRACE(name + " at " + std::to_string(value));
+    EffectsAnalysis e;
+    e.outcome = doe::EvidenceOutcome::identified;
+    e.chosen = name;
+    e.chosen_value = value;
+    e.seeds = {2, "2 seeds per value"};
+    const StagePlan recal = plan_recalibration(spec, *a.analysis, e);
+    const auto values = recal.design.get<RecalibrationDesign>().values;
+    ASSERT_GE(values.size(), 3u);
+    EXPECT_TRUE(std::any_of(values.begin(), values.end(), [&](double v) { return std::abs(v - value) < 1e-12; }));
+    for (double v : values) {
+      EXPECT_GE(v, lower);
+      EXPECT_LE(v, upper);
+    }
+    for (const auto& pt : recal.points) EXPECT_EQ(pt.replicate_seeds.size(), 2u);
+  }
 }
 
 TEST(ValidationStages, DivergingHighStressRunsAreExplained) {
