@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "service/pipeline/validation_common.hpp"
 
@@ -13,15 +14,28 @@ using namespace validation;
 
 namespace {
 
-// The AoR after is read against the measured band (within its sd, and agreement within the
-// tolerance): enough seeds that the simulated mean's standard error is a third of the measured
-// sd, from the calibrated set's seed sd (e.g. 20 for the quick preset's ~7 deg against a measured
-// 4-7 deg), at least plan.validate.aor_replicates and at most 20 (a quick AoR run is ~3 s).
-int aor_seeds_after(const CampaignSpec& spec, const ShearValidation& ds) {
-  constexpr int kMaxSeeds = 20;
-  const double ratio = ds.aor_base().sd / aor_sd_floor(ds.design.aor_target);
-  const double wanted = std::ceil(9.0 * ratio * ratio);
-  return std::max(spec.validate.aor_replicates, static_cast<int>(std::min(wanted, double{kMaxSeeds})));
+// Seeds for an observable after: enough that the simulated mean carries at most half the
+// variance of the measured one (sd_s^2 / n_s <= sd_m^2 / (2 n_m)), so the errors after are the
+// measurement's, not the seeds'. The simulated sd counts as at least the measured one: the ds
+// stage's 2-3 seeds estimate it poorly (on one engine build three AoR seeds showed a third of the
+// scatter that fresh seeds then had).
+int seeds_after(const doe::Observable& o, int at_least, int at_most) {
+  const double ratio = std::max(1.0, o.simulated.sd / o.measured.sd);
+  const double wanted = std::ceil(2.0 * o.measured.n * ratio * ratio);
+  return std::clamp(static_cast<int>(std::min(wanted, static_cast<double>(at_most))), at_least, at_most);
+}
+
+// Per level (-1: the AoR), the seeds of the confirmation: plan.validate.confirm_replicates (shear)
+// and aor_replicates at least, 10 and 20 at most (the spec's own caps).
+std::map<int, int> confirmation_seeds(const CampaignSpec& spec, const ShearValidation& ds) {
+  const ObservableSet set = observables(ds);
+  std::map<int, int> seeds;
+  for (std::size_t i = 0; i < set.observables.size(); ++i) {
+    const bool aor = set.level[i] < 0;
+    seeds[set.level[i]] = aor ? seeds_after(set.observables[i], spec.validate.aor_replicates, 20)
+                              : seeds_after(set.observables[i], spec.validate.confirm_replicates, 10);
+  }
+  return seeds;
 }
 
 }  // namespace
@@ -30,15 +44,21 @@ StagePlan plan_confirmation(const CampaignSpec& spec, const ShearValidation& ds,
   const ConfirmationDesign design{recal.parameters};
   const auto& levels = ds.design.levels_kPa;
   StagePlan plan{StageId{StageKind::confirmation}, design, {}};
-  for (std::size_t j = 0; j < levels.size(); ++j)
-    plan.points.push_back(
-        point({{"level", j}}, design.parameters,
-              fresh_seeds(spec, StageKind::confirmation, static_cast<int>(j), spec.validate.confirm_replicates),
-              shear_test(spec, levels[j])));
-  plan.points.push_back(
-      point({{"level", -1}}, design.parameters,
-            fresh_seeds(spec, StageKind::confirmation, static_cast<int>(levels.size()), aor_seeds_after(spec, ds)),
-            aor_test(spec)));
+  const std::map<int, int> seeds = confirmation_seeds(spec, ds);
+  auto seeds_at = [&](int level, int fallback) {
+    const auto it = seeds.find(level);
+    return it == seeds.end() ? fallback : it->second;
+  };
+  for (std::size_t j = 0; j < levels.size(); ++j) {
+    const int n = seeds_at(static_cast<int>(j), spec.validate.confirm_replicates);
+    plan.points.push_back(point({{"level", j}}, design.parameters,
+                                fresh_seeds(spec, StageKind::confirmation, static_cast<int>(j), n),
+                                shear_test(spec, levels[j])));
+  }
+  const int n_aor = seeds_at(-1, spec.validate.aor_replicates);
+  plan.points.push_back(point({{"level", -1}}, design.parameters,
+                              fresh_seeds(spec, StageKind::confirmation, static_cast<int>(levels.size()), n_aor),
+                              aor_test(spec)));
   return plan;
 }
 

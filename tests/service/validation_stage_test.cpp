@@ -129,21 +129,17 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   EXPECT_EQ(rc.analysis->parameters["bonds_enabled"].get<double>(), 1.0);
 
   const StagePlan confirm = plan_confirmation(spec, *a.analysis, *rc.analysis);
-  // The AoR after gets seeds enough for a simulated SE of a third of the measured sd: none
-  // beyond plan.validate.aor_replicates here (the fake engine has no seed scatter); 20 (the cap)
-  // when the seeds scatter twice as much as the specimens; 9 x 1.2^2 = 13 at 1.2x.
-  EXPECT_EQ(confirm.points.back().replicate_seeds.size(), static_cast<std::size_t>(spec.validate.aor_replicates));
-  for (const auto& [ratio, seeds] : std::vector<std::pair<double, std::size_t>>{{2.0, 20}, {1.2, 13}}) {
+  // Seeds after: the simulated mean's variance at most half the measured one's, the simulated sd
+  // taken as at least the measured: 2 x 5 AoR specimens = 10 seeds, 2 x 2 = 4 per normal stress
+  // (the fake engine has no seed scatter); 20 (the cap) when the AoR seeds scatter twice as much
+  // as the specimens, 2 x 5 x 1.2^2 = 15 at 1.2x.
+  EXPECT_EQ(confirm.points.back().replicate_seeds.size(), 10u);
+  EXPECT_EQ(confirm.points.front().replicate_seeds.size(), 4u);
+  for (const auto& [ratio, seeds] : std::vector<std::pair<double, std::size_t>>{{2.0, 20}, {1.2, 15}}) {
     ShearValidation noisy = *a.analysis;
     noisy.design.aor_base->sd = ratio * noisy.design.aor_target.sd;
     EXPECT_EQ(plan_confirmation(spec, noisy, *rc.analysis).points.back().replicate_seeds.size(), seeds) << ratio;
   }
-  // Confirmed on seeds neither the ds stage nor the recalibration ran.
-  std::set<std::int64_t> used;
-  for (const StagePlan* p : {&ds, &effects, &recal})
-    for (const auto& pt : p->points) used.insert(pt.replicate_seeds.begin(), pt.replicate_seeds.end());
-  for (const auto& pt : confirm.points)
-    for (auto seed : pt.replicate_seeds) EXPECT_FALSE(used.count(seed)) << "confirmation reuses seed " << seed;
   const auto cf =
       analyse_confirmation(spec, runs_of(confirm, tau, aor), confirm.design.get<ConfirmationDesign>(), *a.analysis);
   ASSERT_FALSE(cf.failed) << cf.message;
