@@ -201,13 +201,25 @@ EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m) {
   const Fit aor_fit = fit_least_squares(data, model_terms("linear", data.factor_names));  // AoR is noisy: a line
 
   auto at = [](const Fit& f, double c) { return f.predict(Eigen::VectorXd::Constant(1, c)); };
+  // Each term's error counts the measurement's variance plus the fitted curve's own at c: the
+  // points are seed means, and a curve through scattered points predicts no better than their
+  // scatter allows (a hidden friction's AoR points scattered 11 deg about their line, and a
+  // band of +- 2.3 deg on that line alone chose 0.07 for a true 0.1). The AoR constraint holds
+  // where the curve's 95 % interval reaches the measured band: sd + 2 SE of the curve.
+  auto curve_variance = [](const Fit& f, double c) {
+    return std::isfinite(f.sigma2) ? f.sigma2 * f.prediction_variance_factor(Eigen::VectorXd::Constant(1, c)) : 0.0;
+  };
+  auto aor_variance = [&](double c) { return m.aor_sd_deg * m.aor_sd_deg + curve_variance(aor_fit, c); };
   auto misfit = [&](double c) {
     double ss = 0;
     for (std::size_t j = 0; j < L; ++j)
-      ss += std::pow((m.shear_mean_kPa[j] - at(shear_fits[j], c)) / m.shear_se_kPa[j], 2);
-    return ss + std::pow((m.aor_mean_deg - at(aor_fit, c)) / m.aor_sd_deg, 2);
+      ss += std::pow(m.shear_mean_kPa[j] - at(shear_fits[j], c), 2) /
+            (m.shear_se_kPa[j] * m.shear_se_kPa[j] + curve_variance(shear_fits[j], c));
+    return ss + std::pow(m.aor_mean_deg - at(aor_fit, c), 2) / aor_variance(c);
   };
-  auto aor_excess = [&](double c) { return std::abs(at(aor_fit, c) - m.aor_mean_deg) - m.aor_sd_deg; };
+  auto aor_excess = [&](double c) {
+    return std::abs(at(aor_fit, c) - m.aor_mean_deg) - m.aor_sd_deg - 2.0 * std::sqrt(curve_variance(aor_fit, c));
+  };
   bool feasible = false;
   const double c = minimise_1d(misfit, aor_excess, -1.0, 1.0, feasible);
   EffectSolution s;

@@ -14,8 +14,11 @@
 /// that explains the most, and at least `min_explained_fraction`, is chosen.
 ///
 /// Recalibration of the chosen effect: a small one-factor design around its value, a quadratic
-/// per normal stress and for the AoR fitted by least squares, and NLopt minimising the joint
-/// misfit of both tests on the fitted curves under the AoR constraint.
+/// per normal stress and a line for the AoR fitted by least squares, and NLopt minimising the
+/// joint misfit of both tests on the fitted curves under the AoR constraint; each error counts
+/// the measurement's variance plus the curve's prediction variance (sigma^2 x0'(X'X)^-1 x0), the
+/// constraint allows the AoR line 2 of its standard errors, and when no value meets it, it is
+/// dropped.
 
 #include <string>
 #include <vector>
@@ -23,9 +26,9 @@
 namespace soilcal::doe {
 
 struct EffectSignature {
-  std::string name;       ///< e.g. "bonds", "sliding_friction"
-  std::string parameter;  ///< the parameter varied (paper_tables.json name)
-  bool log_scale = false; ///< interpolate in log(value); all values > 0 then
+  std::string name;                            ///< e.g. "bonds", "sliding_friction"
+  std::string parameter;                       ///< the parameter varied (paper_tables.json name)
+  bool log_scale = false;                      ///< interpolate in log(value); all values > 0 then
   std::vector<double> values;                  ///< ascending, the base value among them
   std::size_t base_index = 0;                  ///< which entry of `values` is the base model
   std::vector<std::vector<double>> shear_kPa;  ///< [value][level] simulated strength
@@ -34,27 +37,27 @@ struct EffectSignature {
 
 struct ResidualTarget {
   std::vector<double> normal_stress_kPa;
-  std::vector<double> residual_kPa;     ///< measured mean - simulated base, per level
-  std::vector<double> standard_error_kPa;  ///< per level, > 0
-  double aor_base_deg = 0;              ///< simulated AoR of the base model
+  std::vector<double> residual_kPa;           ///< measured mean - simulated base, per level
+  std::vector<double> standard_error_kPa;     ///< per level, > 0
+  double aor_base_deg = 0;                    ///< simulated AoR of the base model
   double aor_target_deg = 0, aor_sd_deg = 0;  ///< measured AoR mean and sd
 };
 
 struct CandidateExplanation {
   std::string name, parameter;
-  double value = 0;               ///< best value within the simulated range and the AoR limit
+  double value = 0;  ///< best value within the simulated range and the AoR limit
   double base_value = 0;
   double explained_fraction = 0;  ///< 1 - weighted SS after / before (0: nothing, 1: all)
   double rmse_before_kPa = 0, rmse_after_kPa = 0;
   double aor_predicted_deg = 0;
-  bool aor_within_sd = true;      ///< the constraint could be met
+  bool aor_within_sd = true;               ///< the constraint could be met
   std::vector<double> residual_after_kPa;  ///< per level
 };
 
 struct Attribution {
   std::vector<CandidateExplanation> candidates;  ///< best explanation first
-  int chosen = -1;        ///< index into `candidates`, -1 when none explains enough
-  std::string reason;     ///< one line for people
+  int chosen = -1;                               ///< index into `candidates`, -1 when none explains enough
+  std::string reason;                            ///< one line for people
 };
 
 /// Throws std::invalid_argument naming the signature and field when sizes disagree, values are
@@ -78,9 +81,9 @@ struct EffectSolution {
   double value = 0;
   std::vector<double> predicted_shear_kPa;  ///< per level, on the fitted curves
   double predicted_aor_deg = 0;
-  double misfit = 0;         ///< sum of squared standardised errors (shear levels + AoR)
+  double misfit = 0;  ///< sum of squared standardised errors (shear levels + AoR)
   bool aor_within_sd = true;
-  bool at_bound = false;     ///< the optimum lies on the edge of the design: extend it
+  bool at_bound = false;  ///< the optimum lies on the edge of the design: extend it
 };
 EffectSolution solve_effect(const EffectDesign& design, const EffectMeasurement& measured);
 

@@ -224,6 +224,15 @@ TEST(EffectAttribution, SolveEffectFindsTheQuadraticOptimumUnderTheAorLimit) {
   EXPECT_FALSE(unreachable.aor_within_sd);
   EXPECT_NEAR(unreachable.value, 3e4, 2e3);
   EXPECT_FALSE(unreachable.at_bound);
+  // AoR points that scatter 12 deg about their line (seed means of a noisy rig) and shear levels
+  // known to 5 kPa: the line's prediction variance weakens the AoR's pull, and the shear decides.
+  // On the line alone (+- 2 deg) the AoR band would hold only below 1.6e4.
+  d.aor_deg = {70, 50, 75, 45, 60};
+  m.aor_mean_deg = 72.0;
+  for (double& se : m.shear_se_kPa) se = 5.0;
+  const EffectSolution scattered = solve_effect(d, m);
+  EXPECT_NEAR(scattered.value, 3e4, 4.5e3);  // 2e4 with the AoR weighed by its sd alone
+  EXPECT_TRUE(scattered.aor_within_sd);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 // and reused by every campaign.
 //
 // CI (`HiddenEffects.*`): hidden bonds, nothing hidden, hidden sliding friction, and the nothing-
-// hidden shear data with an AoR 30 deg off (no simulation of its own: every run it needs is in the
+// hidden shear data with an AoR 25 deg off (no simulation of its own: every run it needs is in the
 // cache). The full study of issue 16 (`HiddenEffectStudy.*`, disabled: 1-2 h of CPU) offers all
 // five candidates on 3 specimens per normal stress; bench/hidden_effects.sh runs it, with
 // SOILCAL_HIDDEN_DB (a database kept between runs) and SOILCAL_HIDDEN_DATA (a directory keeping
@@ -55,6 +55,10 @@ struct Truth {
 };
 
 // `soilcal synth` data (kept in SOILCAL_HIDDEN_DATA when set, so a rerun does not redo it).
+// Ten AoR specimens (a physical AoR test is cheap to repeat; the paper's was "conducted many
+// times"): with three, even a model that is exactly right lands outside +- 1 measured sd in ~25 %
+// of data sets (|t(2)| > 1.6 with 20 seeds after), with ten in ~3 % (|t(9)| > 2.6), and
+// "the AoR stays within the measured sd" would test the draw, not the loop.
 // SOILCAL_HIDDEN_SEED_OFFSET shifts every data seed: the same cases on other synthetic data
 // (bench/hidden_effects.sh --data-seeds), which the loop was not tuned to.
 json synthesize(const std::string& hidden, int case_seed, int specimens) {
@@ -68,7 +72,7 @@ json synthesize(const std::string& hidden, int case_seed, int specimens) {
   { std::ofstream(params) << kCalibrated.dump(); }
   const std::string cmd = std::string(SOILCAL_BINARY) + " synth --preset quick --params " + params + " --hidden " +
                           hidden + " --specimens " + std::to_string(specimens) +
-                          " --noise-kPa 1.5 --aor-replicates 3 --threads 2 --seed " + std::to_string(seed);
+                          " --noise-kPa 1.5 --aor-replicates 10 --threads 2 --seed " + std::to_string(seed);
   const json out = json::parse(run_command(cmd));
   if (!keep.empty()) std::ofstream(kept) << out.dump();
   return out;
@@ -220,15 +224,18 @@ TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAddsNothingAndNeverPassesAWron
     expect_acceptable(r, {"sliding_friction", kHiddenFriction});
   }
   {
-    // The shear data of the nothing-hidden soil with its AoR 30 deg higher (a hidden surface-energy
-    // rise gave 39 deg, issue 16; the quick preset's AoR seed sd of ~6 deg over 3 seeds hides 10):
-    // the envelope agrees, the AoR does not. Three scattered specimens may leave even 30 deg not
-    // significant (p 0.011 on one engine build, 0.030 on another): then the AoR is undetermined,
-    // never agreeing. Bonds alone are offered: they do not change the AoR (the heap forms none),
-    // so nothing explains it, and every run it needs is in the cache.
+    // The shear data of the nothing-hidden soil with its AoR 25 deg higher (a hidden surface-energy
+    // rise gave 39 deg, issue 16; the quick preset's AoR seed sd is ~6 deg; 25, not more, keeps
+    // ten specimens inside the spec's 5-85 deg): the envelope agrees, the AoR does not. Scattered
+    // specimens may leave even 30 deg not significant (three of them gave p 0.011 on one engine
+    // build, 0.030 on another): then the AoR is undetermined, never agreeing. Bonds alone are offered: they do not
+    // change the AoR (the heap forms none), so nothing explains it, and every run it needs is in the cache.
     SCOPED_TRACE("wrong AoR");
     json m = none_data["measurements"];
-    for (auto& a : m["angle_of_repose"]["replicates_deg"]) a = a.get<double>() + 30.0;
+    for (auto& a : m["angle_of_repose"]["replicates_deg"]) {
+      a = a.get<double>() + 25.0;
+      ASSERT_LE(a.get<double>(), 85.0) << "the shifted data leave the spec's range: " << m.dump();
+    }
     const json r = run_campaign(c, "wrong-aor", m, {"bonds"});
     print_outcome("wrong AoR", r);
     EXPECT_FALSE(r["validated"].get<bool>()) << "a wrong AoR reported as validated";
