@@ -259,9 +259,9 @@ class World {
 
  private:
   struct WallResponse {  // one candidate's wall contact, computed apart from its application
-    Vec3 normal{}, force_N{}, tangential_N{}, rolling_torque_Nm{};
+    Vec3 normal{}, force_N{}, torque_Nm{};  // torque on the particle: lever arm and rolling
     double lever_m = 0.0, overlap_m = 0.0, rolling_magnitude_Nm = 0.0;
-    bool in_contact = false;  // threads: whether the rest holds a contact
+    bool in_contact = false;  // whether the rest holds a contact
   };
   struct Wall {
     std::string name;
@@ -368,7 +368,9 @@ class World {
   template <NormalModel N, RollingModel R>
   void wall_forces();
   template <NormalModel N, RollingModel R, class Shape>
-  bool wall_response(Wall& wall, const Shape& shape, std::size_t k, WallResponse& c);
+  void wall_responses(Wall& wall, const Shape& shape, std::size_t begin, std::size_t end);
+  template <NormalModel N, RollingModel R>
+  void store_wall_batch(Wall& wall, const PairLaw& law, ContactBatch& b);
   template <RollingModel R>
   void apply_wall_response(Wall& wall, std::uint32_t i, const WallResponse& c, const Vec3& ref);
   template <NormalModel N, RollingModel R>

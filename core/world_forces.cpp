@@ -37,6 +37,8 @@ template <RollingModel R>
                                                const Vec3& d, double r, double overlap, double ri, double rj,
                                                const PairConstants& pc, const Particles& p, const ContactHistory& h) {
   const std::size_t k = b.size++;
+  // the contact point halfway across the overlap: lever arms r - overlap / 2
+  const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
   b.entry[k] = e;
   b.row[k] = i;
   b.other[k] = j;
@@ -45,18 +47,48 @@ template <RollingModel R>
   b.overlap_m[k] = overlap;
   b.radius_i_m[k] = ri;
   b.radius_j_m[k] = rj;
+  b.lever_i_m[k] = li;
+  b.lever_j_m[k] = lj;
   b.effective_radius_m[k] = pc.effective_radius_m;
   b.effective_mass_kg[k] = pc.effective_mass_kg;
   b.rolling_inertia_kg_m2[k] = pc.rolling_inertia_kg_m2;
   b.jkr_repulsion_factor[k] = pc.jkr_repulsion_factor;
-  // the contact point halfway across the overlap: lever arms r - overlap / 2
-  const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
   b.dv.set(k, p.velocity_m_s[i] - p.velocity_m_s[j]);
   b.lever.set(k, li * p.omega_rad_s[i] + lj * p.omega_rad_s[j]);
   if constexpr (R == RollingModel::epsd) b.omega_rel.set(k, p.omega_rad_s[i] - p.omega_rad_s[j]);
   b.shear.set(k, h.shear_m);
   b.roll.set(k, h.roll_torque_Nm);
   b.sqrt_contact_radius[k] = h.sqrt_contact_radius;
+}
+
+// Appends candidate k (particle i) of a wall to the batch as a pair whose j is the wall: the
+// normal as d with |d| = 1 (so n = d / |d| exactly), R* = r_i (Liu et al. 2023, Eq. 7 with
+// R_wall = infinity), m* = m_i, the lever arm from the centre to the wall surface.
+template <RollingModel R>
+[[gnu::always_inline]] inline void gather_wall_contact(ContactBatch& b, std::uint32_t k, std::uint32_t i,
+                                                       const WallPoint& wp, double ri, const PairLaw& law,
+                                                       const Vec3& wall_velocity_m_s, const Particles& p,
+                                                       const ContactHistory& h) {
+  const std::size_t s = b.size++;
+  b.entry[s] = k;
+  b.row[s] = b.other[s] = i;
+  b.d.set(s, wp.normal);
+  b.distance_m[s] = 1.0;
+  b.overlap_m[s] = ri - wp.distance_m;
+  b.radius_i_m[s] = ri;
+  b.radius_j_m[s] = 0.0;
+  b.lever_i_m[s] = wp.distance_m;
+  b.lever_j_m[s] = 0.0;
+  b.effective_radius_m[s] = ri;
+  b.effective_mass_kg[s] = p.inv_mass[i] > 0.0 ? p.mass_kg[i] : 0.0;
+  b.rolling_inertia_kg_m2[s] = p.inertia_kg_m2[i] + p.mass_kg[i] * ri * ri;
+  b.jkr_repulsion_factor[s] = jkr_repulsion_factor(law.jkr, ri);
+  b.dv.set(s, p.velocity_m_s[i] - wall_velocity_m_s);
+  b.lever.set(s, wp.distance_m * p.omega_rad_s[i]);
+  if constexpr (R == RollingModel::epsd) b.omega_rel.set(s, p.omega_rad_s[i]);
+  b.shear.set(s, h.shear_m);
+  b.roll.set(s, h.roll_torque_Nm);
+  b.sqrt_contact_radius[s] = h.sqrt_contact_radius;
 }
 
 }  // namespace
@@ -187,44 +219,55 @@ std::size_t World::resolve_and_scatter(const PairLaw& law, ContactBatch& b) {
   return n;
 }
 
-// One candidate k of a wall: its contact with the wall, not applied, into `c` (and its history
-// updated). Returns whether they touch (else `c` is not written).
+// Candidates [begin, end) of a wall through the batched pipeline: each in reach is gathered with
+// the wall as body j (gather_wall_contact), resolved a batch at a time, and its response stored
+// unapplied (apply_wall_responses applies them in candidate order, with threads or without).
 template <NormalModel N, RollingModel R, class Shape>
-[[gnu::always_inline]] inline bool World::wall_response(Wall& wall, const Shape& shape, std::size_t k,
-                                                        WallResponse& c) {
-  const std::uint32_t i = wall.candidates[k];
-  const double ri = p_.radius_m[i];
-  const PairLaw& law = laws_[p_.material[i] * materials_.size() + wall.material];
-  ContactHistory& h = wall.history[k];
-  const WallPoint wp = closest_point(shape, p_.position_m[i]);
-  if (!wp.valid || wp.distance_m >= ri + law.max_gap_m) {
-    if (h.active) h = ContactHistory{};
-    return false;
+void World::wall_responses(Wall& wall, const Shape& shape, std::size_t begin, std::size_t end) {
+  thread_local ContactBatch batch;
+  batch.size = 0;
+  const PairLaw* batch_law = nullptr;
+  for (std::size_t k = begin; k < end; ++k) {
+    wall.responses[k].in_contact = false;
+    const std::uint32_t i = wall.candidates[k];
+    const double ri = p_.radius_m[i];
+    const PairLaw& law = laws_[p_.material[i] * materials_.size() + wall.material];
+    ContactHistory& h = wall.history[k];
+    const WallPoint wp = closest_point(shape, p_.position_m[i]);
+    if (!wp.valid || wp.distance_m >= ri + law.max_gap_m || !normal_in_reach<N>(law, {ri - wp.distance_m, ri}, h)) {
+      if (h.active) h = ContactHistory{};
+      continue;
+    }
+    if (&law != batch_law || batch.size == ContactBatch::kCapacity) {
+      if (batch.size > 0) store_wall_batch<N, R>(wall, *batch_law, batch);
+      batch_law = &law;
+    }
+    gather_wall_contact<R>(batch, static_cast<std::uint32_t>(k), i, wp, ri, law, wall.velocity_m_s, p_, h);
   }
-  ContactInput in;
-  in.normal = wp.normal;
-  in.overlap_m = ri - wp.distance_m;
-  in.effective_radius_m = ri;  // Liu et al. 2023, Eq. 7 with R_wall = infinity
-  in.effective_mass_kg = p_.inv_mass[i] > 0.0 ? p_.mass_kg[i] : 0.0;
-  const double li = wp.distance_m;  // centre to the wall surface
-  in.velocity_m_s = p_.velocity_m_s[i] - wall.velocity_m_s + cross(li * p_.omega_rad_s[i], in.normal);
-  if constexpr (R == RollingModel::epsd) {
-    in.omega_rel_rad_s = p_.omega_rad_s[i];
-    in.rolling_inertia_kg_m2 = p_.inertia_kg_m2[i] + p_.mass_kg[i] * ri * ri;
+  if (batch.size > 0) store_wall_batch<N, R>(wall, *batch_law, batch);
+}
+
+// Resolves a batch of one wall's contacts and stores their responses and histories.
+template <NormalModel N, RollingModel R>
+void World::store_wall_batch(Wall& wall, const PairLaw& law, ContactBatch& b) {
+  resolve_batch<N, R>(law, dt_, b);
+  for (std::size_t s = 0; s < b.size; ++s) {
+    ContactHistory& h = wall.history[b.entry[s]];
+    h.shear_m = b.shear.get(s);
+    h.roll_torque_Nm = b.roll.get(s);
+    h.sqrt_contact_radius = b.sqrt_contact_radius[s];
+    h.touched = N == NormalModel::jkr;
+    h.active = true;
+    WallResponse& c = wall.responses[b.entry[s]];
+    c.in_contact = true;
+    c.normal = b.d.get(s);
+    c.lever_m = b.lever_i_m[s];
+    c.overlap_m = b.overlap_m[s];
+    c.force_N = b.force.get(s);
+    c.torque_Nm = b.torque_i.get(s);
+    c.rolling_magnitude_Nm = b.rolling_i_Nm[s];
   }
-  in.radius_i_m = ri;
-  in.radius_j_m = 0.0;
-  in.dt_s = dt_;
-  const ContactOutput out = resolve_contact<N, R>(law, in, h);
-  if (!out.in_contact) return false;
-  c.normal = in.normal;
-  c.lever_m = li;
-  c.overlap_m = in.overlap_m;
-  c.force_N = out.force_N;
-  c.tangential_N = out.tangential_N;
-  if constexpr (R == RollingModel::constant_torque) c.rolling_magnitude_Nm = out.rolling_magnitude_i_Nm;
-  if constexpr (R == RollingModel::epsd) c.rolling_torque_Nm = out.rolling_torque_Nm;
-  return true;
+  b.size = 0;
 }
 
 // Adds a contact to particle i and, as the reaction, to the wall (torque about `ref`).
@@ -234,48 +277,28 @@ void World::apply_wall_response(Wall& wall, std::uint32_t i, const WallResponse&
   if (c.overlap_m > settings_.max_overlap_fraction * p_.radius_m[i]) [[unlikely]]
     record(SimulationError::Kind::overlap, i, c.overlap_m);
   p_.force_N[i] += c.force_N;
-  p_.torque_Nm[i] += c.lever_m * cross(c.normal, c.tangential_N);
-  if constexpr (R == RollingModel::constant_torque) {
-    p_.rolling_magnitude_Nm[i] += c.rolling_magnitude_Nm;
-  } else if constexpr (R == RollingModel::epsd) {
-    p_.torque_Nm[i] += c.rolling_torque_Nm;
-  }
+  p_.torque_Nm[i] += c.torque_Nm;
+  if constexpr (R == RollingModel::constant_torque) p_.rolling_magnitude_Nm[i] += c.rolling_magnitude_Nm;
   const Vec3 contact_point = p_.position_m[i] + c.lever_m * c.normal;
   wall.force_N -= c.force_N;
   wall.torque_Nm -= cross(contact_point - ref, c.force_N);
 }
 
-// The walls on one thread: each contact applied as it is found. With threads the responses come
-// from wall_piece (in parallel with the pair chunks) and are applied here in the same order.
+// The walls' contacts: on one thread here, wall by wall; with threads in pieces (wall_piece, in
+// parallel with the pair chunks). Either way they are applied afterwards in candidate order.
 template <NormalModel N, RollingModel R>
 void World::wall_forces() {
-  if (settings_.threads > 1) {
-    apply_wall_responses<R>();
-    return;
-  }
-  for (Wall& wall : walls_) {
-    wall.force_N = {};
-    wall.torque_Nm = {};
-    const Vec3 ref = reference_point(wall.shape);
-    std::visit(
-        [&](const auto& shape) {
-          WallResponse c;
-          for (std::size_t k = 0; k < wall.candidates.size(); ++k)
-            if (wall_response<N, R>(wall, shape, k, c)) apply_wall_response<R>(wall, wall.candidates[k], c, ref);
-        },
-        wall.shape);
-  }
+  if (settings_.threads == 1)
+    for (Wall& wall : walls_)
+      std::visit([&](const auto& shape) { wall_responses<N, R>(wall, shape, 0, wall.candidates.size()); },
+                 wall.shape);
+  apply_wall_responses<R>();
 }
 
 template <NormalModel N, RollingModel R>
 void World::wall_piece(const WallPiece& piece) {
   Wall& wall = walls_[piece.wall];
-  std::visit(
-      [&](const auto& shape) {
-        for (std::size_t k = piece.begin; k < piece.end; ++k)
-          wall.responses[k].in_contact = wall_response<N, R>(wall, shape, k, wall.responses[k]);
-      },
-      wall.shape);
+  std::visit([&](const auto& shape) { wall_responses<N, R>(wall, shape, piece.begin, piece.end); }, wall.shape);
 }
 
 template <RollingModel R>

@@ -170,6 +170,7 @@ void World::find_wall_candidates(const std::vector<SavedHistory>& saved_wall, do
               }
         },
         wall.shape);
+    wall.responses.resize(wall.candidates.size());
   }
 }
 

@@ -49,6 +49,8 @@ struct ContactBatch {
   alignas(64) double overlap_m[kCapacity];
   alignas(64) double radius_i_m[kCapacity];
   alignas(64) double radius_j_m[kCapacity];
+  alignas(64) double lever_i_m[kCapacity];  ///< centre to contact point: r - overlap / 2 (a wall: to its surface)
+  alignas(64) double lever_j_m[kCapacity];  ///< 0 for a wall
   alignas(64) double effective_radius_m[kCapacity];
   alignas(64) double effective_mass_kg[kCapacity];
   alignas(64) double rolling_inertia_kg_m2[kCapacity];
@@ -101,7 +103,8 @@ template <NormalModel Normal>
 }
 
 /// The contact pipeline (contact_law.hpp) over every pair of the batch, all of one material
-/// pair `law` and all in reach (normal_in_reach), one vectorised loop.
+/// pair `law` and all in reach (normal_in_reach), one vectorised loop. A wall contact enters as a
+/// pair whose j is the wall (World::wall_responses): d its normal with |d| = 1, R* = r_i.
 template <NormalModel Normal, RollingModel Rolling>
 void resolve_batch(const PairLaw& law, double dt_s, ContactBatch& b) {
   if constexpr (Normal == NormalModel::jkr) solve_jkr_roots(law.jkr, b);
@@ -124,7 +127,7 @@ void resolve_batch(const PairLaw& law, double dt_s, ContactBatch& b) {
     h.roll_torque_Nm = b.roll.get(k);
     NormalResult nr = batch_normal<Normal>(law, b, k);
     ContactOutput out = contact_forces<Rolling>(law, in, nr, h);
-    const double li = in.radius_i_m - 0.5 * in.overlap_m, lj = in.radius_j_m - 0.5 * in.overlap_m;  // lever arms
+    const double li = b.lever_i_m[k], lj = b.lever_j_m[k];
     const Vec3 nxf = cross(in.normal, out.tangential_N);
     b.force.set(k, out.force_N);
     b.torque_i.set(k, li * nxf + out.rolling_torque_Nm);
