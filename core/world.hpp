@@ -258,7 +258,7 @@ class World {
   [[nodiscard]] const PairLaw& pair_law(MaterialId a, MaterialId b) const { return laws_[a * materials_.size() + b]; }
 
  private:
-  struct WallResponse {  // one candidate's wall contact, computed apart from its application
+  struct WallResponse {                     // one candidate's wall contact, computed apart from its application
     Vec3 normal{}, force_N{}, torque_Nm{};  // torque on the particle: lever arm and rolling
     double lever_m = 0.0, overlap_m = 0.0, rolling_magnitude_Nm = 0.0;
     bool in_contact = false;  // whether the rest holds a contact

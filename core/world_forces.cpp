@@ -290,8 +290,7 @@ template <NormalModel N, RollingModel R>
 void World::wall_forces() {
   if (settings_.threads == 1)
     for (Wall& wall : walls_)
-      std::visit([&](const auto& shape) { wall_responses<N, R>(wall, shape, 0, wall.candidates.size()); },
-                 wall.shape);
+      std::visit([&](const auto& shape) { wall_responses<N, R>(wall, shape, 0, wall.candidates.size()); }, wall.shape);
   apply_wall_responses<R>();
 }
 
