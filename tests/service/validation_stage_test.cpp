@@ -426,15 +426,19 @@ TEST(ValidationStages, NoFurtherEffectSeedsAtTheCapOrWithoutANoisyContender) {
   EXPECT_FALSE(plan_more_effect_seeds(wide, *ds.analysis, *e.analysis, 2));
 }
 
+// The ds stage on an engine that matches the measured envelope (tau = 0.5 sigma, AoR 42 deg).
+Analysed<ShearValidation> matching_validation(const CampaignSpec& spec, const Measurements& measured) {
+  const StagePlan ds = plan_shear_validation(spec, {parameter_set(spec, spec.calibrated), measured, std::nullopt});
+  return analyse_shear_validation(
+      spec,
+      runs_of(
+          ds, [](const json&, double s) { return 0.5 * s; }, [](const json&) { return 42.0; }),
+      ds.design.get<ShearValidationDesign>());
+}
+
 TEST(ValidationStages, NoResidualAddsNothing) {
   const CampaignSpec spec = spec_with({"bonds"});
-  const json base = parameter_set(spec, spec.calibrated);
-  const StagePlan ds = plan_shear_validation(spec, {base, offset_measurements(0.0), std::nullopt});
-  const auto a =
-      analyse_shear_validation(spec,
-                               runs_of(
-                                   ds, [](const json&, double s) { return 0.5 * s; }, [](const json&) { return 42.0; }),
-                               ds.design.get<ShearValidationDesign>());
+  const auto a = matching_validation(spec, offset_measurements(0.0));
   ASSERT_FALSE(a.failed);
   EXPECT_FALSE(a.analysis->significant);
   const json report = validation_report(a.analysis, std::nullopt, std::nullopt, std::nullopt);
@@ -447,15 +451,9 @@ TEST(ValidationStages, NoResidualAddsNothing) {
 // passes the residual check (p ~ 0.07) but is nowhere near agreeing within 3 deg.
 TEST(ValidationStages, AResidualTheDataCannotSeeLeavesTheAgreementUndetermined) {
   const CampaignSpec spec = spec_with({"bonds"});
-  const json base = parameter_set(spec, spec.calibrated);
   Measurements m = offset_measurements(0.0);
   m.aor_deg = {52, 72, 92};
-  const StagePlan ds = plan_shear_validation(spec, {base, m, std::nullopt});
-  const auto a =
-      analyse_shear_validation(spec,
-                               runs_of(
-                                   ds, [](const json&, double s) { return 0.5 * s; }, [](const json&) { return 42.0; }),
-                               ds.design.get<ShearValidationDesign>());
+  const auto a = matching_validation(spec, m);
   ASSERT_FALSE(a.failed);
   ASSERT_FALSE(a.analysis->significant) << a.analysis->residual.observables.back().p;
   const json report = validation_report(a.analysis, std::nullopt, std::nullopt, std::nullopt);
@@ -474,13 +472,7 @@ TEST(ValidationStages, AResidualTheDataCannotSeeLeavesTheAgreementUndetermined) 
 // range, and runs the seeds the evidence was weighed on.
 TEST(ValidationStages, TheRecalibrationDesignKeepsTheAttributedValueInsideTheRange) {
   const CampaignSpec spec = spec_with({"sliding_friction", "bonds"});
-  const json base = parameter_set(spec, spec.calibrated);
-  const StagePlan ds = plan_shear_validation(spec, {base, offset_measurements(0.0), std::nullopt});
-  const auto a =
-      analyse_shear_validation(spec,
-                               runs_of(
-                                   ds, [](const json&, double s) { return 0.5 * s; }, [](const json&) { return 42.0; }),
-                               ds.design.get<ShearValidationDesign>());
+  const auto a = matching_validation(spec, offset_measurements(0.0));
   ASSERT_FALSE(a.failed);
   for (const auto& [name, value, lower, upper] :
        std::vector<std::tuple<std::string, double, double, double>>{{"sliding_friction", 0.108, 0.05, 1.0},
