@@ -1,6 +1,7 @@
 // Stage 8 (confirm): the recalibrated set on both tests with seeds of its own, and the errors
 // after (Liu et al. 2023, Sec. 3.5: the error before and after the bonds). The recalibration was
-// fitted on the ds stage's first seeds; a set confirmed on those would be judged on its own fit.
+// fitted on the ds stage's seeds (the evidence's); confirmed on those, a set would be judged on
+// its own fit.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
