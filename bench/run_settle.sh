@@ -4,6 +4,9 @@
 # ratio soilcal / peer, then soilcal alone at several particle counts.
 #
 # Usage: bench/run_settle.sh [--steps N] [--reps R] [--threads "1 2"] [--no-scaling] [--no-peers]
+#                            [--dense]
+#   --dense  also the dense variant (Hertz on the seeded jittered lattice, which collapses into a
+#            random packing), LIGGGHTS started from the same spheres (--write-data)
 #   SOILCAL_SETTLE: command printing the settle JSON line (default: the soilcal_bench_settle
 #   binary of build-core/ or build/). Needs root for the apt-get install of liggghts / lammps.
 # Wall times are the time loop only for every engine ("Loop time" of LIGGGHTS / LAMMPS); CPU
@@ -18,6 +21,7 @@ reps=1
 threads="1 2"
 scaling=1
 peers=1
+dense=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --steps) steps=$2; shift 2 ;;
@@ -25,6 +29,7 @@ while [[ $# -gt 0 ]]; do
     --threads) threads=$2; shift 2 ;;
     --no-scaling) scaling=0; shift ;;
     --no-peers) peers=0; shift ;;
+    --dense) dense=1; shift ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -47,6 +52,7 @@ fi
 work=$(mktemp -d /tmp/soilcal-settle.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 "$here/write_settle_inputs.sh" "$work"
+[[ $dense == 1 ]] && $SOILCAL_SETTLE --dense --write-data "$work/settle_dense.data"
 
 # ---- runners: each prints "<loop wall_s> <process cpu_s>" ----
 # CPU time (user + sys of the whole process, set-up included: < 1 s for every engine) is the
@@ -86,10 +92,17 @@ for t in $threads; do
   for ((r = 1; r <= reps; ++r)); do
     read -r w c < <(run_soilcal "$t");          record "soilcal-hertz-$t" "$w" "$c"
     read -r w c < <(run_soilcal "$t" --jkr);    record "soilcal-jkr-$t" "$w" "$c"
+    if [[ $dense == 1 ]]; then
+      read -r w c < <(run_soilcal "$t" --dense);  record "soilcal-dense-$t" "$w" "$c"
+    fi
     if [[ $peers == 1 ]]; then
       read -r w c < <(run_peer "$t" liggghts settle_liggghts.in);      record "liggghts-hertz-$t" "$w" "$c"
       read -r w c < <(run_peer "$t" lmp settle_lammps.in -var jkr 0);  record "lammps-hertz-$t" "$w" "$c"
       read -r w c < <(run_peer "$t" lmp settle_lammps.in -var jkr 1);  record "lammps-jkr-$t" "$w" "$c"
+      if [[ $dense == 1 ]]; then
+        read -r w c < <(run_peer "$t" liggghts settle_dense_liggghts.in); record "liggghts-dense-$t" "$w" "$c"
+        grep -B1 "Loop time of" "$work/peer.out" | head -n 1 > "$work/liggghts_dense_contacts.txt" || true
+      fi
     fi
   done
 done
@@ -101,7 +114,7 @@ echo "settle, 29,791 spheres, $steps steps, min of $reps run(s); wall = time loo
 echo "load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
 printf "%-9s %-6s %-7s %9s %9s %14s %10s %10s\n" engine model threads wall_s cpu_s cpu_part_st/s wall_ratio cpu_ratio
 for t in $threads; do
-  for model in hertz jkr; do
+  for model in hertz jkr dense; do
     sw=${best["wall-soilcal-$model-$t"]:-}; sc=${best["cpu-soilcal-$model-$t"]:-}
     [[ -n "$sw" ]] && printf "%-9s %-6s %-7s %9.2f %9.2f %14s %10s %10s\n" soilcal "$model" "$t" "$sw" "$sc" "$(ps "$sc")" "-" "-"
     for peer in liggghts lammps; do
@@ -112,6 +125,10 @@ for t in $threads; do
   done
 done
 echo "soilcal contacts at the last step (pair, wall): $(cat "$work/contacts.txt" 2>/dev/null) (LIGGGHTS: 28,830 pair contacts)"
+if [[ $dense == 1 ]]; then
+  dense_contacts=$(grep '"dense": true' "$work/soilcal.jsonl" | tail -n 1 | python3 -c 'import json,sys; d=json.loads(sys.stdin.read()); print(d["pair_contacts"], d["wall_contacts"])')
+  echo "dense: soilcal contacts at the last step (pair, wall) $dense_contacts; LIGGGHTS (step, atoms, contacts): $(cat "$work/liggghts_dense_contacts.txt" 2>/dev/null)"
+fi
 echo "every run:"; cat "$work/soilcal.jsonl" "$work/peers.log" 2>/dev/null | sed 's/^/  /'
 
 if [[ $scaling == 1 ]]; then

@@ -5,6 +5,8 @@
 # 3.2 mm, x,y in [-0.048, 0.048], z in [0.0016, 0.0976]; box walls floor + 4 sides at +-0.05;
 # E = 8.4e6, nu = 0.4, e = 0.2, mu_s = 0.6, mu_r = 0.15; g = 9.81; dt = 1e-5; no output in the run.
 # Rolling: LIGGGHTS `cdt` (R* where EDEM uses R_i; same cost), LAMMPS `sds`.
+# settle_dense_liggghts.in: the same problem from the jittered lattice of soilcal's --dense,
+# read from settle_dense.data in the run directory (soilcal_bench_settle --dense --write-data).
 set -euo pipefail
 out=${1:?usage: write_settle_inputs.sh DIR}
 mkdir -p "$out"
@@ -75,3 +77,8 @@ fix integr all nve/sphere
 thermo ${nsteps}
 run ${nsteps}
 IN
+
+# The dense variant: the box and the spheres from the data file instead of the lattice.
+sed -e '/^region domain/d' -e 's/^create_box 1 domain/read_data settle_dense.data/' \
+    -e '/^lattice/d' -e '/^region lat/d' -e '/^create_atoms/d' -e '/^set group/d' \
+    "$out/settle_liggghts.in" > "$out/settle_dense_liggghts.in"

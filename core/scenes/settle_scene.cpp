@@ -12,14 +12,31 @@
 
 namespace soilcal::core {
 
-SettleResult run_settle(const SettleOptions& o) {
+SettleGeometry settle_geometry(const SettleOptions& o) {
   if (o.particles < 1 || o.particles > 50'000'000)
     throw_out_of_range("settle.particles", o.particles, {'[', 1, 5e7, ']'});
-  if (o.steps < 1) throw_out_of_range("settle.steps", o.steps, {'[', 1, std::numeric_limits<double>::infinity(), ')'});
   const auto n = static_cast<int>(std::llround(std::cbrt(static_cast<double>(o.particles))));
-  const double spacing = 3.2e-3, radius = 1.5e-3;
+  const double spacing = 3.2e-3;
   const double half_lattice = 0.5 * (n - 1) * spacing;
-  const double half_box = half_lattice + 2e-3;
+  SettleGeometry g;
+  g.half_box_m = half_lattice + 2e-3;
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> jitter(-0.08e-3, 0.08e-3);
+  g.centres_m.reserve(static_cast<std::size_t>(n) * n * n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        Vec3 x{-half_lattice + i * spacing, -half_lattice + j * spacing, 1.6e-3 + k * spacing};
+        if (o.dense) x += Vec3{jitter(rng), jitter(rng), jitter(rng)};
+        g.centres_m.push_back(x);
+      }
+  return g;
+}
+
+SettleResult run_settle(const SettleOptions& o) {
+  if (o.steps < 1) throw_out_of_range("settle.steps", o.steps, {'[', 1, std::numeric_limits<double>::infinity(), ')'});
+  const SettleGeometry g = settle_geometry(o);
+  const double half_box = g.half_box_m;
 
   WorldSettings s;
   s.gravity_m_s2 = {0, 0, -9.81};
@@ -41,15 +58,7 @@ SettleResult run_settle(const SettleOptions& o) {
   w.add_wall("+x", PlaneWall{{half_box, 0, 0}, {-1, 0, 0}}, soil);
   w.add_wall("-y", PlaneWall{{0, -half_box, 0}, {0, 1, 0}}, soil);
   w.add_wall("+y", PlaneWall{{0, half_box, 0}, {0, -1, 0}}, soil);
-  std::mt19937_64 rng(o.seed);
-  std::uniform_real_distribution<double> jitter(-0.08e-3, 0.08e-3);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        Vec3 x{-half_lattice + i * spacing, -half_lattice + j * spacing, 1.6e-3 + k * spacing};
-        if (o.dense) x += Vec3{jitter(rng), jitter(rng), jitter(rng)};
-        w.add_sphere({x, radius, soil});
-      }
+  for (const Vec3& x : g.centres_m) w.add_sphere({x, g.radius_m, soil});
   w.initialize();
 
   SettleResult r;

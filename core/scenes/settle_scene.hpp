@@ -12,6 +12,9 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "core/vec3.hpp"
 
 namespace soilcal::core {
 
@@ -38,6 +41,16 @@ struct SettleResult {
   bool ok = true;     ///< false if the run diverged
   std::string error;  ///< the divergence message when !ok
 };
+
+/// The problem's geometry: the spheres' centres (lattice order, jittered when `dense`), their
+/// radius and the box's half width. One copy, used by run_settle and by the bench that writes
+/// the same packing for LIGGGHTS (bench/settle_main.cpp --write-data).
+struct SettleGeometry {
+  std::vector<Vec3> centres_m;
+  double radius_m = 1.5e-3;
+  double half_box_m = 0.0;
+};
+SettleGeometry settle_geometry(const SettleOptions& options);
 
 /// Builds and runs the settle problem. Throws std::invalid_argument for bad options.
 SettleResult run_settle(const SettleOptions& options);

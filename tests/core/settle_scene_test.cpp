@@ -2,6 +2,9 @@
 // peers reach (n^2 columns of n spheres: n^2 (n - 1) pair contacts, n^2 floor contacts).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/scenes/settle_scene.hpp"
 
 namespace soilcal::core {
@@ -32,6 +35,29 @@ TEST(SettleScene, JkrAndDenseVariantsRunClean) {
   SettleOptions bad;
   bad.particles = 0;
   EXPECT_THROW(run_settle(bad), std::invalid_argument);
+}
+
+// The geometry the LIGGGHTS peer reads (bench/settle_main.cpp --write-data): the default box,
+// every lattice site once, the dense jitter within +-0.08 mm of its site and fixed by the seed.
+TEST(SettleScene, TheDensePackingIsTheJitteredLatticeOfItsSeed) {
+  SettleOptions o;
+  const SettleGeometry lattice = settle_geometry(o);
+  ASSERT_EQ(lattice.centres_m.size(), 29791u);
+  EXPECT_DOUBLE_EQ(lattice.half_box_m, 0.05);
+  o.dense = true;
+  const SettleGeometry dense = settle_geometry(o);
+  ASSERT_EQ(dense.centres_m.size(), lattice.centres_m.size());
+  double largest = 0.0, moved = 0.0;
+  for (std::size_t k = 0; k < dense.centres_m.size(); ++k) {
+    const Vec3 d = dense.centres_m[k] - lattice.centres_m[k];
+    largest = std::max({largest, std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+    moved += std::abs(d.x);
+  }
+  EXPECT_LE(largest, 0.08e-3);
+  EXPECT_GT(moved / dense.centres_m.size(), 0.02e-3);  // uniform on +-0.08 mm: mean |dx| 0.04 mm
+  EXPECT_EQ(settle_geometry(o).centres_m[123].x, dense.centres_m[123].x);
+  o.seed = 2;
+  EXPECT_NE(settle_geometry(o).centres_m[123].x, dense.centres_m[123].x);
 }
 
 }  // namespace

@@ -182,11 +182,15 @@ class Service {
 
 constexpr double kHiddenBondStress_Pa = 2.5e5;
 constexpr double kHiddenFriction = 0.1;  // the strength is flat in friction above ~0.2
+// Issue 16's done-when: 3 specimens per normal stress. With 2 the measured means carry sd/sqrt(2)
+// and the RMSE after a right recalibration sits on that floor (docs/EVIDENCE.md).
+constexpr int kSpecimens = 3;
 
 TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAddsNothingAndNeverPassesAWrongAor) {
-  const json bonds_data = synthesize("bonds=" + std::to_string(kHiddenBondStress_Pa), 101, 2);
-  const json none_data = synthesize("none", 102, 2);
-  const json friction_data = synthesize("soil_soil_static_friction=" + std::to_string(kHiddenFriction), 103, 2);
+  const json bonds_data = synthesize("bonds=" + std::to_string(kHiddenBondStress_Pa), 101, kSpecimens);
+  const json none_data = synthesize("none", 102, kSpecimens);
+  const json friction_data =
+      synthesize("soil_soil_static_friction=" + std::to_string(kHiddenFriction), 103, kSpecimens);
   Service service("hidden");
   httplib::Client& c = service.client();
   {
@@ -195,14 +199,24 @@ TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAddsNothingAndNeverPassesAWron
     print_outcome("hidden bonds", r);
     EXPECT_TRUE(r["residual_significant"].get<bool>());
     expect_acceptable(r, {"bonds", kHiddenBondStress_Pa});
-    // On 2 specimens and one seed per signature value the quick preset leaves bonds and less
+    // On few specimens and one seed per signature value the quick preset leaves bonds and less
     // surface energy within dAICc 6 (docs/EVIDENCE.md): the report says what would separate them.
     if (r["outcome"] == "undetermined") {
       EXPECT_FALSE(r["evidence"]["separations"].empty());
       EXPECT_FALSE(r["validated"].get<bool>());
       EXPECT_TRUE(r["added_effect"].is_null());
     } else {
-      EXPECT_EQ(r["parameters_result"]["parameters"]["bonds_enabled"].get<double>(), 1.0);
+      // Confirmed on fresh seeds, the bonded set replaces the given one; a confirmation rejects
+      // even the right model at its alpha (hidden offset 10: joint p 0.025 at RMSE 21 -> 6 kPa),
+      // and then both sets are offered and the choice is named undetermined.
+      const json& result = r["parameters_result"];
+      if (result.contains("parameters_choice")) {
+        EXPECT_EQ(result["parameters_choice"].get<std::string>().rfind("undetermined", 0), 0u);
+        EXPECT_EQ(result["recalibrated_parameters"]["bonds_enabled"].get<double>(), 1.0);
+        EXPECT_FALSE(r["failed_tests_after"].empty());
+      } else {
+        EXPECT_EQ(result["parameters"]["bonds_enabled"].get<double>(), 1.0);
+      }
     }
   }
   {
