@@ -4,9 +4,11 @@
 # ratio soilcal / peer, then soilcal alone at several particle counts.
 #
 # Usage: bench/run_settle.sh [--steps N] [--reps R] [--threads "1 2"] [--no-scaling] [--no-peers]
-#                            [--dense]
-#   --dense  also the dense variant (Hertz on the seeded jittered lattice, which collapses into a
-#            random packing), LIGGGHTS started from the same spheres (--write-data)
+#                            [--dense] [--dense-rolling-friction MU_R]
+#   --dense  also the dense variant (Hertz on the seeded jittered lattice), LIGGGHTS started from
+#            the same spheres (--write-data). At mu_r 0.15 soilcal's type A holds the columns
+#            (its at-rest limit, R_i) and LIGGGHTS' cdt (no such limit, R*) lets them collapse:
+#            other end states. --dense-rolling-friction 0 lets both collapse (like for like).
 #   SOILCAL_SETTLE: command printing the settle JSON line (default: the soilcal_bench_settle
 #   binary of build-core/ or build/). Needs root for the apt-get install of liggghts / lammps.
 # Wall times are the time loop only for every engine ("Loop time" of LIGGGHTS / LAMMPS); CPU
@@ -22,6 +24,7 @@ threads="1 2"
 scaling=1
 peers=1
 dense=0
+dense_mur=0.15
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --steps) steps=$2; shift 2 ;;
@@ -30,6 +33,7 @@ while [[ $# -gt 0 ]]; do
     --no-scaling) scaling=0; shift ;;
     --no-peers) peers=0; shift ;;
     --dense) dense=1; shift ;;
+    --dense-rolling-friction) dense_mur=$2; shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -93,14 +97,14 @@ for t in $threads; do
     read -r w c < <(run_soilcal "$t");          record "soilcal-hertz-$t" "$w" "$c"
     read -r w c < <(run_soilcal "$t" --jkr);    record "soilcal-jkr-$t" "$w" "$c"
     if [[ $dense == 1 ]]; then
-      read -r w c < <(run_soilcal "$t" --dense);  record "soilcal-dense-$t" "$w" "$c"
+      read -r w c < <(run_soilcal "$t" --dense --rolling-friction "$dense_mur");  record "soilcal-dense-$t" "$w" "$c"
     fi
     if [[ $peers == 1 ]]; then
       read -r w c < <(run_peer "$t" liggghts settle_liggghts.in);      record "liggghts-hertz-$t" "$w" "$c"
       read -r w c < <(run_peer "$t" lmp settle_lammps.in -var jkr 0);  record "lammps-hertz-$t" "$w" "$c"
       read -r w c < <(run_peer "$t" lmp settle_lammps.in -var jkr 1);  record "lammps-jkr-$t" "$w" "$c"
       if [[ $dense == 1 ]]; then
-        read -r w c < <(run_peer "$t" liggghts settle_dense_liggghts.in); record "liggghts-dense-$t" "$w" "$c"
+        read -r w c < <(run_peer "$t" liggghts settle_dense_liggghts.in -var mur "$dense_mur"); record "liggghts-dense-$t" "$w" "$c"
         grep -B1 "Loop time of" "$work/peer.out" | head -n 1 > "$work/liggghts_dense_contacts.txt" || true
       fi
     fi
@@ -127,7 +131,7 @@ done
 echo "soilcal contacts at the last step (pair, wall): $(cat "$work/contacts.txt" 2>/dev/null) (LIGGGHTS: 28,830 pair contacts)"
 if [[ $dense == 1 ]]; then
   dense_contacts=$(grep '"dense": true' "$work/soilcal.jsonl" | tail -n 1 | python3 -c 'import json,sys; d=json.loads(sys.stdin.read()); print(d["pair_contacts"], d["wall_contacts"])')
-  echo "dense: soilcal contacts at the last step (pair, wall) $dense_contacts; LIGGGHTS (step, atoms, contacts): $(cat "$work/liggghts_dense_contacts.txt" 2>/dev/null)"
+  echo "dense (mu_r $dense_mur): soilcal contacts at the last step (pair, wall) $dense_contacts; LIGGGHTS (step, atoms, contacts of each atom summed: twice the pairs): $(cat "$work/liggghts_dense_contacts.txt" 2>/dev/null)"
 fi
 echo "every run:"; cat "$work/soilcal.jsonl" "$work/peers.log" 2>/dev/null | sed 's/^/  /'
 

@@ -1,6 +1,6 @@
 // soilcal_bench_settle: runs core::run_settle and prints one JSON line (the same fields as
 // `soilcal bench settle`). Usage: soilcal_bench_settle [--jkr] [--dense] [--threads N]
-// [--particles N] [--steps N] [--write-data FILE]
+// [--particles N] [--steps N] [--rolling-friction MU_R] [--write-data FILE]
 // --write-data writes the problem's spheres (the jittered lattice with --dense) as a LIGGGHTS
 // data file (atom_style granular) and exits without running: the peer then starts from the
 // same packing (bench/write_settle_inputs.sh, settle_dense_liggghts.in).
@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     else if (a == "--particles") o.particles = std::strtoull(next(), nullptr, 10);
     else if (a == "--steps") o.steps = std::strtoull(next(), nullptr, 10);
     else if (a == "--write-data") data_path = next();
+    else if (a == "--rolling-friction") o.rolling_friction = std::atof(next());
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -65,12 +66,12 @@ int main(int argc, char** argv) {
     std::printf(
         "{\"particles\": %llu, \"steps\": %llu, \"wall_s\": %.3f, \"cpu_s\": %.3f, \"particle_steps_per_s\": %.4e, "
         "\"contacts\": %llu, \"pair_contacts\": %llu, \"wall_contacts\": %llu, \"neighbor_rebuilds\": %llu, "
-        "\"threads\": %d, \"jkr\": %s, \"dense\": %s, \"ok\": %s}\n",
+        "\"threads\": %d, \"jkr\": %s, \"dense\": %s, \"rolling_friction\": %g, \"ok\": %s}\n",
         static_cast<unsigned long long>(r.particles), static_cast<unsigned long long>(r.steps), r.wall_s, r.cpu_s,
         r.particle_steps_per_s, static_cast<unsigned long long>(r.contacts),
         static_cast<unsigned long long>(r.pair_contacts), static_cast<unsigned long long>(r.wall_contacts),
         static_cast<unsigned long long>(r.neighbor_rebuilds), o.threads, o.jkr ? "true" : "false",
-        o.dense ? "true" : "false", r.ok ? "true" : "false");
+        o.dense ? "true" : "false", o.rolling_friction, r.ok ? "true" : "false");
     if (!r.ok) std::fprintf(stderr, "%s\n", r.error.c_str());
     return r.ok ? 0 : 1;
   } catch (const std::exception& e) {

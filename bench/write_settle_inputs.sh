@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Writes the LIGGGHTS and LAMMPS inputs of the settle problem (issue 3) into directory $1.
-# Both take -var nsteps N; the LAMMPS one also -var jkr 0|1 (JKR gamma = 0.33 J/m^2).
+# Both take -var nsteps N; the LAMMPS one also -var jkr 0|1 (JKR gamma = 0.33 J/m^2), the
+# LIGGGHTS ones -var mur MU_R (default 0.15).
 # Same problem as core/scenes/settle_scene.hpp: 31^3 spheres, d = 3 mm, rho = 2650, spacing
 # 3.2 mm, x,y in [-0.048, 0.048], z in [0.0016, 0.0976]; box walls floor + 4 sides at +-0.05;
 # E = 8.4e6, nu = 0.4, e = 0.2, mu_s = 0.6, mu_r = 0.15; g = 9.81; dt = 1e-5; no output in the run.
@@ -12,6 +13,7 @@ out=${1:?usage: write_settle_inputs.sh DIR}
 mkdir -p "$out"
 
 cat > "$out/settle_liggghts.in" <<'IN'
+variable mur index 0.15
 atom_style granular
 atom_modify map array
 boundary f f f
@@ -26,7 +28,7 @@ fix m1 all property/global youngsModulus peratomtype 8.4e6
 fix m2 all property/global poissonsRatio peratomtype 0.4
 fix m3 all property/global coefficientRestitution peratomtypepair 1 0.2
 fix m4 all property/global coefficientFriction peratomtypepair 1 0.6
-fix m5 all property/global coefficientRollingFriction peratomtypepair 1 0.15
+fix m5 all property/global coefficientRollingFriction peratomtypepair 1 ${mur}
 pair_style gran model hertz tangential history rolling_friction cdt
 pair_coeff * *
 timestep 1e-5

@@ -50,7 +50,7 @@ SettleResult run_settle(const SettleOptions& o) {
   PairProperties p;
   p.restitution = 0.2;
   p.sliding_friction = 0.6;
-  p.rolling_friction = 0.15;
+  p.rolling_friction = o.rolling_friction;
   p.surface_energy_J_m2 = o.jkr ? 0.33 : 0.0;
   w.set_pair_properties(soil, soil, p);
   w.add_wall("floor", PlaneWall{{0, 0, 0}, {0, 0, 1}}, soil);

@@ -26,6 +26,9 @@ struct SettleOptions {
   int threads = 1;         ///< engine threads (results are bitwise reproducible per count)
   std::uint64_t seed = 1;  ///< for `dense`
   double skin_m = 0.6e-3;  ///< Verlet skin (LIGGGHTS' 0.6 mm)
+  /// Type A's mu_r. On the jittered lattice it decides the end state: 0.15 holds the columns
+  /// (type A's at-rest limit, rolling_constant_torque.hpp), 0 lets them collapse.
+  double rolling_friction = 0.15;
 };
 
 struct SettleResult {

@@ -280,6 +280,10 @@ TEST(HiddenEffectStudy, DISABLED_EveryCaseEndsRightNothingOrUndeterminedWithTheT
       {"surface energy 0.6", "jkr_surface_energy_J_m2=0.6", 203, {"surface_energy", 0.6}},
       {"rolling friction 0.25", "soil_soil_rolling_friction=0.25", 204, {"rolling_friction", 0.25}},
       {"nothing", "none", 205, {}},
+      // within the quick preset's reach on 3 specimens (the four above end nothing_to_add there):
+      // the loop then has to name the right effect or leave it undetermined
+      {"bonds 3.5e5", "bonds=350000", 206, {"bonds", 3.5e5}},
+      {"surface energy 0.8", "jkr_surface_energy_J_m2=0.8", 207, {"surface_energy", 0.8}},
   };
   const std::string only = env_or("SOILCAL_HIDDEN_CASE", "");
   Service service("hidden_study");
