@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Issue 16's hidden-effect study (docs/EVIDENCE.md, "The loop on engine data"): `soilcal synth`
-# data with bonds at 6e4 and 1.6e5 Pa, surface energy 0.6 J/m^2, rolling friction 0.25 and
-# nothing hidden, 3 specimens per normal stress, every catalogue candidate offered, each run as a
+# data with bonds at 6e4, 1.6e5 and 3.5e5 Pa, surface energy 0.6 and 0.8 J/m^2, rolling friction
+# 0.25 and nothing hidden, 3 specimens per normal stress, every catalogue candidate offered, each run as a
 # validation campaign through the real service (tests/service/hidden_effect_test.cpp,
 # HiddenEffectStudy, disabled in CI). Quick preset; 1-2 h of CPU on 2 cores.
 #
