@@ -212,7 +212,7 @@ TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAddsNothingAndNeverPassesAWron
       const json& result = r["parameters_result"];
       if (result.contains("parameters_choice")) {
         EXPECT_EQ(result["parameters_choice"].get<std::string>().rfind("undetermined", 0), 0u);
-        EXPECT_EQ(result["recalibrated_parameters"]["bonds_enabled"].get<double>(), 1.0);
+        EXPECT_EQ(result.value("recalibrated_parameters", json::object()).value("bonds_enabled", 0.0), 1.0);
         EXPECT_FALSE(r["failed_tests_after"].empty());
       } else {
         EXPECT_EQ(result["parameters"]["bonds_enabled"].get<double>(), 1.0);
