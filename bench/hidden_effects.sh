@@ -6,7 +6,7 @@
 # HiddenEffectStudy, disabled in CI). Quick preset; 1-2 h of CPU on 2 cores.
 #
 # Usage: bench/hidden_effects.sh [--build DIR] [--case SUBSTRING] [--ci] [--only-ci] [--keep DIR]
-#                                [--seed-offset K]
+#                                [--seed-offset K] [--preset P]
 #   --build  the build directory holding tests/service/hidden_effect_tests (default build/)
 #   --case   only the cases whose name contains SUBSTRING (e.g. "bonds 6e4", "nothing")
 #   --ci     also (first) the CI cases, HiddenEffects.*, in the same database: the study then
@@ -14,6 +14,8 @@
 #   --only-ci  the CI cases alone
 #   --seed-offset  add K to every synthetic-data seed (the CI's are 101-103): the same cases on
 #            data the loop was not tuned to; each offset keeps its own data files
+#   --preset the rig preset of the data and the campaigns (default quick, the CI's; standard is
+#            the campaigns' default)
 #   --keep   where the database and the synthetic data are kept (default DIR/hidden_effects):
 #            a rerun reuses every run and data set already there, so the study can be resumed
 # The log (one block per campaign: outcome, failed tests, each candidate's criterion, interval,
@@ -27,6 +29,7 @@ only=""
 ci=0
 keep=""
 offset=0
+preset=quick
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
@@ -34,6 +37,7 @@ while [[ $# -gt 0 ]]; do
     --ci) ci=1; shift ;;
     --only-ci) ci=2; shift ;;
     --seed-offset) offset=$2; shift 2 ;;
+    --preset) preset=$2; shift 2 ;;
     --keep) keep=$2; shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
@@ -49,5 +53,5 @@ filter="HiddenEffectStudy.*"
 data="$keep/data_offset_$offset"
 mkdir -p "$data"
 SOILCAL_HIDDEN_DB="$keep/hidden_effects.sqlite" SOILCAL_HIDDEN_DATA="$data" SOILCAL_HIDDEN_CASE="$only" \
-  SOILCAL_HIDDEN_SEED_OFFSET="$offset" \
+  SOILCAL_HIDDEN_SEED_OFFSET="$offset" SOILCAL_HIDDEN_PRESET="$preset" \
   nice "$binary" --gtest_also_run_disabled_tests --gtest_filter="$filter" 2>&1 | tee -a "$keep/study.log"

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "core/rigs/presets.hpp"
 #include "service/campaign/synthetic_measurements.hpp"
 #include "service/cli/arguments.hpp"
 
@@ -40,7 +41,11 @@ int run_synth_command(const std::vector<std::string>& argv, std::ostream& out) {
   if (!args.positionals().empty()) throw std::invalid_argument("synth: no positional arguments expected");
   SynthSpec spec;
   spec.preset = args.value_or("preset", "quick");
-  if (spec.preset != "quick" && spec.preset != "paper") throw std::invalid_argument("--preset must be quick or paper");
+  try {
+    core::preset_from_name(spec.preset);  // the rigs' names: quick, standard, paper
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("--preset: '" + spec.preset + "' is not one of quick, standard, paper");
+  }
   if (const auto p = args.value("params")) {
     std::ifstream in(*p);
     if (!in) throw std::invalid_argument("--params: cannot read '" + *p + "'");

@@ -78,10 +78,12 @@ TEST(CliHelp, VersionNamesTheCommitTheBinaryWasBuiltFrom) {
   const Outcome o = run("--version");
   ASSERT_EQ(o.exit_code, 0) << o.err;
   std::smatch m;
-  ASSERT_TRUE(std::regex_match(o.out, m, std::regex(R"(soilcal (\d+\.\d+\.\d+) \(git ([0-9a-f]{7,40}|unknown)(-dirty)?\)\n)")))
+  ASSERT_TRUE(
+      std::regex_match(o.out, m, std::regex(R"(soilcal (\d+\.\d+\.\d+) \(git ([0-9a-f]{7,40}|unknown)(-dirty)?\)\n)")))
       << o.out;
   const std::string commit = m[2];
-  if (!std::filesystem::exists(std::string(SOILCAL_SOURCE_DIR) + "/.git")) GTEST_SKIP() << "not a git checkout: " << commit;
+  if (!std::filesystem::exists(std::string(SOILCAL_SOURCE_DIR) + "/.git"))
+    GTEST_SKIP() << "not a git checkout: " << commit;
   ASSERT_NE(commit, "unknown");
   // an object of the source repository, and a commit (not just a plausible hex string)
   const std::string check = "git -C " + std::string(SOILCAL_SOURCE_DIR) + " cat-file -t " + commit + " 2>/dev/null";
@@ -100,10 +102,14 @@ TEST(CliHelp, BadOptionsStillFailNamingThem) {
   const Outcome synth = run("synth --speciments 3");
   EXPECT_EQ(synth.exit_code, 2);
   EXPECT_NE(synth.err.find("--speciments"), std::string::npos) << synth.err;
+  const Outcome preset = run("synth --preset coarse");  // every rig preset is allowed, this one is none
+  EXPECT_EQ(preset.exit_code, 2);
+  EXPECT_NE(preset.err.find("--preset: 'coarse' is not one of quick, standard, paper"), std::string::npos)
+      << preset.err;
   const Outcome command = run("frobnicate");
   EXPECT_EQ(command.exit_code, 2);
   EXPECT_NE(command.err.find("unknown command 'frobnicate'"), std::string::npos) << command.err;
-  EXPECT_EQ(run("").exit_code, 2);  // no command: the usage on stderr, an error
+  EXPECT_EQ(run("").exit_code, 2);                         // no command: the usage on stderr, an error
   EXPECT_EQ(run("run aor --vtk-every 0.1").exit_code, 2);  // --vtk-every without --vtk
 }
 

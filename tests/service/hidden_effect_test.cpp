@@ -60,18 +60,22 @@ struct Truth {
 // of data sets (|t(2)| > 1.6 with 20 seeds after), with ten in ~3 % (|t(9)| > 2.6), and
 // "the AoR stays within the measured sd" would test the draw, not the loop.
 // SOILCAL_HIDDEN_SEED_OFFSET shifts every data seed: the same cases on other synthetic data
-// (bench/hidden_effects.sh --data-seeds), which the loop was not tuned to.
+// (bench/hidden_effects.sh --seed-offset K), which the loop was not tuned to.
+// SOILCAL_HIDDEN_PRESET runs data and campaigns on another rig preset (default quick; the CI's).
+std::string preset() { return env_or("SOILCAL_HIDDEN_PRESET", "quick"); }
+
 json synthesize(const std::string& hidden, int case_seed, int specimens) {
   const int seed = case_seed + std::stoi(env_or("SOILCAL_HIDDEN_SEED_OFFSET", "0"));
-  const std::string tag = hidden + "_s" + std::to_string(specimens) + "_" + std::to_string(seed);
+  const std::string tag = (preset() == "quick" ? "" : preset() + "_") + hidden + "_s" + std::to_string(specimens) +
+                          "_" + std::to_string(seed);
   const std::string keep = env_or("SOILCAL_HIDDEN_DATA", "");
   const std::filesystem::path kept = keep.empty() ? "" : std::filesystem::path(keep) / (tag + ".json");
   if (!keep.empty() && std::filesystem::exists(kept)) return json::parse(std::ifstream(kept));
   const std::string params =
       (std::filesystem::temp_directory_path() / ("soilcal_synth_base_" + std::to_string(getpid()) + ".json")).string();
   { std::ofstream(params) << kCalibrated.dump(); }
-  const std::string cmd = std::string(SOILCAL_BINARY) + " synth --preset quick --params " + params + " --hidden " +
-                          hidden + " --specimens " + std::to_string(specimens) +
+  const std::string cmd = std::string(SOILCAL_BINARY) + " synth --preset " + preset() + " --params " + params +
+                          " --hidden " + hidden + " --specimens " + std::to_string(specimens) +
                           " --noise-kPa 1.5 --aor-replicates 10 --threads 2 --seed " + std::to_string(seed);
   const json out = json::parse(run_command(cmd));
   if (!keep.empty()) std::ofstream(kept) << out.dump();
@@ -81,7 +85,7 @@ json synthesize(const std::string& hidden, int case_seed, int specimens) {
 json run_campaign(httplib::Client& c, const std::string& name, const json& measurements,
                   const std::vector<std::string>& candidates) {
   const json spec = {{"name", name},
-                     {"preset", "quick"},
+                     {"preset", preset()},
                      {"seed", 3},
                      {"calibrated_parameters", kCalibrated},
                      {"measurements", measurements},
