@@ -3,7 +3,7 @@
 # data with bonds at 6e4, 1.6e5 and 3.5e5 Pa, surface energy 0.6 and 0.8 J/m^2, rolling friction
 # 0.25 and nothing hidden, 3 specimens per normal stress, every catalogue candidate offered, each run as a
 # validation campaign through the real service (tests/service/hidden_effect_test.cpp,
-# HiddenEffectStudy, disabled in CI). Quick preset; 1-2 h of CPU on 2 cores.
+# HiddenEffectStudy, disabled in CI). 15-60 min of CPU on 2 cores (quick).
 #
 # Usage: bench/hidden_effects.sh [--build DIR] [--case SUBSTRING] [--ci] [--only-ci] [--keep DIR]
 #                                [--seed-offset K] [--preset P]
@@ -14,8 +14,7 @@
 #   --only-ci  the CI cases alone
 #   --seed-offset  add K to every synthetic-data seed (the CI's are 101-103): the same cases on
 #            data the loop was not tuned to; each offset keeps its own data files
-#   --preset the rig preset of the data and the campaigns (default quick, the CI's; standard is
-#            the campaigns' default)
+#   --preset the rig preset of the data and the campaigns (default: the test's, quick)
 #   --keep   where the database and the synthetic data are kept (default DIR/hidden_effects):
 #            a rerun reuses every run and data set already there, so the study can be resumed
 # The log (one block per campaign: outcome, failed tests, each candidate's criterion, interval,
@@ -29,7 +28,7 @@ only=""
 ci=0
 keep=""
 offset=0
-preset=quick
+preset=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) build=$2; shift 2 ;;

@@ -4,7 +4,8 @@
 // database per test: the base model's runs (same parameters, test and seed) are simulated once
 // and reused by every campaign.
 //
-// CI (`HiddenEffects.*`): hidden bonds, nothing hidden, hidden sliding friction, and the nothing-
+// CI (`HiddenEffects.*`, quick preset; SOILCAL_HIDDEN_PRESET=standard costs the same but fails on
+// data seeds 111-113, docs/EVIDENCE.md): hidden bonds, nothing hidden, hidden sliding friction, and the nothing-
 // hidden shear data with an AoR 25 deg off (no simulation of its own: every run it needs is in the
 // cache). The full study of issue 16 (`HiddenEffectStudy.*`, disabled: 1-2 h of CPU) offers all
 // five candidates on 3 specimens per normal stress; bench/hidden_effects.sh runs it, with
@@ -61,7 +62,7 @@ struct Truth {
 // "the AoR stays within the measured sd" would test the draw, not the loop.
 // SOILCAL_HIDDEN_SEED_OFFSET shifts every data seed: the same cases on other synthetic data
 // (bench/hidden_effects.sh --seed-offset K), which the loop was not tuned to.
-// SOILCAL_HIDDEN_PRESET runs data and campaigns on another rig preset (default quick; the CI's).
+// SOILCAL_HIDDEN_PRESET runs data and campaigns on another rig preset (default quick).
 std::string preset() { return env_or("SOILCAL_HIDDEN_PRESET", "quick"); }
 
 json synthesize(const std::string& hidden, int case_seed, int specimens) {
@@ -203,7 +204,7 @@ TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAddsNothingAndNeverPassesAWron
     print_outcome("hidden bonds", r);
     EXPECT_TRUE(r["residual_significant"].get<bool>());
     expect_acceptable(r, {"bonds", kHiddenBondStress_Pa});
-    // On few specimens and one seed per signature value the quick preset leaves bonds and less
+    // On few specimens and one seed per signature value the quick preset can leave bonds and less
     // surface energy within dAICc 6 (docs/EVIDENCE.md): the report says what would separate them.
     if (r["outcome"] == "undetermined") {
       EXPECT_FALSE(r["evidence"]["separations"].empty());
@@ -228,8 +229,8 @@ TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAddsNothingAndNeverPassesAWron
     const json r = run_campaign(c, "hidden-none", none_data["measurements"], kCiCandidates);
     print_outcome("nothing hidden", r);
     EXPECT_FALSE(r["residual_significant"].get<bool>()) << r["before"]["residual"].dump(2);
-    // three AoR specimens with the quick preset's ~7 deg scatter cannot show agreement within
-    // 3 deg: undetermined, never failed
+    // a right model is never failed; whether it agrees depends on the preset's scatter (quick's
+    // ~7 deg AoR seed sd cannot show agreement within 3 deg, standard's does)
     EXPECT_NE(r["agreement"]["verdict"], "fails");
     expect_acceptable(r, {});
     EXPECT_FALSE(r.contains("after"));
@@ -243,7 +244,7 @@ TEST(HiddenEffects, TheLoopFindsBondsFindsFrictionAddsNothingAndNeverPassesAWron
   }
   {
     // The shear data of the nothing-hidden soil with its AoR 25 deg higher (a hidden surface-energy
-    // rise gave 39 deg, issue 16; the quick preset's AoR seed sd is ~6 deg; 25, not more, keeps
+    // rise gave 39 deg on quick, issue 16; quick's AoR seed sd is ~6 deg; 25, not more, keeps
     // ten specimens inside the spec's 5-85 deg): the envelope agrees, the AoR does not. Scattered
     // specimens may leave even 30 deg not significant (three of them gave p 0.011 on one engine
     // build, 0.030 on another): then the AoR is undetermined, never agreeing. Bonds alone are offered: they do not
