@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Issue 16's hidden-effect study (docs/EVIDENCE.md, "The loop on engine data"): `soilcal synth`
 # data with bonds at 6e4, 1.6e5 and 3.5e5 Pa, surface energy 0.6 and 0.8 J/m^2, rolling friction
-# 0.25 and nothing hidden, 3 specimens per normal stress, every catalogue candidate offered, each run as a
-# validation campaign through the real service (tests/service/hidden_effect_test.cpp,
+# 0.25 and nothing hidden, 3 specimens per normal stress, every catalogue candidate offered, each
+# run as a validation campaign through the real service (tests/service/hidden_effect_test.cpp,
 # HiddenEffectStudy, disabled in CI). 15-60 min of CPU on 2 cores (quick).
 #
 # Usage: bench/hidden_effects.sh [--build DIR] [--case SUBSTRING] [--ci] [--only-ci] [--keep DIR]

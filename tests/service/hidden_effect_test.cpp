@@ -4,11 +4,11 @@
 // database per test: the base model's runs (same parameters, test and seed) are simulated once
 // and reused by every campaign.
 //
-// CI (`HiddenEffects.*`, quick preset; SOILCAL_HIDDEN_PRESET=standard costs the same but fails on
-// data seeds 111-113, docs/EVIDENCE.md): hidden bonds, nothing hidden, hidden sliding friction, and the nothing-
-// hidden shear data with an AoR 25 deg off (no simulation of its own: every run it needs is in the
-// cache). The full study of issue 16 (`HiddenEffectStudy.*`, disabled: 1-2 h of CPU) offers all
-// five candidates on 3 specimens per normal stress; bench/hidden_effects.sh runs it, with
+// CI (`HiddenEffects.*`, quick preset; SOILCAL_HIDDEN_PRESET=standard costs the same but fails
+// on data seeds 111-113, docs/EVIDENCE.md): hidden bonds, nothing hidden, hidden sliding friction,
+// and the nothing-hidden shear data with an AoR 25 deg off (no simulation of its own: every run it
+// needs is in the cache). The full study of issue 16 (`HiddenEffectStudy.*`, disabled: 15-60 min
+// of CPU) offers all five candidates on 3 specimens per normal stress; bench/hidden_effects.sh runs it, with
 // SOILCAL_HIDDEN_DB (a database kept between runs) and SOILCAL_HIDDEN_DATA (a directory keeping
 // the synthetic data).
 #include <gtest/gtest.h>
