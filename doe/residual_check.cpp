@@ -56,6 +56,10 @@ double residual_variance(const Observable& o) {
   return v;
 }
 
+int simulated_seeds_for(int measured_n, int at_least, int at_most) {
+  return std::clamp((std::max(measured_n, 0) + 1) / 2, at_least, std::max(at_least, at_most));
+}
+
 ResidualCheck check_residual(const std::vector<Observable>& observables, double alpha) {
   if (observables.empty()) throw std::invalid_argument("observables: needs >= 1 entry");
   if (!(alpha > 0 && alpha < 1)) throw std::invalid_argument("alpha must be in (0, 1)");

@@ -82,4 +82,12 @@ TTestResult residual_t_test(const Observable& o);
 /// Variance of the residual's mean: sd_m^2/n_m (+ sd_s^2/n_s when the simulation has >= 2 seeds).
 double residual_variance(const Observable& o);
 
+/// Seeds the simulated side of an observable needs so that Welch's t keeps its size against
+/// `measured_n` specimens: ceil(measured_n / 2), within [at_least, at_most]. With far fewer seeds
+/// than specimens the seeds' sd (few df) dominates the residual's variance and the
+/// Welch-Satterthwaite df overstates its precision: the test is liberal (Monte Carlo, equal sd,
+/// tests/doe/residual_check_test.cpp: 10 specimens against 3 seeds reject at 1.5x alpha = 0.025
+/// and ~3x alpha = 0.0026; against 5 seeds within 1.25x).
+int simulated_seeds_for(int measured_n, int at_least, int at_most);
+
 }  // namespace soilcal::doe

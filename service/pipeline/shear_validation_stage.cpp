@@ -24,7 +24,8 @@ ShearValidationDesign validation_design(const CampaignSpec& spec, const Validati
   d.aor_target = start.measured.aor_deg.size() >= 2
                      ? sample_stats(start.measured.aor_deg)
                      : SampleStats{spec.target.mean_deg, spec.target.sd_deg, spec.target.replicates, {}};
-  d.aor_base = start.aor;
+  // The verification's AoR seeds serve when there are enough of them for the residual check.
+  if (start.aor && start.aor->n >= base_aor_seeds(spec, start.measured)) d.aor_base = start.aor;
   return d;
 }
 
@@ -61,9 +62,9 @@ StagePlan plan_shear_validation(const CampaignSpec& spec, const ValidationStart&
     plan.points.push_back(
         point({{"role", stage_name(StageKind::shear_validation)}, {"level", j}, {"normal_stress_kPa", d.levels_kPa[j]}},
               d.parameters, shear_seeds(spec, j, spec.validate.replicates), shear_test(spec, d.levels_kPa[j])));
-  if (!start.aor)
+  if (!d.aor_base)
     plan.points.push_back(point({{"role", "aor"}, {"level", -1}}, d.parameters,
-                                aor_seeds(spec, spec.validate.aor_replicates), aor_test(spec)));
+                                aor_seeds(spec, base_aor_seeds(spec, start.measured)), aor_test(spec)));
   return plan;
 }
 

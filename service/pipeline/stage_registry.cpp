@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "doe/residual_check.hpp"
 #include "service/json/tillage_json.hpp"
 
 namespace soilcal::service {
@@ -26,6 +27,16 @@ int shear_levels(const CampaignSpec& spec) {
   if (spec.measurements.is_object() && spec.measurements.contains("direct_shear"))
     return static_cast<int>(spec.measurements["direct_shear"].size());
   return 4;
+}
+// The ds stage's AoR runs of a given calibrated set (validation::base_aor_seeds on the spec's specimens).
+int aor_base_runs(const CampaignSpec& spec) {
+  int specimens = 0;
+  if (spec.measurements.is_object() && spec.measurements.contains("angle_of_repose")) {
+    const nlohmann::json& aor = spec.measurements["angle_of_repose"];
+    if (aor.is_object() && aor.contains("replicates_deg") && aor["replicates_deg"].is_array())
+      specimens = static_cast<int>(aor["replicates_deg"].size());
+  }
+  return doe::simulated_seeds_for(specimens, spec.validate.aor_replicates, 20);
 }
 bool calibrates(const CampaignSpec& spec) { return spec.calibrated.empty(); }
 bool validates(const CampaignSpec& spec) {
@@ -131,7 +142,7 @@ StageDefinition shear_validation() {
             return ds.significant ? then(plan_effects(c.spec, ds)) : done();
           },
           [](const CampaignSpec& s) {
-            return shear_levels(s) * s.validate.replicates + (s.calibrated.empty() ? 0 : s.validate.aor_replicates);
+            return shear_levels(s) * s.validate.replicates + (s.calibrated.empty() ? 0 : aor_base_runs(s));
           },
           validates};
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "doe/residual_check.hpp"
+
 namespace soilcal::service::validation {
 using nlohmann::json;
 
@@ -37,6 +39,10 @@ std::vector<std::int64_t> aor_seeds(const CampaignSpec& spec, int n) {
   std::vector<std::int64_t> seeds;
   for (int r = 0; r < n; ++r) seeds.push_back(aor_seed(spec, r));
   return seeds;
+}
+
+int base_aor_seeds(const CampaignSpec& spec, const Measurements& measured) {
+  return doe::simulated_seeds_for(static_cast<int>(measured.aor_deg.size()), spec.validate.aor_replicates, 20);
 }
 
 std::vector<double> Responses::mean_shear(std::size_t levels) const {

@@ -184,6 +184,25 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
 
 // Shear agrees, the AoR does not: the ds stage fails the AoR test and names it, and the report
 // does not call the set validated (issue 16: a wrong AoR reported as validated).
+// The given set's AoR seeds grow with the measured specimens (Welch's size,
+// doe::simulated_seeds_for); a verification's AoR with too few seeds is run again.
+TEST(ValidationStages, DsRunsEnoughAorSeedsForTheSpecimensMeasured) {
+  const CampaignSpec spec = spec_with({"bonds"});
+  const json base = parameter_set(spec, spec.calibrated);
+  Measurements m = offset_measurements(0);
+  m.aor_deg = {40, 41, 42, 43, 44, 40, 41, 42, 43, 44};
+  const StagePlan plan = plan_shear_validation(spec, {base, m, std::nullopt});
+  ASSERT_EQ(plan.points.size(), 5u);
+  EXPECT_EQ(plan.points[4].replicate_seeds.size(), 5u);
+  const SampleStats verified{44.0, 1.0, 3, {}};
+  EXPECT_EQ(plan_shear_validation(spec, {base, m, verified}).points.size(), 5u);  // 3 seeds: too few
+  const SampleStats verified_5{44.0, 1.0, 5, {}};
+  EXPECT_EQ(plan_shear_validation(spec, {base, m, verified_5}).points.size(), 4u);  // served by it
+  m.aor_deg = {40, 41, 42};
+  EXPECT_EQ(plan_shear_validation(spec, {base, m, std::nullopt}).points[4].replicate_seeds.size(),
+            static_cast<std::size_t>(spec.validate.aor_replicates));
+}
+
 TEST(ValidationStages, AWrongAorIsASignificantResidualNamedByItsTest) {
   const CampaignSpec spec = spec_with({"bonds"});
   Measurements m = offset_measurements(0.0);
