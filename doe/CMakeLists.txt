@@ -19,6 +19,7 @@ add_library(soilcal_doe
   shear_envelope.cpp
   effect_attribution.cpp
   power.cpp
+  error_term.cpp
   residual_check.cpp
   agreement.cpp
   signature_curve.cpp

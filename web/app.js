@@ -200,7 +200,7 @@ function drawStage(stage, campaign) {
   const a = stage.analysis;
   if (!a || a.error) return;
   const target = campaign.spec.target.aor_mean_deg, sd = campaign.spec.target.aor_sd_deg;
-  if (stage.name === "pb") {
+  if (/^pb(_\d+)?$/.test(stage.name)) {
     const effects = [...a.effects].sort((p, q) => Math.abs(q.t) - Math.abs(p.t));
     plot("plot-pareto", [{ type: "bar", x: effects.map((e) => `${e.symbol} ${e.parameter}`), y: effects.map((e) => Math.abs(e.t)),
       marker: { color: effects.map((e) => (e.significant ? "#2d7d46" : "#9aa5b1")) },

@@ -224,9 +224,15 @@ void to_json(json& j, const ScreeningAnalysis& a) {
   if (a.note) j["note"] = *a.note;
   if (a.curvature) j["curvature"] = *a.curvature;
   if (a.detectable_effect_deg) j["detectable_effect_deg"] = *a.detectable_effect_deg;
+  j["error_term"] = {{"source", a.error_term},
+                     {"sd", a.error_sd},
+                     {"df", a.error_df},
+                     {"lack_of_fit_p", a.lack_of_fit_p ? json(*a.lack_of_fit_p) : json(nullptr)}};
+  j["replicates"] = a.replicates;
 }
 void from_json(const json& j, ScreeningAnalysis& a) {
-  a.regression = without(j, {"effects", "selected", "significant_count", "note", "curvature", "detectable_effect_deg"});
+  a.regression = without(j, {"effects", "selected", "significant_count", "note", "curvature", "detectable_effect_deg",
+                             "error_term", "replicates"});
   a.residual_sd = number_at(j, "std_dev");
   read(j, "runs", a.runs);
   read(j, "effects", a.effects);
@@ -234,6 +240,19 @@ void from_json(const json& j, ScreeningAnalysis& a) {
   read(j, "significant_count", a.significant_count);
   a.note = j.contains("note") ? std::optional<std::string>(j.at("note").get<std::string>()) : std::nullopt;
   a.curvature = j.contains("curvature") ? std::optional<Curvature>(j.at("curvature").get<Curvature>()) : std::nullopt;
+  // Analyses stored before the error term was chosen tested against the residual.
+  a.error_term = "residual";
+  a.error_sd = a.residual_sd;
+  a.error_df = j.contains("residual") && j.at("residual").is_object() ? j.at("residual").value("df", 0) : 0;
+  if (j.contains("error_term")) {
+    const json& e = j.at("error_term");
+    read(e, "source", a.error_term);
+    a.error_sd = number_at(e, "sd");
+    read(e, "df", a.error_df);
+    a.lack_of_fit_p =
+        e.at("lack_of_fit_p").is_null() ? std::nullopt : std::optional<double>(e.at("lack_of_fit_p").get<double>());
+  }
+  if (j.contains("replicates")) read(j, "replicates", a.replicates);
   a.detectable_effect_deg = j.contains("detectable_effect_deg") && !j.at("detectable_effect_deg").is_null()
                                 ? std::optional<double>(j.at("detectable_effect_deg").get<double>())
                                 : std::nullopt;

@@ -70,8 +70,15 @@ struct ScreeningAnalysis {
   int significant_count = 0;
   std::optional<std::string> note;
   std::optional<Curvature> curvature;
+  /// What the effects are tested against (doe/error_term.hpp): the residual, or the pure error
+  /// when the main-effects model lacks fit.
+  std::string error_term = "residual";
+  double error_sd = 0;
+  int error_df = 0;
+  std::optional<double> lack_of_fit_p;
+  int replicates = 1;  ///< of every factorial point
   /// The smallest main effect this screening detects with 80 % power at its alpha, from its
-  /// residual sd (none without residual degrees of freedom).
+  /// error term (none without error degrees of freedom).
   std::optional<double> detectable_effect_deg;
 };
 

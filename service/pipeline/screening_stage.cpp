@@ -2,9 +2,12 @@
 // Table 2).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <map>
 
 #include "doe/anova.hpp"
 #include "doe/designs/plackett_burman.hpp"
+#include "doe/error_term.hpp"
 #include "doe/power.hpp"
 #include "service/json/doe_json.hpp"
 #include "service/pipeline/screening_dataset.hpp"
@@ -18,12 +21,12 @@ std::vector<doe::Factor> doe_factors(const CampaignSpec& spec) {
   return f;
 }
 
-StagePlan plan_screening(const CampaignSpec& spec, std::optional<int> replicates) {
+StagePlan plan_screening(const CampaignSpec& spec, std::optional<int> replicates, int attempt) {
   const auto factors = doe_factors(spec);
   std::vector<std::string> symbols;
   for (const auto& f : factors) symbols.push_back(f.name);
   const doe::Design d = doe::plackett_burman(symbols, spec.pb.runs, spec.pb.center_points);
-  const StageId id{StageKind::screening};
+  const StageId id{StageKind::screening, attempt};
   StagePlan plan{id, design_to_json(d, factors), {}};
   for (int i = 0; i < d.runs(); ++i) {
     json coded = json::object();
@@ -84,6 +87,15 @@ std::vector<ScreeningEffect> ranked_effects(const CampaignSpec& spec, const doe:
   return effects;
 }
 
+// Replicates of the most replicated factorial point (the design replicates every point alike).
+int replicates_of(const doe::Dataset& data) {
+  const std::vector<int> group = doe::replicate_groups(data.x);
+  std::map<int, int> count;
+  int most = 0;
+  for (int g : group) most = std::max(most, ++count[g]);
+  return std::max(most, 1);
+}
+
 std::optional<Curvature> curvature_of(const std::vector<double>& center, const doe::Dataset& data) {
   if (center.empty()) return std::nullopt;
   double cm = 0;
@@ -99,11 +111,19 @@ Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Ru
   try {
     const doe::Fit fit = doe::fit_least_squares(data, doe::model_terms("linear", data.factor_names));
     const doe::Anova anova = doe::anova(data, fit);
+    const doe::ErrorTerm error = doe::error_term(anova, spec.pb.alpha);
+    doe::Fit tested = fit;
+    tested.coefficients = doe::tested_against(fit, error);
     ScreeningAnalysis a;
     a.regression = analysis_to_json(fit, anova);
     a.residual_sd = anova.std_dev;
     a.runs = fit.n;
-    a.effects = ranked_effects(spec, fit);
+    a.error_term = error.source;
+    a.error_sd = error.sd;
+    a.error_df = error.df;
+    a.lack_of_fit_p = error.lack_of_fit_p;
+    a.replicates = replicates_of(data);
+    a.effects = ranked_effects(spec, tested);
     for (const auto& e : a.effects) a.significant_count += e.significant;
     // Forward: the most significant factors, at most max_factors, at least 2 (a surface needs 2).
     const int forward = std::clamp(a.significant_count, 2, spec.pb.max_factors);
@@ -113,17 +133,31 @@ Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Ru
       a.note = "fewer than 2 factors significant at alpha = " + std::to_string(spec.pb.alpha) +
                "; the 2 strongest go forward";
     a.curvature = curvature_of(center, data);
-    if (fit.df_residual >= 1 && std::isfinite(a.residual_sd))
-      a.detectable_effect_deg =
-          doe::minimum_detectable_effect(a.residual_sd, fit.n, fit.df_residual, spec.pb.alpha, 0.8);
+    if (error.df >= 1 && std::isfinite(error.sd))
+      a.detectable_effect_deg = doe::minimum_detectable_effect(error.sd, fit.n, error.df, spec.pb.alpha, 0.8);
     std::string names;
     for (const auto& s : a.selected) names += (names.empty() ? "" : ", ") + s;
+    char detect[160] = "";
+    if (a.detectable_effect_deg)
+      std::snprintf(detect, sizeof detect,
+                    "; %d replicates detect %.2f deg (80 %% power) against the %s (sd %.2f, %d df)", a.replicates,
+                    *a.detectable_effect_deg, error.source == "residual" ? "residual" : "pure error", error.sd,
+                    error.df);
     const std::string message =
-        "screening: " + std::to_string(a.significant_count) + " significant factors; forward: " + names;
+        "screening: " + std::to_string(a.significant_count) + " significant factors; forward: " + names + detect;
     return {std::move(a), false, message};
   } catch (const std::exception& e) {
     return analysis_failed<ScreeningAnalysis>(std::string("screening analysis failed: ") + e.what());
   }
+}
+
+std::optional<StagePlan> plan_more_screening_replicates(const CampaignSpec& spec, const ScreeningAnalysis& a,
+                                                        int attempt) {
+  if (attempt > 3 || !a.detectable_effect_deg || *a.detectable_effect_deg <= spec.pb.detectable_deg)
+    return std::nullopt;
+  const ScreeningSizing z = size_screening(spec, a.error_sd);
+  if (z.replicates <= a.replicates) return std::nullopt;
+  return plan_screening(spec, z.replicates, attempt);
 }
 
 }  // namespace soilcal::service

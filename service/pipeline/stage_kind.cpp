@@ -28,9 +28,10 @@ std::string_view base_name(StageKind kind) {
   return "?";
 }
 
-// The kinds a campaign can run more than once: verify_2, ..., effects_2, ..., tillage_2, ...
+// The kinds a campaign can run more than once: pb_2, ..., verify_2, ..., effects_2, ..., tillage_2, ...
 bool numbered(StageKind kind) {
-  return kind == StageKind::verification || kind == StageKind::effects || kind == StageKind::tillage;
+  return kind == StageKind::screening || kind == StageKind::verification || kind == StageKind::effects ||
+         kind == StageKind::tillage;
 }
 
 // "<base>_<attempt>" with attempt >= 2 and no leading zero
@@ -64,7 +65,9 @@ std::optional<StageId> parse_stage_name(std::string_view name) {
 
 std::string planned_stage_state() { return "planned"; }
 
-std::string seed_key(StageId id) { return stage_name(id); }
+// A screening round adds replicates to the points of the one before: the same first seeds, which
+// the cache serves.
+std::string seed_key(StageId id) { return id.kind == StageKind::screening ? stage_name(id.kind) : stage_name(id); }
 std::string validation_aor_seed_key() { return stage_name(StageKind::shear_validation).append("_aor"); }
 
 }  // namespace soilcal::service

@@ -9,11 +9,12 @@
 namespace soilcal::service {
 
 enum class StageKind {
-  pilot,             ///< pilot: the centre point with replicate seeds, its seed sd sizes the screening
-  screening,         ///< pb: Plackett-Burman screening (Liu et al. 2023, Sec. 2.6, Table 2)
-  path,              ///< sa: steepest ascent/descent toward the target (Table 3)
-  path_check,        ///< sa_check: the path's best step and its neighbours on fresh seeds
-  surface,           ///< bb: Box-Behnken, quadratic fit, ANOVA, solve (Tables 4-5)
+  pilot,       ///< pilot: the centre point with replicate seeds, its seed sd sizes the screening
+  screening,   ///< pb, pb_2, ...: Plackett-Burman screening (Liu et al. 2023, Sec. 2.6, Table 2), more replicates each
+               ///< round
+  path,        ///< sa: steepest ascent/descent toward the target (Table 3)
+  path_check,  ///< sa_check: the path's best step and its neighbours on fresh seeds
+  surface,     ///< bb: Box-Behnken, quadratic fit, ANOVA, solve (Tables 4-5)
   verification,      ///< verify, verify_2, ...: replicate runs of one solution (Sec. 3.3)
   shear_validation,  ///< ds: the calibrated set on the direct shear test (Sec. 3.4)
   effects,           ///< effects, effects_2, ...: each candidate's signature (more seeds each time), the evidence
@@ -30,7 +31,7 @@ struct StageId {
   bool operator==(const StageId&) const = default;
 };
 
-/// The stored name: "pb", "sa", "bb", "verify", "verify_2", "ds", "effects", "effects_2", "recal",
+/// The stored name: "pb", "pb_2", "sa", "bb", "verify", "verify_2", "ds", "effects", "effects_2", "recal",
 /// "confirm", "tillage", "tillage_2".
 std::string stage_name(StageId id);
 inline std::string stage_name(StageKind kind) { return stage_name(StageId{kind, 1}); }

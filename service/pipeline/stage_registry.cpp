@@ -1,6 +1,7 @@
 #include "service/pipeline/stage_registry.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 #include "doe/residual_check.hpp"
@@ -57,10 +58,27 @@ StageDefinition pilot() {
           [](const CampaignSpec& s) { return s.pilot.replicates; }, pilots};
 }
 
+// A screening that detects less than plan.pb.detectable_deg is run again with more replicates
+// (pb_2, pb_3), then the path starts from the last round.
+NextStage after_screening(const StageContext& c) {
+  const auto a = analysis_of<ScreeningAnalysis>(c);
+  const int attempt = parse_stage_name(c.stage.name).value().attempt + 1;
+  if (auto more = plan_more_screening_replicates(c.spec, a, attempt)) {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "the screening detects %.2f deg, more than plan.pb.detectable_deg (%.2f): %s adds replicates",
+                  *a.detectable_effect_deg, c.spec.pb.detectable_deg, stage_name(more->id).c_str());
+    NextStage next = then(std::move(*more));
+    next.event = line;
+    return next;
+  }
+  return then(plan_path(c.spec, c.runs, a));
+}
+
 StageDefinition screening() {
   return {StageKind::screening, [](const StageContext& c) { return stored(analyse_screening(c.spec, c.runs)); },
-          [](const StageContext& c) { return then(plan_path(c.spec, c.runs, analysis_of<ScreeningAnalysis>(c))); },
-          [](const CampaignSpec& s) { return (s.pb.runs + s.pb.center_points) * s.pb.replicates; }, calibrates};
+          after_screening, [](const CampaignSpec& s) { return (s.pb.runs + s.pb.center_points) * s.pb.replicates; },
+          calibrates};
 }
 
 bool checks_path(const CampaignSpec& spec) { return calibrates(spec) && spec.sa.check_replicates > 0; }

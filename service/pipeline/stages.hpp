@@ -40,9 +40,16 @@ Analysed<PilotAnalysis> analyse_pilot(const CampaignSpec& spec, const Runs& runs
 ScreeningSizing size_screening(const CampaignSpec& spec, double sigma_deg);
 
 // ---- pb ----
-/// The screening with plan.pb.replicates, or `replicates` (sized by the pilot).
-StagePlan plan_screening(const CampaignSpec& spec, std::optional<int> replicates = std::nullopt);
+/// The screening with plan.pb.replicates, or `replicates` (sized by the pilot); round `attempt`
+/// (pb, pb_2, ...) runs the same points on the same first seeds.
+StagePlan plan_screening(const CampaignSpec& spec, std::optional<int> replicates = std::nullopt, int attempt = 1);
 Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Runs& runs);
+/// When a screening detects less than plan.pb.detectable_deg, the next round (pb_<attempt>) with
+/// the replicates its own error term asks for: the pilot measured the noise at the centre only,
+/// and the corners of strong cohesion scatter more. nullopt when it detects enough, or
+/// plan.max_runs allows no more replicates than it had, or after round 3.
+std::optional<StagePlan> plan_more_screening_replicates(const CampaignSpec& spec, const ScreeningAnalysis& screening,
+                                                        int attempt);
 
 // ---- sa ----
 StagePlan plan_path(const CampaignSpec& spec, const Runs& screening_runs, const ScreeningAnalysis& screening);

@@ -25,9 +25,12 @@ TEST(StageRegistry, EveryKindHasOneRowAndANameThatParsesBack) {
   EXPECT_EQ(parse_stage_name("tillage_12"), (StageId{StageKind::tillage, 12}));
   EXPECT_EQ(stage_name(StageId{StageKind::effects, 2}), "effects_2");  // more seeds (plan.validate.max_effect_seeds)
   EXPECT_EQ(parse_stage_name("effects_2"), (StageId{StageKind::effects, 2}));
-  EXPECT_EQ(stage_name(StageId{StageKind::screening, 2}), "pb");  // only verify, effects and tillage are numbered
+  EXPECT_EQ(stage_name(StageId{StageKind::screening, 2}), "pb_2");  // more replicates (plan.pb.detectable_deg)
+  EXPECT_EQ(parse_stage_name("pb_2"), (StageId{StageKind::screening, 2}));
+  EXPECT_EQ(seed_key(StageId{StageKind::screening, 2}), seed_key(StageId{StageKind::screening}));
+  EXPECT_EQ(stage_name(StageId{StageKind::surface, 2}), "bb");  // only pb, verify, effects and tillage are numbered
   for (const char* bad : {"", "verify_", "verify_1", "verify_0", "verify_02", "verify_x", "PB", "pb ", "verify_2a",
-                          "pb_2", "tillage_1", "tillage_", "ds_2", "effects_1", "recal_2"})
+                          "pb_1", "bb_2", "tillage_1", "tillage_", "ds_2", "effects_1", "recal_2"})
     EXPECT_FALSE(parse_stage_name(bad)) << bad;
 }
 
