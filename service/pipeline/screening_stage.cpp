@@ -153,7 +153,10 @@ Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Ru
 
 std::optional<StagePlan> plan_more_screening_replicates(const CampaignSpec& spec, const ScreeningAnalysis& a,
                                                         int attempt) {
-  if (attempt > 3 || !a.detectable_effect_deg || *a.detectable_effect_deg <= spec.pb.detectable_deg)
+  // Only a screening the pilot sized: without a pilot the replicates are the spec's (the quick
+  // preset's smoke test keeps its one replicate).
+  if (spec.pilot.replicates == 0 || attempt > 3 || !a.detectable_effect_deg ||
+      *a.detectable_effect_deg <= spec.pb.detectable_deg)
     return std::nullopt;
   const ScreeningSizing z = size_screening(spec, a.error_sd);
   if (z.replicates <= a.replicates) return std::nullopt;

@@ -47,7 +47,8 @@ Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Ru
 /// When a screening detects less than plan.pb.detectable_deg, the next round (pb_<attempt>) with
 /// the replicates its own error term asks for: the pilot measured the noise at the centre only,
 /// and the corners of strong cohesion scatter more. nullopt when it detects enough, or
-/// plan.max_runs allows no more replicates than it had, or after round 3.
+/// plan.max_runs allows no more replicates than it had, or after round 3, or without a pilot
+/// (plan.pilot.replicates = 0: the replicates are the spec's).
 std::optional<StagePlan> plan_more_screening_replicates(const CampaignSpec& spec, const ScreeningAnalysis& screening,
                                                         int attempt);
 

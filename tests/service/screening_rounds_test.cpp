@@ -122,6 +122,9 @@ TEST(ScreeningRounds, NoRoundBeyondTheRunCapOrTheThird) {
   EXPECT_FALSE(plan_more_screening_replicates(spec, a, 4));
   spec.max_runs = 2 * (spec.pb.runs + spec.pb.center_points);  // room for the 2 replicates it had
   EXPECT_FALSE(plan_more_screening_replicates(spec, a, 2));
+  CampaignSpec no_pilot = defaults();  // the quick preset's smoke test: the spec's replicates stay
+  no_pilot.pilot.replicates = 0;
+  EXPECT_FALSE(plan_more_screening_replicates(no_pilot, a, 2));
   a.detectable_effect_deg = 1.5;
   EXPECT_FALSE(plan_more_screening_replicates(defaults(), a, 2));
 }
