@@ -304,6 +304,7 @@ struct AorRun {
     res.estimates = heap_estimates(m);
     res.heap_height_m = m.heap_height_m;
     res.base_radius_m = m.base_radius_m;
+    res.column_stands = m.heap_height_m >= kStandingColumnFraction * (res.fill_height_m - measure.base_z_m);
     res.response = spec.response;
     res.response_deg = res.angle_deg(spec.response);
     if (!res.response_deg)

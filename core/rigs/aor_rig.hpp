@@ -97,6 +97,9 @@ struct AorSpec {
 
 /// Outcome of one AoR run. `ok == false`: `error` says why (divergence, cancel); the
 /// measurement fields are then unset.
+/// The fraction of the fill height above which the lifted column counts as standing.
+inline constexpr double kStandingColumnFraction = 0.9;
+
 struct AorResult {
   bool ok = false;
   bool cancelled = false;
@@ -123,6 +126,11 @@ struct AorResult {
   std::size_t clump_count = 0;
   double mass_kg = 0.0;
   double fill_height_m = 0.0;  ///< settled fill before lifting (top of the column)
+  /// The column kept >= kStandingColumnFraction of its fill height after the lift: no heap
+  /// formed, and the flank angle is the column's wall, not an angle of repose. A cone of the
+  /// column's volume reaches 90 % of an H = 4 r0 column only above ~63 deg, so the response
+  /// saturates there (issue 14: strong cohesion at coarse resolution).
+  bool column_stands = false;
   double sim_time_s = 0.0;
   double wall_s = 0.0;
   std::uint64_t steps = 0;

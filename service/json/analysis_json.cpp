@@ -229,10 +229,11 @@ void to_json(json& j, const ScreeningAnalysis& a) {
                      {"df", a.error_df},
                      {"lack_of_fit_p", a.lack_of_fit_p ? json(*a.lack_of_fit_p) : json(nullptr)}};
   j["replicates"] = a.replicates;
+  j["standing_columns"] = a.standing_columns;
 }
 void from_json(const json& j, ScreeningAnalysis& a) {
   a.regression = without(j, {"effects", "selected", "significant_count", "note", "curvature", "detectable_effect_deg",
-                             "error_term", "replicates"});
+                             "error_term", "replicates", "standing_columns"});
   a.residual_sd = number_at(j, "std_dev");
   read(j, "runs", a.runs);
   read(j, "effects", a.effects);
@@ -253,6 +254,7 @@ void from_json(const json& j, ScreeningAnalysis& a) {
         e.at("lack_of_fit_p").is_null() ? std::nullopt : std::optional<double>(e.at("lack_of_fit_p").get<double>());
   }
   if (j.contains("replicates")) read(j, "replicates", a.replicates);
+  if (j.contains("standing_columns")) read(j, "standing_columns", a.standing_columns);
   a.detectable_effect_deg = j.contains("detectable_effect_deg") && !j.at("detectable_effect_deg").is_null()
                                 ? std::optional<double>(j.at("detectable_effect_deg").get<double>())
                                 : std::nullopt;

@@ -52,6 +52,8 @@ json to_json(const core::AorResult& r, bool heap_points) {
          {"silhouette_flanks_deg", optional_list(r.silhouette_flanks_deg)},
          {"heap_height_m", r.heap_height_m},
          {"base_radius_m", r.base_radius_m},
+         {"fill_height_m", r.fill_height_m},
+         {"column_stands", r.column_stands},
          {"particles", r.particles},
          {"mass_kg", r.mass_kg},
          {"sim_time_s", r.sim_time_s},

@@ -77,6 +77,9 @@ struct ScreeningAnalysis {
   int error_df = 0;
   std::optional<double> lack_of_fit_p;
   int replicates = 1;  ///< of every factorial point
+  /// Runs whose column stood (core::AorResult::column_stands): their angle is the column's wall,
+  /// so the response saturates there and its scatter swells the error term.
+  int standing_columns = 0;
   /// The smallest main effect this screening detects with 80 % power at its alpha, from its
   /// error term (none without error degrees of freedom).
   std::optional<double> detectable_effect_deg;

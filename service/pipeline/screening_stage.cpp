@@ -96,6 +96,17 @@ int replicates_of(const doe::Dataset& data) {
   return std::max(most, 1);
 }
 
+// Runs whose column stood instead of forming a heap (the rig's `column_stands`).
+int standing_columns(const Runs& runs) {
+  int n = 0;
+  for (const auto& r : runs) {
+    if (!finished_ok(r) || !r.result_json) continue;
+    const json result = json::parse(*r.result_json, nullptr, false);
+    n += result.is_object() && result.value("column_stands", false);
+  }
+  return n;
+}
+
 std::optional<Curvature> curvature_of(const std::vector<double>& center, const doe::Dataset& data) {
   if (center.empty()) return std::nullopt;
   double cm = 0;
@@ -123,6 +134,7 @@ Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Ru
     a.error_df = error.df;
     a.lack_of_fit_p = error.lack_of_fit_p;
     a.replicates = replicates_of(data);
+    a.standing_columns = standing_columns(runs);
     a.effects = ranked_effects(spec, tested);
     for (const auto& e : a.effects) a.significant_count += e.significant;
     // Forward: the most significant factors, at most max_factors, at least 2 (a surface needs 2).
@@ -143,8 +155,14 @@ Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Ru
                     "; %d replicates detect %.2f deg (80 %% power) against the %s (sd %.2f, %d df)", a.replicates,
                     *a.detectable_effect_deg, error.source == "residual" ? "residual" : "pure error", error.sd,
                     error.df);
-    const std::string message =
-        "screening: " + std::to_string(a.significant_count) + " significant factors; forward: " + names + detect;
+    std::string standing;
+    if (a.standing_columns > 0) {
+      standing = "; " + std::to_string(a.standing_columns) +
+                 " runs kept the column standing (no heap: the angle saturates, its scatter is in the error)";
+      a.note = a.note ? *a.note + standing : standing.substr(2);
+    }
+    const std::string message = "screening: " + std::to_string(a.significant_count) +
+                                " significant factors; forward: " + names + detect + standing;
     return {std::move(a), false, message};
   } catch (const std::exception& e) {
     return analysis_failed<ScreeningAnalysis>(std::string("screening analysis failed: ") + e.what());

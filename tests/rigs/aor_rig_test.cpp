@@ -34,6 +34,8 @@ TEST(AorRig, SameSeedSameResult) {
   EXPECT_LT(a.aor_deg, 75.0);
   EXPECT_GT(a.heap_height_m, 0.03);
   EXPECT_GT(a.base_radius_m, 0.04);  // wider than the cylinder
+  EXPECT_FALSE(a.column_stands);
+  EXPECT_LT(a.heap_height_m, 0.7 * a.fill_height_m);
   EXPECT_GT(a.particles, 500u);
   EXPECT_LT(a.particles, 3000u);
   EXPECT_GT(a.lift_time_s, 0.5);  // lifted at 0.1 m/s past the heap top
@@ -48,6 +50,24 @@ TEST(AorRig, SameSeedSameResult) {
     EXPECT_LT(*a.estimates[k].deg, 75.0) << name;
     EXPECT_EQ(a.estimates[k].deg, b.estimates[k].deg) << name;
   }
+}
+
+// A column that does not collapse is flagged, not read as an angle of repose (issue 14): Liu et al.
+// 2023's PB run 5 (gamma 1 J/m^2, soil-soil friction 0.3, rolling 0.3) on the quick preset, whose
+// surface energy ~ R^2 stands the column (the paper's heap: 49.7 deg).
+TEST(AorRig, AColumnThatStandsIsFlagged) {
+  SoilParameters p;
+  p.poisson_ratio = 0.3;
+  p.shear_modulus_Pa = 1e6;
+  p.soil_soil_restitution = p.soil_steel_restitution = 0.3;
+  p.soil_soil_static_friction = p.soil_steel_static_friction = 0.3;
+  p.soil_soil_rolling_friction = p.soil_steel_rolling_friction = 0.3;
+  p.jkr_surface_energy_J_m2 = 1.0;
+  const AorResult r = run_aor(aor_preset(Preset::quick), p, 1);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_TRUE(r.column_stands) << "heap " << r.heap_height_m << " m of a " << r.fill_height_m << " m fill";
+  EXPECT_GE(r.heap_height_m, kStandingColumnFraction * r.fill_height_m);
+  EXPECT_GT(r.aor_deg, 80.0);
 }
 
 // EDEM's type A rolling (issue 14, part 4): a heap that flowed settles (kinetic energy below the

@@ -112,6 +112,29 @@ TEST(ScreeningRounds, TooFewReplicatesForTheWantedEffectRunAnotherRoundOnTheSame
   EXPECT_EQ(next_after(spec, *next.plan, more, enough).plan->id.kind, StageKind::path);
 }
 
+// Runs whose column stood (the rig's column_stands) are counted and named in the note.
+TEST(ScreeningRounds, StandingColumnsAreCountedAndSaid) {
+  const CampaignSpec spec = defaults();
+  const StagePlan pb = plan_screening(spec, 2);
+  auto runs = runs_of(pb, 0.0, 1.0, 5);
+  int flagged = 0;
+  for (auto& r : runs)
+    if (r.point_index == 4) {
+      r.result_json = json{{"column_stands", true}, {"response_deg", 77.0}}.dump();
+      ++flagged;
+    } else {
+      r.result_json = json{{"column_stands", false}}.dump();
+    }
+  const auto a = analyse_screening(spec, runs);
+  ASSERT_TRUE(a.analysis) << a.message;
+  EXPECT_EQ(a.analysis->standing_columns, flagged);
+  EXPECT_EQ(flagged, 2);
+  EXPECT_NE(a.message.find("2 runs kept the column standing"), std::string::npos) << a.message;
+  ASSERT_TRUE(a.analysis->note);
+  EXPECT_NE(a.analysis->note->find("column standing"), std::string::npos);
+  EXPECT_EQ(json(*a.analysis).get<ScreeningAnalysis>().standing_columns, 2);
+}
+
 TEST(ScreeningRounds, NoRoundBeyondTheRunCapOrTheThird) {
   CampaignSpec spec = defaults();
   ScreeningAnalysis a;
