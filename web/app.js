@@ -205,7 +205,7 @@ function drawStage(stage, campaign) {
     plot("plot-pareto", [{ type: "bar", x: effects.map((e) => `${e.symbol} ${e.parameter}`), y: effects.map((e) => Math.abs(e.t)),
       marker: { color: effects.map((e) => (e.significant ? "#2d7d46" : "#9aa5b1")) },
       hovertext: effects.map((e) => `effect ${e.effect.toFixed(2)} deg, p = ${e.p?.toFixed(4)}`) }],
-      layout(`|t| of each main effect (green: significant)${a.detectable_effect_deg != null ? `; detects ≥ ${a.detectable_effect_deg.toFixed(1)}° with 80 % power` : ""}`,
+      layout(`|t| of each main effect (green: significant)${a.detectable_effect_deg != null ? `; detects ≥ ${a.detectable_effect_deg.toFixed(1)}° with 80 % power` : ""}${a.standing_columns ? `; ${a.standing_columns} runs: the column stood (no heap)` : ""}`,
         "", "|t|", { xaxis: { tickangle: -35, automargin: true } }));
   } else if (stage.name === "sa") {
     state.path = a;
