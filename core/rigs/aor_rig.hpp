@@ -95,11 +95,11 @@ struct AorSpec {
   void validate() const;
 };
 
-/// Outcome of one AoR run. `ok == false`: `error` says why (divergence, cancel); the
-/// measurement fields are then unset.
 /// The fraction of the fill height above which the lifted column counts as standing.
 inline constexpr double kStandingColumnFraction = 0.9;
 
+/// Outcome of one AoR run. `ok == false`: `error` says why (divergence, cancel); the
+/// measurement fields are then unset.
 struct AorResult {
   bool ok = false;
   bool cancelled = false;
