@@ -71,9 +71,9 @@ doe::Dataset screening_dataset(const CampaignSpec& spec, const Runs& runs, std::
 namespace {
 
 // Effects (high minus low = 2 x coded coefficient), most significant first (the Pareto chart).
-std::vector<ScreeningEffect> ranked_effects(const CampaignSpec& spec, const doe::Fit& fit) {
+std::vector<ScreeningEffect> ranked_effects(const CampaignSpec& spec, const std::vector<doe::Coefficient>& tested) {
   std::vector<ScreeningEffect> effects;
-  for (const auto& c : fit.coefficients) {
+  for (const auto& c : tested) {
     if (c.name == "intercept") continue;
     const auto f =
         std::find_if(spec.factors.begin(), spec.factors.end(), [&](const FactorSpec& s) { return s.symbol == c.name; });
@@ -123,8 +123,6 @@ Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Ru
     const doe::Fit fit = doe::fit_least_squares(data, doe::model_terms("linear", data.factor_names));
     const doe::Anova anova = doe::anova(data, fit);
     const doe::ErrorTerm error = doe::error_term(anova, spec.pb.alpha);
-    doe::Fit tested = fit;
-    tested.coefficients = doe::tested_against(fit, error);
     ScreeningAnalysis a;
     a.regression = analysis_to_json(fit, anova);
     a.residual_sd = anova.std_dev;
@@ -135,7 +133,7 @@ Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Ru
     a.lack_of_fit_p = error.lack_of_fit_p;
     a.replicates = replicates_of(data);
     a.standing_columns = standing_columns(runs);
-    a.effects = ranked_effects(spec, tested);
+    a.effects = ranked_effects(spec, doe::tested_against(fit, error));
     for (const auto& e : a.effects) a.significant_count += e.significant;
     // Forward: the most significant factors, at most max_factors, at least 2 (a surface needs 2).
     const int forward = std::clamp(a.significant_count, 2, spec.pb.max_factors);

@@ -25,7 +25,7 @@ ShearValidationDesign validation_design(const CampaignSpec& spec, const Validati
                      ? sample_stats(start.measured.aor_deg)
                      : SampleStats{spec.target.mean_deg, spec.target.sd_deg, spec.target.replicates, {}};
   // The verification's AoR seeds serve when there are enough of them for the residual check.
-  if (start.aor && start.aor->n >= base_aor_seeds(spec, start.measured)) d.aor_base = start.aor;
+  if (start.aor && start.aor->n >= base_aor_seeds(spec, start.measured.aor_deg.size())) d.aor_base = start.aor;
   return d;
 }
 
@@ -64,7 +64,7 @@ StagePlan plan_shear_validation(const CampaignSpec& spec, const ValidationStart&
               d.parameters, shear_seeds(spec, j, spec.validate.replicates), shear_test(spec, d.levels_kPa[j])));
   if (!d.aor_base)
     plan.points.push_back(point({{"role", "aor"}, {"level", -1}}, d.parameters,
-                                aor_seeds(spec, base_aor_seeds(spec, start.measured)), aor_test(spec)));
+                                aor_seeds(spec, base_aor_seeds(spec, start.measured.aor_deg.size())), aor_test(spec)));
   return plan;
 }
 

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "doe/residual_check.hpp"
 #include "service/json/tillage_json.hpp"
+#include "service/pipeline/validation_common.hpp"
 
 namespace soilcal::service {
 using nlohmann::json;
@@ -29,15 +29,15 @@ int shear_levels(const CampaignSpec& spec) {
     return static_cast<int>(spec.measurements["direct_shear"].size());
   return 4;
 }
-// The ds stage's AoR runs of a given calibrated set (validation::base_aor_seeds on the spec's specimens).
+// The ds stage's AoR runs of a given calibrated set, from the AoR specimens the spec carries.
 int aor_base_runs(const CampaignSpec& spec) {
-  int specimens = 0;
+  std::size_t specimens = 0;
   if (spec.measurements.is_object() && spec.measurements.contains("angle_of_repose")) {
     const nlohmann::json& aor = spec.measurements["angle_of_repose"];
     if (aor.is_object() && aor.contains("replicates_deg") && aor["replicates_deg"].is_array())
-      specimens = static_cast<int>(aor["replicates_deg"].size());
+      specimens = aor["replicates_deg"].size();
   }
-  return doe::simulated_seeds_for(specimens, spec.validate.aor_replicates, 20);
+  return validation::base_aor_seeds(spec, specimens);
 }
 bool calibrates(const CampaignSpec& spec) { return spec.calibrated.empty(); }
 bool validates(const CampaignSpec& spec) {

@@ -41,8 +41,8 @@ std::vector<std::int64_t> aor_seeds(const CampaignSpec& spec, int n) {
   return seeds;
 }
 
-int base_aor_seeds(const CampaignSpec& spec, const Measurements& measured) {
-  return doe::simulated_seeds_for(static_cast<int>(measured.aor_deg.size()), spec.validate.aor_replicates, 20);
+int base_aor_seeds(const CampaignSpec& spec, std::size_t specimens) {
+  return doe::simulated_seeds_for(static_cast<int>(specimens), spec.validate.aor_replicates, 20);
 }
 
 std::vector<double> Responses::mean_shear(std::size_t levels) const {

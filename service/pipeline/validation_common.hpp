@@ -21,8 +21,8 @@ std::int64_t aor_seed(const CampaignSpec& spec, int replicate);
 std::vector<std::int64_t> shear_seeds(const CampaignSpec& spec, std::size_t level, int n);
 std::vector<std::int64_t> aor_seeds(const CampaignSpec& spec, int n);
 /// AoR seeds of the calibrated set in the ds stage: plan.validate.aor_replicates, more when the
-/// measured specimens are many (doe::simulated_seeds_for: Welch's t keeps its size), at most 20.
-int base_aor_seeds(const CampaignSpec& spec, const Measurements& measured);
+/// measured AoR specimens are many (doe::simulated_seeds_for: Welch's t keeps its size), at most 20.
+int base_aor_seeds(const CampaignSpec& spec, std::size_t specimens);
 
 /// Finished shear runs by level index and AoR runs (level -1) among `runs` whose coded point
 /// matches `select`.
