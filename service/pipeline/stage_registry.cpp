@@ -58,7 +58,7 @@ StageDefinition pilot() {
           [](const CampaignSpec& s) { return s.pilot.replicates; }, pilots};
 }
 
-// A screening that detects less than plan.pb.detectable_deg is run again with more replicates
+// A screening whose detectable effect exceeds plan.pb.detectable_deg is run again with more replicates
 // (pb_2, pb_3), then the path starts from the last round.
 NextStage after_screening(const StageContext& c) {
   const auto a = analysis_of<ScreeningAnalysis>(c);

@@ -44,7 +44,7 @@ ScreeningSizing size_screening(const CampaignSpec& spec, double sigma_deg);
 /// (pb, pb_2, ...) runs the same points on the same first seeds.
 StagePlan plan_screening(const CampaignSpec& spec, std::optional<int> replicates = std::nullopt, int attempt = 1);
 Analysed<ScreeningAnalysis> analyse_screening(const CampaignSpec& spec, const Runs& runs);
-/// When a screening detects less than plan.pb.detectable_deg, the next round (pb_<attempt>) with
+/// When a screening's detectable effect exceeds plan.pb.detectable_deg, the next round (pb_<attempt>) with
 /// the replicates its own error term asks for: the pilot measured the noise at the centre only,
 /// and the corners of strong cohesion scatter more. nullopt when it detects enough, or
 /// plan.max_runs allows no more replicates than it had, or after round 3, or without a pilot

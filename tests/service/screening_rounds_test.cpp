@@ -1,5 +1,5 @@
 // The screening's error term and its rounds (issue 14): a main-effects model that lacks fit is
-// tested against the pure error, and a screening that detects less than plan.pb.detectable_deg
+// tested against the pure error, and a screening whose detectable effect exceeds plan.pb.detectable_deg
 // runs again with the replicates its own error asks for (pb_2), on the same first seeds.
 #include <gtest/gtest.h>
 
