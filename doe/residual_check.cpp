@@ -60,6 +60,13 @@ int simulated_seeds_for(int measured_n, int at_least, int at_most) {
   return std::clamp((std::max(measured_n, 0) + 1) / 2, at_least, std::max(at_least, at_most));
 }
 
+double significance_margin(const ResidualCheck& check) {
+  double margin = check.joint_p / check.alpha;
+  for (const auto& t : check.tests)
+    if (t.significant) margin = std::min(margin, t.p / (check.alpha / static_cast<double>(check.tests.size())));
+  return check.significant ? margin : std::max(margin, 1.0);
+}
+
 ResidualCheck check_residual(const std::vector<Observable>& observables, double alpha) {
   if (observables.empty()) throw std::invalid_argument("observables: needs >= 1 entry");
   if (!(alpha > 0 && alpha < 1)) throw std::invalid_argument("alpha must be in (0, 1)");

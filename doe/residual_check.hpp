@@ -90,4 +90,17 @@ double residual_variance(const Observable& o);
 /// and ~3x alpha = 0.0026; against 5 seeds within 1.25x).
 int simulated_seeds_for(int measured_n, int at_least, int at_most);
 
+/// How near its threshold a significant residual is: the smallest p / threshold over what made it
+/// significant (a failing test's p against alpha / tests, the joint p against alpha); >= 1 when
+/// the residual is not significant.
+double significance_margin(const ResidualCheck& check);
+
+/// A significant residual whose margin is at least this is re-checked on more seeds before the
+/// loop acts on it (the ds stage's second round, ds_2), and is significant only if it still is on
+/// all the seeds; one below it is taken as it is. The rule "reject when p1 < m t, or when
+/// m t <= p1 < t and p on the extended seeds < t" rejects at most where the one-round test
+/// does (each rejection needs p1 < t), so it keeps the test's size; it spends seeds only on a
+/// residual a seed draw could have made (Monte Carlo in tests/doe/residual_check_test.cpp).
+inline constexpr double kRecheckMargin = 0.1;
+
 }  // namespace soilcal::doe

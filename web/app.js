@@ -141,7 +141,7 @@ async function refreshDetail() {
     else if (run.result?.series) drawTillageRun(run);
     else drawHeap(run);
   }
-  const validating = c.stages.some((s) => s.name === "ds" && s.state !== "planned" && s.state !== "running");
+  const validating = c.stages.some((s) => /^ds(_\d+)?$/.test(s.name) && s.state !== "planned" && s.state !== "running");
   $("#validation").hidden = !validating;
   if (validating) {
     const key = c.stages.map((s) => `${s.name}:${s.state}`).join(",");

@@ -433,13 +433,22 @@ void from_json(const json& j, VerificationAnalysis& a) {
 
 // ---- ds ----
 
+void to_json(json& j, const ResidualRecheck& r) { j = {{"tests", r.tests}, {"margin", r.margin}, {"first", r.first}}; }
+void from_json(const json& j, ResidualRecheck& r) {
+  read(j, "tests", r.tests);
+  r.margin = number_at(j, "margin");
+  read(j, "first", r.first);
+}
+
 void to_json(json& j, const ShearValidationDesign& d) {
   j = {{"parameters", d.parameters},
        {"levels_kPa", d.levels_kPa},
        {"measured_points", d.measured_points},
        {"aor_target", d.aor_target},
        {"aor_base", d.aor_base ? json(*d.aor_base) : json(nullptr)}};
+  if (d.recheck) j["recheck"] = *d.recheck;
 }
+// Stages stored before ds_2 existed have no "recheck".
 void from_json(const json& j, ShearValidationDesign& d) {
   d.parameters = j.at("parameters");
   read(j, "levels_kPa", d.levels_kPa);
@@ -447,6 +456,8 @@ void from_json(const json& j, ShearValidationDesign& d) {
   read(j, "aor_target", d.aor_target);
   d.aor_base =
       j.at("aor_base").is_null() ? std::nullopt : std::optional<SampleStats>(j.at("aor_base").get<SampleStats>());
+  d.recheck =
+      j.contains("recheck") ? std::optional<ResidualRecheck>(j.at("recheck").get<ResidualRecheck>()) : std::nullopt;
 }
 
 namespace {

@@ -172,12 +172,21 @@ struct VerificationAnalysis {
 };
 
 // ---- ds ----
+/// Why the ds stage runs a second round (ds_2): the first round's residual was significant, but
+/// within doe::kRecheckMargin of its threshold, so the tests that failed run on twice the seeds
+/// and the verdict is taken on all of them (doe/residual_check.hpp: the rule keeps the size).
+struct ResidualRecheck {
+  std::vector<std::string> tests;  ///< the failing tests given more seeds
+  double margin = 0;               ///< the first round's doe::significance_margin
+  doe::ResidualCheck first;        ///< the first round's residual
+};
 struct ShearValidationDesign {
   ParameterSet parameters;                                ///< the calibrated set
   std::vector<double> levels_kPa;                         ///< ascending normal stresses
   std::vector<doe::StrengthObservation> measured_points;  ///< every specimen
   SampleStats aor_target;                                 ///< measured AoR (or the spec's target)
   std::optional<SampleStats> aor_base;                    ///< AoR of the set from verification; none: ds runs it
+  std::optional<ResidualRecheck> recheck;                 ///< ds_2: why it re-checks, and the first round
 };
 struct ShearValidation {
   ShearValidationDesign design;  ///< aor_base always set here

@@ -49,6 +49,19 @@ std::string failed_levels_message(const Runs& runs) {
          (failed_levels.empty() ? std::string("none") : failed_levels) + " kPa" + why + ")";
 }
 
+// Every normal stress on `shear_n` seeds, and the AoR on `aor_n` when the design has none.
+StagePlan ds_plan(const CampaignSpec& spec, int attempt, const ShearValidationDesign& d, int shear_n, int aor_n) {
+  StagePlan plan{StageId{StageKind::shear_validation, attempt}, d, {}};
+  for (std::size_t j = 0; j < d.levels_kPa.size(); ++j)
+    plan.points.push_back(
+        point({{"role", stage_name(StageKind::shear_validation)}, {"level", j}, {"normal_stress_kPa", d.levels_kPa[j]}},
+              d.parameters, shear_seeds(spec, j, shear_n), shear_test(spec, d.levels_kPa[j])));
+  if (!d.aor_base)
+    plan.points.push_back(
+        point({{"role", "aor"}, {"level", -1}}, d.parameters, aor_seeds(spec, aor_n), aor_test(spec)));
+  return plan;
+}
+
 }  // namespace
 
 bool can_validate(const CampaignSpec& spec, const Measurements& measured) {
@@ -56,16 +69,27 @@ bool can_validate(const CampaignSpec& spec, const Measurements& measured) {
 }
 
 StagePlan plan_shear_validation(const CampaignSpec& spec, const ValidationStart& start) {
-  const ShearValidationDesign d = validation_design(spec, start);
-  StagePlan plan{StageId{StageKind::shear_validation}, d, {}};
-  for (std::size_t j = 0; j < d.levels_kPa.size(); ++j)
-    plan.points.push_back(
-        point({{"role", stage_name(StageKind::shear_validation)}, {"level", j}, {"normal_stress_kPa", d.levels_kPa[j]}},
-              d.parameters, shear_seeds(spec, j, spec.validate.replicates), shear_test(spec, d.levels_kPa[j])));
-  if (!d.aor_base)
-    plan.points.push_back(point({{"role", "aor"}, {"level", -1}}, d.parameters,
-                                aor_seeds(spec, base_aor_seeds(spec, start.measured.aor_deg.size())), aor_test(spec)));
-  return plan;
+  return ds_plan(spec, 1, validation_design(spec, start), spec.validate.replicates,
+                 base_aor_seeds(spec, start.measured.aor_deg.size()));
+}
+
+// The same points, the failing tests' on twice the seeds (their first seeds are the first
+// round's, which the cache serves): AoR at most 20, a normal stress at most 10, as the
+// confirmation's caps.
+std::optional<StagePlan> plan_residual_recheck(const CampaignSpec& spec, const ShearValidation& ds, int attempt) {
+  if (attempt != 2 || !ds.significant) return std::nullopt;
+  const double margin = doe::significance_margin(ds.residual);
+  if (margin < doe::kRecheckMargin) return std::nullopt;
+  const auto& failed = ds.residual.failed_tests;
+  auto rechecks = [&](std::string_view test) { return std::find(failed.begin(), failed.end(), test) != failed.end(); };
+  ShearValidationDesign d = ds.design;
+  d.recheck = ResidualRecheck{failed, margin, ds.residual};
+  const int shear_n = rechecks(kShearTest)
+                          ? std::max(spec.validate.replicates, std::min(2 * spec.validate.replicates, 10))
+                          : spec.validate.replicates;
+  const int aor_n = std::max(ds.aor_base().n, std::min(2 * ds.aor_base().n, 20));
+  if (rechecks(kAorTest)) d.aor_base.reset();  // run here, on the validation's own AoR seeds
+  return ds_plan(spec, attempt, d, shear_n, aor_n);
 }
 
 Analysed<ShearValidation> analyse_shear_validation(const CampaignSpec& spec, const Runs& runs,
@@ -98,7 +122,9 @@ Analysed<ShearValidation> analyse_shear_validation(const CampaignSpec& spec, con
   char line[160];
   std::snprintf(line, sizeof line, "direct shear validation: RMSE %.2f kPa, cohesion offset %.2f kPa; ",
                 v.before.rmse_kPa, v.before.cohesion_offset_kPa);
-  const std::string message = line + residual_summary(v.residual) +
+  const std::string recheck =
+      design.recheck ? "re-checked on more seeds (first round: " + residual_summary(design.recheck->first) + "); " : "";
+  const std::string message = line + recheck + residual_summary(v.residual) +
                               (v.significant ? ": significant residual" : ": no significant residual on any test") +
                               "; agreement: " + agreement_summary(v.agreement);
   return {std::move(v), false, message};

@@ -28,10 +28,10 @@ std::string_view base_name(StageKind kind) {
   return "?";
 }
 
-// The kinds a campaign can run more than once: pb_2, ..., verify_2, ..., effects_2, ..., tillage_2, ...
+// The kinds a campaign can run more than once: pb_2, ..., verify_2, ..., ds_2, effects_2, ..., tillage_2, ...
 bool numbered(StageKind kind) {
-  return kind == StageKind::screening || kind == StageKind::verification || kind == StageKind::effects ||
-         kind == StageKind::tillage;
+  return kind == StageKind::screening || kind == StageKind::verification || kind == StageKind::shear_validation ||
+         kind == StageKind::effects || kind == StageKind::tillage;
 }
 
 // "<base>_<attempt>" with attempt >= 2 and no leading zero

@@ -150,15 +150,32 @@ StageDefinition verification() {
 
 // ---- the validation ----
 
+// A residual significant near its threshold is re-checked on more seeds (ds_2) before the loop
+// looks for an effect; a significant one goes on to the effects.
+NextStage after_shear_validation(const StageContext& c) {
+  const auto ds = analysis_of<ShearValidation>(c);
+  const int attempt = parse_stage_name(c.stage.name).value().attempt + 1;
+  if (auto more = plan_residual_recheck(c.spec, ds, attempt)) {
+    const ResidualRecheck recheck = *more->design.get<ShearValidationDesign>().recheck;
+    std::string tests;
+    for (const auto& t : recheck.tests) tests += (tests.empty() ? "" : ", ") + t;
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "the residual is significant at %.2f of its threshold (%s): %s re-checks it on twice the seeds",
+                  recheck.margin, tests.c_str(), stage_name(more->id).c_str());
+    NextStage next = then(std::move(*more));
+    next.event = line;
+    return next;
+  }
+  return ds.significant ? then(plan_effects(c.spec, ds)) : done();
+}
+
 StageDefinition shear_validation() {
   return {StageKind::shear_validation,
           [](const StageContext& c) {
             return stored(analyse_shear_validation(c.spec, c.runs, design_of<ShearValidationDesign>(c)));
           },
-          [](const StageContext& c) {
-            const auto ds = analysis_of<ShearValidation>(c);
-            return ds.significant ? then(plan_effects(c.spec, ds)) : done();
-          },
+          after_shear_validation,
           [](const CampaignSpec& s) {
             return shear_levels(s) * s.validate.replicates + (s.calibrated.empty() ? 0 : aor_base_runs(s));
           },

@@ -82,6 +82,10 @@ struct ValidationStart {
 /// True when the measurements allow a validation (>= 2 direct shear levels).
 bool can_validate(const CampaignSpec& spec, const Measurements& measured);
 StagePlan plan_shear_validation(const CampaignSpec& spec, const ValidationStart& start);
+/// ds_2 (attempt 2, the only one): the ds stage's points again, the failing tests' on twice the
+/// seeds, when the first round's residual is significant with a margin >= doe::kRecheckMargin
+/// (analyses.hpp, ResidualRecheck); none otherwise.
+std::optional<StagePlan> plan_residual_recheck(const CampaignSpec& spec, const ShearValidation& ds, int attempt);
 Analysed<ShearValidation> analyse_shear_validation(const CampaignSpec& spec, const Runs& runs,
                                                    const ShearValidationDesign& design);
 

@@ -97,6 +97,8 @@ json validation_report(const std::optional<ShearValidation>& ds, const std::opti
                 {"residual", ds->residual},
                 {"unchecked", ds->unchecked}}},
               {"residual_significant", ds->significant},
+              // ds_2: the first round's residual, significant near its threshold, re-checked on more seeds
+              {"residual_recheck", ds->design.recheck ? json(*ds->design.recheck) : json(nullptr)},
               {"added_effect", nullptr}};
   report.update(conclusion(*ds, effects, confirm));
   if (effects) {

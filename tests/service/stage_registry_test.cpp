@@ -28,9 +28,11 @@ TEST(StageRegistry, EveryKindHasOneRowAndANameThatParsesBack) {
   EXPECT_EQ(stage_name(StageId{StageKind::screening, 2}), "pb_2");  // more replicates (plan.pb.detectable_deg)
   EXPECT_EQ(parse_stage_name("pb_2"), (StageId{StageKind::screening, 2}));
   EXPECT_EQ(seed_key(StageId{StageKind::screening, 2}), seed_key(StageId{StageKind::screening}));
-  EXPECT_EQ(stage_name(StageId{StageKind::surface, 2}), "bb");  // only pb, verify, effects and tillage are numbered
+  EXPECT_EQ(stage_name(StageId{StageKind::shear_validation, 2}), "ds_2");  // a residual re-checked on more seeds
+  EXPECT_EQ(parse_stage_name("ds_2"), (StageId{StageKind::shear_validation, 2}));
+  EXPECT_EQ(stage_name(StageId{StageKind::surface, 2}), "bb");  // only pb, verify, ds, effects and tillage are numbered
   for (const char* bad : {"", "verify_", "verify_1", "verify_0", "verify_02", "verify_x", "PB", "pb ", "verify_2a",
-                          "pb_1", "bb_2", "tillage_1", "tillage_", "ds_2", "effects_1", "recal_2"})
+                          "pb_1", "bb_2", "tillage_1", "tillage_", "ds_1", "effects_1", "recal_2"})
     EXPECT_FALSE(parse_stage_name(bad)) << bad;
 }
 
@@ -104,13 +106,17 @@ TEST(StageDocuments, SurviveTheirJsonRoundTrip) {
   doe::EnvelopeComparison cmp;
   cmp.levels.push_back({100, 60, 2, 3, 50, 1, 2, 10, 2.2, -0.16, 0.01, true});
   cmp.measured.n = 6;
-  ShearValidationDesign d{{{"x", 1}}, {100, 200}, {{100, 60}, {200, 110}}, {44.32, 2, 3, {}}, std::nullopt};
+  ShearValidationDesign d{{{"x", 1}},        {100, 200},   {{100, 60}, {200, 110}},
+                          {44.32, 2, 3, {}}, std::nullopt, std::nullopt};
   expect_round_trip(d);
   doe::ResidualCheck check;
   check.observables.push_back({"aor", 0, 8.5, 1.2, 7.1, 2.0, 0.02, 5.4, true});
   check.tests.push_back({"aor", 1, 5.4, 0.02, true});
   check.failed_tests = {"aor"};
   check.significant = true;
+  ShearValidationDesign rechecking = d;
+  rechecking.recheck = ResidualRecheck{{"aor"}, 0.8, check};
+  expect_round_trip(rechecking);
   doe::AgreementCheck agreement = doe::check_agreement(check, {3.0});
   EXPECT_EQ(agreement.verdict, doe::Agreement::fails);
   ShearValidation v{

@@ -2,6 +2,7 @@
 // they plan, and what they conclude from given responses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -289,6 +290,71 @@ NextStage next_after(const CampaignSpec& spec, const std::vector<store::StageRec
   const CampaignHistory history(stages);
   const StageContext c{spec, history, stages.back(), runs, [] { return Measurements{}; }};
   return stage_definition(stages.back()).next(c);
+}
+
+// The AoR runs of a plan read `by_seed[replicate]`: a seed draw, whatever the parameters.
+void aor_by_seed(std::vector<store::RunRecord>& runs, const std::vector<double>& by_seed) {
+  for (auto& r : runs)
+    if (json::parse(r.test_json)["rig"] == "aor") r.response = by_seed.at(static_cast<std::size_t>(r.replicate));
+}
+
+// Five AoR seeds that read low by chance against ten specimens (p ~ 0.008, a third of the AoR
+// test's threshold): ds_2 runs the AoR on ten seeds, the first five the ds stage's, and on all
+// ten the residual is gone, so the loop ends with nothing to add. A wrong AoR is far below the
+// threshold and goes on to the effects at once.
+TEST(ValidationStages, AResidualNearItsThresholdIsReCheckedOnMoreSeeds) {
+  const CampaignSpec spec = spec_with({"bonds"});
+  Measurements m = offset_measurements(0);
+  m.aor_deg = {40, 41, 42, 43, 44, 40, 41, 42, 43, 44};
+  const StagePlan ds = plan_shear_validation(spec, {parameter_set(spec, spec.calibrated), m, std::nullopt});
+  auto tau = [](const json&, double s) { return 0.5 * s; };
+  auto aor = [](const json&) { return 42.0; };
+  const std::vector<double> seeds_deg{39.5, 40.5, 40.0, 41.0, 40.5, 42.0, 43.0, 41.5, 42.5, 42.0};
+  auto runs = runs_of(ds, tau, aor);
+  aor_by_seed(runs, seeds_deg);
+  const auto a = analyse_shear_validation(spec, runs, ds.design.get<ShearValidationDesign>());
+  ASSERT_FALSE(a.failed) << a.message;
+  ASSERT_TRUE(a.analysis->significant) << a.message;
+  const double margin = doe::significance_margin(a.analysis->residual);
+  EXPECT_GT(margin, doe::kRecheckMargin);
+  EXPECT_LT(margin, 1.0);
+
+  const auto ds_record = stage_record(ds.id, ds.design, *a.analysis);
+  const NextStage next = next_after(spec, {ds_record}, runs);
+  ASSERT_TRUE(next.plan);
+  EXPECT_EQ(stage_name(next.plan->id), "ds_2");
+  ASSERT_TRUE(next.event);
+  EXPECT_NE(next.event->find("aor"), std::string::npos) << *next.event;
+  const auto design = next.plan->design.get<ShearValidationDesign>();
+  ASSERT_TRUE(design.recheck);
+  EXPECT_EQ(design.recheck->tests, std::vector<std::string>{"aor"});
+  ASSERT_EQ(next.plan->points.size(), ds.points.size());
+  const auto& first_aor = ds.points.back().replicate_seeds;
+  const auto& more_aor = next.plan->points.back().replicate_seeds;
+  ASSERT_EQ(more_aor.size(), 2 * first_aor.size());
+  EXPECT_TRUE(std::equal(first_aor.begin(), first_aor.end(), more_aor.begin()));  // the cache serves them
+  EXPECT_EQ(next.plan->points[0].replicate_seeds, ds.points[0].replicate_seeds);  // shear agreed: as before
+
+  auto runs_2 = runs_of(*next.plan, tau, aor);
+  aor_by_seed(runs_2, seeds_deg);
+  const auto a2 = analyse_shear_validation(spec, runs_2, design);
+  ASSERT_FALSE(a2.failed) << a2.message;
+  EXPECT_FALSE(a2.analysis->significant) << a2.message;
+  EXPECT_EQ(a2.analysis->aor_base().n, 10);
+  EXPECT_NE(a2.message.find("re-checked on more seeds"), std::string::npos) << a2.message;
+  const auto ds2_record = stage_record(next.plan->id, next.plan->design, *a2.analysis);
+  EXPECT_FALSE(next_after(spec, {ds_record, ds2_record}, runs_2).plan);  // nothing to add
+  EXPECT_FALSE(plan_residual_recheck(spec, *a2.analysis, 3));            // one re-check at most
+  const json report = validation_report(a2.analysis, std::nullopt, std::nullopt, std::nullopt);
+  EXPECT_EQ(report["outcome"], "nothing_to_add");
+  EXPECT_TRUE(report["residual_recheck"].is_object()) << report.dump(2);
+
+  // A heap 8 deg off: p ~ 1e-10, taken as it is.
+  auto wrong = runs_of(ds, tau, [](const json&) { return 34.0; });
+  aor_by_seed(wrong, {33.5, 34.5, 34.0, 33.0, 35.0});
+  const auto w = analyse_shear_validation(spec, wrong, ds.design.get<ShearValidationDesign>());
+  ASSERT_TRUE(w.analysis && w.analysis->significant);
+  EXPECT_FALSE(plan_residual_recheck(spec, *w.analysis, 2));
 }
 
 TEST(ValidationStages, AnUndeterminedOutcomeOnNoisySignaturesIsWeighedAgainOnMoreSeeds) {
