@@ -128,6 +128,19 @@ ShearSpec shear_preset(Preset p) {
   return s;
 }
 
+ShearResolution shear_resolution_from_name(std::string_view name) {
+  if (name == "preset") return ShearResolution::preset;
+  if (name == "fine") return ShearResolution::fine;
+  throw std::invalid_argument("shear rig = '" + std::string(name) + "' is not one of the allowed values: preset, fine");
+}
+
+ShearSpec shear_preset(Preset p, ShearResolution resolution) {
+  if (resolution == ShearResolution::preset) return shear_preset(p);
+  ShearSpec s = shear_spec_at(fine_shear_particle_radius_m, aor_coarse_graining(p).gamma_exponent);
+  s.preset = std::string(preset_name(p)) + "+fine";
+  return s;
+}
+
 ShearSpec shear_spec_at(double radius_m, double gamma_exponent) {
   if (!(radius_m >= 0.5e-3 && radius_m <= 5e-3)) throw std::invalid_argument("radius_m must be in [0.5, 5] mm");
   if (!(gamma_exponent >= 0.0 && gamma_exponent <= 3.0))

@@ -127,6 +127,17 @@ inline constexpr double quick_shear_particle_radius_m = 2.0e-3;
 /// 3 % would need ~6,500 spheres), so the precision comes from replicate specimens, which buy it
 /// more cheaply at 2 mm than finer particles do.
 ShearSpec shear_preset(Preset p);
+
+/// Which direct shear rig a campaign validates on: its preset's (above), or `fine`, 1.05 mm
+/// spheres (~6,300 in the box, 29 diameters across) at the preset's surface-energy exponent. The
+/// DS resolution study (docs/RESOLUTION.md, "Direct shear"): one fine specimen scatters by 1.7 %
+/// of its peak at 100 kPa and 2.3 % at 300 (2 mm: 8.7 / 9.3 %) at ~10x the CPU (52-72 s a test),
+/// so it gives ~2x the precision per CPU second; its means agree with every coarser radius.
+enum class ShearResolution { preset, fine };
+inline constexpr double fine_shear_particle_radius_m = 1.05e-3;
+/// "preset" or "fine"; throws std::invalid_argument naming the allowed values otherwise.
+ShearResolution shear_resolution_from_name(std::string_view name);
+ShearSpec shear_preset(Preset p, ShearResolution resolution);
 /// The direct shear rig at any coarse graining (the presets and the DS resolution study share
 /// it, bench/shear_resolution.sh): radii r (1 +- 10 %), surface energy x (r / R_paper)^K,
 /// settling at 2 % of sqrt(g d).

@@ -313,9 +313,10 @@ void read_candidates(Reader& r, const json& c, CampaignSpec& spec) {
 void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   const json* v = r.object(plan, "validate", "plan.validate");
   if (!v) return;
-  r.only(*v, "plan.validate",
-         {"enabled", "replicates", "aor_replicates", "alpha", "min_explained_fraction", "candidates",
-          "confirm_replicates", "effect_seeds", "max_effect_seeds", "aor_tolerance_deg", "shear_tolerance"});
+  r.only(
+      *v, "plan.validate",
+      {"enabled", "replicates", "aor_replicates", "alpha", "min_explained_fraction", "candidates", "confirm_replicates",
+       "effect_seeds", "max_effect_seeds", "aor_tolerance_deg", "shear_tolerance", "shear_rig"});
   if (v->contains("enabled")) {
     if (!(*v)["enabled"].is_boolean()) r.error("plan.validate.enabled", "must be true or false");
     else spec.validate.enabled = (*v)["enabled"].get<bool>();
@@ -330,6 +331,7 @@ void read_validation_plan(Reader& r, const json& plan, CampaignSpec& spec) {
   r.number(v, "shear_tolerance", "plan.validate.shear_tolerance", spec.validate.shear_tolerance, 0.01, 1.0);
   r.number(v, "min_explained_fraction", "plan.validate.min_explained_fraction", spec.validate.min_explained_fraction,
            0.05, 1.0);
+  r.choice(v, "shear_rig", "plan.validate.shear_rig", spec.validate.shear_rig, {"preset", "fine"});
   if (v->contains("candidates")) read_candidates(r, (*v)["candidates"], spec);
 }
 
@@ -484,7 +486,8 @@ json to_json(const CampaignSpec& s) {
                              {"effect_seeds", s.validate.effect_seeds},
                              {"max_effect_seeds", s.validate.max_effect_seeds},
                              {"aor_tolerance_deg", s.validate.aor_tolerance_deg},
-                             {"shear_tolerance", s.validate.shear_tolerance}};
+                             {"shear_tolerance", s.validate.shear_tolerance},
+                             {"shear_rig", s.validate.shear_rig}};
   if (!s.calibrated.empty()) out["calibrated_parameters"] = s.calibrated;
   if (!s.measurements.is_null()) out["measurements"] = s.measurements;
   return out;

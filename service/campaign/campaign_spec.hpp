@@ -92,6 +92,9 @@ struct CampaignSpec {
     /// within +- its tolerance; a residual that is merely not significant is undetermined.
     double aor_tolerance_deg = 3.0;  ///< 1.5x the paper's measured AoR sd (44.32 +- 2.0 deg, Sec. 3.1)
     double shear_tolerance = 0.15;   ///< fraction of the measured strength at each normal stress
+    /// The direct shear rig of every validation run: "preset" (the preset's, 2 mm on quick and
+    /// standard) or "fine" (1.05 mm: ~4x less seed scatter at ~10x the cost; core/rigs/presets.hpp).
+    std::string shear_rig = "preset";
   } validate;
   /// A calibrated parameter set to validate directly (the AoR stages are skipped); empty: calibrate.
   std::map<std::string, double> calibrated;

@@ -52,6 +52,7 @@ void SynthSpec::validate() const {
   if (aor_replicates < 0 || aor_replicates > 20) out_of_range("aor_replicates", aor_replicates, {'[', 0, 20, ']'});
   if (!(aor_noise_deg >= 0 && aor_noise_deg <= 10)) out_of_range("aor_noise_deg", aor_noise_deg, {'[', 0, 10, ']'});
   if (threads < 1 || threads > 64) out_of_range("threads", threads, {'[', 1, 64, ']'});
+  if (shear_rig != "preset" && shear_rig != "fine") bad("shear_rig", "preset or fine");
 }
 
 std::vector<std::pair<std::string, double>> parse_hidden_effects(const std::string& text) {
@@ -92,6 +93,7 @@ SynthResult synthesize(const SynthSpec& spec) {
       job.preset = spec.preset;
       job.parameters = params;
       job.normal_stress_kPa = spec.normal_stress_kPa[j];
+      job.shear_rig = spec.shear_rig;
       job.seed = run_seed(spec.seed, "synth_ds", static_cast<int>(j), r);
       jobs.push_back(job);
     }

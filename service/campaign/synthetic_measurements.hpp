@@ -25,7 +25,8 @@ struct SynthSpec {
   int aor_replicates = 3;      ///< [0, 20]
   double aor_noise_deg = 0.0;  ///< sd of the reading noise on each AoR, [0, 10]
   std::uint64_t seed = 1;
-  int threads = 1;  ///< simulations run at once, [1, 64]
+  int threads = 1;                   ///< simulations run at once, [1, 64]
+  std::string shear_rig = "preset";  ///< the direct shear rig: "preset" or "fine" (core::ShearResolution)
   /// Throws std::invalid_argument naming the field and its allowed range.
   void validate() const;
 };

@@ -41,6 +41,7 @@ const char* kRunUsage =
     "  --normal-stress 50,100,200,300          normal stresses in kPa (shear, at least 2)\n"
     "  --threads N                 engine threads (default 1)\n"
     "  --rolling epsd|type_a       rolling resistance (default epsd; type_a: EDEM's, the paper's)\n"
+    "  --shear-rig preset|fine     shear: the preset's spheres, or 1.05 mm (~4x less scatter, ~10x the cost)\n"
     "  --svg FILE                  a picture of the heap profile or the shear curves\n"
     "  --vtk DIR                   ParaView files in DIR: the state at the end of each phase\n"
     "                              (the last is the final state) as <rig>_particles_NNNNN.vtu\n"
@@ -109,9 +110,10 @@ class VtkRecorder {
 int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
   // the tillage rig takes its own options (tillage_command.hpp)
   if (!argv.empty() && argv.front() == "tillage") return run_tillage_command({argv.begin() + 1, argv.end()}, out);
-  const Arguments args(
-      argv, {"preset", "params", "seed", "svg", "normal-stress", "shapes", "threads", "rolling", "vtk", "vtk-every"},
-      {"points", "describe"}, kRunUsage);
+  const Arguments args(argv,
+                       {"preset", "params", "seed", "svg", "normal-stress", "shapes", "threads", "rolling", "shear-rig",
+                        "vtk", "vtk-every"},
+                       {"points", "describe"}, kRunUsage);
   const std::string rig = args.positionals().size() == 1 ? args.positionals()[0] : "";
   if (rig != "aor" && rig != "shear")
     throw std::invalid_argument("run: which rig? (available: aor, shear; --help for the usage)");
@@ -163,7 +165,8 @@ int run_rig_command(const std::vector<std::string>& argv, std::ostream& out) {
   }
   // Direct shear: one test per normal stress (kPa), Mohr-Coulomb fit of the peaks.
   const std::vector<double> sigma_Pa = normal_stresses_Pa(args);
-  core::ShearSpec spec = core::shear_preset(preset);
+  core::ShearSpec spec =
+      core::shear_preset(preset, core::shear_resolution_from_name(args.value_or("shear-rig", "preset")));
   spec.threads = threads;
   spec.rolling = rolling;
   if (describe(core::describe_shear(spec, params, sigma_Pa.front()))) return 0;

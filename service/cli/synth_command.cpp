@@ -28,6 +28,7 @@ const char* kUsage =
     "  --aor-noise-deg X            noise of the measured AoR (default 0)\n"
     "  --seed S                     seed of runs and noise (default 1)\n"
     "  --threads N                  simulations at once (1..64, default 1)\n"
+    "  --shear-rig preset|fine      the direct shear rig (fine: 1.05 mm spheres, ~10x the cost)\n"
     "  --out FILE                   also write the measurements alone to FILE (ready to POST)\n"
     "  -h, --help                   this text\n";
 
@@ -36,7 +37,7 @@ const char* kUsage =
 int run_synth_command(const std::vector<std::string>& argv, std::ostream& out) {
   const Arguments args(argv,
                        {"preset", "params", "hidden", "normal-stress", "specimens", "noise-kPa", "aor-replicates",
-                        "aor-noise-deg", "seed", "threads", "out"},
+                        "aor-noise-deg", "seed", "threads", "shear-rig", "out"},
                        {}, kUsage);
   if (!args.positionals().empty()) throw std::invalid_argument("synth: no positional arguments expected");
   SynthSpec spec;
@@ -75,6 +76,7 @@ int run_synth_command(const std::vector<std::string>& argv, std::ostream& out) {
   spec.aor_noise_deg = args.number("aor-noise-deg", 0.0, 0.0, 10.0);
   spec.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, (1L << 62)));
   spec.threads = static_cast<int>(args.integer("threads", 1, 1, 64));
+  spec.shear_rig = args.value_or("shear-rig", "preset");
   const SynthResult r = synthesize(spec);
   if (const auto f = args.value("out")) {
     std::ofstream o(*f);

@@ -23,6 +23,7 @@ json to_json(const PointJob& j) {
           {"normal_stress_kPa", j.normal_stress_kPa},
           {"aor_estimator", j.aor_estimator},
           {"rolling", j.rolling},
+          {"shear_rig", j.shear_rig},
           {"depth_m", j.depth_m},
           {"speed_m_s", j.speed_m_s},
           {"tool", j.tool},
@@ -42,6 +43,7 @@ PointJob point_job_from_json(const json& j) {
     p.normal_stress_kPa = j.value("normal_stress_kPa", 0.0);
     p.aor_estimator = j.value("aor_estimator", std::string());
     p.rolling = j.value("rolling", std::string());
+    p.shear_rig = j.value("shear_rig", std::string());
     p.depth_m = j.value("depth_m", 0.0);
     p.speed_m_s = j.value("speed_m_s", 0.0);
     p.tool = j.value("tool", json());
@@ -88,7 +90,8 @@ void run_shear_job(const PointJob& job, const core::SoilParameters& params, core
                    const core::RunControl& control, PointResult& out) {
   if (!(job.normal_stress_kPa > 0.0 && job.normal_stress_kPa <= 10000.0))
     throw std::invalid_argument("normal_stress_kPa must be in (0, 10000] for the shear rig");
-  core::ShearSpec spec = core::shear_preset(preset);
+  core::ShearSpec spec = core::shear_preset(
+      preset, job.shear_rig.empty() ? core::ShearResolution::preset : core::shear_resolution_from_name(job.shear_rig));
   if (!job.rolling.empty()) spec.rolling = core::rolling_choice_from_name(job.rolling);
   const core::ShearResult r = core::run_shear(spec, params, 1e3 * job.normal_stress_kPa, job.seed, control);
   out.result = to_json(r);

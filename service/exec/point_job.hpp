@@ -17,6 +17,7 @@ struct PointJob {
   nlohmann::json tool = nullptr;                         ///< tillage: triangles (tillage_json.hpp); null: the subsoiler
   std::string aor_estimator;                             ///< aor: the response's heap estimator; empty: the preset's
   std::string rolling;                                   ///< core RollingChoice name; empty: the preset's (epsd)
+  std::string shear_rig;                                 ///< shear: core ShearResolution name; empty: the preset's
   nlohmann::json parameters = nlohmann::json::object();  ///< complete parameter set (paper names)
   std::uint64_t seed = 1;
   double time_limit_s = 900;

@@ -124,6 +124,7 @@ void Orchestrator::dispatch() {
     job.preset = test.value("preset", spec.preset);
     job.aor_estimator = test.value("estimator", spec.target.aor_estimator);
     job.rolling = test.value("rolling", spec.rolling);
+    job.shear_rig = test.value("shear_rig", std::string());
     job.normal_stress_kPa = test.value("normal_stress_kPa", 0.0);
     job.depth_m = test.value("depth_m", 0.0);
     job.speed_m_s = test.value("speed_m_s", 0.0);

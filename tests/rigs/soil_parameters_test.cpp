@@ -203,6 +203,14 @@ TEST(Presets, AreOneCoarseGrainingAtThreeRadii) {
                 1e-9 * s.fill_settle.ke_per_particle_J);
   }
   EXPECT_DOUBLE_EQ(aor_coarse_graining(Preset::standard).gamma_exponent, 1.5);
+  // the fine direct shear rig: 1.05 mm spheres at the preset's exponent
+  const ShearSpec fine = shear_preset(Preset::standard, ShearResolution::fine);
+  EXPECT_NEAR(fine.sizes.radii_m[1], fine_shear_particle_radius_m, 1e-15);
+  EXPECT_NEAR(fine.surface_energy_scale, std::pow(fine_shear_particle_radius_m / paper_particle_radius_m, 1.5), 1e-12);
+  EXPECT_EQ(fine.preset, "standard+fine");
+  EXPECT_EQ(shear_preset(Preset::quick, shear_resolution_from_name("preset")).sizes.radii_m,
+            shear_preset(Preset::quick).sizes.radii_m);
+  EXPECT_THROW(shear_resolution_from_name("coarse"), std::invalid_argument);
   EXPECT_EQ(aor_coarse_graining(Preset::quick).response, HeapEstimator::sectors);
   EXPECT_EQ(aor_coarse_graining(Preset::standard).response, HeapEstimator::envelope);
   // the coarse graining at any radius: the quick preset's spec is the 4 mm, K = 2 point

@@ -89,6 +89,32 @@ TEST(CampaignSpec, TheRollingModelIsChosenAndCarriedToTheRuns) {
   EXPECT_NE(r.error.find("type_a"), std::string::npos) << r.error;
 }
 
+// issue 14, part 5: the validation may run on the fine direct shear rig (1.05 mm); the choice is
+// part of its tests (a fine run is never the twin of a preset one) and of the job; the default
+// keeps the test key it always had, so stored runs stay served by the cache
+TEST(CampaignSpec, TheDirectShearRigIsChosenAndCarriedToTheRuns) {
+  const auto defaults = std::get<CampaignSpec>(parse_campaign_spec(json::object()));
+  EXPECT_EQ(defaults.validate.shear_rig, "preset");
+  EXPECT_FALSE(validation::shear_test(defaults, 100.0).contains("shear_rig"));
+  const auto fine =
+      std::get<CampaignSpec>(parse_campaign_spec(json{{"plan", {{"validate", {{"shear_rig", "fine"}}}}}}));
+  EXPECT_EQ(fine.validate.shear_rig, "fine");
+  EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(fine)))), to_json(fine));
+  EXPECT_EQ(validation::shear_test(fine, 100.0)["shear_rig"], "fine");
+  EXPECT_NE(validation::shear_test(fine, 100.0), validation::shear_test(defaults, 100.0));
+  EXPECT_TRUE(has_error(errors_of(json{{"plan", {{"validate", {{"shear_rig", "coarse"}}}}}}), "plan.validate.shear_rig",
+                        "fine"));
+  PointJob job;
+  job.rig = "shear";
+  job.shear_rig = "fine";
+  EXPECT_EQ(point_job_from_json(to_json(job)).shear_rig, "fine");
+  job.normal_stress_kPa = 100;
+  job.shear_rig = "coarse";
+  const PointResult r = run_point(job, {}, std::atomic<bool>{false});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("fine"), std::string::npos) << r.error;
+}
+
 // issue 14: the campaign's result states the preset's bias against the 1.5 mm particles, and
 // says when the campaign's rolling model or estimator is not the one measured
 TEST(CampaignResult, StatesThePresetsBiasAgainstTheFinestResolution) {
