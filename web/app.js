@@ -298,6 +298,8 @@ function drawValidation(r) {
       (joint p = ${Number(b.joint_p).toPrecision(3)})${r.attribution ? ": " + escape(r.attribution.reason) : ""}.</p>
     ${r.agreement ? `<p id="agreement" class="${r.validated ? "ok" : r.agreement.verdict === "fails" ? "bad" : "warn"}">${r.validated ? "Validated" : r.agreement.verdict === "fails" ? "Not validated" : "Agreement undetermined"}
       (each test within &plusmn;tolerance at ${Math.round(100 * (1 - 2 * r.agreement.alpha))} %): ${escape(r.agreement_summary)}.</p>` : ""}
+    ${r.residual_recheck ? `<p id="residual-recheck">Checked again on twice the seeds (${escape(r.residual_recheck.tests.join(", "))}):
+      the first round was significant at ${fmt(r.residual_recheck.margin)} of its threshold.</p>` : ""}
     ${r.attribution?.seeds ? `<p id="effect-seeds">Evidence on ${escape(r.attribution.seeds.reason)}.</p>` : ""}`;
   const m = r.measured.direct_shear_points;
   const line = (env, name, color) => {
