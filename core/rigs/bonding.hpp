@@ -15,6 +15,9 @@
 ///   not depend on R. What is not kept: the stretch at break sigma_max / S_n is the same length at
 ///   any R, i.e. a smaller fraction of a coarse particle (coarse bonds are relatively more
 ///   brittle), and the bond's stiffness relative to the Hertz contacts changes as R^2 / R.
+///   Measured (docs/RESOLUTION.md, "Bonded soil against particle size"): bonds of 2.5e5 Pa add
+///   ~22 kPa of strength at 2 mm, 30 at 1.5 mm and 37 at 1.05 mm, so the brittleness is not
+///   negligible; S_n ~ 1 / R (a bond of constant modulus) would keep the stretch at break.
 /// Where bonds form: in the direct shear specimen (compacted, consolidated: the hardened soil the
 /// paper bonded), once consolidated. The AoR heap is loose poured soil, not cemented, so the AoR
 /// rig forms none; bonds therefore leave the AoR calibration untouched, as in the paper, whose
