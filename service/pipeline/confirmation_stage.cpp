@@ -27,14 +27,14 @@ int seeds_after(const doe::Observable& o, int at_least, int at_most) {
 }
 
 // Per level (-1: the AoR), the seeds of the confirmation: plan.validate.confirm_replicates (shear)
-// and aor_replicates at least, 10 and 20 at most (the spec's own caps).
+// and aor_replicates at least, kMaxShearSeeds and kMaxAorSeeds at most.
 std::map<int, int> confirmation_seeds(const CampaignSpec& spec, const ShearValidation& ds) {
   const ObservableSet set = observables(ds);
   std::map<int, int> seeds;
   for (std::size_t i = 0; i < set.observables.size(); ++i) {
     const bool aor = set.level[i] < 0;
-    seeds[set.level[i]] = aor ? seeds_after(set.observables[i], spec.validate.aor_replicates, 20)
-                              : seeds_after(set.observables[i], spec.validate.confirm_replicates, 10);
+    seeds[set.level[i]] = aor ? seeds_after(set.observables[i], spec.validate.aor_replicates, kMaxAorSeeds)
+                              : seeds_after(set.observables[i], spec.validate.confirm_replicates, kMaxShearSeeds);
   }
   return seeds;
 }

@@ -74,8 +74,7 @@ StagePlan plan_shear_validation(const CampaignSpec& spec, const ValidationStart&
 }
 
 // The same points, the failing tests' on twice the seeds (their first seeds are the first
-// round's, which the cache serves): AoR at most 20, a normal stress at most 10, as the
-// confirmation's caps.
+// round's, which the cache serves), within the validation's caps (kMaxAorSeeds, kMaxShearSeeds).
 std::optional<StagePlan> plan_residual_recheck(const CampaignSpec& spec, const ShearValidation& ds, int attempt) {
   if (attempt != 2 || !ds.significant) return std::nullopt;
   const double margin = doe::significance_margin(ds.residual);
@@ -85,9 +84,9 @@ std::optional<StagePlan> plan_residual_recheck(const CampaignSpec& spec, const S
   ShearValidationDesign d = ds.design;
   d.recheck = ResidualRecheck{failed, margin, ds.residual};
   const int shear_n = rechecks(kShearTest)
-                          ? std::max(spec.validate.replicates, std::min(2 * spec.validate.replicates, 10))
+                          ? std::max(spec.validate.replicates, std::min(2 * spec.validate.replicates, kMaxShearSeeds))
                           : spec.validate.replicates;
-  const int aor_n = std::max(ds.aor_base().n, std::min(2 * ds.aor_base().n, 20));
+  const int aor_n = std::max(ds.aor_base().n, std::min(2 * ds.aor_base().n, kMaxAorSeeds));
   if (rechecks(kAorTest)) d.aor_base.reset();  // run here, on the validation's own AoR seeds
   return ds_plan(spec, attempt, d, shear_n, aor_n);
 }

@@ -44,7 +44,7 @@ std::vector<std::int64_t> aor_seeds(const CampaignSpec& spec, int n) {
 }
 
 int base_aor_seeds(const CampaignSpec& spec, std::size_t specimens) {
-  return doe::simulated_seeds_for(static_cast<int>(specimens), spec.validate.aor_replicates, 20);
+  return doe::simulated_seeds_for(static_cast<int>(specimens), spec.validate.aor_replicates, kMaxAorSeeds);
 }
 
 std::vector<double> Responses::mean_shear(std::size_t levels) const {

@@ -20,8 +20,12 @@ std::int64_t shear_seed(const CampaignSpec& spec, std::size_t level, int replica
 std::int64_t aor_seed(const CampaignSpec& spec, int replicate);
 std::vector<std::int64_t> shear_seeds(const CampaignSpec& spec, std::size_t level, int n);
 std::vector<std::int64_t> aor_seeds(const CampaignSpec& spec, int n);
+/// The most seeds the validation stages give one observable: an AoR, a normal stress.
+inline constexpr int kMaxAorSeeds = 20;
+inline constexpr int kMaxShearSeeds = 10;
 /// AoR seeds of the calibrated set in the ds stage: plan.validate.aor_replicates, more when the
-/// measured AoR specimens are many (doe::simulated_seeds_for: Welch's t keeps its size), at most 20.
+/// measured AoR specimens are many (doe::simulated_seeds_for: Welch's t keeps its size), at most
+/// kMaxAorSeeds.
 int base_aor_seeds(const CampaignSpec& spec, std::size_t specimens);
 
 /// Finished shear runs by level index and AoR runs (level -1) among `runs` whose coded point
