@@ -333,9 +333,15 @@ class World {
   void make_pair_laws(const std::vector<char>& used_mat, double r_max);
   void choose_time_step(const std::vector<char>& used_mat, const std::vector<double>& r_min_of);
   void rebuild_neighbors();
-  void build_pair_list();
-  void list_rows(std::uint32_t begin, std::uint32_t end, PairList& out) const;
-  ContactHistory previous_history(std::uint32_t id_view, std::uint32_t id_other) const;
+  struct PreviousEntry {  // a pair's entry in the previous list (previous_entry)
+    static constexpr std::uint32_t kNone = 0xffffffffu;
+    std::uint32_t e = kNone;
+    bool reversed = false;  // listed then in the other particle's row
+  };
+  void build_pair_list(double partner_reach_m);
+  void list_rows(std::uint32_t begin, std::uint32_t end, double partner_reach_m, PairList& out) const;
+  void list_pair(std::uint32_t i, std::uint32_t j, bool jkr, PairList& out) const;
+  PreviousEntry previous_entry(std::uint32_t id_view, std::uint32_t id_other) const;
   void find_wall_candidates(const std::vector<SavedHistory>& saved_wall, double r_max);
   void partition_rows();
   void partition_walls();

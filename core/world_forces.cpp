@@ -6,7 +6,7 @@
 #include <cmath>
 #include <mutex>
 
-#include "core/contact/contact_batch.hpp"
+#include "core/contact/contact_kernels.hpp"
 #include "core/world_detail.hpp"
 
 namespace soilcal::core {
@@ -31,7 +31,7 @@ void dispatch(const ContactModels& m, F&& f) {
 }
 
 // Appends pair e = (i, j) at centre distance r along d (i to j) to the batch: the inputs of
-// resolve_batch, and the history to carry on.
+// resolve_contacts, and the history to carry on.
 template <RollingModel R>
 [[gnu::always_inline]] inline void gather_pair(ContactBatch& b, std::uint32_t e, std::uint32_t i, std::uint32_t j,
                                                const Vec3& d, double r, double overlap, double ri, double rj,
@@ -190,7 +190,7 @@ std::size_t World::pair_rows(const Chunk& chunk) {
 // Returns the contacts.
 template <NormalModel N, RollingModel R>
 std::size_t World::resolve_and_scatter(const PairLaw& law, ContactBatch& b) {
-  resolve_batch<N, R>(law, dt_, b);
+  resolve_contacts<N, R>(law, dt_, b);
   const double overlap_bound = settings_.max_overlap_fraction;
   Vec3* const force = p_.force_N.data();
   Vec3* const torque = p_.torque_Nm.data();
@@ -250,7 +250,7 @@ void World::wall_responses(Wall& wall, const Shape& shape, std::size_t begin, st
 // Resolves a batch of one wall's contacts and stores their responses and histories.
 template <NormalModel N, RollingModel R>
 void World::store_wall_batch(Wall& wall, const PairLaw& law, ContactBatch& b) {
-  resolve_batch<N, R>(law, dt_, b);
+  resolve_contacts<N, R>(law, dt_, b);
   for (std::size_t s = 0; s < b.size; ++s) {
     ContactHistory& h = wall.history[b.entry[s]];
     h.shear_m = b.shear.get(s);

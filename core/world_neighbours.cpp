@@ -36,7 +36,7 @@ void World::rebuild_neighbors() {
   for (std::size_t k = 0; k < n; ++k) slot_[p_.id[k]] = static_cast<std::uint32_t>(k);
 
   // 3. the half pair list, 4. the wall candidates, then the thread chunks
-  build_pair_list();
+  build_pair_list(r_max + reach_max);
   find_wall_candidates(saved_wall, r_max);
   find_mesh_candidates(saved_mesh, r_max);
   partition_rows();
@@ -57,42 +57,67 @@ void clear_list(PairList& l) {
 }
 }  // namespace
 
-// The history the pair of stable ids (id_view, id_other) had in the previous list, seen from
-// id_view; fresh if the pair was not listed or not in use. The previous list is a half list
-// too, so the pair sits in the row of whichever of the two came first then.
-ContactHistory World::previous_history(std::uint32_t id_view, std::uint32_t id_other) const {
+// Where the pair of stable ids (id_view, id_other) was in the previous list, if it was listed
+// then. The previous list is a half list too, so the pair sits in the row of whichever of the
+// two came first then (a scan of a few entries); `reversed` when that was id_other.
+World::PreviousEntry World::previous_entry(std::uint32_t id_view, std::uint32_t id_other) const {
   const PairList& old = previous_pairs_;
   if (id_view >= previous_slot_.size() || id_other >= previous_slot_.size()) return {};  // added since
   const std::uint32_t a = previous_slot_[id_view], b = previous_slot_[id_other];
   const std::uint32_t row = std::min(a, b), col = std::max(a, b);
   if (row + 1 >= old.first.size()) return {};
   for (std::uint32_t e = old.first[row]; e < old.first[row + 1]; ++e)
-    if (old.other[e] == col) {
-      if (!old.active[e]) return {};
-      return row == a ? old.history[e] : old.history[e].reversed();
-    }
+    if (old.other[e] == col) return {e, row != a};
   return {};
+}
+
+// Appends pair (i, j), j > i, to `out`: its history, constants and touch distance carried over
+// from the previous list when it was listed there (the constants depend only on the two spheres,
+// and R*, m*, I_r and r_i + r_j are symmetric, so the copies are the same bits), else fresh.
+void World::list_pair(std::uint32_t i, std::uint32_t j, bool jkr, PairList& out) const {
+  out.other.push_back(j);
+  const PreviousEntry old = previous_entry(p_.id[i], p_.id[j]);
+  if (old.e != PreviousEntry::kNone) {
+    const PairList& l = previous_pairs_;
+    const bool in_use = l.active[old.e] != 0;
+    out.history.push_back(!in_use ? ContactHistory{} : old.reversed ? l.history[old.e].reversed() : l.history[old.e]);
+    out.active.push_back(in_use && (out.history.back().active || out.history.back().touched) ? 1 : 0);
+    out.constants.push_back(l.constants[old.e]);
+    out.reach2_m2.push_back(l.reach2_m2[old.e]);
+    return;
+  }
+  const std::size_t nm = materials_.size();
+  out.history.emplace_back();
+  out.active.push_back(0);
+  out.constants.push_back(pair_constants(i, j, jkr));
+  const double touch = p_.radius_m[i] + p_.radius_m[j] + laws_[p_.material[i] * nm + p_.material[j]].max_gap_m;
+  out.reach2_m2.push_back(touch * touch);
 }
 
 // Appends rows [begin, end) of the half list over the 27-cell stencil (j > i) to `out`, each pair
 // with its own reach; histories of the pairs still in reach come from the previous list.
-// out.first gets each row's start within `out`.
-void World::list_rows(std::uint32_t begin, std::uint32_t end, PairList& out) const {
+// out.first gets each row's start within `out`. `partner_reach_m` bounds r_j + reach over all
+// partners: one distance test against r_i + that rejects most slots of the stencil before their
+// radius, material and clump are read (the exact test decides the rest, so the list is the same).
+void World::list_rows(std::uint32_t begin, std::uint32_t end, double partner_reach_m, PairList& out) const {
   const std::size_t nm = materials_.size();
   const bool jkr = settings_.models.normal == NormalModel::jkr;
+  const Vec3* const pos = p_.position_m.data();
   for (std::uint32_t i = begin; i < end; ++i) {
     out.first.push_back(static_cast<std::uint32_t>(out.other.size()));
-    const Vec3 xi = p_.position_m[i];
-    for_each_later_in_stencil(grid_, i, [&](std::uint32_t j) {
-      if (p_.body[i] != Particles::kNoBody && p_.body[i] == p_.body[j]) return;  // same clump
-      const double reach = p_.radius_m[i] + p_.radius_m[j] + reach_[p_.material[i] * nm + p_.material[j]];
-      if (norm_squared(p_.position_m[j] - xi) < reach * reach) {
-        out.other.push_back(j);
-        out.history.push_back(previous_history(p_.id[i], p_.id[j]));
-        out.active.push_back(out.history.back().active || out.history.back().touched ? 1 : 0);
-        out.constants.push_back(pair_constants(i, j, jkr));
-        const double touch = p_.radius_m[i] + p_.radius_m[j] + laws_[p_.material[i] * nm + p_.material[j]].max_gap_m;
-        out.reach2_m2.push_back(touch * touch);
+    const Vec3 xi = pos[i];
+    const double ri = p_.radius_m[i];
+    const double bound = ri + partner_reach_m, bound2 = bound * bound;
+    const double* const reach_i = reach_.data() + p_.material[i] * nm;
+    const std::uint32_t body_i = p_.body[i];
+    for_each_later_run_in_stencil(grid_, i, [&](std::uint32_t run_begin, std::uint32_t run_end) {
+      for (std::uint32_t j = run_begin; j < run_end; ++j) {
+        const double d2 = norm_squared(pos[j] - xi);
+        if (d2 >= bound2) continue;
+        const double reach = ri + p_.radius_m[j] + reach_i[p_.material[j]];
+        if (!(d2 < reach * reach)) continue;
+        if (body_i != Particles::kNoBody && body_i == p_.body[j]) continue;  // same clump
+        list_pair(i, j, jkr, out);
       }
     });
   }
@@ -100,11 +125,11 @@ void World::list_rows(std::uint32_t begin, std::uint32_t end, PairList& out) con
 
 // The half list. With threads the rows are listed in blocks in parallel, each block into a list of
 // its own, and then copied into place in parallel: the same list as on one thread.
-void World::build_pair_list() {
+void World::build_pair_list(double partner_reach_m) {
   const auto n = static_cast<std::uint32_t>(p_.size());
   if (settings_.threads == 1) {
     clear_list(pairs_);
-    list_rows(0, n, pairs_);
+    list_rows(0, n, partner_reach_m, pairs_);
     pairs_.first.push_back(static_cast<std::uint32_t>(pairs_.other.size()));
     return;
   }
@@ -113,7 +138,7 @@ void World::build_pair_list() {
   list_blocks_.resize(blocks);
   team().run(blocks, [&](std::size_t b) {
     clear_list(list_blocks_[b]);
-    list_rows(row(b), row(b + 1), list_blocks_[b]);
+    list_rows(row(b), row(b + 1), partner_reach_m, list_blocks_[b]);
   });
   std::vector<std::size_t> offset(blocks + 1, 0);
   for (std::size_t b = 0; b < blocks; ++b) offset[b + 1] = offset[b] + list_blocks_[b].other.size();

@@ -8,6 +8,10 @@
 /// The laws are the headers of core/contact/ composed by contact_law.hpp; only the JKR root is
 /// solved in a pass of its own (two Halley steps for every pair, vectorised, then the rare pairs
 /// that need more steps or a cold start one by one), so that the force loop has no inner loop.
+///
+/// Both passes are always inlined: the engine calls them only through contact_kernels.hpp, which
+/// compiles them once per instruction set (each copy must be its caller's, never a shared
+/// out-of-line one).
 
 #include <cmath>
 #include <cstddef>
@@ -75,7 +79,7 @@ struct ContactBatch {
 /// The JKR roots of the batch (jkr_normal.hpp): the same steps as jkr_sqrt_contact_radius, two
 /// Halley steps for every pair in one vectorised loop, then the pairs whose warm start was no
 /// use or whose second step was still large through the scalar function.
-inline void solve_jkr_roots(const JkrNormalParams& p, ContactBatch& b) {
+[[gnu::always_inline]] inline void solve_jkr_roots(const JkrNormalParams& p, ContactBatch& b) {
   const std::size_t n = b.size;
   const double c = p.c;
   SOILCAL_SIMD
@@ -106,7 +110,7 @@ template <NormalModel Normal>
 /// pair `law` and all in reach (normal_in_reach), one vectorised loop. A wall contact enters as a
 /// pair whose j is the wall (World::wall_responses): d its normal with |d| = 1, R* = r_i.
 template <NormalModel Normal, RollingModel Rolling>
-void resolve_batch(const PairLaw& law, double dt_s, ContactBatch& b) {
+[[gnu::always_inline]] inline void resolve_batch(const PairLaw& law, double dt_s, ContactBatch& b) {
   if constexpr (Normal == NormalModel::jkr) solve_jkr_roots(law.jkr, b);
   const std::size_t n = b.size;
   SOILCAL_SIMD

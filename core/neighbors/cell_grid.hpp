@@ -35,21 +35,32 @@ CellRange cells_overlapping(const CellGrid& grid, const Vec3& lo_m, const Vec3& 
 /// the caller applies the order, `grid.cell_start` / `grid.cell_of` describe the sorted slots.
 std::vector<std::uint32_t> sort_into_cells(const std::vector<Vec3>& positions, double min_cell_size_m, CellGrid& grid);
 
-/// The 27-cell stencil walk of a half neighbour list: calls visit(m) for every sorted slot m > k
-/// in the cell of slot k and the 26 around it, cells in index order (z, then y, then x), so each
-/// pair of slots in neighbouring cells is met once, from its lower slot.
-template <class Visit>
-void for_each_later_in_stencil(const CellGrid& grid, std::uint32_t k, Visit&& visit) {
+/// The 27-cell stencil walk of a half neighbour list, in runs: calls visit_run(begin, end) for
+/// the sorted slots m > k of the cell of slot k and the 26 around it, cells in index order (z,
+/// then y, then x). Slots are sorted by cell, so the three cells x-1..x+1 of one (y, z) row are
+/// one contiguous run of slots; rows whose cells all come before k's are skipped. Each pair of
+/// slots in neighbouring cells is met once, from its lower slot.
+template <class VisitRun>
+void for_each_later_run_in_stencil(const CellGrid& grid, std::uint32_t k, VisitRun&& visit_run) {
   const std::uint32_t c = grid.cell_of[k];
   const int ix = static_cast<int>(c % grid.nx);
   const int iy = static_cast<int>((c / grid.nx) % grid.ny);
   const int iz = static_cast<int>(c / (static_cast<std::uint32_t>(grid.nx) * grid.ny));
-  for (int z = std::max(iz - 1, 0); z <= std::min(iz + 1, grid.nz - 1); ++z)
-    for (int y = std::max(iy - 1, 0); y <= std::min(iy + 1, grid.ny - 1); ++y)
-      for (int x = std::max(ix - 1, 0); x <= std::min(ix + 1, grid.nx - 1); ++x) {
-        const int cell = grid.cell_index(x, y, z);
-        for (std::uint32_t m = std::max(grid.cell_start[cell], k + 1); m < grid.cell_start[cell + 1]; ++m) visit(m);
-      }
+  const int x_lo = std::max(ix - 1, 0), x_hi = std::min(ix + 1, grid.nx - 1);
+  for (int z = iz; z <= std::min(iz + 1, grid.nz - 1); ++z)
+    for (int y = (z == iz ? iy : std::max(iy - 1, 0)); y <= std::min(iy + 1, grid.ny - 1); ++y) {
+      const std::uint32_t begin = std::max(grid.cell_start[grid.cell_index(x_lo, y, z)], k + 1);
+      const std::uint32_t end = grid.cell_start[grid.cell_index(x_hi, y, z) + 1];
+      if (begin < end) visit_run(begin, end);
+    }
+}
+
+/// The same walk slot by slot: visit(m) for every sorted slot m > k in the 27 cells.
+template <class Visit>
+void for_each_later_in_stencil(const CellGrid& grid, std::uint32_t k, Visit&& visit) {
+  for_each_later_run_in_stencil(grid, k, [&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t m = begin; m < end; ++m) visit(m);
+  });
 }
 
 }  // namespace soilcal::core

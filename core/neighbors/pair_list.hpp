@@ -1,7 +1,7 @@
 #pragma once
 /// Verlet half list of particle pairs (CSR by the first slot) with the per-contact history, and
 /// the carry-over of wall and mesh contact histories across rebuilds, keyed by stable ids. (Pair
-/// histories carry over by a look into the previous list's row: World::previous_history.)
+/// histories carry over by a look into the previous list's row: World::previous_entry.)
 
 #include <algorithm>
 #include <cstdint>

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "core/contact/contact_kernels.hpp"
 #include "core/rigs/presets.hpp"
 #include "core/scenes/aor_bench.hpp"
 #include "core/scenes/settle_scene.hpp"
@@ -13,13 +14,21 @@ namespace {
 
 const char* kBenchUsage =
     "usage: soilcal bench settle|aor [options]     one JSON line on stdout\n"
-    "  settle [--jkr] [--dense] [--threads N] [--particles N] [--steps N] [--seed S]\n"
+    "  settle [--jkr] [--dense] [--threads N] [--particles N] [--steps N] [--seed S] [--kernel K]\n"
     "      the settle problem of issue 3 (29,791 spheres fall into a box, 20,000 steps), the\n"
     "      one bench/run_settle.sh runs against LIGGGHTS and LAMMPS\n"
-    "  aor [--preset quick|paper] [--threads N] [--seed S] [--shapes spheres|mix]\n"
+    "  aor [--preset quick|paper] [--threads N] [--seed S] [--shapes spheres|mix] [--kernel K]\n"
     "      one angle-of-repose run of the preset (Table 6 parameters): CPU and wall time, steps,\n"
     "      ns per particle-step and contacts per particle for the filling, lifting and settling\n"
-    "      phases, and the angle\n";
+    "      phases, and the angle\n"
+    "  --kernel portable|avx512: the contact kernel (default: avx512 where the CPU has it); both\n"
+    "      give the same bits (core/contact/contact_kernels.hpp)\n";
+
+// --kernel: chosen before the run, reported in the JSON line
+std::string choose_kernel(const Arguments& args) {
+  if (const auto k = args.value("kernel")) core::select_contact_kernel(core::contact_kernel_from_name(*k));
+  return std::string(core::contact_kernel_name(core::active_contact_kernel()));
+}
 
 void no_positionals(const Arguments& args, const std::string& verb) {
   if (!args.positionals().empty())
@@ -28,8 +37,9 @@ void no_positionals(const Arguments& args, const std::string& verb) {
 }
 
 int bench_settle(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"threads", "particles", "steps", "seed"}, {"jkr", "dense"}, kBenchUsage);
+  const Arguments args(argv, {"threads", "particles", "steps", "seed", "kernel"}, {"jkr", "dense"}, kBenchUsage);
   no_positionals(args, "settle");
+  const std::string kernel = choose_kernel(args);
   core::SettleOptions opt;
   opt.jkr = args.has("jkr");
   opt.dense = args.has("dense");
@@ -42,6 +52,7 @@ int bench_settle(const std::vector<std::string>& argv, std::ostream& out) {
                    {"jkr", opt.jkr},
                    {"dense", opt.dense},
                    {"threads", opt.threads},
+                   {"kernel", kernel},
                    {"particles", r.particles},
                    {"steps", r.steps},
                    {"wall_s", r.wall_s},
@@ -58,8 +69,9 @@ int bench_settle(const std::vector<std::string>& argv, std::ostream& out) {
 }
 
 int bench_aor(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"threads", "seed", "preset", "shapes"}, {}, kBenchUsage);
+  const Arguments args(argv, {"threads", "seed", "preset", "shapes", "kernel"}, {}, kBenchUsage);
   no_positionals(args, "aor");
+  const std::string kernel = choose_kernel(args);
   const std::string preset = args.value_or("preset", "quick");
   const std::string shapes = args.value_or("shapes", "spheres");
   core::AorSpec spec = core::aor_preset(core::preset_from_name(preset), core::shape_mix_from_name(shapes));
@@ -89,6 +101,7 @@ int bench_aor(const std::vector<std::string>& argv, std::ostream& out) {
                    {"shapes", shapes},
                    {"seed", seed},
                    {"threads", spec.threads},
+                   {"kernel", kernel},
                    {"ok", r.ok},
                    {"particles", r.sphere_count},
                    {"bodies", r.particles},
