@@ -67,7 +67,9 @@ struct ContactBatch {
   Soa3<kCapacity> roll;
   alignas(64) double sqrt_contact_radius[kCapacity];  ///< in: the warm start; out: the JKR root
   alignas(64) double root[kCapacity];                 ///< solve_jkr_roots' result
-  alignas(64) double last_step[kCapacity];            ///< its last vectorised Halley step
+  /// per pair: 0 the two vectorised Halley steps settled the root, 1 more steps needed, 2 the
+  /// warm start was no use (a cold start)
+  alignas(64) std::uint8_t unsettled[kCapacity];
   // output
   Soa3<kCapacity> force;     ///< on i (j receives the opposite)
   Soa3<kCapacity> torque_i;  ///< lever-arm and rolling torque on i
@@ -77,22 +79,29 @@ struct ContactBatch {
 };
 
 /// The JKR roots of the batch (jkr_normal.hpp): the same steps as jkr_sqrt_contact_radius, two
-/// Halley steps for every pair in one vectorised loop, then the pairs whose warm start was no
-/// use or whose second step was still large through the scalar function.
+/// Halley steps for every pair in one vectorised loop that also marks the pairs it did not
+/// settle; then those alone through the scalar steps: a warm start that was no use starts again
+/// cold, a second step still large goes on from where the loop stopped (the steps the scalar
+/// function would take next, so the same bits).
 [[gnu::always_inline]] inline void solve_jkr_roots(const JkrNormalParams& p, ContactBatch& b) {
   const std::size_t n = b.size;
   const double c = p.c;
   SOILCAL_SIMD
   for (std::size_t k = 0; k < n; ++k) {
     const double q = c * b.effective_radius_m[k], pr = b.overlap_m[k] * b.effective_radius_m[k];
-    const double s = b.sqrt_contact_radius[k] - jkr_halley_step(q, pr, b.sqrt_contact_radius[k]);
-    b.last_step[k] = jkr_halley_step(q, pr, s);
-    b.root[k] = s - b.last_step[k];
+    const double warm = b.sqrt_contact_radius[k];
+    const double s = warm - jkr_halley_step(q, pr, warm);
+    const double last = jkr_halley_step(q, pr, s);
+    b.root[k] = s - last;
+    const bool settled = jkr_warm_start_usable(q, warm) && std::abs(last) <= kJkrHalleyTolerance * b.root[k];
+    b.unsettled[k] = settled ? 0 : (jkr_warm_start_usable(q, warm) ? 1 : 2);
   }
   for (std::size_t k = 0; k < n; ++k) {
-    const double q = c * b.effective_radius_m[k], warm = b.sqrt_contact_radius[k];
-    if (!jkr_warm_start_usable(q, warm) || !(std::abs(b.last_step[k]) <= kJkrHalleyTolerance * b.root[k]))
-      b.root[k] = jkr_sqrt_contact_radius(q, b.overlap_m[k] * b.effective_radius_m[k], warm);
+    if (b.unsettled[k] == 0) [[likely]]
+      continue;
+    const double q = c * b.effective_radius_m[k], pr = b.overlap_m[k] * b.effective_radius_m[k];
+    b.root[k] = b.unsettled[k] == 1 ? jkr_halley_refine(q, pr, b.root[k], kJkrMaxRefineSteps - 1)
+                                    : jkr_sqrt_contact_radius(q, pr, b.sqrt_contact_radius[k]);
   }
 }
 

@@ -89,6 +89,19 @@ inline double jkr_root_upper_bound(double q, double p) {
 /// below 1e-5 s leaves ~1e-15 s: stop there (a tighter test would spin on rounding noise).
 inline constexpr double kJkrHalleyTolerance = 1e-8;
 
+/// Halley steps from s until a step is below the tolerance, at most `steps` of them.
+[[gnu::always_inline]] inline double jkr_halley_refine(double q, double p, double s, int steps) {
+  for (int k = 0; k < steps; ++k) {
+    const double ds = jkr_halley_step(q, p, s);
+    s -= ds;
+    if (std::abs(ds) <= kJkrHalleyTolerance * s) break;
+  }
+  return s;
+}
+
+/// Steps of jkr_sqrt_contact_radius: the first, then at most this many until one is small.
+inline constexpr int kJkrMaxRefineSteps = 40;
+
 /// Largest root s = sqrt(a) of s^4 - q s - p = 0 with q = c R* > 0, p = delta R*; `warm` is the
 /// previous step's root (0 if none). The caller guarantees a root exists (delta >= delta_c).
 /// Two Halley steps always (a warm start is within 1e-2 of the root for >99.9 % of the rig's
@@ -96,12 +109,7 @@ inline constexpr double kJkrHalleyTolerance = 1e-8;
 [[gnu::always_inline]] inline double jkr_sqrt_contact_radius(double q, double p, double warm) {
   double s = jkr_warm_start_usable(q, warm) ? warm : jkr_root_upper_bound(q, p);
   s -= jkr_halley_step(q, p, s);
-  for (int k = 0; k < 40; ++k) {
-    const double ds = jkr_halley_step(q, p, s);
-    s -= ds;
-    if (std::abs(ds) <= kJkrHalleyTolerance * s) break;
-  }
-  return s;
+  return jkr_halley_refine(q, p, s, kJkrMaxRefineSteps);
 }
 
 /// 4 E* / (3 R*): the repulsive term of Liu et al. 2023, Eq. 1 is this times a^3.
