@@ -1,10 +1,12 @@
 // soilcal: DEM calibration service and tools. Subcommands dispatch to service/cli/*; each answers
 // --help with its own usage (service/cli/arguments.hpp).
+#include <cstdlib>
 #include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "core/contact/contact_kernels.hpp"
 #include "service/build_info.hpp"
 #include "service/cli/arguments.hpp"
 #include "service/cli/bench_command.hpp"
@@ -25,7 +27,15 @@ const char* kUsage =
     "  run-point                 one campaign point (what a worker or a Slurm task runs)\n"
     "  bench                     the engine's benchmarks, one JSON line\n"
     "  doe design|analyze|path   designs of experiments and their analysis\n"
-    "  --version                 the version and the git commit this binary was built from\n";
+    "  --version                 the version and the git commit this binary was built from\n"
+    "environment: SOILCAL_CONTACT_KERNEL=portable|avx512 picks the engine's contact kernel\n"
+    "  (default avx512 where the CPU has it; both give the same bits, docs/REPRODUCIBILITY.md)\n";
+
+// SOILCAL_CONTACT_KERNEL: the run as on a CPU without AVX-512 (the reproducibility test uses it)
+void choose_contact_kernel() {
+  if (const char* k = std::getenv("SOILCAL_CONTACT_KERNEL"); k != nullptr && *k != '\0')
+    soilcal::core::select_contact_kernel(soilcal::core::contact_kernel_from_name(k));
+}
 
 int dispatch(const std::string& command, const std::vector<std::string>& rest) {
   using namespace soilcal::service;
@@ -51,6 +61,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
+    choose_contact_kernel();
     // `soilcal help run` is `soilcal run --help`
     if (args[0] == "help" && args.size() > 1) return dispatch(args[1], {"--help"});
     if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") throw soilcal::service::HelpRequested(kUsage);

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/contact/contact_kernels.hpp"
 #include "service/build_info.hpp"
 
 #ifndef SOILCAL_MARCH
@@ -47,14 +48,16 @@ json cpu_identity() {
 }  // namespace
 
 json run_provenance(int threads, int attempt) {
-  static const json binary{{"version", kVersion},
-                           {"commit", kGitCommit},
-                           {"compiler", std::string(__VERSION__)},
-                           {"march", SOILCAL_MARCH},
-                           {"fp_contract", "fast"}};
+  static const json binary{{"version", kVersion},    {"commit", kGitCommit},  {"compiler", std::string(__VERSION__)},
+                           {"march", SOILCAL_MARCH}, {"fp_contract", "fast"}, {"contact_kernel_fp_contract", "off"}};
   static const json cpu = cpu_identity();
-  return {
-      {"binary", binary}, {"cpu", cpu}, {"glibc", gnu_get_libc_version()}, {"threads", threads}, {"attempt", attempt}};
+  // the contact kernel that ran (contact_kernels.hpp): both give the same bits, recorded to show it
+  return {{"binary", binary},
+          {"cpu", cpu},
+          {"glibc", gnu_get_libc_version()},
+          {"contact_kernel", std::string(core::contact_kernel_name(core::active_contact_kernel()))},
+          {"threads", threads},
+          {"attempt", attempt}};
 }
 
 }  // namespace soilcal::service

@@ -1,8 +1,9 @@
 // What a run's bits depend on (issue 11, docs/REPRODUCIBILITY.md): a campaign point run by the
 // real binary records the build, CPU and thread count that computed it, and gives the same bits
-// when the C library sees another CPU of the kind: here the same machine with AVX-512 hidden from
-// glibc's dispatch (GLIBC_TUNABLES), as on a Zen 3 beside a Zen 4/5. On a CPU without AVX-512
-// the second run sees the same machine and the test still checks repeatability.
+// when it runs as on another CPU of the kind: here the same machine with AVX-512 hidden from
+// glibc's dispatch (GLIBC_TUNABLES) and the engine on its portable contact kernel
+// (SOILCAL_CONTACT_KERNEL), as on a Zen 3 beside a Zen 4/5. On a CPU without AVX-512 both runs
+// see the same machine and the test still checks repeatability.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -24,7 +25,8 @@ json run_point(const json& job, const std::string& env, const std::string& tag) 
   fs::create_directories(dir);
   const fs::path in = dir / (tag + "_in.json"), out = dir / (tag + "_out.json");
   std::ofstream(in) << job.dump();
-  const std::string cmd = env + " " + SOILCAL_BINARY + " run-point --spec " + in.string() + " --out " + out.string() + " 2>&1";
+  const std::string cmd =
+      env + " " + SOILCAL_BINARY + " run-point --spec " + in.string() + " --out " + out.string() + " 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream f(out);
   std::stringstream s;
@@ -41,8 +43,9 @@ json physics(json r) {
   return r;
 }
 
-const json kJob = {{"run_id", 1}, {"campaign_id", 1}, {"rig", "aor"}, {"preset", "quick"},
-                   {"parameters", json::object()}, {"seed", 5}, {"attempt", 2}};
+const json kJob = {
+    {"run_id", 1}, {"campaign_id", 1}, {"rig", "aor"}, {"preset", "quick"}, {"parameters", json::object()},
+    {"seed", 5},   {"attempt", 2}};
 
 TEST(Reproducibility, ARunRecordsWhatDeterminesItsBits) {
   const json r = run_point(kJob, "", "record");
@@ -65,8 +68,11 @@ TEST(Reproducibility, ARunRecordsWhatDeterminesItsBits) {
 
 TEST(Reproducibility, SameBitsWhenTheCLibrarySeesACpuWithoutAvx512) {
   const json plain = run_point(kJob, "", "plain");
-  const json masked = run_point(kJob, "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX512F,-AVX512VL,-AVX512DQ,-AVX512BW,-AVX512CD",
+  const json masked = run_point(kJob,
+                                "SOILCAL_CONTACT_KERNEL=portable "
+                                "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX512F,-AVX512VL,-AVX512DQ,-AVX512BW,-AVX512CD",
                                 "masked");
+  EXPECT_EQ(masked.at("result").at("provenance").at("contact_kernel"), "portable");
   ASSERT_TRUE(plain.at("ok").get<bool>()) << plain.dump();
   EXPECT_EQ(plain.at("response").get<double>(), masked.at("response").get<double>());  // bit for bit
   EXPECT_EQ(physics(plain), physics(masked));
