@@ -18,6 +18,8 @@ endif()
 # with the packet width), so one seed gave two campaigns (issue 11, docs/REPRODUCIBILITY.md).
 # x86-64-v3 (AVX2 + FMA, every x86 server CPU since 2015) costs ~7 % on the quick AoR against
 # AVX-512 on a Zen 5; "native" is for benchmarks on one machine only. FMA contraction is stated, not left to the compiler's default.
+# The engine's contact kernel alone is also built for x86-64-v4 and picked at run time: without
+# FMA contraction both copies give the same bits (core/CMakeLists.txt, contact_kernels.hpp).
 set(SOILCAL_ARCH "x86-64-v3" CACHE STRING "Target ISA passed to -march (x86-64-v3, native, or empty for the compiler's default)")
 option(SOILCAL_WERROR "Treat warnings as errors" OFF)
 

@@ -187,8 +187,7 @@ std::size_t World::pair_rows(const Chunk& chunk) {
 }
 
 // Resolves the batch and scatters its results: forces and torques on i and j, the histories.
-// Returns the contacts. The batch is in row order and j > i, so no pair writes a row's particle
-// as its j while the row runs: its force and torque are summed in registers, in the same order.
+// Returns the contacts.
 template <NormalModel N, RollingModel R>
 std::size_t World::resolve_and_scatter(const PairLaw& law, ContactBatch& b) {
   resolve_contacts<N, R>(law, dt_, b);
@@ -196,8 +195,6 @@ std::size_t World::resolve_and_scatter(const PairLaw& law, ContactBatch& b) {
   Vec3* const force = p_.force_N.data();
   Vec3* const torque = p_.torque_Nm.data();
   double* const roll = p_.rolling_magnitude_Nm.data();
-  std::uint32_t row = b.row[0];
-  Vec3 row_force = force[row], row_torque = torque[row];
   for (std::size_t k = 0; k < b.size; ++k) {
     const std::uint32_t e = b.entry[k], i = b.row[k], j = b.other[k];
     ContactHistory& h = pairs_.history[e];
@@ -209,23 +206,14 @@ std::size_t World::resolve_and_scatter(const PairLaw& law, ContactBatch& b) {
     pairs_.active[e] = 1;
     if (b.overlap_m[k] > overlap_bound * std::min(b.radius_i_m[k], b.radius_j_m[k])) [[unlikely]]
       record(SimulationError::Kind::overlap, i, b.overlap_m[k]);
-    if (i != row) {
-      force[row] = row_force;
-      torque[row] = row_torque;
-      row = i;
-      row_force = force[i];
-      row_torque = torque[i];
-    }
     const Vec3 f = b.force.get(k);
-    row_force += f;
-    row_torque += b.torque_i.get(k);
+    force[i] += f;
+    torque[i] += b.torque_i.get(k);
     if constexpr (R == RollingModel::constant_torque) roll[i] += b.rolling_i_Nm[k];
     force[j] -= f;
     torque[j] += b.torque_j.get(k);
     if constexpr (R == RollingModel::constant_torque) roll[j] += b.rolling_j_Nm[k];
   }
-  force[row] = row_force;
-  torque[row] = row_torque;
   const std::size_t n = b.size;
   b.size = 0;
   return n;
