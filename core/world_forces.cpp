@@ -1,5 +1,6 @@
 // World contact forces: the pair loop (threaded by row chunks), the wall loop, and the one
-// switch to the inlined contact pipeline of the scene's models.
+// switch to the scene's model combination; each batch of contacts goes to the contact kernel
+// of that combination (core/contact/contact_kernels.hpp).
 #include "core/world.hpp"
 
 #include <algorithm>
@@ -16,7 +17,7 @@ using detail::kInf;
 namespace {
 
 // Calls f.template operator()<N, R>() for the scene's model combination: the one switch that
-// picks the inlined contact pipeline, once per loop.
+// picks the pair loop's instantiation (and its kernel), once per loop.
 template <class F>
 void dispatch(const ContactModels& m, F&& f) {
   auto with_rolling = [&]<NormalModel N>() {
