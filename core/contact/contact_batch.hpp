@@ -93,8 +93,8 @@ struct ContactBatch {
     const double s = warm - jkr_halley_step(q, pr, warm);
     const double last = jkr_halley_step(q, pr, s);
     b.root[k] = s - last;
-    const bool settled = jkr_warm_start_usable(q, warm) && std::abs(last) <= kJkrHalleyTolerance * b.root[k];
-    b.unsettled[k] = settled ? 0 : (jkr_warm_start_usable(q, warm) ? 1 : 2);
+    const bool usable = jkr_warm_start_usable(q, warm);
+    b.unsettled[k] = !usable ? 2 : (std::abs(last) <= kJkrHalleyTolerance * b.root[k] ? 0 : 1);
   }
   for (std::size_t k = 0; k < n; ++k) {
     if (b.unsettled[k] == 0) [[likely]]
