@@ -7,6 +7,9 @@
 # Usage: bench/aor_resolution.sh [--radii "4 3 2.5 2 1.5"] [--seeds "1 2 3 4 5 6"]
 #          [--points "table6 gamma-low gamma-high"] [--gamma-exponent 2] [--rolling epsd|type_a] [--csv FILE]
 #          [--md FILE] [--heaps DIR] [--no-run]
+#   Points: table6, gamma-low, gamma-high (Table 6 with factor I at its PB levels), and liu-pb1 ..
+#   liu-pb13: the runs of Liu et al.'s Plackett-Burman design (Table 2; 13 is its centre), read
+#   from $SOILCAL_SEED_DIR/paper_tables.json (default ../shared/seed beside the repository).
 #   SOILCAL_BENCH_AOR: the bench binary (default build-h4/, build/ of the repo, first found).
 # Runs are sequential under `nice`. Each run leaves its result line and its settled heap in
 # DIR (default build-h4/aor_heaps, not committed); a run already there is not repeated, so the
@@ -61,6 +64,25 @@ surface_energy() {
   esac
 }
 
+# Liu et al.'s PB run N (1-based, 13 = the centre) as a parameter file: Table 6 with the nine
+# factors at the run's coded levels (pb_levels of paper_tables.json)
+seed_dir=${SOILCAL_SEED_DIR:-$repo/../shared/seed}
+write_pb_params() {
+  python3 - "$seed_dir/paper_tables.json" "$1" "$2" <<'EOF'
+import json, sys
+tables, run, out = json.load(open(sys.argv[1])), int(sys.argv[2]), sys.argv[3]
+rows, cols = tables["pb_runs"]["rows"], tables["pb_runs"]["columns"]
+if not 1 <= run <= len(rows):
+    sys.exit(f"liu-pb{run}: the paper's design has runs 1-{len(rows)}")
+params = {}
+for letter, coded in zip(cols, rows[run - 1]):
+    if letter in tables["pb_levels"]:
+        level = tables["pb_levels"][letter]
+        params[level["name"]] = (level["low"] + level["high"]) / 2 + coded * (level["high"] - level["low"]) / 2
+json.dump(params, open(out, "w"), indent=1)
+EOF
+}
+
 estimators="sectors silhouette flanks views envelope centroid"
 mkdir -p "$(dirname "$csv")" "$heaps"
 rolling_arg=()  # EPSD runs call the binary as before (older study binaries have no --rolling)
@@ -69,13 +91,20 @@ rolling_arg=()  # EPSD runs call the binary as before (older study binaries have
 if [[ $run -eq 1 ]]; then
   for r in $radii; do
     for p in $points; do
-      gamma=$(surface_energy "$p")
+      if [[ "$p" == liu-pb* ]]; then
+        write_pb_params "${p#liu-pb}" "$heaps/$p.params"
+        point_args=(--params "$heaps/$p.params")
+        gamma=$(jq .jkr_surface_energy_J_m2 "$heaps/$p.params")
+      else
+        gamma=$(surface_energy "$p")
+        point_args=(--surface-energy "$gamma")
+      fi
       for s in $seeds; do
         key="$heaps/r${r}_k${exponent}_${p}_s${s}"
         [[ "$rolling" == epsd ]] || key+="_${rolling}"  # the EPSD runs keep their names
         [[ -s "$key.json" ]] && continue
         echo "radius $r mm, gamma exponent $exponent, $p (gamma $gamma J/m^2), rolling $rolling, seed $s ..." >&2
-        nice -n ${SOILCAL_STUDY_NICE:-10} "$bin" --radius-mm "$r" --gamma-exponent "$exponent" --surface-energy "$gamma" --seed "$s" \
+        nice -n ${SOILCAL_STUDY_NICE:-10} "$bin" --radius-mm "$r" --gamma-exponent "$exponent" "${point_args[@]}" --seed "$s" \
           ${rolling_arg[@]+"${rolling_arg[@]}"} --heap-out "$key.heap" >"$key.tmp" || true
         if [[ -s "$key.tmp" ]]; then
           jq -c --arg r "$r" --arg k "$exponent" --arg p "$p" --arg roll "$rolling" \
@@ -130,7 +159,7 @@ est = ["sectors", "silhouette", "flanks", "views", "envelope", "centroid"]
 groups = defaultdict(list)
 for r in rows:
     groups[(float(r["radius_mm"]), float(r["gamma_exponent"]), r["point"], r.get("rolling", "epsd"))].append(r)
-order = {"table6": 0, "gamma-low": 1, "gamma-high": 2}
+order = {"table6": 0, "gamma-low": 1, "gamma-high": 2} | {f"liu-pb{n}": 10 + n for n in range(1, 14)}
 print("| radius mm | gamma ~ s^K | rolling | point | seeds | CPU s/run | " + " | ".join(est) + " |")
 print("|---|---|---|---|---|---|" + "---|" * len(est))
 for key in sorted(groups, key=lambda k: (-k[0], k[1], k[3], order.get(k[2], 9))):

@@ -125,7 +125,7 @@ EnvelopeComparison compare_envelopes(const std::vector<StrengthObservation>& mea
   // Level by level (Bonferroni over the levels).
   const auto meas = by_level(measured);
   const auto sim = by_level(simulated);
-  double ss = 0;
+  double ss = 0, ss_floor = 0;
   bool any = false;
   for (const auto& [sigma, s] : sim) {
     auto m = meas.lower_bound(sigma - 1e-6);
@@ -157,10 +157,12 @@ EnvelopeComparison compare_envelopes(const std::vector<StrengthObservation>& mea
     l.significant = l.p < alpha / static_cast<double>(sim.size());
     any = any || l.significant;
     ss += l.residual_kPa * l.residual_kPa;
+    ss_floor += l.standard_error_kPa * l.standard_error_kPa;
     out.max_relative_error = std::max(out.max_relative_error, std::abs(l.relative_error));
     out.levels.push_back(l);
   }
   out.rmse_kPa = std::sqrt(ss / static_cast<double>(out.levels.size()));
+  out.rmse_floor_kPa = std::sqrt(ss_floor / static_cast<double>(out.levels.size()));
   out.significant = out.joint_p < alpha || any;
   return out;
 }

@@ -54,7 +54,11 @@ struct EnvelopeComparison {
   double joint_F = 0, joint_p = 1;                                   ///< H0: b2 = b3 = 0
   int df_residual = 0;
   std::vector<LevelResidual> levels;
-  double rmse_kPa = 0;            ///< of the level residuals
+  double rmse_kPa = 0;  ///< of the level residuals
+  /// The RMSE a right model is expected to show on these replicates: the levels' standard errors,
+  /// root-mean-squared (E[residual^2] = SE^2 for an unbiased mean). No model does better on average,
+  /// so a ratio of RMSEs before / after is bounded by before / this.
+  double rmse_floor_kPa = 0;
   double max_relative_error = 0;  ///< max |relative_error| over the levels
   bool significant = false;       ///< joint_p < alpha or any level significant
   double alpha = 0.05;

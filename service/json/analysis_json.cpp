@@ -92,6 +92,7 @@ void to_json(json& j, const EnvelopeComparison& c) {
        {"df_residual", c.df_residual},
        {"levels", c.levels},
        {"rmse_kPa", c.rmse_kPa},
+       {"rmse_floor_kPa", c.rmse_floor_kPa},
        {"max_relative_error", c.max_relative_error},
        {"significant", c.significant},
        {"alpha", c.alpha}};
@@ -110,6 +111,9 @@ void from_json(const json& j, EnvelopeComparison& c) {
   read(j, "df_residual", c.df_residual);
   read(j, "levels", c.levels);
   c.rmse_kPa = number_at(j, "rmse_kPa");
+  // analyses stored before the floor was reported have none (NaN, written as null)
+  c.rmse_floor_kPa =
+      j.contains("rmse_floor_kPa") ? number_at(j, "rmse_floor_kPa") : std::numeric_limits<double>::quiet_NaN();
   c.max_relative_error = number_at(j, "max_relative_error");
   read(j, "significant", c.significant);
   c.alpha = number_at(j, "alpha");

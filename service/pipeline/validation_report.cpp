@@ -13,6 +13,7 @@ namespace {
 
 json test_errors(const doe::EnvelopeComparison& cmp) {
   return {{"rmse_kPa", cmp.rmse_kPa},
+          {"rmse_floor_kPa", cmp.rmse_floor_kPa},
           {"max_relative_error", cmp.max_relative_error},
           {"cohesion_kPa", cmp.simulated.cohesion_kPa},
           {"friction_angle_deg", cmp.simulated.friction_angle_deg},
@@ -114,7 +115,10 @@ json validation_report(const std::optional<ShearValidation>& ds, const std::opti
                        {"envelope_comparison", confirm->after},
                        {"residual", confirm->residual}};
     const double before = ds->before.rmse_kPa, after = confirm->after.rmse_kPa;
+    const double floor = confirm->after.rmse_floor_kPa;
     report["direct_shear_rmse_ratio"] = after > 0 ? before / after : 0.0;
+    // what the replicates allow: a right model's RMSE is the noise floor on average
+    report["direct_shear_rmse_ratio_at_floor"] = floor > 0 ? before / floor : 0.0;
   }
   return report;
 }

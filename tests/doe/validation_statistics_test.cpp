@@ -88,6 +88,24 @@ TEST(ShearEnvelope, FalseAlarmRateIsNearAlpha) {
   EXPECT_GE(alarms, 1);
 }
 
+TEST(ShearEnvelope, ARightModelsRmseIsTheNoiseFloorOnAverage) {
+  // Same envelope on both sides: the RMSE is noise only, and its square averages to the floor's
+  // (3 specimens against 6 seeds per level, sd 3 kPa: E[RMSE^2] = 9 (1/3 + 1/6) = 4.5 kPa^2).
+  std::mt19937_64 rng(6);
+  double rmse2 = 0, floor2 = 0;
+  const int draws = 2000;
+  for (int i = 0; i < draws; ++i) {
+    const EnvelopeComparison c = compare_envelopes(specimens(5.0, 0.5, 3.0, 3, rng), specimens(5.0, 0.5, 3.0, 6, rng));
+    rmse2 += c.rmse_kPa * c.rmse_kPa / draws;
+    floor2 += c.rmse_floor_kPa * c.rmse_floor_kPa / draws;
+  }
+  EXPECT_NEAR(floor2, 4.5, 0.25);
+  EXPECT_NEAR(rmse2 / floor2, 1.0, 0.1);
+  // a cohesion offset of 10 kPa lifts the RMSE, not the floor
+  const EnvelopeComparison off = compare_envelopes(specimens(15.0, 0.5, 3.0, 3, rng), specimens(5.0, 0.5, 3.0, 6, rng));
+  EXPECT_GT(off.rmse_kPa, 3.0 * off.rmse_floor_kPa);
+}
+
 TEST(ShearEnvelope, MissingMeasuredLevelIsNamed) {
   std::mt19937_64 rng(5);
   auto meas = specimens(5, 0.5, 1, 3, rng);

@@ -121,8 +121,9 @@ void print_outcome(const std::string& name, const json& r) {
   if (r.contains("after"))
     std::cout << "  added " << r["added_effect"]["name"] << " = " << r["added_effect"]["value"] << ", rmse "
               << r["before"]["direct_shear"]["rmse_kPa"] << " -> " << r["after"]["direct_shear"]["rmse_kPa"]
-              << ", AoR after " << r["after"]["angle_of_repose"]["mean_deg"] << " within sd "
-              << r["after"]["angle_of_repose"]["within_measured_sd"] << "\n";
+              << " (noise floor " << r["after"]["direct_shear"]["rmse_floor_kPa"] << ", ratio at the floor "
+              << r["direct_shear_rmse_ratio_at_floor"] << "), AoR after " << r["after"]["angle_of_repose"]["mean_deg"]
+              << " within sd " << r["after"]["angle_of_repose"]["within_measured_sd"] << "\n";
   std::cout << "  validated " << r["validated"] << ": " << r["agreement_summary"] << "\n";
   std::cout << std::flush;
 }

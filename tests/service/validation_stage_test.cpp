@@ -146,6 +146,11 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   ASSERT_FALSE(cf.failed) << cf.message;
   const json report = validation_report(a.analysis, e.analysis, rc.analysis, cf.analysis);
   EXPECT_GT(report["direct_shear_rmse_ratio"].get<double>(), 3.0);
+  // the noise floor: the levels' standard errors, so above 0 with replicates on both sides
+  const double floor = report["after"]["direct_shear"]["rmse_floor_kPa"].get<double>();
+  EXPECT_GT(floor, 0.0);
+  EXPECT_DOUBLE_EQ(report["direct_shear_rmse_ratio_at_floor"].get<double>(),
+                   report["before"]["direct_shear"]["rmse_kPa"].get<double>() / floor);
   EXPECT_EQ(report["added_effect"]["name"], "bonds");
   EXPECT_TRUE(report["after"]["angle_of_repose"]["within_measured_sd"].get<bool>());
   EXPECT_EQ(report["outcome"], "identified");
