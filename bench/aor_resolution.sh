@@ -123,7 +123,7 @@ fi
 # one CSV row per run in $heaps, estimators re-measured on the saved heap
 runs=("$heaps"/*.json)
 if [[ -e "${runs[0]}" ]]; then
-  header="radius_mm,gamma_exponent,rolling,point,surface_energy_J_m2,seed,ok,settled,particles,steps,cpu_s,heap_height_mm"
+  header="radius_mm,gamma_exponent,rolling,point,surface_energy_J_m2,seed,ok,settled,column_stands,particles,steps,cpu_s,heap_height_mm"
   for e in $estimators; do header+=",${e}_deg,${e}_spread_deg"; done
   {
     echo "$header"
@@ -138,7 +138,7 @@ if [[ -e "${runs[0]}" ]]; then
         def f: if . == null then "" else tostring end;
         .[0] as $run | .[1] as $m |
         [$run.bench_radius, $run.bench_exponent, ($run.bench_rolling // "epsd"), $run.bench_point, ($run.surface_energy_J_m2|f), ($run.seed|f),
-         ($run.ok|f), ($run.settled|f), ($run.particles|f), ($run.steps|f), ($run.cpu_s * 100 | round / 100 | f),
+         ($run.ok|f), ($run.settled|f), ($run.column_stands|f), ($run.particles|f), ($run.steps|f), ($run.cpu_s * 100 | round / 100 | f),
          ($m.heap_height_m * 1000 * 100 | round / 100 | f)]
         + ([$est | split(" ")[] as $e | $m.estimators[$e] // {} | [(.deg | f), (.spread_deg | f)]] | add)
         | join(",")' "$f" "$measured"

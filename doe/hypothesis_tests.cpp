@@ -23,4 +23,12 @@ TTestResult welch_t_test(double mean1, double sd1, int n1, double mean2, double 
   return r;
 }
 
+SdInterval sd_confidence_interval(double sd, int n, double level) {
+  if (n < 2) throw std::invalid_argument("sd_confidence_interval: needs n >= 2");
+  if (!(sd >= 0)) throw std::invalid_argument("sd_confidence_interval: sd must be >= 0");
+  if (!(level > 0 && level < 1)) throw std::invalid_argument("sd_confidence_interval: level must be in (0, 1)");
+  const double dof = n - 1.0, tail = 0.5 * (1.0 - level), ss = dof * sd * sd;
+  return {std::sqrt(ss / gsl_cdf_chisq_Qinv(tail, dof)), std::sqrt(ss / gsl_cdf_chisq_Pinv(tail, dof))};
+}
+
 }  // namespace soilcal::doe

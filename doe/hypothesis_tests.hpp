@@ -11,4 +11,14 @@ struct TTestResult {
 /// Welch-Satterthwaite degrees of freedom. Throws std::invalid_argument if n < 2 or sd < 0.
 TTestResult welch_t_test(double mean1, double sd1, int n1, double mean2, double sd2, int n2);
 
+struct SdInterval {
+  double low = 0, high = 0;
+};
+
+/// Two-sided confidence interval of a normal population's sd from a sample sd of n values:
+/// sqrt((n - 1) s^2 / chi2_{(1 + level) / 2}) .. sqrt((n - 1) s^2 / chi2_{(1 - level) / 2}), n - 1
+/// degrees of freedom (Montgomery, Applied Statistics and Probability for Engineers, Sec. 8.3).
+/// Throws std::invalid_argument if n < 2, sd < 0 or level is not in (0, 1).
+SdInterval sd_confidence_interval(double sd, int n, double level = 0.95);
+
 }  // namespace soilcal::doe

@@ -63,19 +63,22 @@ ShapeMix shape_mix_from_name(std::string_view name) {
 CoarseGraining aor_coarse_graining(Preset p) {
   switch (p) {
     case Preset::quick: return {quick_particle_radius_m, 2.0, HeapEstimator::sectors};
-    case Preset::standard: return {standard_particle_radius_m, 1.5, HeapEstimator::envelope};
+    case Preset::standard: return {standard_particle_radius_m, 1.0, HeapEstimator::envelope};
     case Preset::paper: return {paper_particle_radius_m, 1.0, HeapEstimator::envelope};
   }
   return {};
 }
 
-// The resolution study's means (docs/RESOLUTION.md; PresetBias.IsTheResolutionStudys recomputes
-// them from docs/resolution/aor_resolution.csv): quick in `sectors`, standard in `envelope`.
+// The resolution study's means (docs/RESOLUTION.md; PresetBias.IsTheResolutionStudys and
+// PresetBias.OverThePlackettBurmanDesignIsTheCornerStudys recompute them from
+// docs/resolution/aor_resolution.csv and aor_corners.csv): quick in `sectors`, standard in
+// `envelope`.
 ResolutionBias aor_resolution_bias(Preset p) {
   switch (p) {
-    case Preset::quick: return {9.69, 2.86, 20.59, 6, 2};
-    case Preset::standard: return {0.06, 2.18, 0.01, 6, 2};
-    case Preset::paper: return {0.0, 0.0, 0.0, 0, 0};
+    case Preset::quick: return {9.69, 2.86, 20.59, 6, 2, ResolutionBias::OverDesign{13, 17.17, 21.42, 43.71, 16, 52, 4, 2}};
+    case Preset::standard:
+      return {-0.41, 1.88, -5.31, 6, 2, ResolutionBias::OverDesign{13, 0.81, 2.50, 5.64, 1, 82, 6, 2}};
+    case Preset::paper: return {0.0, 0.0, 0.0, 0, 0, std::nullopt};
   }
   return {};
 }

@@ -15,19 +15,17 @@
 /// same tube, surface energies x (R / 1.5 mm)^K. The JKR pull-off force is 3 pi gamma R*, so
 /// K = 1 keeps the adhesive force ~ d^2 and with it the bulk cohesive stress (Thakur et al.,
 /// Powder Technol. 2016); K = 2 keeps each particle's Bond number (pull-off / weight) but raises
-/// the bulk cohesive stress by R / 1.5 mm. Measured (`envelope`, EPSD rolling, 6 seeds against
-/// the 1.5 mm runs, aor_resolution_bias): with K = 2 the 4 mm heaps stand flat-topped, 11 deg
-/// above the paper preset at Table 6 (`sectors`), and 4 of 6 seeds leave a standing column at
-/// the screening's high surface energy; with K = 1 the 3 mm heaps are cones within 0.4 deg of
-/// the 1.5 mm angle at Table 6 but 5.3 deg below it at gamma = 1 J/m^2; K = 1.5 keeps Table 6
-/// (+0.1 deg) and matches gamma = 1 J/m^2 (0.0 deg). At gamma = 0.1 every coarse set reads ~2
-/// deg above the fine heaps (K = 1.5: +2.2; weak cohesion leaves the particle size itself). The
-/// data support K = 1.5 between the two scaling laws (Thakur et al.'s d^2 force and the constant
-/// Bond number); the 1.5 mm reference has 2-3 seeds per point, so this is the best measured, not
-/// a settled law, and no radius meets 1.5 deg at all three points. The
-/// standard preset is K = 1.5 at 3 mm, its response the `envelope` estimator (the lowest seed
-/// sd of the six, unbiased on synthetic cones). quick keeps K = 2 and the sector angles: it is
-/// the smoke test the CI tests were written against, not a calibration.
+/// the bulk cohesive stress by R / 1.5 mm. Measured against the 1.5 mm heaps (`envelope`, EPSD
+/// rolling, aor_resolution_bias) at the 13 points of Liu et al.'s screening design (Table 2) and
+/// at Table 6 with three surface energies: at 3 mm, K = 1 reads +0.1 deg on average over the PB
+/// points (RMS 2.1, no standing column), K = 1.5 +4.2 (RMS 6.0, columns standing where the
+/// cohesion is strong and the friction low), K = 1.25 in between; K = 1 is 5.3 deg low at
+/// gamma = 1 J/m^2 with Table 6's frictions, the one point where K = 1.5 did better. At weak
+/// cohesion every K reads 2-4 deg high (the particle size itself). So the standard preset is
+/// K = 1 at 3 mm, its response the `envelope` estimator (the lowest seed sd of the six, unbiased
+/// on synthetic cones). quick keeps K = 2 and the sector angles (+17 deg over the PB points, 16
+/// of 52 columns standing): it is the smoke test the CI tests were written against, not a
+/// calibration.
 
 #include <cstdint>
 #include <optional>
@@ -65,8 +63,8 @@ inline constexpr double standard_particle_radius_m = 3.0e-3;
 /// tube) and the particles grow to `radius_m`; surface energies are multiplied by
 /// (radius_m / paper radius)^gamma_exponent. K = 2 keeps each particle's Bond number; K = 1
 /// keeps the adhesive force ~ d^2 (Thakur et al., Powder Technol. 2016), so the bulk cohesive
-/// stress of the fine scale. The resolution study (docs/RESOLUTION.md) supports K = 1.5 at 3 mm
-/// (above): K = 2 over-sticks, K = 1 loses the strong cohesion of the fine scale.
+/// stress of the fine scale. The resolution study (docs/RESOLUTION.md) supports K = 1 at 3 mm
+/// over the screening's design (above): K = 1.5 and K = 2 over-stick.
 struct CoarseGraining {
   double radius_m = paper_particle_radius_m;
   double gamma_exponent = 1.0;
@@ -88,6 +86,16 @@ struct ResolutionBias {
   std::optional<double> table6_deg, gamma_low_deg, gamma_high_deg;
   int seeds = 0;            ///< seeds of the preset per point (the fewest)
   int reference_seeds = 0;  ///< seeds of the 1.5 mm reference per point (the fewest)
+  /// The same bias over the points of a screening: Liu et al.'s 12 PB runs and their centre
+  /// (docs/resolution/aor_corners.csv, bench/aor_exponent.py). A standing column counts at the
+  /// angle it reads, as a campaign sees it.
+  struct OverDesign {
+    int points = 0;
+    double mean_deg = 0.0, rms_deg = 0.0, max_abs_deg = 0.0;
+    int columns = 0, runs = 0;  ///< standing columns among the preset's runs there
+    int seeds = 0, reference_seeds = 0;
+  };
+  std::optional<OverDesign> pb_design;
 };
 ResolutionBias aor_resolution_bias(Preset p);
 
@@ -120,7 +128,7 @@ inline constexpr double quick_shear_particle_radius_m = 2.0e-3;
 
 /// The direct shear rig of a preset: 61.8 mm x 20 mm cylindrical box; quick: 2 mm spheres
 /// (~920), surface energy x (2/1.5)^2; standard: the same 2 mm spheres with the AoR's
-/// exponent, x (2/1.5)^1.5; paper: 1.5 mm spheres (~2,200). Shear speed 0.02 m/s (10x the
+/// exponent, x (2/1.5)^1; paper: 1.5 mm spheres (~2,200). Shear speed 0.02 m/s (10x the
 /// physical 0.002 m/s), inertial number < 1e-3 from 50 kPa up; half that speed gives the same
 /// strength. The DS resolution study (docs/RESOLUTION.md, "Direct shear"): the 2 mm means agree
 /// with 1.25-2.5 mm within 2 SE, but one specimen scatters by ~9 % of its peak (1.25 mm: ~4 %;

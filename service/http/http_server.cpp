@@ -237,7 +237,7 @@ json openapi_document() {
                {{"type", "string"},
                 {"enum", {"quick", "standard", "paper"}},
                 {"description",
-                 "standard (default): 3 mm particles, surface energy ~ R^1.5, the heap read by its envelope "
+                 "standard (default): 3 mm particles, surface energy ~ R, the heap read by its envelope "
                  "(docs/RESOLUTION.md); quick: a smoke test, not a calibration (seed sd 2-7 deg); paper: 1.5 mm "
                  "particles"}}},
               {"rolling",

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "doe/hypothesis_tests.hpp"
 #include "service/json/json_read.hpp"
 
 namespace {
@@ -186,7 +187,14 @@ void from_json(const json& j, ScreeningSizing& z) {
   z.warning = j.at("warning").is_null() ? std::nullopt : std::optional<std::string>(j.at("warning").get<std::string>());
 }
 
-void to_json(json& j, const PilotAnalysis& a) { j = {{"response", a.response}, {"sizing", a.sizing}}; }
+void to_json(json& j, const PilotAnalysis& a) {
+  j = {{"response", a.response}, {"sizing", a.sizing}, {"sd_interval_95_deg", nullptr}};
+  // how well n seeds know the sd the screening is sized on
+  if (a.response.n >= 2) {
+    const doe::SdInterval ci = doe::sd_confidence_interval(a.response.sd, a.response.n);
+    j["sd_interval_95_deg"] = {ci.low, ci.high};
+  }
+}
 void from_json(const json& j, PilotAnalysis& a) {
   read(j, "response", a.response);
   read(j, "sizing", a.sizing);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "doe/hypothesis_tests.hpp"
 #include "doe/power.hpp"
 #include "service/pipeline/screening_dataset.hpp"
 
@@ -73,8 +74,9 @@ Analysed<PilotAnalysis> analyse_pilot(const CampaignSpec& spec, const Runs& runs
     return analysis_failed<PilotAnalysis>("pilot: fewer than 2 finished runs, no seed sd to size the screening on");
   PilotAnalysis a{points.front().response, size_screening(spec, points.front().response.sd)};
   const ScreeningSizing& z = a.sizing;
+  const doe::SdInterval ci = doe::sd_confidence_interval(a.response.sd, a.response.n);
   const std::string message = "pilot: seed sd " + fixed2(a.response.sd) + " deg (n = " + std::to_string(a.response.n) +
-                              "); the screening runs " + std::to_string(z.replicates) + " replicates (" +
+                              ", 95 % interval " + fixed2(ci.low) + "-" + fixed2(ci.high) + "); the screening runs " + std::to_string(z.replicates) + " replicates (" +
                               std::to_string(z.runs) + " runs) and detects " + fixed2(z.detectable_deg) + " deg" +
                               (z.warning ? "; " + *z.warning : std::string());
   return {std::move(a), false, message};

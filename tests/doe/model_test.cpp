@@ -150,6 +150,30 @@ TEST(Csv, ErrorsNameTheProblem) {
 namespace soilcal::doe {
 namespace {
 
+TEST(SdInterval, TextbookFactorsAndCoverage) {
+  // n = 5: chi2(0.975; 4) = 11.143, chi2(0.025; 4) = 0.4844, so s x [0.599, 2.874]; the paper's
+  // physical AoR sd 2.001 deg (5 repetitions) is known to 1.20-5.75 deg
+  const SdInterval ci = sd_confidence_interval(2.001, 5);
+  EXPECT_NEAR(ci.low, 2.001 * 0.5991, 2e-3);
+  EXPECT_NEAR(ci.high, 2.001 * 2.8735, 5e-3);
+  // coverage over normal samples of 5
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> z(0.0, 1.0);
+  int covered = 0;
+  const int draws = 4000;
+  for (int k = 0; k < draws; ++k) {
+    double s = 0, s2 = 0;
+    for (int i = 0; i < 5; ++i) {
+      const double x = z(rng);
+      s += x, s2 += x * x;
+    }
+    const SdInterval c = sd_confidence_interval(std::sqrt((s2 - s * s / 5) / 4), 5);
+    covered += c.low <= 1.0 && 1.0 <= c.high;
+  }
+  EXPECT_NEAR(covered / static_cast<double>(draws), 0.95, 0.015);
+  EXPECT_THROW(sd_confidence_interval(1.0, 1), std::invalid_argument);
+}
+
 TEST(WelchTTest, PaperVerificationAgainstThePhysicalTest) {
   // Paper Sec. 3.3: simulated 44.034 +- 0.911 against physical 44.32 +- 2.001 (5 repetitions
   // each): "no significant difference".

@@ -15,4 +15,5 @@ soilcal_test(rigs_tests
 )
 # soilcal_doe: the shear rig's envelope is doe::fit_envelope's (the one Mohr-Coulomb fit)
 target_link_libraries(rigs_tests PRIVATE soilcal_core soilcal_doe nlohmann_json::nlohmann_json)
-target_compile_definitions(rigs_tests PRIVATE SOILCAL_RESOLUTION_CSV="${PROJECT_SOURCE_DIR}/docs/resolution/aor_resolution.csv")
+target_compile_definitions(rigs_tests PRIVATE SOILCAL_RESOLUTION_CSV="${PROJECT_SOURCE_DIR}/docs/resolution/aor_resolution.csv"
+                                              SOILCAL_CORNERS_CSV="${PROJECT_SOURCE_DIR}/docs/resolution/aor_corners.csv")

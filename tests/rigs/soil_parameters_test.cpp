@@ -202,11 +202,14 @@ TEST(Presets, AreOneCoarseGrainingAtThreeRadii) {
     EXPECT_NEAR(s.fill_settle.ke_per_particle_J, 0.5 * m * 0.0004 * 9.81 * 2.0 * r,
                 1e-9 * s.fill_settle.ke_per_particle_J);
   }
-  EXPECT_DOUBLE_EQ(aor_coarse_graining(Preset::standard).gamma_exponent, 1.5);
+  EXPECT_DOUBLE_EQ(aor_coarse_graining(Preset::standard).gamma_exponent, 1.0);
   // the fine direct shear rig: 1.05 mm spheres at the preset's exponent
   const ShearSpec fine = shear_preset(Preset::standard, ShearResolution::fine);
   EXPECT_NEAR(fine.sizes.radii_m[1], fine_shear_particle_radius_m, 1e-15);
-  EXPECT_NEAR(fine.surface_energy_scale, std::pow(fine_shear_particle_radius_m / paper_particle_radius_m, 1.5), 1e-12);
+  EXPECT_NEAR(fine.surface_energy_scale,
+              std::pow(fine_shear_particle_radius_m / paper_particle_radius_m,
+                       aor_coarse_graining(Preset::standard).gamma_exponent),
+              1e-12);
   EXPECT_EQ(fine.preset, "standard+fine");
   EXPECT_EQ(shear_preset(Preset::quick, shear_resolution_from_name("preset")).sizes.radii_m,
             shear_preset(Preset::quick).sizes.radii_m);

@@ -126,6 +126,10 @@ TEST(CampaignResult, StatesThePresetsBiasAgainstTheFinestResolution) {
   ASSERT_TRUE(expected.table6_deg);
   EXPECT_EQ(b.at("table6_deg"), *expected.table6_deg);
   EXPECT_EQ(b.at("gamma_high_deg").is_null(), !expected.gamma_high_deg);
+  ASSERT_TRUE(expected.pb_design);  // the bias over the screening's points, not only three
+  EXPECT_EQ(b.at("over_pb_design").at("points"), expected.pb_design->points);
+  EXPECT_EQ(b.at("over_pb_design").at("rms_deg"), expected.pb_design->rms_deg);
+  EXPECT_EQ(b.at("over_pb_design").at("columns_standing"), expected.pb_design->columns);
   EXPECT_FALSE(b.contains("note"));
   const auto type_a = std::get<CampaignSpec>(parse_campaign_spec(json{{"rolling", "type_a"}}));
   EXPECT_NE(preset_bias(type_a).at("note").get<std::string>().find("type_a"), std::string::npos);
