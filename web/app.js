@@ -156,7 +156,7 @@ async function refreshDetail() {
     const p = await api(`/api/campaigns/${id}/parameters`);
     const added = p.added_effect ? `<p class="ok">Added effect: <b>${escape(p.added_effect.name)}</b>,
       ${escape(p.added_effect.parameter)} = ${Number(p.added_effect.value).toPrecision(4)}</p>` : "";
-    $("#result").innerHTML = `${verificationText(p)}${diagnosisText(p.diagnosis)}${added}
+    $("#result").innerHTML = `${verificationText(p)}${diagnosisText(p.diagnosis)}${biasText(p.preset_bias)}${added}
       <p><a id="download-parameters" href="/api/campaigns/${id}/parameters" download="soilcal_campaign_${id}_parameters.json">parameters JSON</a>
       ${p.validation ? ` · <a href="/api/campaigns/${id}/report">validation report JSON</a>` : ""}</p>
       <pre>${escape(JSON.stringify(p.calibrated, null, 2))}</pre>`;
@@ -181,6 +181,18 @@ function verificationText(p) {
     Verification ${p.verified ? "passed" : "failed"}: ${v.mean.toFixed(2)} &plusmn; ${v.sd.toFixed(2)} deg (n = ${v.n})
     against the measured ${v.target_mean} &plusmn; ${v.target_sd} deg: mean ${within} the measured sd, Welch p = ${v.p.toFixed(3)}
     (passes when the mean is within the measured sd and p &ge; alpha).</p>`;
+}
+
+// What the preset's coarse particles read against the paper's 1.5 mm ones (GET .../parameters:
+// preset_bias): the calibrated set carries this bias of the virtual test.
+function biasText(b) {
+  const d = b?.over_pb_design;
+  if (!d) return "";
+  const sign = (x) => `${x >= 0 ? "+" : ""}${x.toFixed(1)}`;
+  return `<p id="preset-bias" class="why">The virtual test against ${escape(b.against)} (${escape(b.estimator)}):
+    ${sign(d.mean_deg)} deg on average over the screening's ${d.points} design points (RMS ${d.rms_deg.toFixed(1)},
+    largest ${d.max_abs_deg.toFixed(1)}; ${d.columns_standing} of ${d.runs} runs left the column standing)${
+    b.table6_deg != null ? `, ${sign(b.table6_deg)} deg at Table 6` : ""}.</p>`;
 }
 
 // Why no solution passed and what to change, with the numbers (GET .../parameters: diagnosis).

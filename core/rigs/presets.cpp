@@ -75,7 +75,8 @@ CoarseGraining aor_coarse_graining(Preset p) {
 // `envelope`.
 ResolutionBias aor_resolution_bias(Preset p) {
   switch (p) {
-    case Preset::quick: return {9.69, 2.86, 20.59, 6, 2, ResolutionBias::OverDesign{13, 17.17, 21.42, 43.71, 16, 52, 4, 2}};
+    case Preset::quick:
+      return {9.69, 2.86, 20.59, 6, 2, ResolutionBias::OverDesign{13, 17.17, 21.42, 43.71, 16, 52, 4, 2}};
     case Preset::standard:
       return {-0.41, 1.88, -5.31, 6, 2, ResolutionBias::OverDesign{13, 0.81, 2.50, 5.64, 1, 82, 6, 2}};
     case Preset::paper: return {0.0, 0.0, 0.0, 0, 0, std::nullopt};

@@ -59,10 +59,14 @@ json preset_bias(const CampaignSpec& spec) {
          {"over_pb_design", nullptr},
          {"source", "docs/RESOLUTION.md (bench/aor_resolution.sh)"}};
   if (const auto& d = b.pb_design)
-    j["over_pb_design"] = {{"points", d->points},           {"mean_deg", d->mean_deg},
-                           {"rms_deg", d->rms_deg},         {"max_abs_deg", d->max_abs_deg},
-                           {"columns_standing", d->columns}, {"runs", d->runs},
-                           {"seeds", d->seeds},             {"reference_seeds", d->reference_seeds}};
+    j["over_pb_design"] = {{"points", d->points},
+                           {"mean_deg", d->mean_deg},
+                           {"rms_deg", d->rms_deg},
+                           {"max_abs_deg", d->max_abs_deg},
+                           {"columns_standing", d->columns},
+                           {"runs", d->runs},
+                           {"seeds", d->seeds},
+                           {"reference_seeds", d->reference_seeds}};
   if (spec.rolling != "epsd" || spec.target.aor_estimator != estimator)
     j["note"] = "measured with EPSD rolling and the " + estimator + " estimator; this campaign uses " + spec.rolling +
                 " and " + spec.target.aor_estimator + ", for which no bias was measured";

@@ -76,8 +76,9 @@ Analysed<PilotAnalysis> analyse_pilot(const CampaignSpec& spec, const Runs& runs
   const ScreeningSizing& z = a.sizing;
   const doe::SdInterval ci = doe::sd_confidence_interval(a.response.sd, a.response.n);
   const std::string message = "pilot: seed sd " + fixed2(a.response.sd) + " deg (n = " + std::to_string(a.response.n) +
-                              ", 95 % interval " + fixed2(ci.low) + "-" + fixed2(ci.high) + "); the screening runs " + std::to_string(z.replicates) + " replicates (" +
-                              std::to_string(z.runs) + " runs) and detects " + fixed2(z.detectable_deg) + " deg" +
+                              ", 95 % interval " + fixed2(ci.low) + "-" + fixed2(ci.high) + "); the screening runs " +
+                              std::to_string(z.replicates) + " replicates (" + std::to_string(z.runs) +
+                              " runs) and detects " + fixed2(z.detectable_deg) + " deg" +
                               (z.warning ? "; " + *z.warning : std::string());
   return {std::move(a), false, message};
 }

@@ -166,6 +166,11 @@ try {
   check(await page.evaluate(() => location.hash) === `#/campaigns/${id}`, "the open campaign has its own address (#/campaigns/ID)");
   const params = await (await fetch(`${url}api/campaigns/${id}/parameters`)).json();
   await checkVerificationShown(page, params);
+  // the virtual test's bias against the 1.5 mm particles, over the screening's design
+  const bias = params.preset_bias?.over_pb_design;
+  const biasShown = await page.$eval("#preset-bias", (e) => e.textContent).catch(() => "");
+  check(bias && biasShown.includes(`RMS ${bias.rms_deg.toFixed(1)}`) && biasShown.includes(`${bias.points} design points`),
+        `the page states the preset's bias over the PB design (${biasShown.replace(/\s+/g, " ").trim().slice(0, 90)})`);
   await checkParametersDownload(page, spec);
   await checkAddresses(page, url, id);
   await checkTillage(page, url, id);
