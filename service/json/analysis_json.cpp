@@ -396,18 +396,29 @@ void from_json(const json& j, TargetSolution& s) {
   s.parameters = j.at("parameters");
 }
 
+void to_json(json& j, const SurfaceObservation& o) {
+  j = {{"coded", o.coded}, {"response", o.response}, {"replicates", o.replicates}};
+}
+void from_json(const json& j, SurfaceObservation& o) {
+  read(j, "coded", o.coded);
+  o.response = number_at(j, "response");
+  read(j, "replicates", o.replicates);
+}
+
 void to_json(json& j, const SurfaceAnalysis& a) {
   j = a.regression;
   j["target_reachable"] = a.target_reachable;
   j["predicted_range"] = a.predicted_range;
   j["solutions"] = a.solutions;
+  j["observations"] = a.observations;
 }
 void from_json(const json& j, SurfaceAnalysis& a) {
-  a.regression = without(j, {"target_reachable", "predicted_range", "solutions"});
+  a.regression = without(j, {"target_reachable", "predicted_range", "solutions", "observations"});
   a.r2 = number_at(j, "r2");
   read(j, "target_reachable", a.target_reachable);
   read(j, "predicted_range", a.predicted_range);
   read(j, "solutions", a.solutions);
+  if (j.contains("observations")) read(j, "observations", a.observations);  // kept since 2026-12-24
 }
 
 // ---- verify ----

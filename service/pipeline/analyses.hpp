@@ -150,12 +150,22 @@ struct TargetSolution {
   double predicted = 0, pi_low = 0, pi_high = 0, distance_to_center = 0;
   ParameterSet parameters;  ///< the complete set
 };
+/// A response the surface is fitted on: one finished run, or a verification's mean counted as its
+/// `replicates` runs (the least-squares coefficients are the same as with the runs themselves).
+struct SurfaceObservation {
+  FactorValues coded;  ///< by symbol
+  double response = 0;
+  int replicates = 1;
+};
 struct SurfaceAnalysis {
   nlohmann::json regression;  ///< analysis_to_json, diagnosis, predicted_vs_actual, polynomial
   double r2 = 0;
   bool target_reachable = false;
   std::array<double, 2> predicted_range{0, 0};
   std::vector<TargetSolution> solutions;  ///< ranked
+  /// The runs it was fitted on, kept so that a failed verification can refit the surface with
+  /// its own runs (refitted_solution); empty in analyses stored before they were kept.
+  std::vector<SurfaceObservation> observations;
 };
 
 // ---- verify ----

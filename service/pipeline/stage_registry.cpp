@@ -124,19 +124,49 @@ StageDefinition surface() {
           surface_runs, calibrates};
 }
 
-// A failed solution is followed by the next one; the verified (or last) one goes on to the
-// direct shear validation when there are measurements for it.
+// Every verification so far as an observation of the surface: its point and mean, counted as
+// its replicates (the earlier attempts from the history, this one from its own analysis).
+std::vector<SurfaceObservation> verified_points(const StageContext& c) {
+  std::vector<SurfaceObservation> out;
+  for (const store::StageRecord* s : c.history.all_done(StageKind::verification)) {
+    const auto analysis = nlohmann::json::parse(s->analysis_json);
+    if (s->id == c.stage.id || !analysis.contains("mean")) continue;  // this one, or one that failed
+    const auto d = nlohmann::json::parse(s->design_json).get<VerificationDesign>();
+    const auto v = analysis.get<VerificationAnalysis>();
+    out.push_back({d.solution.coded, v.response.mean, v.response.n});
+  }
+  const auto a = analysis_of<VerificationAnalysis>(c);
+  out.push_back({design_of<VerificationDesign>(c).solution.coded, a.response.mean, a.response.n});
+  return out;
+}
+
+// A failed solution is followed by the best one of the surface refitted with the verifications'
+// runs (refitted_solution), or by the surface's next solution when the refit has none; the
+// verified (or last) one goes on to the direct shear validation when there are measurements.
 NextStage after_verification(const StageContext& c) {
   const auto design = design_of<VerificationDesign>(c);
   const auto a = analysis_of<VerificationAnalysis>(c);
   const auto surface = c.history.analysis<SurfaceAnalysis>(StageKind::surface);
   const int attempt = design.solution_rank;
-  const bool more = attempt < c.spec.verify.max_attempts && attempt < static_cast<int>(surface.solutions.size());
-  if (!a.passed && more) {
-    NextStage next = then(plan_verification(c.spec, surface, attempt + 1));
-    next.event =
-        "solution " + std::to_string(attempt) + " failed verification; trying solution " + std::to_string(attempt + 1);
-    return next;
+  if (!a.passed && attempt < c.spec.verify.max_attempts) {
+    const std::optional<TargetSolution> refit = refitted_solution(
+        c.spec, c.history.design<SurfaceDesign>(StageKind::surface), surface, verified_points(c));
+    char line[240];
+    if (refit) {
+      NextStage next = then(plan_verification(c.spec, *refit, attempt + 1));
+      std::snprintf(line, sizeof line,
+                    "solution %d failed verification (%.2f deg); trying the surface refitted with its runs: "
+                    "a solution predicted at %.2f deg (95 %% PI %.2f-%.2f)",
+                    attempt, a.response.mean, refit->predicted, refit->pi_low, refit->pi_high);
+      next.event = line;
+      return next;
+    }
+    if (attempt < static_cast<int>(surface.solutions.size())) {
+      NextStage next = then(plan_verification(c.spec, surface, attempt + 1));
+      next.event = "solution " + std::to_string(attempt) + " failed verification; trying solution " +
+                   std::to_string(attempt + 1);
+      return next;
+    }
   }
   const Measurements m = c.measurements();
   if (!can_validate(c.spec, m)) return done();

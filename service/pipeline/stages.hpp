@@ -66,10 +66,23 @@ Analysed<PathCheckAnalysis> analyse_path_check(const CampaignSpec& spec, const R
 StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int centre_step);
 /// Fits the quadratic, runs the ANOVA and the diagnosis, and solves for the target.
 Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& runs, const SurfaceDesign& design);
+/// After a failed verification: the quadratic refitted on the surface's runs and every
+/// verification so far (each mean as its replicates), solved again for the target. A solution
+/// verified on a noisy surface misses where that surface is wrong there; the refit moves the
+/// target's level surface away from the miss, so the next attempt does not repeat it (a
+/// sequential design: Myers, Montgomery & Anderson-Cook, Response Surface Methodology, 4th ed.,
+/// Sec. 6.2, confirmation runs augment the data). The best solution at least the solver's
+/// separation away from every point tried; nullopt when the surface kept no runs (stored before
+/// they were kept), or the refit has no new solution in the design region.
+std::optional<TargetSolution> refitted_solution(const CampaignSpec& spec, const SurfaceDesign& design,
+                                                const SurfaceAnalysis& surface,
+                                                const std::vector<SurfaceObservation>& verified);
 
 // ---- verify ----
 /// Verification of solution number `attempt` (1-based) of the surface analysis.
 StagePlan plan_verification(const CampaignSpec& spec, const SurfaceAnalysis& surface, int attempt);
+/// Verification attempt `attempt` of an explicit solution (one from refitted_solution).
+StagePlan plan_verification(const CampaignSpec& spec, const TargetSolution& solution, int attempt);
 Analysed<VerificationAnalysis> analyse_verification(const CampaignSpec& spec, const Runs& runs);
 
 // ---- ds ----

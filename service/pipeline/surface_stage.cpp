@@ -127,9 +127,43 @@ StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int cen
   return plan;
 }
 
-Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& runs, const SurfaceDesign& design) {
+namespace {
+
+// Observations as a dataset: a verification mean enters as its replicates (the same
+// least-squares coefficients as its runs; the residual df then count them as runs).
+doe::Dataset dataset_of(const std::vector<SurfaceObservation>& obs, const std::vector<std::string>& symbols) {
+  Eigen::Index n = 0;
+  for (const auto& o : obs) n += std::max(1, o.replicates);
+  doe::Dataset data{symbols, Eigen::MatrixXd(n, static_cast<Eigen::Index>(symbols.size())), Eigen::VectorXd(n),
+                    "aor_deg"};
+  Eigen::Index i = 0;
+  for (const auto& o : obs)
+    for (int r = 0; r < std::max(1, o.replicates); ++r, ++i) {
+      for (std::size_t j = 0; j < symbols.size(); ++j) data.x(i, static_cast<Eigen::Index>(j)) = o.coded.at(symbols[j]);
+      data.y(i) = o.response;
+    }
+  return data;
+}
+
+std::vector<std::string> symbols_of(const SurfaceDesign& design) {
   std::vector<std::string> symbols;
   for (const auto& f : design.factors) symbols.push_back(f.symbol);
+  return symbols;
+}
+
+doe::TargetSolveResult solve(const CampaignSpec& spec, const doe::Fit& fit, std::size_t factors) {
+  doe::SolveTargetOptions opt;
+  opt.starts = spec.solve.starts;
+  opt.seed = spec.seed;
+  opt.preference = spec.solve.preference;
+  const Eigen::VectorXd lo = -Eigen::VectorXd::Ones(static_cast<Eigen::Index>(factors));
+  return doe::solve_for_target(fit, lo, -lo, spec.target.mean_deg, opt);
+}
+
+}  // namespace
+
+Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& runs, const SurfaceDesign& design) {
+  const std::vector<std::string> symbols = symbols_of(design);
   const doe::Dataset data = surface_dataset(runs, symbols);
   try {
     const auto terms = doe::model_terms("quadratic", symbols);
@@ -138,12 +172,12 @@ Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& 
     SurfaceAnalysis a;
     a.regression = regression_tables(data, terms, fit, anova);
     a.r2 = anova.r2;
-    doe::SolveTargetOptions opt;
-    opt.starts = spec.solve.starts;
-    opt.seed = spec.seed;
-    opt.preference = spec.solve.preference;
-    const Eigen::VectorXd lo = -Eigen::VectorXd::Ones(static_cast<Eigen::Index>(symbols.size()));
-    const doe::TargetSolveResult solved = doe::solve_for_target(fit, lo, -lo, spec.target.mean_deg, opt);
+    for (Eigen::Index i = 0; i < data.x.rows(); ++i) {
+      SurfaceObservation o{{}, data.y(i), 1};
+      for (std::size_t j = 0; j < symbols.size(); ++j) o.coded[symbols[j]] = data.x(i, static_cast<Eigen::Index>(j));
+      a.observations.push_back(std::move(o));
+    }
+    const doe::TargetSolveResult solved = solve(spec, fit, symbols.size());
     a.target_reachable = solved.reachable;
     a.predicted_range = {solved.predicted_min, solved.predicted_max};
     for (const auto& s : solved.solutions) a.solutions.push_back(solution_of(spec, design, s));
@@ -159,6 +193,32 @@ Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& 
   } catch (const std::exception& e) {
     return analysis_failed<SurfaceAnalysis>(std::string("response surface analysis failed: ") + e.what());
   }
+}
+
+std::optional<TargetSolution> refitted_solution(const CampaignSpec& spec, const SurfaceDesign& design,
+                                                const SurfaceAnalysis& surface,
+                                                const std::vector<SurfaceObservation>& verified) {
+  if (surface.observations.empty()) return std::nullopt;
+  const std::vector<std::string> symbols = symbols_of(design);
+  std::vector<SurfaceObservation> all = surface.observations;
+  all.insert(all.end(), verified.begin(), verified.end());
+  try {
+    const doe::Dataset data = dataset_of(all, symbols);
+    const doe::Fit fit = doe::fit_least_squares(data, doe::model_terms("quadratic", symbols));
+    const doe::TargetSolveResult solved = solve(spec, fit, symbols.size());
+    const double separation = doe::SolveTargetOptions{}.min_separation_coded;
+    for (const auto& s : solved.solutions) {
+      const bool tried = std::any_of(verified.begin(), verified.end(), [&](const SurfaceObservation& v) {
+        double d = 0.0;
+        for (std::size_t j = 0; j < symbols.size(); ++j)
+          d = std::max(d, std::abs(s.coded(static_cast<Eigen::Index>(j)) - v.coded.at(symbols[j])));
+        return d < separation;
+      });
+      if (!tried) return solution_of(spec, design, s);
+    }
+  } catch (const std::exception&) {  // a refit that cannot be solved leaves the surface's own ranking
+  }
+  return std::nullopt;
 }
 
 }  // namespace soilcal::service

@@ -8,8 +8,11 @@
 namespace soilcal::service {
 
 StagePlan plan_verification(const CampaignSpec& spec, const SurfaceAnalysis& surface, int attempt) {
+  return plan_verification(spec, surface.solutions.at(static_cast<std::size_t>(attempt - 1)), attempt);
+}
+
+StagePlan plan_verification(const CampaignSpec& spec, const TargetSolution& s, int attempt) {
   const StageId id{StageKind::verification, attempt};
-  const TargetSolution& s = surface.solutions.at(static_cast<std::size_t>(attempt - 1));
   StagePlan plan{id, VerificationDesign{attempt, s}, {}};
   plan.points.push_back({nlohmann::json(s.coded).dump(), s.parameters.dump(),
                          replicate_seeds(spec.seed, seed_key(id), 0, spec.verify.replicates)});

@@ -8,6 +8,7 @@ soilcal_test(service_tests
   validation_stage_test.cpp
   stage_registry_test.cpp
   pilot_stage_test.cpp
+  surface_refit_test.cpp
   screening_rounds_test.cpp
   tillage_stage_test.cpp
   tillage_request_test.cpp

@@ -98,7 +98,11 @@ TEST(StageDocuments, SurviveTheirJsonRoundTrip) {
   TargetSolution sol{{{"A", 0.1}}, {{"poisson_ratio", 0.3}}, 44.3, 43, 45.6, 0.1, {{"poisson_ratio", 0.3}}};
   expect_round_trip(
       SurfaceDesign{{{"kind", "box_behnken"}}, {{"A", 0.2, 0.4}}, {{"A", "poisson_ratio"}}, {{"x", 1}}, 2});
-  expect_round_trip(SurfaceAnalysis{{{"r2", 0.95}}, 0.95, true, {40, 50}, {sol}});
+  expect_round_trip(SurfaceAnalysis{{{"r2", 0.95}}, 0.95, true, {40, 50}, {sol}, {{{{"A", 0.1}}, 44.0, 5}}});
+  // an analysis stored before the surface kept its runs reads back with none
+  json old = json(SurfaceAnalysis{{{"r2", 0.95}}, 0.95, true, {40, 50}, {sol}, {}});
+  old.erase("observations");
+  EXPECT_TRUE(old.get<SurfaceAnalysis>().observations.empty());
   expect_round_trip(VerificationDesign{2, sol});
   expect_round_trip(
       VerificationAnalysis{{44, 1, 5, {43, 44, 45, 44, 44}}, 44.32, 2, -0.7, true, -0.3, 4.2, 0.77, true});
