@@ -149,8 +149,8 @@ NextStage after_verification(const StageContext& c) {
   const auto surface = c.history.analysis<SurfaceAnalysis>(StageKind::surface);
   const int attempt = design.solution_rank;
   if (!a.passed && attempt < c.spec.verify.max_attempts) {
-    const std::optional<TargetSolution> refit = refitted_solution(
-        c.spec, c.history.design<SurfaceDesign>(StageKind::surface), surface, verified_points(c));
+    const std::optional<TargetSolution> refit =
+        refitted_solution(c.spec, c.history.design<SurfaceDesign>(StageKind::surface), surface, verified_points(c));
     char line[240];
     if (refit) {
       NextStage next = then(plan_verification(c.spec, *refit, attempt + 1));
