@@ -1,5 +1,6 @@
 #include <cmath>
 
+#include "core/rigs/presets.hpp"
 #include "service/pipeline/stage_plan.hpp"
 #include "store/states.hpp"
 
@@ -47,6 +48,10 @@ std::vector<std::int64_t> replicate_seeds(std::uint64_t master, const std::strin
 
 std::uint64_t retry_seed(std::uint64_t seed, int attempt) {
   return splitmix64(seed ^ (0xA5A5A5A5ull * static_cast<std::uint64_t>(attempt))) >> 1;
+}
+
+double preset_gamma_exponent(const std::string& preset) {
+  return core::aor_coarse_graining(core::preset_from_name(preset)).gamma_exponent;
 }
 
 bool finished_ok(const store::RunRecord& run) {

@@ -58,6 +58,12 @@ std::vector<std::int64_t> replicate_seeds(std::uint64_t master, const std::strin
 /// Seed of a retry after `attempt` failures.
 std::uint64_t retry_seed(std::uint64_t seed, int attempt);
 
+/// The surface-energy exponent K a preset coarse-grains with (core::aor_coarse_graining), as part
+/// of a point's test JSON: a finished run is reused for an identical one (same parameters, test
+/// and seed), and a run made before a preset changed its K (standard: 1.5 until 2026-12-24) is
+/// not the twin of one made after. Throws std::invalid_argument for an unknown preset.
+double preset_gamma_exponent(const std::string& preset);
+
 /// A run that finished with a response.
 bool finished_ok(const store::RunRecord& run);
 /// The coded factor values of a point (stored as JSON) read back.

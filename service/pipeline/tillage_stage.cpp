@@ -22,8 +22,13 @@ StagePlan plan_tillage(const CampaignSpec& spec, const TillageRequest& request, 
   StagePlan plan{id, design, {}};
   for (std::size_t i = 0; i < design.conditions.size(); ++i) {
     const TillageCondition& c = design.conditions[i];
-    const json test{{"rig", "tillage"},     {"preset", design.preset},  {"rolling", design.rolling},
-                    {"depth_m", c.depth_m}, {"speed_m_s", c.speed_m_s}, {"tool", tool}};
+    const json test{{"rig", "tillage"},
+                    {"preset", design.preset},
+                    {"gamma_exponent", preset_gamma_exponent(design.preset)},
+                    {"rolling", design.rolling},
+                    {"depth_m", c.depth_m},
+                    {"speed_m_s", c.speed_m_s},
+                    {"tool", tool}};
     plan.points.push_back({json(c).dump(), parameters.dump(),
                            replicate_seeds(spec.seed, seed_key(id), static_cast<int>(i), request.replicates),
                            test.dump()});

@@ -12,12 +12,20 @@ using nlohmann::json;
 // the rolling model and the estimator are part of the test: runs that roll or read the heap
 // another way are not twins
 json shear_test(const CampaignSpec& spec, double sigma_kPa) {
-  json test{{"rig", "shear"}, {"preset", spec.preset}, {"rolling", spec.rolling}, {"normal_stress_kPa", sigma_kPa}};
+  json test{{"rig", "shear"},
+            {"preset", spec.preset},
+            {"gamma_exponent", preset_gamma_exponent(spec.preset)},
+            {"rolling", spec.rolling},
+            {"normal_stress_kPa", sigma_kPa}};
   if (spec.validate.shear_rig != "preset") test["shear_rig"] = spec.validate.shear_rig;  // the default's key as before
   return test;
 }
 json aor_test(const CampaignSpec& spec) {
-  return {{"rig", "aor"}, {"preset", spec.preset}, {"rolling", spec.rolling}, {"estimator", spec.target.aor_estimator}};
+  return {{"rig", "aor"},
+          {"preset", spec.preset},
+          {"gamma_exponent", preset_gamma_exponent(spec.preset)},
+          {"rolling", spec.rolling},
+          {"estimator", spec.target.aor_estimator}};
 }
 
 store::NewPoint point(const json& coded, const ParameterSet& params, std::vector<std::int64_t> seeds,

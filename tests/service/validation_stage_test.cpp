@@ -73,8 +73,13 @@ TEST(ValidationStages, DsPlansEveryMeasuredStressWithItsOwnTestAndSeeds) {
   const json base = parameter_set(spec, spec.calibrated);
   const StagePlan plan = plan_shear_validation(spec, {base, offset_measurements(0), std::nullopt});
   ASSERT_EQ(plan.points.size(), 5u);  // 4 stresses + the AoR of the given set
-  EXPECT_EQ(json::parse(plan.points[0].test_json),
-            (json{{"rig", "shear"}, {"preset", "quick"}, {"rolling", "epsd"}, {"normal_stress_kPa", 50.0}}));
+  EXPECT_EQ(json::parse(plan.points[0].test_json), (json{{"rig", "shear"},
+                                                         {"preset", "quick"},
+                                                         {"gamma_exponent", 2.0},
+                                                         {"rolling", "epsd"},
+                                                         {"normal_stress_kPa", 50.0}}));
+  // the preset's exponent is in every test: a run of a preset before its K changed is no twin
+  EXPECT_EQ(json::parse(plan.points[4].test_json)["gamma_exponent"], 2.0);
   EXPECT_EQ(json::parse(plan.points[4].test_json)["rig"], "aor");
   EXPECT_EQ(plan.points[0].replicate_seeds.size(), 2u);
   EXPECT_NE(plan.points[0].replicate_seeds[0], plan.points[1].replicate_seeds[0]);
