@@ -46,18 +46,32 @@ FactorValues held_factors(const CampaignSpec& spec, const std::vector<std::strin
   return held;
 }
 
-doe::Dataset surface_dataset(const Runs& runs, const std::vector<std::string>& symbols) {
-  std::vector<const store::RunRecord*> done;
-  for (const auto& r : runs)
-    if (finished_ok(r)) done.push_back(&r);
-  const auto n = static_cast<Eigen::Index>(done.size());
+// The finished runs as the surface's observations (one replicate each), by factor symbol.
+std::vector<SurfaceObservation> surface_observations(const Runs& runs, const std::vector<std::string>& symbols) {
+  std::vector<SurfaceObservation> out;
+  for (const auto& r : runs) {
+    if (!finished_ok(r)) continue;
+    const auto coded = coded_values(r);
+    SurfaceObservation o{{}, *r.response, 1};
+    for (const auto& s : symbols) o.coded[s] = coded.at(s);
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+// Observations as a dataset: a verification mean enters as its replicates (the same
+// least-squares coefficients as its runs; the residual df then count them as runs).
+doe::Dataset dataset_of(const std::vector<SurfaceObservation>& obs, const std::vector<std::string>& symbols) {
+  Eigen::Index n = 0;
+  for (const auto& o : obs) n += std::max(1, o.replicates);
   doe::Dataset data{symbols, Eigen::MatrixXd(n, static_cast<Eigen::Index>(symbols.size())), Eigen::VectorXd(n),
                     "aor_deg"};
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto coded = coded_values(*done[static_cast<std::size_t>(i)]);
-    for (std::size_t j = 0; j < symbols.size(); ++j) data.x(i, static_cast<Eigen::Index>(j)) = coded.at(symbols[j]);
-    data.y(i) = *done[static_cast<std::size_t>(i)]->response;
-  }
+  Eigen::Index i = 0;
+  for (const auto& o : obs)
+    for (int r = 0; r < std::max(1, o.replicates); ++r, ++i) {
+      for (std::size_t j = 0; j < symbols.size(); ++j) data.x(i, static_cast<Eigen::Index>(j)) = o.coded.at(symbols[j]);
+      data.y(i) = o.response;
+    }
   return data;
 }
 
@@ -129,22 +143,6 @@ StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int cen
 
 namespace {
 
-// Observations as a dataset: a verification mean enters as its replicates (the same
-// least-squares coefficients as its runs; the residual df then count them as runs).
-doe::Dataset dataset_of(const std::vector<SurfaceObservation>& obs, const std::vector<std::string>& symbols) {
-  Eigen::Index n = 0;
-  for (const auto& o : obs) n += std::max(1, o.replicates);
-  doe::Dataset data{symbols, Eigen::MatrixXd(n, static_cast<Eigen::Index>(symbols.size())), Eigen::VectorXd(n),
-                    "aor_deg"};
-  Eigen::Index i = 0;
-  for (const auto& o : obs)
-    for (int r = 0; r < std::max(1, o.replicates); ++r, ++i) {
-      for (std::size_t j = 0; j < symbols.size(); ++j) data.x(i, static_cast<Eigen::Index>(j)) = o.coded.at(symbols[j]);
-      data.y(i) = o.response;
-    }
-  return data;
-}
-
 std::vector<std::string> symbols_of(const SurfaceDesign& design) {
   std::vector<std::string> symbols;
   for (const auto& f : design.factors) symbols.push_back(f.symbol);
@@ -164,7 +162,8 @@ doe::TargetSolveResult solve(const CampaignSpec& spec, const doe::Fit& fit, std:
 
 Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& runs, const SurfaceDesign& design) {
   const std::vector<std::string> symbols = symbols_of(design);
-  const doe::Dataset data = surface_dataset(runs, symbols);
+  std::vector<SurfaceObservation> observations = surface_observations(runs, symbols);
+  const doe::Dataset data = dataset_of(observations, symbols);
   try {
     const auto terms = doe::model_terms("quadratic", symbols);
     const doe::Fit fit = doe::fit_least_squares(data, terms);
@@ -172,11 +171,7 @@ Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& 
     SurfaceAnalysis a;
     a.regression = regression_tables(data, terms, fit, anova);
     a.r2 = anova.r2;
-    for (Eigen::Index i = 0; i < data.x.rows(); ++i) {
-      SurfaceObservation o{{}, data.y(i), 1};
-      for (std::size_t j = 0; j < symbols.size(); ++j) o.coded[symbols[j]] = data.x(i, static_cast<Eigen::Index>(j));
-      a.observations.push_back(std::move(o));
-    }
+    a.observations = std::move(observations);
     const doe::TargetSolveResult solved = solve(spec, fit, symbols.size());
     a.target_reachable = solved.reachable;
     a.predicted_range = {solved.predicted_min, solved.predicted_max};
