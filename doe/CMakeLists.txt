@@ -19,6 +19,7 @@ add_library(soilcal_doe
   shear_envelope.cpp
   effect_attribution.cpp
   power.cpp
+  prediction_precision.cpp
   error_term.cpp
   residual_check.cpp
   agreement.cpp

@@ -32,6 +32,7 @@ add_library(soilcal_service
   pipeline/screening_stage.cpp
   pipeline/path_stage.cpp
   pipeline/path_check_stage.cpp
+  pipeline/seed_noise.cpp
   pipeline/surface_stage.cpp
   pipeline/verify_stage.cpp
   pipeline/effect_catalogue.cpp

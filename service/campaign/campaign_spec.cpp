@@ -273,9 +273,10 @@ void read_calibration_plan(Reader& r, const json& plan, CampaignSpec& spec) {
     r.choice(sa, "rule", "plan.sa.rule", spec.sa.rule, kStepRules);
   }
   if (const json* bb = r.object(plan, "bb", "plan.bb")) {
-    r.only(*bb, "plan.bb", {"center_points", "replicates"});
+    r.only(*bb, "plan.bb", {"center_points", "replicates", "prediction_se_deg"});
     r.integer(bb, "center_points", "plan.bb.center_points", spec.bb.center_points, 1, 10);
     r.integer(bb, "replicates", "plan.bb.replicates", spec.bb.replicates, 1, 5);
+    r.number(bb, "prediction_se_deg", "plan.bb.prediction_se_deg", spec.bb.prediction_se_deg, 0.0, 45.0);
   }
   if (const json* so = r.object(plan, "solve", "plan.solve")) {
     r.only(*so, "plan.solve", {"preference", "starts"});
@@ -468,7 +469,10 @@ json to_json(const CampaignSpec& s) {
           {"check_replicates", s.sa.check_replicates},
           {"step_coded", s.sa.step_coded},
           {"rule", spec_name(s.sa.rule)}}},
-        {"bb", {{"center_points", s.bb.center_points}, {"replicates", s.bb.replicates}}},
+        {"bb",
+         {{"center_points", s.bb.center_points},
+          {"replicates", s.bb.replicates},
+          {"prediction_se_deg", s.bb.prediction_se_deg}}},
         {"solve", {{"preference", spec_name(s.solve.preference)}, {"starts", s.solve.starts}}},
         {"verify",
          {{"replicates", s.verify.replicates}, {"max_attempts", s.verify.max_attempts}, {"alpha", s.verify.alpha}}}}},

@@ -61,6 +61,9 @@ struct CampaignSpec {
   } sa;
   struct Surface {
     int center_points = 5, replicates = 1;
+    /// With a pilot: the replicates are sized so that the fit's mean prediction at each run has
+    /// at most this standard error (half the paper's measured AoR sd); 0: plan.bb.replicates.
+    double prediction_se_deg = 1.0;
   } bb;
   struct Solve {
     doe::Preference preference;  ///< "nearest_center" (the default) or "desirability"

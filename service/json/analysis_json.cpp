@@ -362,6 +362,30 @@ void from_json(const json& j, PathCheckAnalysis& a) {
 
 // ---- bb ----
 
+void to_json(json& j, const SeedNoise& n) { j = {{"sd_deg", n.sd_deg}, {"df", n.df}, {"sources", n.sources}}; }
+void from_json(const json& j, SeedNoise& n) {
+  n.sd_deg = number_at(j, "sd_deg");
+  read(j, "df", n.df);
+  read(j, "sources", n.sources);
+}
+
+void to_json(json& j, const SurfaceSizing& z) {
+  j = {{"noise", z.noise},
+       {"wanted_se_deg", z.wanted_se_deg},
+       {"variance_factor", z.variance_factor},
+       {"replicates", z.replicates},
+       {"capped", z.capped},
+       {"se_deg", z.se_deg}};
+}
+void from_json(const json& j, SurfaceSizing& z) {
+  read(j, "noise", z.noise);
+  z.wanted_se_deg = number_at(j, "wanted_se_deg");
+  z.variance_factor = number_at(j, "variance_factor");
+  read(j, "replicates", z.replicates);
+  read(j, "capped", z.capped);
+  z.se_deg = number_at(j, "se_deg");
+}
+
 void to_json(json& j, const SurfaceDesign& d) {
   j = d.layout;
   json factors = json::array();
@@ -371,20 +395,27 @@ void to_json(json& j, const SurfaceDesign& d) {
   j["parameters"] = d.parameters;
   j["held"] = d.held;
   j["path_best_step"] = d.path_best_step;
+  j["replicates"] = d.replicates;
+  j["sizing"] = d.sizing ? json(*d.sizing) : json(nullptr);
 }
 void from_json(const json& j, SurfaceDesign& d) {
-  d.layout = without(j, {"factors", "parameters", "held", "path_best_step"});
+  d.layout = without(j, {"factors", "parameters", "held", "path_best_step", "replicates", "sizing"});
   d.factors.clear();
   for (const auto& f : j.at("factors")) d.factors.push_back({f.at("name"), number_at(f, "low"), number_at(f, "high")});
   read(j, "parameters", d.parameters);
   read(j, "held", d.held);
   read(j, "path_best_step", d.path_best_step);
+  // designs stored before the surface was sized: one replicate count, no sizing
+  d.replicates = j.value("replicates", 1);
+  d.sizing =
+      j.contains("sizing") && !j["sizing"].is_null() ? std::optional(j["sizing"].get<SurfaceSizing>()) : std::nullopt;
 }
 
 void to_json(json& j, const TargetSolution& s) {
   j = {{"coded", s.coded},          {"values", s.values},   {"predicted", s.predicted},
        {"pi_low", s.pi_low},        {"pi_high", s.pi_high}, {"distance_to_center", s.distance_to_center},
        {"parameters", s.parameters}};
+  j["prediction_se_deg"] = s.prediction_se_deg ? json(*s.prediction_se_deg) : json(nullptr);
 }
 void from_json(const json& j, TargetSolution& s) {
   read(j, "coded", s.coded);
@@ -393,6 +424,8 @@ void from_json(const json& j, TargetSolution& s) {
   s.pi_low = number_at(j, "pi_low");
   s.pi_high = number_at(j, "pi_high");
   s.distance_to_center = number_at(j, "distance_to_center");
+  if (j.contains("prediction_se_deg") && !j["prediction_se_deg"].is_null())
+    s.prediction_se_deg = number_at(j, "prediction_se_deg");
   s.parameters = j.at("parameters");
 }
 

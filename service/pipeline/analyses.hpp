@@ -137,17 +137,40 @@ struct FactorRange {
   std::string symbol;
   double low = 0, high = 0;  ///< natural units of the design's -1 and +1
 };
+/// Seed scatter pooled over the stages before the surface: each replicated point's sd with its
+/// n - 1 degrees of freedom (pooled_seed_noise).
+struct SeedNoise {
+  double sd_deg = 0;
+  int df = 0;
+  std::vector<std::string> sources;  ///< the stages pooled
+};
+/// The surface's replicates (issue 14): enough that its mean prediction at every run of the design
+/// has a standard error of at most plan.bb.prediction_se_deg at the pooled seed sd, capped by
+/// plan.max_runs. A fit that predicts the target to +- 2 deg from one replicate of 17 runs makes
+/// its solutions where it reads high: the verifications then fall short.
+struct SurfaceSizing {
+  SeedNoise noise;
+  double wanted_se_deg = 0;    ///< plan.bb.prediction_se_deg
+  double variance_factor = 0;  ///< largest x' (X'X)^-1 x over the design's runs, one replicate
+  int replicates = 1;
+  bool capped = false;  ///< plan.max_runs stopped it short of wanted_se_deg
+  double se_deg = 0;    ///< noise.sd_deg sqrt(variance_factor / replicates)
+};
 struct SurfaceDesign {
   nlohmann::json layout;                          ///< design_to_json: kind, runs (for the page)
   std::vector<FactorRange> factors;               ///< the moving factors' levels
   std::map<std::string, std::string> parameters;  ///< symbol -> parameter name
   FactorValues held;                              ///< parameter -> value of the factors held
   int path_best_step = 0;
+  int replicates = 1;                   ///< of every run
+  std::optional<SurfaceSizing> sizing;  ///< none: plan.bb.replicates (no pilot, or no wanted SE)
 };
 struct TargetSolution {
   FactorValues coded;   ///< by symbol
   FactorValues values;  ///< by parameter name, natural units
   double predicted = 0, pi_low = 0, pi_high = 0, distance_to_center = 0;
+  /// Standard error of the fit's mean prediction there (absent in analyses stored before it)
+  std::optional<double> prediction_se_deg;
   ParameterSet parameters;  ///< the complete set
 };
 /// A response the surface is fitted on: one finished run, or a verification's mean counted as its

@@ -83,14 +83,29 @@ StageDefinition screening() {
 
 bool checks_path(const CampaignSpec& spec) { return calibrates(spec) && spec.sa.check_replicates > 0; }
 
+// The surface centred on `step`, its replicates sized by the seed noise the campaign has seen;
+// without a pilot (the quick preset's smoke test) plan.bb.replicates.
+NextStage surface_on(const StageContext& c, const PathDesign& path, int step) {
+  NextStage next = then(plan_surface(c.spec, path, step, pilots(c.spec) ? pooled_seed_noise(c.history) : std::nullopt));
+  if (const auto z = next.plan->design.get<SurfaceDesign>().sizing) {
+    char line[240];
+    std::snprintf(line, sizeof line,
+                  "the surface runs %d replicates: seed sd %.2f deg (%d df, pooled), mean prediction SE %.2f deg at "
+                  "its least precise run (plan.bb.prediction_se_deg %.2f%s)",
+                  z->replicates, z->noise.sd_deg, z->noise.df, z->se_deg, z->wanted_se_deg,
+                  z->capped ? "; capped by plan.max_runs" : "");
+    next.event = line;
+  }
+  return next;
+}
+
 StageDefinition path() {
   return {StageKind::path,
           [](const StageContext& c) { return stored(analyse_path(c.spec, c.runs, design_of<PathDesign>(c))); },
           [](const StageContext& c) {
             const auto design = design_of<PathDesign>(c);
             const auto a = analysis_of<PathAnalysis>(c);
-            return then(checks_path(c.spec) ? plan_path_check(c.spec, design, a)
-                                            : plan_surface(c.spec, design, a.best_step));
+            return checks_path(c.spec) ? then(plan_path_check(c.spec, design, a)) : surface_on(c, design, a.best_step);
           },
           [](const CampaignSpec& s) { return s.sa.steps * s.sa.replicates; }, calibrates};
 }
@@ -101,7 +116,7 @@ StageDefinition path_check() {
       [](const StageContext& c) { return stored(analyse_path_check(c.spec, c.runs, design_of<PathCheckDesign>(c))); },
       [](const StageContext& c) {
         const auto path = c.history.design<PathDesign>(StageKind::path);
-        return then(plan_surface(c.spec, path, analysis_of<PathCheckAnalysis>(c).chosen_step));
+        return surface_on(c, path, analysis_of<PathCheckAnalysis>(c).chosen_step);
       },
       [](const CampaignSpec& s) { return std::min(3, s.sa.steps) * s.sa.check_replicates; }, checks_path};
 }

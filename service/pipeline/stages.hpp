@@ -62,8 +62,15 @@ StagePlan plan_path_check(const CampaignSpec& spec, const PathDesign& path, cons
 Analysed<PathCheckAnalysis> analyse_path_check(const CampaignSpec& spec, const Runs& runs,
                                                const PathCheckDesign& design);
 
-/// The Box-Behnken (or face-centred CCD) design centred on the path point `centre_step`.
-StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int centre_step);
+/// The seed sd pooled over the replicated points the campaign ran before its surface (pilot,
+/// replicated screening's error term, path, path check); nullopt when none was replicated.
+std::optional<SeedNoise> pooled_seed_noise(const CampaignHistory& history);
+/// The Box-Behnken (or face-centred CCD) design centred on the path point `centre_step`. With a
+/// seed noise and plan.bb.prediction_se_deg > 0 its runs are replicated so that the mean
+/// prediction at each has at most that standard error (SurfaceSizing); otherwise
+/// plan.bb.replicates.
+StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int centre_step,
+                       const std::optional<SeedNoise>& noise = std::nullopt);
 /// Fits the quadratic, runs the ANOVA and the diagnosis, and solves for the target.
 Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& runs, const SurfaceDesign& design);
 /// After a failed verification: the quadratic refitted on the surface's runs and every

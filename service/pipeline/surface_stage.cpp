@@ -6,6 +6,7 @@
 #include "doe/anova.hpp"
 #include "doe/designs/box_behnken.hpp"
 #include "doe/designs/central_composite.hpp"
+#include "doe/prediction_precision.hpp"
 #include "doe/solve_target.hpp"
 #include "doe/term_diagnosis.hpp"
 #include "service/json/doe_json.hpp"
@@ -92,7 +93,8 @@ json regression_tables(const doe::Dataset& data, const std::vector<doe::Term>& t
   return tables;
 }
 
-TargetSolution solution_of(const CampaignSpec& spec, const SurfaceDesign& design, const doe::TargetSolution& s) {
+TargetSolution solution_of(const CampaignSpec& spec, const SurfaceDesign& design, const doe::Fit& fit,
+                           const doe::TargetSolution& s) {
   TargetSolution out;
   FactorValues natural = design.held;
   for (std::size_t j = 0; j < design.factors.size(); ++j) {
@@ -107,19 +109,44 @@ TargetSolution solution_of(const CampaignSpec& spec, const SurfaceDesign& design
   out.pi_low = s.pi_low;
   out.pi_high = s.pi_high;
   out.distance_to_center = s.distance_to_center;
+  if (std::isfinite(fit.sigma2))
+    out.prediction_se_deg = std::sqrt(fit.sigma2 * fit.prediction_variance_factor(s.coded));
   out.parameters = parameter_set(spec, natural);
   return out;
 }
 
+// Replicates of every run so that the quadratic's mean prediction at the design's least
+// precise run has a standard error of at most plan.bb.prediction_se_deg at the seed noise seen so
+// far; plan.max_runs caps them.
+SurfaceSizing size_surface(const CampaignSpec& spec, const doe::Design& d, const SeedNoise& noise) {
+  SurfaceSizing z;
+  z.noise = noise;
+  z.wanted_se_deg = spec.bb.prediction_se_deg;
+  z.variance_factor = doe::max_prediction_variance_factor(d.coded, doe::model_terms("quadratic", d.factor_names));
+  const int max_replicates = std::max(1, spec.max_runs / d.runs());
+  const int wanted =
+      doe::replicates_for_prediction_se(z.variance_factor, noise.sd_deg, z.wanted_se_deg, max_replicates + 1);
+  z.replicates = std::clamp(std::max(wanted, spec.bb.replicates), 1, max_replicates);
+  z.capped = wanted > max_replicates;
+  z.se_deg = noise.sd_deg * std::sqrt(z.variance_factor / z.replicates);
+  return z;
+}
+
 }  // namespace
 
-StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int centre_step) {
+StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int centre_step,
+                       const std::optional<SeedNoise>& noise) {
   const std::vector<std::string>& moving = path.moving;
   const std::vector<doe::Factor> levels = surface_levels(spec, path, centre_step);
   const doe::Design d = moving.size() >= 3
                             ? doe::box_behnken(moving, spec.bb.center_points)
                             : doe::central_composite(moving, doe::CcdAlpha::face_centered, spec.bb.center_points);
   SurfaceDesign design;
+  design.replicates = spec.bb.replicates;
+  if (noise && spec.bb.prediction_se_deg > 0) {
+    design.sizing = size_surface(spec, d, *noise);
+    design.replicates = design.sizing->replicates;
+  }
   design.layout = design_to_json(d, levels);
   for (const auto& l : levels) design.factors.push_back({l.name, l.low, l.high});
   for (const auto& m : moving) design.parameters[m] = factor_by_symbol(spec, m).parameter;
@@ -136,7 +163,7 @@ StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int cen
       natural[design.parameters.at(moving[j])] = levels[j].to_natural(c);
     }
     plan.points.push_back({coded.dump(), parameter_set(spec, natural).dump(),
-                           replicate_seeds(spec.seed, seed_key(id), i, spec.bb.replicates)});
+                           replicate_seeds(spec.seed, seed_key(id), i, design.replicates)});
   }
   return plan;
 }
@@ -175,15 +202,20 @@ Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& 
     const doe::TargetSolveResult solved = solve(spec, fit, symbols.size());
     a.target_reachable = solved.reachable;
     a.predicted_range = {solved.predicted_min, solved.predicted_max};
-    for (const auto& s : solved.solutions) a.solutions.push_back(solution_of(spec, design, s));
+    for (const auto& s : solved.solutions) a.solutions.push_back(solution_of(spec, design, fit, s));
     if (!solved.reachable || a.solutions.empty()) {
       const std::string message = "response surface: the target " + std::to_string(spec.target.mean_deg) +
                                   " is outside the fitted range [" + std::to_string(solved.predicted_min) + ", " +
                                   std::to_string(solved.predicted_max) + "] of the design region";
       return {std::move(a), true, message};
     }
-    const std::string message = "response surface: R^2 " + std::to_string(anova.r2) + ", " +
-                                std::to_string(a.solutions.size()) + " solutions on the target surface";
+    std::string message = "response surface: R^2 " + std::to_string(anova.r2) + ", " +
+                          std::to_string(a.solutions.size()) + " solutions on the target surface";
+    if (const auto se = a.solutions.front().prediction_se_deg) {
+      char line[96];
+      std::snprintf(line, sizeof line, "; the first predicted to +- %.2f deg (SE of the fit's mean)", *se);
+      message += line;
+    }
     return {std::move(a), false, message};
   } catch (const std::exception& e) {
     return analysis_failed<SurfaceAnalysis>(std::string("response surface analysis failed: ") + e.what());
@@ -209,7 +241,7 @@ std::optional<TargetSolution> refitted_solution(const CampaignSpec& spec, const 
           d = std::max(d, std::abs(s.coded(static_cast<Eigen::Index>(j)) - v.coded.at(symbols[j])));
         return d < separation;
       });
-      if (!tried) return solution_of(spec, design, s);
+      if (!tried) return solution_of(spec, design, fit, s);
     }
   } catch (const std::exception&) {  // a refit that cannot be solved leaves the surface's own ranking
   }

@@ -6,6 +6,7 @@ soilcal_test(doe_tests
   response_surface_test.cpp
   validation_statistics_test.cpp
   power_test.cpp
+  prediction_precision_test.cpp
 )
 target_link_libraries(doe_tests PRIVATE soilcal_doe nlohmann_json::nlohmann_json)
 

@@ -9,6 +9,7 @@ soilcal_test(service_tests
   stage_registry_test.cpp
   pilot_stage_test.cpp
   surface_refit_test.cpp
+  surface_sizing_test.cpp
   screening_rounds_test.cpp
   tillage_stage_test.cpp
   tillage_request_test.cpp

@@ -95,9 +95,21 @@ TEST(StageDocuments, SurviveTheirJsonRoundTrip) {
   expect_round_trip(p);
   expect_round_trip(PathAnalysis{{{0, {40, 1, 3, {}}, 9.7, 41, {{"A", 0.2}}}}, 0, 9.7, 44.32});
 
-  TargetSolution sol{{{"A", 0.1}}, {{"poisson_ratio", 0.3}}, 44.3, 43, 45.6, 0.1, {{"poisson_ratio", 0.3}}};
+  TargetSolution sol{{{"A", 0.1}}, {{"poisson_ratio", 0.3}}, 44.3, 43, 45.6, 0.1, 0.8, {{"poisson_ratio", 0.3}}};
   expect_round_trip(
-      SurfaceDesign{{{"kind", "box_behnken"}}, {{"A", 0.2, 0.4}}, {{"A", "poisson_ratio"}}, {{"x", 1}}, 2});
+      SurfaceDesign{{{"kind", "box_behnken"}}, {{"A", 0.2, 0.4}}, {{"A", "poisson_ratio"}}, {{"x", 1}}, 2, 1, {}});
+  const SurfaceSizing sized{{1.3, 24, {"pilot", "sa"}}, 1.0, 0.75, 2, false, 0.80};
+  expect_round_trip(
+      SurfaceDesign{{{"kind", "box_behnken"}}, {{"A", 0.2, 0.4}}, {{"A", "poisson_ratio"}}, {{"x", 1}}, 2, 2, sized});
+  // a design and a solution stored before the surface was sized read back with one replicate
+  json unsized = json(SurfaceDesign{{{"kind", "box_behnken"}}, {{"A", 0.2, 0.4}}, {}, {}, 2, 1, {}});
+  unsized.erase("replicates");
+  unsized.erase("sizing");
+  EXPECT_EQ(unsized.get<SurfaceDesign>().replicates, 1);
+  EXPECT_FALSE(unsized.get<SurfaceDesign>().sizing);
+  json old_solution = json(sol);
+  old_solution.erase("prediction_se_deg");
+  EXPECT_FALSE(old_solution.get<TargetSolution>().prediction_se_deg);
   expect_round_trip(SurfaceAnalysis{{{"r2", 0.95}}, 0.95, true, {40, 50}, {sol}, {{{{"A", 0.1}}, 44.0, 5}}});
   // an analysis stored before the surface kept its runs reads back with none
   json old = json(SurfaceAnalysis{{{"r2", 0.95}}, 0.95, true, {40, 50}, {sol}, {}});

@@ -23,7 +23,9 @@ SurfaceDesign design() {
           {{"I", 0.5, 1.0}, {"D", 0.3, 0.6}, {"G", 0.4, 0.8}},
           {{"I", "jkr_surface_energy_J_m2"}, {"D", "soil_soil_static_friction"}, {"G", "soil_steel_static_friction"}},
           {},
-          3};
+          3,
+          1,
+          {}};
 }
 
 // A Box-Behnken surface whose runs read `offset_deg` above the truth (noise-free).

@@ -1,0 +1,117 @@
+// The Box-Behnken surface's replicates sized by the seed noise seen before it (SurfaceSizing,
+// pooled_seed_noise): what a campaign with a pilot runs, and what one without keeps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "service/pipeline/stages.hpp"
+
+namespace soilcal::service {
+namespace {
+
+using nlohmann::json;
+
+CampaignSpec default_spec() { return std::get<CampaignSpec>(parse_campaign_spec(json::object())); }
+
+// A path along I, D and G with steps 0 and 1 a quarter of each range apart.
+PathDesign path_of(const CampaignSpec& spec) {
+  PathDesign path;
+  path.direction = "ascent";
+  path.moving = {"I", "D", "G"};
+  path.target = spec.target.mean_deg;
+  for (int step = 0; step < 2; ++step) {
+    PathPoint p;
+    p.step = step;
+    for (const auto& f : spec.factors) p.natural[f.symbol] = f.low + (0.25 + 0.25 * step) * (f.high - f.low);
+    path.points.push_back(p);
+  }
+  return path;
+}
+
+TEST(SurfaceSizing, ReplicatesMakeThePredictionAsPreciseAsAsked) {
+  const CampaignSpec spec = default_spec();
+  // Box-Behnken, 3 factors, 5 centre points: the edge runs' factor is 0.75, so at sd 2.5 deg a
+  // 1 deg SE takes 0.75 x 2.5^2 = 4.7 -> 5 replicates
+  const StagePlan plan = plan_surface(spec, path_of(spec), 0, SeedNoise{2.5, 30, {"pilot", "sa"}});
+  const auto design = plan.design.get<SurfaceDesign>();
+  ASSERT_TRUE(design.sizing);
+  EXPECT_NEAR(design.sizing->variance_factor, 0.75, 1e-9);
+  EXPECT_EQ(design.sizing->replicates, 5);
+  EXPECT_EQ(design.replicates, 5);
+  EXPECT_LE(design.sizing->se_deg, spec.bb.prediction_se_deg);
+  EXPECT_NEAR(design.sizing->se_deg, 2.5 * std::sqrt(0.75 / 5), 1e-9);
+  EXPECT_FALSE(design.sizing->capped);
+  ASSERT_EQ(plan.points.size(), 17u);
+  std::set<std::int64_t> seeds;
+  for (const auto& p : plan.points) {
+    EXPECT_EQ(p.replicate_seeds.size(), 5u);
+    seeds.insert(p.replicate_seeds.begin(), p.replicate_seeds.end());
+  }
+  EXPECT_EQ(seeds.size(), 17u * 5u);  // every run its own seed
+
+  // quiet: one replicate is enough
+  EXPECT_EQ(plan_surface(spec, path_of(spec), 0, SeedNoise{0.8, 30, {"pilot"}}).design.get<SurfaceDesign>().replicates,
+            1);
+}
+
+TEST(SurfaceSizing, MaxRunsCapsAndSaysSo) {
+  CampaignSpec spec = default_spec();
+  spec.max_runs = 40;  // 2 replicates of 17 runs
+  const auto design = plan_surface(spec, path_of(spec), 0, SeedNoise{2.5, 30, {}}).design.get<SurfaceDesign>();
+  ASSERT_TRUE(design.sizing);
+  EXPECT_EQ(design.replicates, 2);
+  EXPECT_TRUE(design.sizing->capped);
+  EXPECT_GT(design.sizing->se_deg, spec.bb.prediction_se_deg);
+}
+
+TEST(SurfaceSizing, WithoutNoiseOrWantedSeTheSpecsReplicates) {
+  CampaignSpec spec = default_spec();
+  spec.bb.replicates = 2;
+  const auto unsized = plan_surface(spec, path_of(spec), 0).design.get<SurfaceDesign>();
+  EXPECT_FALSE(unsized.sizing);
+  EXPECT_EQ(unsized.replicates, 2);
+  spec.bb.prediction_se_deg = 0;
+  EXPECT_EQ(plan_surface(spec, path_of(spec), 0, SeedNoise{2.5, 30, {}}).design.get<SurfaceDesign>().replicates, 2);
+  // a quiet campaign still runs at least plan.bb.replicates
+  spec.bb.prediction_se_deg = 1.0;
+  EXPECT_EQ(plan_surface(spec, path_of(spec), 0, SeedNoise{0.5, 30, {}}).design.get<SurfaceDesign>().replicates, 2);
+}
+
+store::StageRecord done_stage(const std::string& name, const json& analysis) {
+  store::StageRecord s;
+  s.name = name;
+  s.state = store::to_string(store::StageState::done);
+  s.analysis_json = analysis.dump();
+  return s;
+}
+
+TEST(SurfaceSizing, TheNoiseIsPooledByDegreesOfFreedom) {
+  PilotAnalysis pilot;
+  pilot.response = {35.0, 1.0, 5, {}};  // 4 df
+  ScreeningAnalysis unreplicated;
+  unreplicated.regression = {{"std_dev", 9.0}, {"runs", 12}, {"r2", 0.5}};
+  unreplicated.error_sd = 9.0;  // a residual of one replicate: model error, not noise
+  unreplicated.error_df = 3;
+  PathAnalysis path;
+  for (int i = 0; i < 5; ++i) path.steps.push_back({i, {40.0, 2.0, 3, {}}, 0, 0, {}});  // 5 x 2 df
+  const CampaignHistory history({done_stage("pilot", pilot), done_stage("pb", unreplicated), done_stage("sa", path)});
+  const auto noise = pooled_seed_noise(history);
+  ASSERT_TRUE(noise);
+  EXPECT_EQ(noise->df, 14);
+  EXPECT_NEAR(noise->sd_deg, std::sqrt((4 * 1.0 + 10 * 4.0) / 14), 1e-12);
+  EXPECT_EQ(noise->sources, (std::vector<std::string>{"pilot", "sa"}));
+
+  ScreeningAnalysis replicated = unreplicated;
+  replicated.replicates = 3;
+  replicated.error_sd = 2.0;
+  replicated.error_df = 26;
+  const auto with_pb = pooled_seed_noise(CampaignHistory({done_stage("pilot", pilot), done_stage("pb", replicated)}));
+  ASSERT_TRUE(with_pb);
+  EXPECT_EQ(with_pb->df, 30);
+  EXPECT_NEAR(with_pb->sd_deg, std::sqrt((4 * 1.0 + 26 * 4.0) / 30), 1e-12);
+  EXPECT_FALSE(pooled_seed_noise(CampaignHistory({done_stage("pb", unreplicated)})));
+}
+
+}  // namespace
+}  // namespace soilcal::service
