@@ -230,7 +230,7 @@ function drawStage(stage, campaign) {
     const lo = Math.min(...pv.map((p) => Math.min(p.actual, p.predicted))), hi = Math.max(...pv.map((p) => Math.max(p.actual, p.predicted)));
     plot("plot-pva", [{ x: pv.map((p) => p.actual), y: pv.map((p) => p.predicted), mode: "markers" },
                       { x: [lo, hi], y: [lo, hi], mode: "lines", line: { color: "#9aa5b1" } }],
-      layout(`R² ${a.r2.toFixed(3)}, adj ${a.adj_r2.toFixed(3)}`, "actual AoR (deg)", "predicted AoR (deg)"));
+      layout(`R² ${a.r2.toFixed(3)}, adj ${a.adj_r2.toFixed(3)}${surfaceSizing(stage.design, a.solutions?.[0])}`, "actual AoR (deg)", "predicted AoR (deg)"));
     drawContour(stage, a, target);
   } else if (stage.name.startsWith("tillage")) {
     drawTillage(stage);
@@ -244,6 +244,15 @@ function drawStage(stage, campaign) {
       { x: [0.5, vals.length + 0.5], y: [a.mean, a.mean], mode: "lines", line: { color: "#2d7d46", dash: "dash" }, name: "simulated mean" }],
       layout(`${a.passed ? "passed" : "failed"}: ${a.mean.toFixed(2)} ± ${a.sd.toFixed(2)} (p = ${a.p.toFixed(3)})`, "replicate", "AoR (deg)"));
   }
+}
+
+// How precisely the surface predicts: its replicates sized by the seed sd seen before it, and
+// the first solution's SE (absent in campaigns stored before the surface was sized).
+function surfaceSizing(design, solution) {
+  const z = design.sizing;
+  const sized = z ? `; ${design.replicates} replicates for SE ≤ ${z.se_deg.toFixed(2)}° (seed sd ${z.noise.sd_deg.toFixed(2)}°)` : "";
+  const se = solution?.prediction_se_deg;
+  return sized + (se != null ? `; solution 1 ± ${se.toFixed(2)}°` : "");
 }
 
 // The steepest path and, once run, its check: the best step and its neighbours on fresh seeds

@@ -186,6 +186,23 @@ TEST(CampaignSpec, ValidationFieldsAreCheckedAndNamed) {
   EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(spec)))), to_json(spec));
 }
 
+// The surface's wanted prediction SE: 1 deg by default, 0 turns the sizing off, a bad value is named.
+TEST(CampaignSpec, SurfacePredictionSeHasADefaultRoundTripsAndABadValueIsNamed) {
+  const auto defaults = std::get<CampaignSpec>(parse_campaign_spec(json::object()));
+  EXPECT_EQ(defaults.bb.prediction_se_deg, 1.0);
+  EXPECT_EQ(to_json(defaults)["plan"]["bb"]["prediction_se_deg"], 1.0);
+  const auto off =
+      std::get<CampaignSpec>(parse_campaign_spec(json::parse(R"({"plan": {"bb": {"prediction_se_deg": 0}}})")));
+  EXPECT_EQ(off.bb.prediction_se_deg, 0.0);
+  EXPECT_EQ(to_json(std::get<CampaignSpec>(parse_campaign_spec(to_json(off)))), to_json(off));
+  for (const json& bad : {json(-0.5), json(46), json("1"), json(nullptr)}) {
+    SCOPED_TRACE(bad.dump());
+    const auto e = errors_of({{"plan", {{"bb", {{"prediction_se_deg", bad}}}}}});
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_TRUE(has_error(e, "plan.bb.prediction_se_deg", "[0, 45]")) << e[0].field << ": " << e[0].problem;
+  }
+}
+
 // The cap of a follow-up effects stage's seeds (effects_2): on by default at 2, the seed that pairs.
 TEST(CampaignSpec, MaxEffectSeedsHasADefaultRoundTripsAndABadValueIsNamed) {
   const auto defaults = std::get<CampaignSpec>(parse_campaign_spec(json::object()));

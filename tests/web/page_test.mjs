@@ -171,6 +171,12 @@ try {
   const biasShown = await page.$eval("#preset-bias", (e) => e.textContent).catch(() => "");
   check(bias && biasShown.includes(`RMS ${bias.rms_deg.toFixed(1)}`) && biasShown.includes(`${bias.points} design points`),
         `the page states the preset's bias over the PB design (${biasShown.replace(/\s+/g, " ").trim().slice(0, 90)})`);
+  // the surface's precision: the first solution's SE in the predicted-against-actual title
+  const bb = await (await fetch(`${url}api/campaigns/${id}/stages/bb`)).json();
+  const se = bb.analysis?.solutions?.[0]?.prediction_se_deg;
+  const pvaTitle = await page.$eval("#plot-pva .gtitle", (e) => e.textContent).catch(() => "");
+  check(se != null && pvaTitle.includes(`solution 1 ± ${se.toFixed(2)}°`),
+        `the surface plot states the first solution's prediction SE (${pvaTitle})`);
   await checkParametersDownload(page, spec);
   await checkAddresses(page, url, id);
   await checkTillage(page, url, id);
