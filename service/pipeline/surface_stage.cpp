@@ -216,6 +216,16 @@ Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& 
       std::snprintf(line, sizeof line, "; the first predicted to +- %.2f deg (SE of the fit's mean)", *se);
       message += line;
     }
+    // replicated, the test has the power to see a response the quadratic does not follow; the
+    // verification then decides, and a miss refits the surface with its runs
+    if (anova.lack_of_fit && anova.lack_of_fit->lack_of_fit.p && *anova.lack_of_fit->lack_of_fit.p < 0.05) {
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "; lack of fit p %.3g: the quadratic misses the response between its runs, so the "
+                    "solutions rest on the verification",
+                    *anova.lack_of_fit->lack_of_fit.p);
+      message += line;
+    }
     return {std::move(a), false, message};
   } catch (const std::exception& e) {
     return analysis_failed<SurfaceAnalysis>(std::string("response surface analysis failed: ") + e.what());
