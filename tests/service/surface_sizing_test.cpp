@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "service/pipeline/stage_registry.hpp"
 #include "service/pipeline/stages.hpp"
 
 namespace soilcal::service {
@@ -111,6 +112,47 @@ TEST(SurfaceSizing, TheNoiseIsPooledByDegreesOfFreedom) {
   EXPECT_EQ(with_pb->df, 30);
   EXPECT_NEAR(with_pb->sd_deg, std::sqrt((4 * 1.0 + 26 * 4.0) / 30), 1e-12);
   EXPECT_FALSE(pooled_seed_noise(CampaignHistory({done_stage("pb", unreplicated)})));
+}
+
+// The wiring: after the path check, the campaign's next stage is the surface sized on the noise of
+// its history (the pilot's 4 df and the check's 2 x 2), and the event log says so; without a
+// pilot (the quick preset's smoke test) the spec's replicates.
+NextStage after_path_check(const CampaignSpec& spec) {
+  PilotAnalysis pilot;
+  pilot.response = {35.0, 2.5, 5, {}};
+  PathAnalysis walked;
+  walked.steps = {{0, {30.0, 0.0, 1, {}}, 30, 30, {}}, {1, {40.0, 0.0, 1, {}}, 10, 40, {}}};
+  store::StageRecord sa = done_stage("sa", walked);
+  sa.design_json = json(path_of(spec)).dump();
+  PathCheckAnalysis check;
+  check.steps = {{0, {31.0, 2.5, 3, {}}, 30, 30, {}}, {1, {41.0, 2.5, 3, {}}, 8, 40, {}}};
+  check.chosen_step = 1;
+  store::StageRecord sa_check = done_stage("sa_check", check);
+  sa_check.design_json = json(PathCheckDesign{1, {0, 1}}).dump();
+  const CampaignHistory history({done_stage("pilot", pilot), sa, sa_check});
+  const Runs runs;
+  const StageContext c{spec, history, history.stages().back(), runs, [] { return Measurements{}; }};
+  return stage_definition(StageKind::path_check).next(c);
+}
+
+TEST(SurfaceSizing, ThePathCheckPlansTheSurfaceOnTheCampaignsNoise) {
+  const NextStage next = after_path_check(default_spec());
+  ASSERT_TRUE(next.plan);
+  const auto design = next.plan->design.get<SurfaceDesign>();
+  ASSERT_TRUE(design.sizing);
+  EXPECT_EQ(design.sizing->noise.df, 8);
+  EXPECT_NEAR(design.sizing->noise.sd_deg, 2.5, 1e-12);
+  EXPECT_EQ(design.replicates, 5);  // 0.75 x 2.5^2 = 4.7
+  ASSERT_TRUE(next.event);
+  EXPECT_NE(next.event->find("5 replicates"), std::string::npos) << *next.event;
+
+  CampaignSpec no_pilot = default_spec();
+  no_pilot.pilot.replicates = 0;
+  const NextStage unsized = after_path_check(no_pilot);
+  ASSERT_TRUE(unsized.plan);
+  EXPECT_FALSE(unsized.plan->design.get<SurfaceDesign>().sizing);
+  EXPECT_EQ(unsized.plan->design.get<SurfaceDesign>().replicates, no_pilot.bb.replicates);
+  EXPECT_FALSE(unsized.event);
 }
 
 }  // namespace
