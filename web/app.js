@@ -225,7 +225,7 @@ function drawStage(stage, campaign) {
   } else if (stage.name === "sa_check") {
     state.pathCheck = a;
     drawPath(target);
-  } else if (stage.name === "bb") {
+  } else if (/^bb(_\d+)?$/.test(stage.name)) {
     const pv = a.predicted_vs_actual;
     const lo = Math.min(...pv.map((p) => Math.min(p.actual, p.predicted))), hi = Math.max(...pv.map((p) => Math.max(p.actual, p.predicted)));
     plot("plot-pva", [{ x: pv.map((p) => p.actual), y: pv.map((p) => p.predicted), mode: "markers" },

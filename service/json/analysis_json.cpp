@@ -444,9 +444,13 @@ void to_json(json& j, const SurfaceAnalysis& a) {
   j["predicted_range"] = a.predicted_range;
   j["solutions"] = a.solutions;
   j["observations"] = a.observations;
+  j["seed_noise"] = a.pure_error ? json(*a.pure_error) : json(nullptr);
 }
 void from_json(const json& j, SurfaceAnalysis& a) {
-  a.regression = without(j, {"target_reachable", "predicted_range", "solutions", "observations"});
+  a.regression = without(j, {"target_reachable", "predicted_range", "solutions", "observations", "seed_noise"});
+  a.pure_error = j.contains("seed_noise") && !j["seed_noise"].is_null()
+                     ? std::optional(j["seed_noise"].get<SeedNoise>())
+                     : std::nullopt;
   a.r2 = number_at(j, "r2");
   read(j, "target_reachable", a.target_reachable);
   read(j, "predicted_range", a.predicted_range);

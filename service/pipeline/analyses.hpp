@@ -189,6 +189,9 @@ struct SurfaceAnalysis {
   /// The runs it was fitted on, kept so that a failed verification can refit the surface with
   /// its own runs (refitted_solution); empty in analyses stored before they were kept.
   std::vector<SurfaceObservation> observations;
+  /// The surface's own pure error (replicated runs): the noise where it was fitted, which the
+  /// screening's region need not share (plan_more_surface_replicates).
+  std::optional<SeedNoise> pure_error;
 };
 
 // ---- verify ----

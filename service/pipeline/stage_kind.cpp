@@ -30,8 +30,8 @@ std::string_view base_name(StageKind kind) {
 
 // The kinds a campaign can run more than once: pb_2, ..., verify_2, ..., ds_2, effects_2, ..., tillage_2, ...
 bool numbered(StageKind kind) {
-  return kind == StageKind::screening || kind == StageKind::verification || kind == StageKind::shear_validation ||
-         kind == StageKind::effects || kind == StageKind::tillage;
+  return kind == StageKind::screening || kind == StageKind::surface || kind == StageKind::verification ||
+         kind == StageKind::shear_validation || kind == StageKind::effects || kind == StageKind::tillage;
 }
 
 // "<base>_<attempt>" with attempt >= 2 and no leading zero
@@ -65,9 +65,12 @@ std::optional<StageId> parse_stage_name(std::string_view name) {
 
 std::string planned_stage_state() { return "planned"; }
 
-// A screening round adds replicates to the points of the one before: the same first seeds, which
-// the cache serves.
-std::string seed_key(StageId id) { return id.kind == StageKind::screening ? stage_name(id.kind) : stage_name(id); }
+// A screening or surface round adds replicates to the points of the one before: the same first
+// seeds, which the cache serves.
+std::string seed_key(StageId id) {
+  const bool rounds = id.kind == StageKind::screening || id.kind == StageKind::surface;
+  return rounds ? stage_name(id.kind) : stage_name(id);
+}
 std::string validation_aor_seed_key() { return stage_name(StageKind::shear_validation).append("_aor"); }
 
 }  // namespace soilcal::service

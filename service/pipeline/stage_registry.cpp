@@ -127,16 +127,33 @@ int surface_runs(const CampaignSpec& s) {
   return (edges + s.bb.center_points) * s.bb.replicates;
 }
 
+// A surface noisier than the campaign's pooled sd runs again with more replicates (bb_2); the
+// verification then takes the last round's solutions.
+NextStage after_surface(const StageContext& c) {
+  const auto design = design_of<SurfaceDesign>(c);
+  const auto a = analysis_of<SurfaceAnalysis>(c);
+  const int attempt = parse_stage_name(c.stage.name).value().attempt + 1;
+  const auto path = c.history.design<PathDesign>(StageKind::path);
+  if (auto more = plan_more_surface_replicates(c.spec, path, design, a, attempt)) {
+    char line[240];
+    std::snprintf(line, sizeof line,
+                  "the surface's pure error (sd %.2f deg, %d df) leaves its prediction SE above "
+                  "plan.bb.prediction_se_deg (%.2f): %s runs %d replicates",
+                  a.pure_error->sd_deg, a.pure_error->df, c.spec.bb.prediction_se_deg, stage_name(more->id).c_str(),
+                  more->design.get<SurfaceDesign>().replicates);
+    NextStage next = then(std::move(*more));
+    next.event = line;
+    return next;
+  }
+  NextStage next = then(plan_verification(c.spec, a, 1));
+  for (const auto& s : a.solutions) next.solutions.push_back(json(s).dump());
+  return next;
+}
+
 StageDefinition surface() {
   return {StageKind::surface,
           [](const StageContext& c) { return stored(analyse_surface(c.spec, c.runs, design_of<SurfaceDesign>(c))); },
-          [](const StageContext& c) {
-            const auto a = analysis_of<SurfaceAnalysis>(c);
-            NextStage next = then(plan_verification(c.spec, a, 1));
-            for (const auto& s : a.solutions) next.solutions.push_back(json(s).dump());
-            return next;
-          },
-          surface_runs, calibrates};
+          after_surface, surface_runs, calibrates};
 }
 
 // Every verification so far as an observation of the surface: its point and mean, counted as

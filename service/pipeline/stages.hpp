@@ -70,7 +70,15 @@ std::optional<SeedNoise> pooled_seed_noise(const CampaignHistory& history);
 /// prediction at each has at most that standard error (SurfaceSizing); otherwise
 /// plan.bb.replicates.
 StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int centre_step,
-                       const std::optional<SeedNoise>& noise = std::nullopt);
+                       const std::optional<SeedNoise>& noise = std::nullopt, int attempt = 1);
+/// A sized surface whose own pure error leaves the prediction SE at its least precise run above
+/// plan.bb.prediction_se_deg is run again (bb_2) with the replicates that error asks for, on the
+/// same first seeds (the cache serves them): the noise where the surface is fitted can exceed the
+/// noise pooled before it (a cohesive region scatters more). nullopt for an unsized surface, one
+/// that is precise enough, one plan.max_runs allows no more replicates, or after bb_2.
+std::optional<StagePlan> plan_more_surface_replicates(const CampaignSpec& spec, const PathDesign& path,
+                                                      const SurfaceDesign& design, const SurfaceAnalysis& surface,
+                                                      int attempt);
 /// Fits the quadratic, runs the ANOVA and the diagnosis, and solves for the target.
 Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& runs, const SurfaceDesign& design);
 /// After a failed verification: the quadratic refitted on the surface's runs and every

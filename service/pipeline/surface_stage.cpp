@@ -135,7 +135,7 @@ SurfaceSizing size_surface(const CampaignSpec& spec, const doe::Design& d, const
 }  // namespace
 
 StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int centre_step,
-                       const std::optional<SeedNoise>& noise) {
+                       const std::optional<SeedNoise>& noise, int attempt) {
   const std::vector<std::string>& moving = path.moving;
   const std::vector<doe::Factor> levels = surface_levels(spec, path, centre_step);
   const doe::Design d = moving.size() >= 3
@@ -152,7 +152,7 @@ StagePlan plan_surface(const CampaignSpec& spec, const PathDesign& path, int cen
   for (const auto& m : moving) design.parameters[m] = factor_by_symbol(spec, m).parameter;
   design.path_best_step = centre_step;
   design.held = held_factors(spec, moving);
-  const StageId id{StageKind::surface};
+  const StageId id{StageKind::surface, attempt};
   StagePlan plan{id, design, {}};
   for (int i = 0; i < d.runs(); ++i) {
     json coded = json::object();
@@ -199,6 +199,10 @@ Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& 
     a.regression = regression_tables(data, terms, fit, anova);
     a.r2 = anova.r2;
     a.observations = std::move(observations);
+    if (anova.lack_of_fit && anova.lack_of_fit->pure_error.df > 0)
+      a.pure_error = SeedNoise{std::sqrt(anova.lack_of_fit->pure_error.ms),
+                               anova.lack_of_fit->pure_error.df,
+                               {stage_name(StageKind::surface)}};
     const doe::TargetSolveResult solved = solve(spec, fit, symbols.size());
     a.target_reachable = solved.reachable;
     a.predicted_range = {solved.predicted_min, solved.predicted_max};
@@ -230,6 +234,17 @@ Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& 
   } catch (const std::exception& e) {
     return analysis_failed<SurfaceAnalysis>(std::string("response surface analysis failed: ") + e.what());
   }
+}
+
+std::optional<StagePlan> plan_more_surface_replicates(const CampaignSpec& spec, const PathDesign& path,
+                                                      const SurfaceDesign& design, const SurfaceAnalysis& surface,
+                                                      int attempt) {
+  if (!design.sizing || !surface.pure_error || attempt > 2) return std::nullopt;
+  const double se = surface.pure_error->sd_deg * std::sqrt(design.sizing->variance_factor / design.replicates);
+  if (se <= spec.bb.prediction_se_deg) return std::nullopt;
+  StagePlan more = plan_surface(spec, path, design.path_best_step, surface.pure_error, attempt);
+  if (more.design.get<SurfaceDesign>().replicates <= design.replicates) return std::nullopt;
+  return more;
 }
 
 std::optional<TargetSolution> refitted_solution(const CampaignSpec& spec, const SurfaceDesign& design,

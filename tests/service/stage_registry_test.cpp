@@ -30,9 +30,12 @@ TEST(StageRegistry, EveryKindHasOneRowAndANameThatParsesBack) {
   EXPECT_EQ(seed_key(StageId{StageKind::screening, 2}), seed_key(StageId{StageKind::screening}));
   EXPECT_EQ(stage_name(StageId{StageKind::shear_validation, 2}), "ds_2");  // a residual re-checked on more seeds
   EXPECT_EQ(parse_stage_name("ds_2"), (StageId{StageKind::shear_validation, 2}));
-  EXPECT_EQ(stage_name(StageId{StageKind::surface, 2}), "bb");  // only pb, verify, ds, effects and tillage are numbered
+  EXPECT_EQ(stage_name(StageId{StageKind::surface, 2}), "bb_2");  // more replicates (plan.bb.prediction_se_deg)
+  EXPECT_EQ(seed_key(StageId{StageKind::surface, 2}), seed_key(StageId{StageKind::surface}));
+  EXPECT_EQ(stage_name(StageId{StageKind::path, 2}),
+            "sa");  // only pb, bb, verify, ds, effects and tillage are numbered
   for (const char* bad : {"", "verify_", "verify_1", "verify_0", "verify_02", "verify_x", "PB", "pb ", "verify_2a",
-                          "pb_1", "bb_2", "tillage_1", "tillage_", "ds_1", "effects_1", "recal_2"})
+                          "pb_1", "bb_1", "sa_2", "tillage_1", "tillage_", "ds_1", "effects_1", "recal_2"})
     EXPECT_FALSE(parse_stage_name(bad)) << bad;
 }
 
@@ -110,9 +113,10 @@ TEST(StageDocuments, SurviveTheirJsonRoundTrip) {
   json old_solution = json(sol);
   old_solution.erase("prediction_se_deg");
   EXPECT_FALSE(old_solution.get<TargetSolution>().prediction_se_deg);
-  expect_round_trip(SurfaceAnalysis{{{"r2", 0.95}}, 0.95, true, {40, 50}, {sol}, {{{{"A", 0.1}}, 44.0, 5}}});
+  expect_round_trip(SurfaceAnalysis{{{"r2", 0.95}}, 0.95, true, {40, 50}, {sol}, {{{{"A", 0.1}}, 44.0, 5}}, {}});
+  expect_round_trip(SurfaceAnalysis{{{"r2", 0.95}}, 0.95, true, {40, 50}, {sol}, {}, SeedNoise{2.4, 60, {"bb"}}});
   // an analysis stored before the surface kept its runs reads back with none
-  json old = json(SurfaceAnalysis{{{"r2", 0.95}}, 0.95, true, {40, 50}, {sol}, {}});
+  json old = json(SurfaceAnalysis{{{"r2", 0.95}}, 0.95, true, {40, 50}, {sol}, {}, {}});
   old.erase("observations");
   EXPECT_TRUE(old.get<SurfaceAnalysis>().observations.empty());
   expect_round_trip(VerificationDesign{2, sol});

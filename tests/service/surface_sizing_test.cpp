@@ -2,6 +2,7 @@
 // pooled_seed_noise): what a campaign with a pilot runs, and what one without keeps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -153,6 +154,42 @@ TEST(SurfaceSizing, ThePathCheckPlansTheSurfaceOnTheCampaignsNoise) {
   EXPECT_FALSE(unsized.plan->design.get<SurfaceDesign>().sizing);
   EXPECT_EQ(unsized.plan->design.get<SurfaceDesign>().replicates, no_pilot.bb.replicates);
   EXPECT_FALSE(unsized.event);
+}
+
+// The surface's own noise decides a second round: where the pooled sd undersized it (a cohesive
+// region scatters more than the screening's), bb_2 reruns the design with the replicates its pure
+// error asks for, the first seeds the same (the cache serves them).
+TEST(SurfaceSizing, ANoisierSurfaceRunsASecondRoundOnTheSameFirstSeeds) {
+  CampaignSpec spec = default_spec();
+  const PathDesign path = path_of(spec);
+  const StagePlan first = plan_surface(spec, path, 0, SeedNoise{1.5, 40, {"pilot", "pb"}});
+  const auto design = first.design.get<SurfaceDesign>();
+  ASSERT_EQ(design.replicates, 2);  // 0.75 x 1.5^2 = 1.7
+  SurfaceAnalysis noisy;
+  noisy.pure_error = SeedNoise{2.5, 55, {"bb"}};  // SE 2.5 sqrt(0.75 / 2) = 1.53 at the edge runs
+  const auto more = plan_more_surface_replicates(spec, path, design, noisy, 2);
+  ASSERT_TRUE(more);
+  EXPECT_EQ(stage_name(more->id), "bb_2");
+  EXPECT_EQ(parse_stage_name("bb_2")->attempt, 2);
+  const auto again = more->design.get<SurfaceDesign>();
+  EXPECT_EQ(again.replicates, 5);
+  EXPECT_EQ(again.sizing->noise.sources, (std::vector<std::string>{"bb"}));
+  ASSERT_EQ(more->points.size(), first.points.size());
+  for (std::size_t i = 0; i < first.points.size(); ++i) {
+    EXPECT_EQ(more->points[i].params_json, first.points[i].params_json);
+    ASSERT_EQ(more->points[i].replicate_seeds.size(), 5u);
+    EXPECT_TRUE(std::equal(first.points[i].replicate_seeds.begin(), first.points[i].replicate_seeds.end(),
+                           more->points[i].replicate_seeds.begin()));
+  }
+
+  SurfaceAnalysis quiet;
+  quiet.pure_error = SeedNoise{1.0, 55, {"bb"}};  // SE 0.61: precise enough
+  EXPECT_FALSE(plan_more_surface_replicates(spec, path, design, quiet, 2));
+  EXPECT_FALSE(plan_more_surface_replicates(spec, path, design, noisy, 3));  // one extra round at most
+  EXPECT_FALSE(plan_more_surface_replicates(spec, path, plan_surface(spec, path, 0).design.get<SurfaceDesign>(), noisy,
+                                            2));  // unsized: the spec's replicates
+  spec.max_runs = 34;                             // 2 replicates of 17 runs: no more allowed
+  EXPECT_FALSE(plan_more_surface_replicates(spec, path, design, noisy, 2));
 }
 
 }  // namespace
