@@ -66,6 +66,12 @@ const std::string kIdenticalRun = kRunColumns +
                                   "WHERE p.params_json = :params AND p.test_json = :test AND r.seed = :seed AND "
                                   "r.id != :id AND r.status IN ('done','running') ORDER BY r.status = 'done' DESC, "
                                   "r.id LIMIT 1";
+// '{}' is the campaign's own test (its spec's preset, rolling and estimator): the same test only
+// within that campaign
+const std::string kIdenticalOwnTestRun = kRunColumns +
+                                         "WHERE p.params_json = :params AND p.test_json = '{}' AND r.seed = :seed AND "
+                                         "r.campaign_id = :c AND r.id != :id AND r.status IN ('done','running') "
+                                         "ORDER BY r.status = 'done' DESC, r.id LIMIT 1";
 
 RunRecord read_run(const Statement& s) {
   RunRecord r;
@@ -423,9 +429,11 @@ bool CampaignStore::start_run(std::int64_t run_id) {
 }
 
 std::optional<RunRecord> CampaignStore::identical_run(const RunRecord& run) {
-  if (run.test_json == "{}") return std::nullopt;
-  auto q = db_.cached(kIdenticalRun);
-  q->bind(":params", run.params_json).bind(":test", run.test_json).bind(":seed", run.seed).bind(":id", run.id);
+  const bool own_test = run.test_json == "{}";
+  auto q = db_.cached(own_test ? kIdenticalOwnTestRun : kIdenticalRun);
+  q->bind(":params", run.params_json).bind(":seed", run.seed).bind(":id", run.id);
+  if (own_test) q->bind(":c", run.campaign_id);
+  else q->bind(":test", run.test_json);
   if (!q->step()) return std::nullopt;
   return read_run(*q);
 }

@@ -132,8 +132,10 @@ class CampaignStore {
   /// running -> queued with `new_seed` while attempts <= max_retries, else -> failed.
   /// Returns the new status.
   std::string fail_run(std::int64_t run_id, const std::string& error, std::int64_t new_seed, int max_retries);
-  /// A run of any campaign with the same parameters, test and seed as `run` (whose test_json is
-  /// not '{}'): the finished one if there is one, else a running one; nullopt if neither.
+  /// A run with the same parameters, test and seed as `run`: of any campaign when the test is
+  /// spelled out, of the same campaign when it is the campaign's own ('{}': a screening or surface
+  /// round repeating the first seeds of the one before). The finished one if there is one, else
+  /// a running one; nullopt if neither.
   std::optional<RunRecord> identical_run(const RunRecord& run);
   void set_progress(std::int64_t run_id, double fraction, const std::string& phase);
   /// After a restart: runs that were in flight are queued again. Returns how many.

@@ -79,7 +79,21 @@ TEST(CampaignStore, IdenticalRunIsFoundAcrossCampaignsOnlyForTheSameParametersTe
   EXPECT_EQ(*twin->response, 51.5);
   EXPECT_FALSE(s.identical_run(runs_b[1]));  // another seed
   EXPECT_FALSE(s.identical_run(runs_b[2]));  // other parameters
-  EXPECT_FALSE(s.identical_run(runs_b[3]));  // the campaign's own test ('{}'): never cached
+  EXPECT_FALSE(s.identical_run(runs_b[3]));  // the campaign's own test ('{}'): only within the campaign
+
+  // within one campaign '{}' is one test: a second round's first seeds are the first round's
+  s.create_stage(a, "pb", "{}", {{"{}", R"({"mu":0.5})", {7}, "{}"}});
+  s.create_stage(a, "pb_2", "{}", {{"{}", R"({"mu":0.5})", {7, 9}, "{}"}});
+  const auto round_a = s.runs_of_campaign(a);
+  ASSERT_EQ(round_a.size(), 4u);              // ds, pb, pb_2 x 2
+  EXPECT_FALSE(s.identical_run(round_a[2]));  // pb's run is still queued
+  ASSERT_TRUE(s.start_run(round_a[1].id));
+  ASSERT_TRUE(s.finish_run(round_a[1].id, 40.5, "{}", 5.0));
+  const auto first = s.identical_run(round_a[2]);
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->id, round_a[1].id);
+  EXPECT_FALSE(s.identical_run(round_a[3]));  // the new seed
+  EXPECT_FALSE(s.identical_run(runs_b[3]));   // campaign b's own test is not a's
 }
 
 namespace states {
