@@ -32,7 +32,7 @@ std::optional<SeedNoise> pooled_seed_noise(const CampaignHistory& history) {
   Pool pool;
   if (const auto pilot = history.analysis_if<PilotAnalysis>(StageKind::pilot)) {
     pool.add(pilot->response);
-    pool.mark("pilot", 0);
+    pool.mark(stage_name(StageKind::pilot), 0);
   }
   if (const auto pb = history.analysis_if<ScreeningAnalysis>(StageKind::screening)) {
     const int before = pool.df;
