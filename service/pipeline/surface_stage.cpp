@@ -185,6 +185,29 @@ doe::TargetSolveResult solve(const CampaignSpec& spec, const doe::Fit& fit, std:
   return doe::solve_for_target(fit, lo, -lo, spec.target.mean_deg, opt);
 }
 
+// The stage's line for the event log: the fit, its solutions, the first one's precision, and a
+// lack of fit the replicated test can see.
+std::string surface_message(const doe::Anova& anova, const SurfaceAnalysis& a) {
+  std::string message = "response surface: R^2 " + std::to_string(anova.r2) + ", " +
+                        std::to_string(a.solutions.size()) + " solutions on the target surface";
+  if (const auto se = a.solutions.front().prediction_se_deg) {
+    char line[96];
+    std::snprintf(line, sizeof line, "; the first predicted to +- %.2f deg (SE of the fit's mean)", *se);
+    message += line;
+  }
+  // replicated, the test has the power to see a response the quadratic does not follow; the
+  // verification then decides, and a miss refits the surface with its runs
+  if (anova.lack_of_fit && anova.lack_of_fit->lack_of_fit.p && *anova.lack_of_fit->lack_of_fit.p < 0.05) {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "; lack of fit p %.3g: the quadratic misses the response between its runs, so the "
+                  "solutions rest on the verification",
+                  *anova.lack_of_fit->lack_of_fit.p);
+    message += line;
+  }
+  return message;
+}
+
 }  // namespace
 
 Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& runs, const SurfaceDesign& design) {
@@ -213,24 +236,8 @@ Analysed<SurfaceAnalysis> analyse_surface(const CampaignSpec& spec, const Runs& 
                                   std::to_string(solved.predicted_max) + "] of the design region";
       return {std::move(a), true, message};
     }
-    std::string message = "response surface: R^2 " + std::to_string(anova.r2) + ", " +
-                          std::to_string(a.solutions.size()) + " solutions on the target surface";
-    if (const auto se = a.solutions.front().prediction_se_deg) {
-      char line[96];
-      std::snprintf(line, sizeof line, "; the first predicted to +- %.2f deg (SE of the fit's mean)", *se);
-      message += line;
-    }
-    // replicated, the test has the power to see a response the quadratic does not follow; the
-    // verification then decides, and a miss refits the surface with its runs
-    if (anova.lack_of_fit && anova.lack_of_fit->lack_of_fit.p && *anova.lack_of_fit->lack_of_fit.p < 0.05) {
-      char line[160];
-      std::snprintf(line, sizeof line,
-                    "; lack of fit p %.3g: the quadratic misses the response between its runs, so the "
-                    "solutions rest on the verification",
-                    *anova.lack_of_fit->lack_of_fit.p);
-      message += line;
-    }
-    return {std::move(a), false, message};
+    std::string message = surface_message(anova, a);  // before `a` is moved
+    return {std::move(a), false, std::move(message)};
   } catch (const std::exception& e) {
     return analysis_failed<SurfaceAnalysis>(std::string("response surface analysis failed: ") + e.what());
   }

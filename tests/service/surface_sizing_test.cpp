@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "service/pipeline/stage_registry.hpp"
@@ -190,6 +191,54 @@ TEST(SurfaceSizing, ANoisierSurfaceRunsASecondRoundOnTheSameFirstSeeds) {
                                             2));  // unsized: the spec's replicates
   spec.max_runs = 34;                             // 2 replicates of 17 runs: no more allowed
   EXPECT_FALSE(plan_more_surface_replicates(spec, path, design, noisy, 2));
+}
+
+// The surface's runs as finished records: `truth` at each run's coded point plus a
+// deterministic +-noise (a seed's share), so that the replicates have a pure error.
+Runs finished_runs(const StagePlan& plan, double (*truth)(double, double, double), double noise_deg) {
+  Runs runs;
+  for (std::size_t i = 0; i < plan.points.size(); ++i) {
+    const auto coded = json::parse(plan.points[i].coded_json);
+    for (std::size_t r = 0; r < plan.points[i].replicate_seeds.size(); ++r) {
+      store::RunRecord run;
+      run.point_index = static_cast<int>(i);
+      run.replicate = static_cast<int>(r);
+      run.coded_json = plan.points[i].coded_json;
+      run.status = store::to_string(store::RunState::done);
+      const double e = noise_deg * ((r % 2 == 0 ? 1.0 : -1.0) * (1.0 + 0.3 * static_cast<double>(i % 3)));
+      run.response = truth(coded["I"], coded["D"], coded["G"]) + e;
+      runs.push_back(run);
+    }
+  }
+  return runs;
+}
+
+double quadratic_truth(double i, double d, double g) { return 43.0 + 3.0 * i - 2.0 * d + g + 0.5 * i * i; }
+// flat, then a step near the (+I, -D) corner: no quadratic follows it
+double cliff_truth(double i, double d, double g) { return 42.0 + g + (i - d > 1.5 ? 8.0 : 0.0); }
+
+TEST(SurfaceSizing, TheAnalysisReportsItsPureErrorTheSolutionsSeAndALackOfFit) {
+  const CampaignSpec spec = default_spec();
+  const StagePlan plan = plan_surface(spec, path_of(spec), 0, SeedNoise{2.0, 30, {"pilot"}});
+  const auto design = plan.design.get<SurfaceDesign>();
+  ASSERT_EQ(design.replicates, 3);  // 0.75 x 2^2 = 3
+  const auto fitted = analyse_surface(spec, finished_runs(plan, quadratic_truth, 1.0), design);
+  ASSERT_TRUE(fitted.analysis) << fitted.message;
+  ASSERT_TRUE(fitted.analysis->pure_error);
+  EXPECT_EQ(fitted.analysis->pure_error->df, 17 * 3 - 13);  // 51 runs at 13 distinct points (5 at the centre)
+  ASSERT_FALSE(fitted.analysis->solutions.empty());
+  const auto se = fitted.analysis->solutions.front().prediction_se_deg;
+  ASSERT_TRUE(se);
+  EXPECT_GT(*se, 0.0);
+  EXPECT_LT(*se, 1.0);
+  char first[64];
+  std::snprintf(first, sizeof first, "the first predicted to +- %.2f deg", *se);
+  EXPECT_NE(fitted.message.find(first), std::string::npos) << fitted.message;
+  EXPECT_EQ(fitted.message.find("lack of fit"), std::string::npos) << fitted.message;
+
+  const auto cliff = analyse_surface(spec, finished_runs(plan, cliff_truth, 0.5), design);
+  ASSERT_TRUE(cliff.analysis) << cliff.message;
+  EXPECT_NE(cliff.message.find("lack of fit p"), std::string::npos) << cliff.message;
 }
 
 }  // namespace
