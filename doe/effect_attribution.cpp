@@ -189,16 +189,19 @@ EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m) {
   data.factor_names = {"v"};
   data.x.resize(static_cast<Eigen::Index>(n), 1);
   for (std::size_t i = 0; i < n; ++i) data.x(static_cast<Eigen::Index>(i), 0) = code(xs[i]);
-  // Quadratic while a residual degree of freedom remains, else a straight line.
-  const std::string shear_model = n >= 4 ? "quadratic" : "linear";
+  // Quadratic while a residual degree of freedom remains, else a straight line; the AoR too: a
+  // cohesive heap's AoR is flat in surface energy and then climbs a cliff (standard preset:
+  // 30.3 deg at 0.57 J/m^2, 32.6 at 0.80, 39.6 at 1.0), where a line through the design puts the
+  // target's value at the design's edge. Its scatter enters as the curve's prediction variance.
+  const std::string curve_model = n >= 4 ? "quadratic" : "linear";
   std::vector<Fit> shear_fits;
   for (std::size_t j = 0; j < L; ++j) {
     data.y.resize(static_cast<Eigen::Index>(n));
     for (std::size_t i = 0; i < n; ++i) data.y(static_cast<Eigen::Index>(i)) = d.shear_kPa[i][j];
-    shear_fits.push_back(fit_least_squares(data, model_terms(shear_model, data.factor_names)));
+    shear_fits.push_back(fit_least_squares(data, model_terms(curve_model, data.factor_names)));
   }
   for (std::size_t i = 0; i < n; ++i) data.y(static_cast<Eigen::Index>(i)) = d.aor_deg[i];
-  const Fit aor_fit = fit_least_squares(data, model_terms("linear", data.factor_names));  // AoR is noisy: a line
+  const Fit aor_fit = fit_least_squares(data, model_terms(curve_model, data.factor_names));
 
   auto at = [](const Fit& f, double c) { return f.predict(Eigen::VectorXd::Constant(1, c)); };
   // Each term's error counts the measurement's variance plus the fitted curve's own at c: the
@@ -209,7 +212,9 @@ EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m) {
   auto curve_variance = [](const Fit& f, double c) {
     return std::isfinite(f.sigma2) ? f.sigma2 * f.prediction_variance_factor(Eigen::VectorXd::Constant(1, c)) : 0.0;
   };
-  auto aor_variance = [&](double c) { return m.aor_sd_deg * m.aor_sd_deg + curve_variance(aor_fit, c); };
+  const double aor_mean_variance =
+      m.aor_sd_deg * m.aor_sd_deg / static_cast<double>(std::max<std::size_t>(1, m.aor_replicates));
+  auto aor_variance = [&](double c) { return aor_mean_variance + curve_variance(aor_fit, c); };
   auto misfit = [&](double c) {
     double ss = 0;
     for (std::size_t j = 0; j < L; ++j)

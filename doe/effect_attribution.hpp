@@ -14,11 +14,12 @@
 /// that explains the most, and at least `min_explained_fraction`, is chosen.
 ///
 /// Recalibration of the chosen effect: a small one-factor design around its value, a quadratic
-/// per normal stress and a line for the AoR fitted by least squares, and NLopt minimising the
-/// joint misfit of both tests on the fitted curves under the AoR constraint; each error counts
-/// the measurement's variance plus the curve's prediction variance (sigma^2 x0'(X'X)^-1 x0), the
-/// constraint allows the AoR line 2 of its standard errors, and when no value meets it, it is
-/// dropped.
+/// per normal stress and for the AoR (a line while it would leave no residual degree of freedom)
+/// fitted by least squares, and NLopt minimising the joint misfit of both tests on the fitted
+/// curves under the AoR constraint; each error counts the measured mean's variance (the AoR's
+/// sd^2 / n) plus the curve's prediction variance (sigma^2 x0'(X'X)^-1 x0), the constraint keeps
+/// the AoR curve within the measured sd plus 2 of its standard errors, and when no value meets
+/// it, it is dropped.
 
 #include <string>
 #include <vector>
@@ -76,6 +77,7 @@ struct EffectDesign {
 struct EffectMeasurement {
   std::vector<double> shear_mean_kPa, shear_se_kPa;  ///< per level
   double aor_mean_deg = 0, aor_sd_deg = 0;
+  std::size_t aor_replicates = 1;  ///< behind the AoR mean: its variance is sd^2 / n
 };
 struct EffectSolution {
   double value = 0;

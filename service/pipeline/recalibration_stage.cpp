@@ -66,6 +66,7 @@ doe::EffectMeasurement effect_measurement(const ShearValidation& ds) {
   m.shear_se_kPa = level_errors(ds.before);
   m.aor_mean_deg = ds.design.aor_target.mean;
   m.aor_sd_deg = aor_sd_floor(ds.design.aor_target);
+  m.aor_replicates = static_cast<std::size_t>(std::max(1, ds.design.aor_target.n));  // 0: a target without n
   return m;
 }
 

@@ -253,5 +253,34 @@ TEST(EffectAttribution, SolveEffectFindsTheQuadraticOptimumUnderTheAorLimit) {
   EXPECT_TRUE(scattered.aor_within_sd);
 }
 
+// The standard preset's recalibration of a hidden surface energy of 0.8 J/m^2 (the issue-16
+// study, bench/hidden_effects.sh --preset standard): the AoR is flat and then climbs a cliff, the
+// shear levels hardly move and scatter by a few kPa. Measured AoR 35.4 +- 1.95 deg over 10
+// heaps. A line through the AoR points put the value on the design's edge (1.0, AoR 39.3 on
+// fresh seeds); the quadratic, with the measured mean's variance sd^2 / n, lands near the truth.
+TEST(EffectAttribution, SolveEffectFollowsAnAorCliffToTheMeasuredMean) {
+  EffectDesign d{"jkr_surface_energy_J_m2", false, {0.33, 0.398, 0.5686, 0.796, 1.0}, {}, {}};
+  d.aor_deg = {31.33, 30.71, 30.35, 32.64, 39.56};
+  d.shear_kPa = {{28.78, 49.47, 98.25, 143.26},
+                 {29.15, 49.97, 96.10, 142.77},
+                 {29.03, 49.67, 94.41, 137.52},
+                 {27.64, 46.91, 93.69, 137.24},
+                 {27.02, 52.17, 99.14, 135.70}};
+  EffectMeasurement m;
+  m.shear_mean_kPa = {26.62, 51.58, 99.02, 144.17};
+  m.shear_se_kPa = {0.77, 2.66, 2.64, 4.88};
+  m.aor_mean_deg = 35.42;
+  m.aor_sd_deg = 1.95;
+  m.aor_replicates = 10;
+  const EffectSolution s = solve_effect(d, m);
+  EXPECT_NEAR(s.value, 0.8, 0.12);
+  EXPECT_FALSE(s.at_bound);
+  EXPECT_NEAR(s.predicted_aor_deg, 35.42, 1.0);
+  EXPECT_TRUE(s.aor_within_sd);
+  // the same data with the mean weighed as one heap: the shear levels pull it further
+  m.aor_replicates = 1;
+  EXPECT_GT(solve_effect(d, m).value, s.value);
+}
+
 }  // namespace
 }  // namespace soilcal::doe

@@ -151,7 +151,14 @@ void expect_acceptable(const json& r, const Truth& truth) {
   if (outcome == "identified") {
     ASSERT_EQ(r["attribution"]["chosen"], truth.effect) << "a wrong effect identified";
     EXPECT_NEAR(r["added_effect"]["value"].get<double>(), truth.value, 0.25 * truth.value);
-    EXPECT_GE(r["direct_shear_rmse_ratio"].get<double>(), 3.0);
+    // the shear RMSE falls 3x where the shear test failed; where it agreed (a hidden surface
+    // energy moves the AoR alone on the standard preset: RMSE 1.6 kPa at a 4.1 kPa noise floor,
+    // no 3x to fall) it must agree after the recalibration too
+    const auto failed = [](const json& tests) {
+      return std::find(tests.begin(), tests.end(), "direct_shear") != tests.end();
+    };
+    if (failed(r["failed_tests"])) EXPECT_GE(r["direct_shear_rmse_ratio"].get<double>(), 3.0);
+    else EXPECT_FALSE(failed(r["after"]["residual"]["failed_tests"])) << "the recalibration broke the shear test";
     EXPECT_TRUE(r["after"]["angle_of_repose"]["within_measured_sd"].get<bool>());
   } else {
     ASSERT_EQ(outcome, "undetermined") << r["attribution"].dump(2);
