@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/bond_list.hpp"
@@ -40,6 +41,17 @@ using ClumpId = std::uint32_t;
 using MeshId = std::uint32_t;
 
 /// Scene-wide settings, fixed at `initialize()`.
+/// How the pair loop finds the listed pairs in reach (World::pair_rows): the same pairs in the same
+/// order either way, so the same bits. `automatic` scans when the particles' data (~140 bytes
+/// each) outgrow the core's L2 cache, where the branch per neighbour stalls on cache misses.
+enum class PairLoop { automatic, fused, scan };
+/// Uses `loop` from the next neighbour rebuild on in every world of the process (benchmarks and
+/// tests, as select_contact_kernel).
+void select_pair_loop(PairLoop loop);
+PairLoop selected_pair_loop();
+/// "automatic", "fused" or "scan"; throws std::invalid_argument naming the allowed values.
+PairLoop pair_loop_from_name(std::string_view name);
+
 struct WorldSettings {
   Vec3 gravity_m_s2{0.0, 0.0, -9.81};
   ContactModels models;               ///< normal / JKR variant / rolling model, all pairs
@@ -425,6 +437,7 @@ class World {
   double travel_since_build_m_ = 0.0;  // bound on any particle's displacement since the build
   double wall_travel_since_build_m_ = 0.0;
   std::uint64_t steps_ = 0, rebuilds_ = 0;
+  bool scan_pair_list_ = false;  // the pair loop's choice (PairLoop), made at each rebuild
   std::size_t contacts_ = 0, wall_contacts_ = 0;
   Failure failure_;
   std::optional<SimulationError> error_;

@@ -132,55 +132,70 @@ void World::pair_forces() {
   for (std::size_t c : chunk_contacts_) contacts_ += c;
 }
 
-// The pair loop in three passes over batches of pairs (contact_batch.hpp): gather the pairs in
-// reach of one material pair (rejecting the rest first), resolve the batch in one vectorised
-// loop, scatter its forces, torques and histories.
+// The pair loop: the listed pairs in reach of one material pair are gathered into a batch
+// (contact_batch.hpp), resolved in one vectorised loop, and their forces, torques and histories
+// scattered; a listed pair out of reach has its history reset. Two ways to find the pairs in
+// reach, the same pairs in the same order, so the same bits (PairLoop): row by row with a branch
+// per neighbour (`fused`), or a flat scan into a compacted buffer first (`scan`, reach_scan.hpp),
+// which pays where the particles' data outgrow the cache and the mispredicted branches stall on
+// its misses (docs/PERFORMANCE.md).
 template <NormalModel N, RollingModel R>
 std::size_t World::pair_rows(const Chunk& chunk) {
   const std::size_t nm = materials_.size();
-  const Vec3* const pos = p_.position_m.data();
   const double* const rad = p_.radius_m.data();
   const std::uint32_t* const mat = p_.material.data();
-  const std::uint32_t* const first = pairs_.first.data();
-  const std::uint32_t* const other = pairs_.other.data();
   ContactHistory* const history = pairs_.history.data();
   std::uint8_t* const active = pairs_.active.data();
   const PairConstants* const constants = pairs_.constants.data();
-  const double* const reach2 = pairs_.reach2_m2.data();
   thread_local ContactBatch batch;
   batch.size = 0;
   const PairLaw* batch_law = nullptr;
   std::size_t contacts = 0;
-  for (std::uint32_t i = chunk.begin; i < chunk.end; ++i) {
-    const Vec3 xi = pos[i];
-    const double ri = rad[i];
-    const PairLaw* const row_laws = laws_.data() + mat[i] * nm;
-    for (std::uint32_t e = first[i]; e < first[i + 1]; ++e) {
-      const std::uint32_t j = other[e];
-      const Vec3 d = pos[j] - xi;
-      const double rsq = norm_squared(d);
-      ContactHistory& h = history[e];
-      bool in_reach = rsq < reach2[e];  // reject non-touching neighbours before anything else
-      double r = 0.0, overlap = 0.0, rj = 0.0;
-      if (in_reach) {
-        rj = rad[j];
-        r = std::sqrt(rsq);
-        overlap = ri + rj - r;
-        in_reach = normal_in_reach<N>(row_laws[mat[j]], {overlap, constants[e].effective_radius_m}, h);
+  const auto break_contact = [&](std::uint32_t e) __attribute__((always_inline)) {
+    if (!active[e]) return;
+    history[e] = ContactHistory{};
+    active[e] = 0;
+  };
+  // entry e = (i, j) with |d| under its reach: into the batch if the normal law acts there
+  const auto take = [&](std::uint32_t e, std::uint32_t i, std::uint32_t j, const Vec3& d, double r)
+      __attribute__((always_inline)) {
+    const double ri = rad[i], rj = rad[j];
+    const double overlap = ri + rj - r;
+    const PairLaw& law = laws_[mat[i] * nm + mat[j]];
+    ContactHistory& h = history[e];
+    if (!normal_in_reach<N>(law, {overlap, constants[e].effective_radius_m}, h)) [[unlikely]]
+      return break_contact(e);
+    if (&law != batch_law || batch.size == ContactBatch::kCapacity) {
+      if (batch.size > 0) contacts += resolve_and_scatter<N, R>(*batch_law, batch);
+      batch_law = &law;
+    }
+    gather_pair<R>(batch, e, i, j, d, r, overlap, ri, rj, constants[e], p_, h);
+  };
+  if (scan_pair_list_) {
+    const ReachScanInput in{p_.position_m.data(),    p_.size(), pairs_.row.data(), pairs_.other.data(),
+                            pairs_.reach2_m2.data(), active};
+    thread_local InReach found;
+    for (std::uint32_t e = pairs_.first[chunk.begin], end = pairs_.first[chunk.end]; e < end;) {
+      e = scan_reach(in, e, end, found);
+      for (std::size_t k = 0; k < found.broken_size; ++k) break_contact(found.broken[k]);
+      for (std::size_t k = 0; k < found.size; ++k)
+        take(found.entry[k], found.row[k], found.other[k], {found.dx_m[k], found.dy_m[k], found.dz_m[k]},
+             found.distance_m[k]);
+    }
+  } else {
+    const Vec3* const pos = p_.position_m.data();
+    const std::uint32_t* const first = pairs_.first.data();
+    const std::uint32_t* const other = pairs_.other.data();
+    const double* const reach2 = pairs_.reach2_m2.data();
+    for (std::uint32_t i = chunk.begin; i < chunk.end; ++i) {
+      const Vec3 xi = pos[i];
+      for (std::uint32_t e = first[i]; e < first[i + 1]; ++e) {
+        const std::uint32_t j = other[e];
+        const Vec3 d = pos[j] - xi;
+        const double d2 = reach_distance2(d);
+        if (d2 < reach2[e]) take(e, i, j, d, std::sqrt(d2));
+        else break_contact(e);
       }
-      if (!in_reach) {
-        if (active[e]) {
-          h = ContactHistory{};
-          active[e] = 0;
-        }
-        continue;
-      }
-      const PairLaw& law = row_laws[mat[j]];
-      if (&law != batch_law || batch.size == ContactBatch::kCapacity) {
-        if (batch.size > 0) contacts += resolve_and_scatter<N, R>(*batch_law, batch);
-        batch_law = &law;
-      }
-      gather_pair<R>(batch, e, i, j, d, r, overlap, ri, rj, constants[e], p_, h);
     }
   }
   if (batch.size > 0) contacts += resolve_and_scatter<N, R>(*batch_law, batch);

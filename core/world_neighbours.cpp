@@ -2,8 +2,13 @@
 // partition of the pair rows into thread chunks.
 #include "core/world.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "core/world_detail.hpp"
 
@@ -11,6 +16,34 @@ namespace soilcal::core {
 
 using detail::fail;
 using detail::kInf;
+
+namespace {
+std::atomic<PairLoop> pair_loop{PairLoop::automatic};
+
+// The automatic choice of PairLoop: scan when the data the pair loop reads and writes per
+// particle (position, velocity, spin, force, torque, radius, material, rolling sum) exceed the
+// core's L2 cache (1 MiB if the system does not say). Measured on a Zen 5 with 1 MiB
+// (docs/PERFORMANCE.md): the scan is 2-5 % slower up to ~5,000 spheres, 16-28 % faster from
+// ~10,000 in random packings.
+bool scans_pair_list(PairLoop choice, std::size_t particles) {
+  if (choice != PairLoop::automatic) return choice == PairLoop::scan;
+  constexpr std::size_t kBytesPerParticle = 5 * sizeof(Vec3) + 2 * sizeof(double) + sizeof(std::uint32_t);
+  static const std::size_t l2_bytes = [] {
+    const long b = sysconf(_SC_LEVEL2_CACHE_SIZE);
+    return b > 0 ? static_cast<std::size_t>(b) : std::size_t{1} << 20;
+  }();
+  return particles * kBytesPerParticle > l2_bytes;
+}
+}  // namespace
+
+void select_pair_loop(PairLoop loop) { pair_loop.store(loop, std::memory_order_relaxed); }
+PairLoop selected_pair_loop() { return pair_loop.load(std::memory_order_relaxed); }
+PairLoop pair_loop_from_name(std::string_view name) {
+  if (name == "automatic") return PairLoop::automatic;
+  if (name == "fused") return PairLoop::fused;
+  if (name == "scan") return PairLoop::scan;
+  throw std::invalid_argument("pair loop '" + std::string(name) + "' is not one of: automatic, fused, scan");
+}
 
 void World::rebuild_neighbors() {
   const std::size_t n = p_.size();
@@ -40,6 +73,7 @@ void World::rebuild_neighbors() {
   find_wall_candidates(saved_wall, r_max);
   find_mesh_candidates(saved_mesh, r_max);
   partition_rows();
+  scan_pair_list_ = scans_pair_list(selected_pair_loop(), n);
   travel_since_build_m_ = 0.0;
   wall_travel_since_build_m_ = 0.0;
   rebuild_requested_ = false;
@@ -50,6 +84,7 @@ namespace {
 void clear_list(PairList& l) {
   l.first.clear();
   l.other.clear();
+  l.row.clear();
   l.history.clear();
   l.active.clear();
   l.constants.clear();
@@ -76,6 +111,7 @@ World::PreviousEntry World::previous_entry(std::uint32_t id_view, std::uint32_t 
 // and R*, m*, I_r and r_i + r_j are symmetric, so the copies are the same bits), else fresh.
 void World::list_pair(std::uint32_t i, std::uint32_t j, bool jkr, PairList& out) const {
   out.other.push_back(j);
+  out.row.push_back(i);
   const PreviousEntry old = previous_entry(p_.id[i], p_.id[j]);
   if (old.e != PreviousEntry::kNone) {
     const PairList& l = previous_pairs_;
@@ -146,6 +182,7 @@ void World::build_pair_list(double partner_reach_m) {
   // resize, not clear: only the growth is initialised (serially); the copies below overwrite
   pairs_.first.resize(n + 1);
   pairs_.other.resize(total);
+  pairs_.row.resize(total);
   pairs_.history.resize(total);
   pairs_.active.resize(total);
   pairs_.constants.resize(total);
@@ -156,6 +193,7 @@ void World::build_pair_list(double partner_reach_m) {
     for (std::size_t r = 0; r < l.first.size(); ++r)
       pairs_.first[row(b) + r] = static_cast<std::uint32_t>(offset[b]) + l.first[r];
     std::copy(l.other.begin(), l.other.end(), pairs_.other.begin() + at);
+    std::copy(l.row.begin(), l.row.end(), pairs_.row.begin() + at);
     std::copy(l.history.begin(), l.history.end(), pairs_.history.begin() + at);
     std::copy(l.active.begin(), l.active.end(), pairs_.active.begin() + at);
     std::copy(l.constants.begin(), l.constants.end(), pairs_.constants.begin() + at);

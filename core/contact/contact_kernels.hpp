@@ -14,16 +14,21 @@
 #include <string_view>
 
 #include "core/contact/contact_batch.hpp"
+#include "core/neighbors/reach_scan.hpp"
 
 namespace soilcal::core {
 
 enum class ContactKernel { portable, avx512 };
 
 using ContactKernelFunction = void (*)(const PairLaw& law, double dt_s, ContactBatch& b);
+using ReachScanFunction = std::uint32_t (*)(const ReachScanInput& in, std::uint32_t begin, std::uint32_t end,
+                                            InReach& out);
 
-/// The kernel of each model combination, [normal][rolling], one per instruction set.
+/// The kernel of each model combination, [normal][rolling], and the pair loop's reach scan
+/// (reach_scan.hpp), one of each per instruction set.
 struct ContactKernelTable {
   ContactKernelFunction resolve[2][3] = {};
+  ReachScanFunction scan_reach = nullptr;
 };
 
 /// Whether this build has the kernel and this machine can run it.
@@ -39,6 +44,11 @@ ContactKernel contact_kernel_from_name(std::string_view name);
 
 const ContactKernelTable& contact_kernel_table(ContactKernel k);
 const ContactKernelTable& active_contact_kernel_table();
+
+/// The reach scan of the active kernel: the same entries on every instruction set.
+inline std::uint32_t scan_reach(const ReachScanInput& in, std::uint32_t begin, std::uint32_t end, InReach& out) {
+  return active_contact_kernel_table().scan_reach(in, begin, end, out);
+}
 
 /// resolve_batch<N, R> in the active kernel.
 template <NormalModel N, RollingModel R>

@@ -25,6 +25,7 @@ struct PairConstants {
 struct PairList {
   std::vector<std::uint32_t> first;      ///< row i spans entries [first[i], first[i+1])
   std::vector<std::uint32_t> other;      ///< slot j of each entry
+  std::vector<std::uint32_t> row;        ///< slot i of each entry (the flat scan's, reach_scan.hpp)
   std::vector<ContactHistory> history;   ///< in the view of row slot i
   std::vector<std::uint8_t> active;      ///< 1 if history[e] is in use: rejected neighbours touch only this
   std::vector<PairConstants> constants;  ///< parallel to other

@@ -85,6 +85,10 @@ SettleResult run_settle(const SettleOptions& o) {
   r.pair_contacts = w.pair_contact_count();
   r.wall_contacts = w.wall_contact_count();
   r.neighbor_rebuilds = w.neighbor_rebuilds();
+  for (ParticleId id = 0; id < r.particles; ++id) {
+    const Vec3 x = w.position_m(id);
+    r.position_sum_m += x.x + x.y + x.z;
+  }
   return r;
 }
 

@@ -41,6 +41,9 @@ struct SettleResult {
   std::uint64_t pair_contacts = 0;  ///< sphere-sphere contacts (28,830 = 961 columns x 30 for 31^3)
   std::uint64_t wall_contacts = 0;  ///< sphere-wall contacts (961 on the floor)
   std::uint64_t neighbor_rebuilds = 0;
+  /// every sphere's coordinates summed in id order: a digest of the end state, for tests that
+  /// compare two ways of computing one trajectory bit for bit
+  double position_sum_m = 0.0;
   bool ok = true;     ///< false if the run diverged
   std::string error;  ///< the divergence message when !ok
 };

@@ -7,6 +7,7 @@
 #include "core/rigs/presets.hpp"
 #include "core/scenes/aor_bench.hpp"
 #include "core/scenes/settle_scene.hpp"
+#include "core/world.hpp"
 #include "service/cli/arguments.hpp"
 
 namespace soilcal::service {
@@ -15,18 +16,23 @@ namespace {
 const char* kBenchUsage =
     "usage: soilcal bench settle|aor [options]     one JSON line on stdout\n"
     "  settle [--jkr] [--dense] [--threads N] [--particles N] [--steps N] [--seed S] [--kernel K]\n"
+    "         [--pair-loop L]\n"
     "      the settle problem of issue 3 (29,791 spheres fall into a box, 20,000 steps), the\n"
     "      one bench/run_settle.sh runs against LIGGGHTS and LAMMPS\n"
     "  aor [--preset quick|paper] [--threads N] [--seed S] [--shapes spheres|mix] [--kernel K]\n"
+    "      [--pair-loop L]\n"
     "      one angle-of-repose run of the preset (Table 6 parameters): CPU and wall time, steps,\n"
     "      ns per particle-step and contacts per particle for the filling, lifting and settling\n"
     "      phases, and the angle\n"
     "  --kernel portable|avx512: the contact kernel (default: avx512 where the CPU has it); both\n"
-    "      give the same bits (core/contact/contact_kernels.hpp)\n";
+    "      give the same bits (core/contact/contact_kernels.hpp)\n"
+    "  --pair-loop automatic|fused|scan: how the pair loop finds the pairs in reach (default\n"
+    "      automatic: scan when the particles outgrow the L2 cache); the same bits (core/world.hpp)\n";
 
-// --kernel: chosen before the run, reported in the JSON line
+// --kernel and --pair-loop: chosen before the run, the kernel reported in the JSON line
 std::string choose_kernel(const Arguments& args) {
   if (const auto k = args.value("kernel")) core::select_contact_kernel(core::contact_kernel_from_name(*k));
+  if (const auto l = args.value("pair-loop")) core::select_pair_loop(core::pair_loop_from_name(*l));
   return std::string(core::contact_kernel_name(core::active_contact_kernel()));
 }
 
@@ -37,7 +43,8 @@ void no_positionals(const Arguments& args, const std::string& verb) {
 }
 
 int bench_settle(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"threads", "particles", "steps", "seed", "kernel"}, {"jkr", "dense"}, kBenchUsage);
+  const Arguments args(argv, {"threads", "particles", "steps", "seed", "kernel", "pair-loop"}, {"jkr", "dense"},
+                       kBenchUsage);
   no_positionals(args, "settle");
   const std::string kernel = choose_kernel(args);
   core::SettleOptions opt;
@@ -53,6 +60,7 @@ int bench_settle(const std::vector<std::string>& argv, std::ostream& out) {
                    {"dense", opt.dense},
                    {"threads", opt.threads},
                    {"kernel", kernel},
+                   {"pair_loop", args.value_or("pair-loop", "automatic")},
                    {"particles", r.particles},
                    {"steps", r.steps},
                    {"wall_s", r.wall_s},
@@ -69,7 +77,7 @@ int bench_settle(const std::vector<std::string>& argv, std::ostream& out) {
 }
 
 int bench_aor(const std::vector<std::string>& argv, std::ostream& out) {
-  const Arguments args(argv, {"threads", "seed", "preset", "shapes", "kernel"}, {}, kBenchUsage);
+  const Arguments args(argv, {"threads", "seed", "preset", "shapes", "kernel", "pair-loop"}, {}, kBenchUsage);
   no_positionals(args, "aor");
   const std::string kernel = choose_kernel(args);
   const std::string preset = args.value_or("preset", "quick");
@@ -102,6 +110,7 @@ int bench_aor(const std::vector<std::string>& argv, std::ostream& out) {
                    {"seed", seed},
                    {"threads", spec.threads},
                    {"kernel", kernel},
+                   {"pair_loop", args.value_or("pair-loop", "automatic")},
                    {"ok", r.ok},
                    {"particles", r.sphere_count},
                    {"bodies", r.particles},

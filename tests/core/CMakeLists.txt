@@ -2,6 +2,7 @@ soilcal_test(core_tests
   time_step_test.cpp
   contact_laws_test.cpp
   contact_kernels_test.cpp
+  pair_loop_test.cpp
   engine_validation_test.cpp
   readme_example_test.cpp
   clump_test.cpp
