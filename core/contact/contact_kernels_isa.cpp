@@ -42,7 +42,8 @@ std::uint32_t scan(const ReachScanInput& in, std::uint32_t begin, std::uint32_t 
     const std::uint32_t first_row = in.row[at], last_row = in.row[at + count - 1];
     if (last_row - first_row < 8 && first_row + 8 <= in.particles) [[likely]] {
       // the rows of 8 entries mostly lie within 8 slots: their 24 coordinates loaded whole and
-      // picked by lane (two permutes and a blend per coordinate) instead of gathered
+      // picked by lane (two permutes and a blend per coordinate) instead of gathered; 6 % of the
+      // paper AoR (110.4 against 116.9 s with the gather, docs/PERFORMANCE.md)
       const double* const p = x + 3 * static_cast<std::size_t>(first_row);
       const __m512d a = _mm512_loadu_pd(p), b = _mm512_loadu_pd(p + 8), c = _mm512_loadu_pd(p + 16);
       const __m512i rel = _mm512_cvtepu32_epi64(
