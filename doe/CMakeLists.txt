@@ -22,6 +22,7 @@ add_library(soilcal_doe
   prediction_precision.cpp
   error_term.cpp
   residual_check.cpp
+  scatter_model.cpp
   agreement.cpp
   signature_curve.cpp
   evidence_planning.cpp

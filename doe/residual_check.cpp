@@ -11,7 +11,44 @@ namespace soilcal::doe {
 namespace {
 
 /// The chi2(1) quantile with upper tail p; p is kept inside (1e-15, 1) where GSL's inverse is exact.
-double chi2_of_p(double p) { return gsl_cdf_chisq_Qinv(std::clamp(p, 1e-15, 1.0 - 1e-15), 1.0); }
+double chi2_of_p(double p, double df = 1.0) { return gsl_cdf_chisq_Qinv(std::clamp(p, 1e-15, 1.0 - 1e-15), df); }
+
+/// One side's variance summed over a test's levels, and its df: the levels' variances are one
+/// scaled chi2 estimate (perfectly correlated), so sd(sum) = sum_j v_j sqrt(2 / df_j) and
+/// df = (sum v)^2 / (sum_j v_j / sqrt(df_j))^2 (each level's df as given: effect_evidence.cpp
+/// adds a known variance to some and raises their df).
+struct SummedVariance {
+  double v = 0, root = 0;  ///< root: sum_j v_j / sqrt(df_j)
+  void add(double vj, double dfj) {
+    v += vj;
+    if (vj > 0) root += vj / std::sqrt(dfj);
+  }
+  /// v^2 / df, the term of Satterthwaite's denominator; 0 for no variance.
+  double term() const { return root * root; }
+};
+
+/// The F test of a test whose levels share one scatter model (residual_check.hpp).
+void f_test(TestResidual& t, const std::vector<Observable>& obs, const std::vector<ObservableResidual>& res) {
+  double q = 0;
+  SummedVariance measured, simulated;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (obs[i].test != t.test) continue;
+    const Observable& o = obs[i];
+    q += res[i].residual * res[i].residual / (res[i].standard_error * res[i].standard_error);
+    measured.add(o.measured.sd * o.measured.sd / o.measured.n, sd_df(o.measured));
+    if (o.simulated.n >= 2) simulated.add(o.simulated.sd * o.simulated.sd / o.simulated.n, sd_df(o.simulated));
+  }
+  const double v = measured.v + simulated.v;
+  t.F = q / t.levels;
+  t.F_df = v * v / (measured.term() + simulated.term());
+  t.p = gsl_cdf_fdist_Q(t.F, t.levels, t.F_df);
+  t.chi2 = chi2_of_p(t.p, t.levels);
+}
+
+bool shares_scatter(const TestResidual& t, const std::vector<Observable>& obs) {
+  return t.levels >= 2 && std::all_of(obs.begin(), obs.end(),
+                                      [&](const Observable& o) { return o.test != t.test || o.measured.shared; });
+}
 
 }  // namespace
 
@@ -90,13 +127,16 @@ ResidualCheck check_residual(const std::vector<Observable>& observables, double 
     if (test == out.tests.end()) test = out.tests.insert(out.tests.end(), TestResidual{o.test});
     test->levels += 1;
     test->chi2 += r.chi2;
-    out.joint_chi2 += r.chi2;
     out.observables.push_back(r);
   }
   out.joint_df = static_cast<int>(observables.size());
+  for (auto& t : out.tests) {
+    if (shares_scatter(t, observables)) f_test(t, observables, out.observables);
+    else t.p = gsl_cdf_chisq_Q(t.chi2, t.levels);
+    out.joint_chi2 += t.chi2;
+  }
   out.joint_p = gsl_cdf_chisq_Q(out.joint_chi2, out.joint_df);
   for (auto& t : out.tests) {
-    t.p = gsl_cdf_chisq_Q(t.chi2, t.levels);
     t.significant = t.p < alpha / static_cast<double>(out.tests.size());
     if (t.significant) out.failed_tests.push_back(t.test);
   }

@@ -7,9 +7,15 @@
 /// measured mean against a fixed value, df = n - 1). So that levels with few specimens (small df,
 /// heavy-tailed t) combine correctly, each two-sided p is mapped to the chi-square(1) quantile
 /// with the same tail, q = F^-1_{chi2,1}(1 - p), which is exactly chi2(1) under H0; a test's
-/// statistic is the sum over its levels (chi2 with `levels` df), the joint one the sum over all
-/// observables. A test fails when its p < alpha / tests (Bonferroni over tests), so a wrong AoR
-/// is a failure however many direct shear levels agree; the residual is significant when any
+/// statistic is the sum over its levels (chi2 with `levels` df). That sum needs independent
+/// levels: where a test's scatter is one model fitted over its levels (`SampleSummary::shared`,
+/// doe/scatter_model.hpp) every level's t shares the same estimate, the ts are dependent and
+/// their sum was liberal (1.4x at equal sds). Such a test is one F test instead,
+///   F = (1 / L) sum_j r_j^2 / V_j ~ F(L, nu),
+/// V_j the residual's variance at level j and nu the Satterthwaite df of the summed variance
+/// (each side's variance one chi2 estimate); its p is mapped to the chi2(L) quantile with the
+/// same tail. The joint statistic is the sum over the tests. A test fails when its p < alpha / tests (Bonferroni over
+/// tests), so a wrong AoR is a failure however many direct shear levels agree; the residual is significant when any
 /// test fails or the joint p < alpha.
 
 #include <string>
@@ -24,6 +30,9 @@ struct SampleSummary {
   double mean = 0, sd = 0;
   int n = 0;
   int df = 0;  ///< degrees of freedom of sd; 0: n - 1 (an sd pooled over the levels of a test has more)
+  /// sd comes from one scatter model of the test's levels (doe/scatter_model.hpp), so the levels'
+  /// sds are one estimate, not independent ones.
+  bool shared = false;
 };
 /// The degrees of freedom of a summary's sd.
 inline double sd_df(const SampleSummary& s) { return s.df > 0 ? s.df : s.n - 1.0; }
@@ -53,7 +62,8 @@ struct ObservableResidual {
 struct TestResidual {
   std::string test;
   int levels = 0;
-  double chi2 = 0, p = 1;    ///< sum over the levels, chi2(levels)
+  double chi2 = 0, p = 1;    ///< chi2(levels): the levels' sum, or the F test's p as its quantile
+  double F = 0, F_df = 0;    ///< the F test of a shared scatter, F(levels, F_df); F_df 0: none
   bool significant = false;  ///< p < alpha / tests
 };
 

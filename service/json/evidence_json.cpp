@@ -33,6 +33,7 @@ void from_json(const json& j, ObservableResidual& o) {
 
 void to_json(json& j, const TestResidual& t) {
   j = {{"test", t.test}, {"levels", t.levels}, {"chi2", t.chi2}, {"p", t.p}, {"significant", t.significant}};
+  if (t.F_df > 0) j["F"] = t.F, j["F_df"] = t.F_df;
 }
 void from_json(const json& j, TestResidual& t) {
   j.at("test").get_to(t.test);
@@ -40,6 +41,7 @@ void from_json(const json& j, TestResidual& t) {
   t.chi2 = number_at(j, "chi2");
   t.p = number_at(j, "p");
   j.at("significant").get_to(t.significant);
+  if (j.contains("F_df")) t.F = number_at(j, "F"), t.F_df = number_at(j, "F_df");  // absent before the F test
 }
 
 void to_json(json& j, const ResidualCheck& c) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "doe/residual_check.hpp"
+#include "doe/scatter_model.hpp"
 
 namespace soilcal::service::validation {
 using nlohmann::json;
@@ -90,28 +91,6 @@ std::string untestable(const SampleStats& measured, std::size_t simulated_n, boo
   return "";
 }
 
-// The scatter of the shear test taken as common to its normal stresses, as the envelope
-// regression does (doe/shear_envelope): each level's sd replaced by the pooled one, with its
-// degrees of freedom. With 2-3 specimens a level's own sd has 1-2 df, and a t with so few is too
-// heavy-tailed to see a residual of several sd (issue 16: bonds of 2.5e5 Pa, 24 kPa of residual,
-// came out p = 0.09 unpooled).
-void pool_shear_scatter(std::vector<doe::Observable>& observables) {
-  for (doe::SampleSummary doe::Observable::*side : {&doe::Observable::measured, &doe::Observable::simulated}) {
-    double ss = 0, df = 0;
-    for (const auto& o : observables)
-      if (o.test == kShearTest && (o.*side).n >= 2) {
-        ss += ((o.*side).n - 1) * (o.*side).sd * (o.*side).sd;
-        df += (o.*side).n - 1;
-      }
-    if (df <= 0) continue;
-    for (auto& o : observables)
-      if (o.test == kShearTest && (o.*side).n >= 2) {
-        (o.*side).sd = std::sqrt(ss / df);
-        (o.*side).df = static_cast<int>(df);
-      }
-  }
-}
-
 }  // namespace
 
 ObservableSet observables(const ShearValidationDesign& ds, const std::map<int, std::vector<double>>& shear,
@@ -138,7 +117,11 @@ ObservableSet observables(const ShearValidationDesign& ds, const std::map<int, s
     add(std::string(kShearTest) + " at " + std::to_string(static_cast<int>(sigma)) + " kPa", sigma, static_cast<int>(j),
         sample_stats(specimens), simulated);
   }
-  pool_shear_scatter(set.observables);
+  // One scatter model of the shear test's normal stresses (doe/scatter_model), each level's sd the
+  // model's: with 2-3 specimens a level's own sd has 1-2 df, and a t with so few is too
+  // heavy-tailed to see a residual of several sd (issue 16: bonds of 2.5e5 Pa, 24 kPa of
+  // residual, came out p = 0.09 unpooled).
+  doe::share_scatter(set.observables, kShearTest);
   add(kAorTest, 0.0, -1, ds.aor_target, aor);
   return set;
 }

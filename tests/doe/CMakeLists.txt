@@ -10,5 +10,5 @@ soilcal_test(doe_tests
 )
 target_link_libraries(doe_tests PRIVATE soilcal_doe nlohmann_json::nlohmann_json)
 
-soilcal_test(doe_evidence_tests effect_evidence_test.cpp agreement_test.cpp residual_check_test.cpp)
+soilcal_test(doe_evidence_tests effect_evidence_test.cpp agreement_test.cpp residual_check_test.cpp scatter_model_test.cpp)
 target_link_libraries(doe_evidence_tests PRIVATE soilcal_doe GSL::gsl)
