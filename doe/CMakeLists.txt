@@ -23,6 +23,7 @@ add_library(soilcal_doe
   error_term.cpp
   residual_check.cpp
   scatter_model.cpp
+  minimise_1d.cpp
   agreement.cpp
   signature_curve.cpp
   evidence_planning.cpp

@@ -1,7 +1,5 @@
 #include "doe/effect_attribution.hpp"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -9,6 +7,7 @@
 #include <stdexcept>
 
 #include "doe/least_squares.hpp"
+#include "doe/minimise_1d.hpp"
 
 namespace soilcal::doe {
 namespace {
@@ -28,53 +27,6 @@ double interpolate(const std::vector<double>& xs, const std::vector<double>& ys,
   const std::size_t lo = hi - 1;
   const double w = (x - xs[lo]) / (xs[hi] - xs[lo]);
   return ys[lo] + w * (ys[hi] - ys[lo]);
-}
-
-/// Minimises f over [lo, hi] subject to g(x) <= 0: a grid for the global picture (the
-/// interpolated curves are only piecewise smooth), then NLopt COBYLA from the best feasible
-/// grid point. Returns the best x; `feasible` says whether g <= 0 could be met at all. When it
-/// cannot, the constraint is dropped and f alone decides: f weighs the AoR already, while the
-/// point nearest to meeting g would ignore every shear level (a hidden friction of 0.1 was
-/// recalibrated to its range's end, 0.05, so).
-double minimise_1d(const std::function<double(double)>& f, const std::function<double(double)>& g, double lo, double hi,
-                   bool& feasible) {
-  constexpr int grid = 400;
-  double best_x = lo, best_f = std::numeric_limits<double>::infinity();
-  feasible = false;
-  for (int i = 0; i <= grid; ++i) {
-    const double x = lo + (hi - lo) * i / grid;
-    if (g(x) <= 0 && f(x) < best_f) best_f = f(x), best_x = x, feasible = true;
-  }
-  if (!feasible) {
-    bool ignored = false;
-    return minimise_1d(
-        f, [](double) { return -1.0; }, lo, hi, ignored);
-  }
-  if (hi <= lo) return best_x;
-  struct Data {
-    const std::function<double(double)>* f;
-    const std::function<double(double)>* g;
-  } data{&f, &g};
-  nlopt::opt opt(nlopt::LN_COBYLA, 1);
-  const double step = (hi - lo) / grid;
-  opt.set_lower_bounds(std::max(lo, best_x - step));
-  opt.set_upper_bounds(std::min(hi, best_x + step));
-  opt.set_min_objective(
-      [](const std::vector<double>& x, std::vector<double>&, void* d) { return (*static_cast<Data*>(d)->f)(x[0]); },
-      &data);
-  opt.add_inequality_constraint(
-      [](const std::vector<double>& x, std::vector<double>&, void* d) { return (*static_cast<Data*>(d)->g)(x[0]); },
-      &data, 1e-9);
-  opt.set_xtol_abs(1e-9 * std::max(1.0, std::abs(hi - lo)));
-  opt.set_maxeval(200);
-  std::vector<double> x{best_x};
-  double fx = best_f;
-  try {
-    opt.optimize(x, fx);
-  } catch (const std::exception&) {
-    return best_x;  // a failed polish keeps the grid optimum
-  }
-  return (g(x[0]) <= 1e-9 && fx <= best_f) ? x[0] : best_x;
 }
 
 void check_signature(const EffectSignature& s, std::size_t levels) {

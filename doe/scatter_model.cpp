@@ -1,10 +1,10 @@
 #include "doe/scatter_model.hpp"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "doe/minimise_1d.hpp"
 
 namespace soilcal::doe {
 namespace {
@@ -34,33 +34,6 @@ double deviance(const Levels& l, double theta) {
   return dev;
 }
 
-/// The deviance's minimum over theta: a grid (the profile can be flat or have two minima with
-/// 1-3 df per level), then NLopt COBYLA within the best grid cell.
-double best_shape(const Levels& l) {
-  constexpr int kGrid = 40;
-  double best = 0, best_dev = deviance(l, 0.0);
-  for (int g = 1; g <= kGrid; ++g) {
-    const double theta = static_cast<double>(g) / kGrid, dev = deviance(l, theta);
-    if (dev < best_dev) best = theta, best_dev = dev;
-  }
-  nlopt::opt opt(nlopt::LN_COBYLA, 1);
-  opt.set_lower_bounds(std::max(0.0, best - 1.0 / kGrid));
-  opt.set_upper_bounds(std::min(1.0, best + 1.0 / kGrid));
-  opt.set_min_objective([](const std::vector<double>& x, std::vector<double>&,
-                           void* p) { return deviance(*static_cast<const Levels*>(p), x[0]); },
-                        const_cast<Levels*>(&l));
-  opt.set_xtol_abs(1e-6);
-  opt.set_maxeval(100);
-  std::vector<double> x{best};
-  double dev = best_dev;
-  try {
-    opt.optimize(x, dev);
-  } catch (const std::exception&) {
-    return best;  // a failed polish keeps the grid optimum
-  }
-  return dev < best_dev ? x[0] : best;
-}
-
 }  // namespace
 
 double ScatterModel::sd_at(double mean) const { return std::sqrt(sd0 * sd0 + cv * cv * mean * mean); }
@@ -87,7 +60,9 @@ ScatterModel fit_scatter(const std::vector<SampleSummary>& levels) {
   const bool one_level = l.d.size() == 1;
   out.df = static_cast<int>(l.df) - (one_level ? 0 : 1);
   if (scale(l, 0.0) == 0) return out;
-  const double theta = one_level || rms == 0 ? 0.0 : best_shape(l), sigma2 = scale(l, theta);
+  // the shape's profile can be flat or have two minima with 1-3 df per level
+  const double theta = one_level || rms == 0 ? 0.0 : minimise_1d([&](double t) { return deviance(l, t); }, 0.0, 1.0);
+  const double sigma2 = scale(l, theta);
   out.sd0 = std::sqrt(sigma2 * (1.0 - theta));
   out.cv = rms > 0 ? std::sqrt(sigma2 * theta) / rms : 0.0;
   return out;
