@@ -303,6 +303,15 @@ function drawHeap(run) {
 }
 
 // ---- direct shear validation ----
+// The residual check per test: the shear test's F on its levels' shared scatter (doe/scatter_model),
+// a one-level test's t as its p; then the joint p over the tests.
+function residualTests(check) {
+  if (!check) return "";
+  const p = (x) => Number(x).toPrecision(2);
+  const tests = check.tests.map((t) => `${escape(t.test.replace("_", " "))}: ${t.F_df ? `F(${t.levels}, ${Number(t.F_df).toFixed(1)}) = ${Number(t.F).toFixed(2)}, ` : ""}p = ${p(t.p)}${t.significant ? " fails" : ""}`);
+  return `${tests.join("; ")}; joint p = ${p(check.joint_p)}`;
+}
+
 function drawValidation(r) {
   const b = r.before.direct_shear, a = r.after?.direct_shear;
   const fmt = (x, d = 2) => Number(x).toFixed(d);
@@ -315,8 +324,8 @@ function drawValidation(r) {
       <td>${fmt(a.cohesion_kPa, 1)} / ${fmt(a.measured_cohesion_kPa, 1)}</td><td>${fmt(a.friction_angle_deg, 1)} / ${fmt(a.measured_friction_angle_deg, 1)}</td>
       <td>${fmt(r.after.angle_of_repose.mean_deg)} ${r.after.angle_of_repose.within_measured_sd ? "(within sd)" : "(outside sd)"}</td></tr>` : ""}
     </tbody></table>
-    <p class="${r.residual_significant ? "bad" : "ok"}">${r.residual_significant ? "Significant residual" : "No significant residual"}
-      (joint p = ${Number(b.joint_p).toPrecision(3)})${r.attribution ? ": " + escape(r.attribution.reason) : ""}.</p>
+    <p id="residual-tests" class="${r.residual_significant ? "bad" : "ok"}">${r.residual_significant ? "Significant residual" : "No significant residual"}
+      (${residualTests(r.before.residual)})${r.attribution ? ": " + escape(r.attribution.reason) : ""}.</p>
     ${r.agreement ? `<p id="agreement" class="${r.validated ? "ok" : r.agreement.verdict === "fails" ? "bad" : "warn"}">${r.validated ? "Validated" : r.agreement.verdict === "fails" ? "Not validated" : "Agreement undetermined"}
       (each test within &plusmn;tolerance at ${Math.round(100 * (1 - 2 * r.agreement.alpha))} %): ${escape(r.agreement_summary)}.</p>` : ""}
     ${r.residual_recheck ? `<p id="residual-recheck">Checked again on twice the seeds (${escape(r.residual_recheck.tests.join(", "))}):

@@ -201,6 +201,10 @@ try {
   check(envelopePoints === expected && report.before.simulated_points.length >= 4,
         `the envelope plot shows every measured and simulated point (${envelopePoints} of ${expected})`);
   check(/RMSE/.test(await page.$eval("#plot-residual", (e) => e.textContent)), "the residual plot names the RMSE");
+  // the residual per test: the shear test's F on its shared scatter, the AoR's p, the joint p
+  const residualTests = await page.$eval("#residual-tests", (e) => e.textContent).catch(() => "");
+  check(/direct shear: F\(\d+, [\d.]+\) = [\d.]+, p = [\d.e+-]+/.test(residualTests) && /aor: p = /.test(residualTests) && /joint p = /.test(residualTests),
+        `the page states the residual per test (${residualTests.trim().slice(0, 160)})`);
   // validated means agreement within the tolerances; the page says which, and why not
   const agreement = await page.$eval("#agreement", (e) => e.textContent).catch(() => "");
   check(/^(Validated|Not validated|Agreement undetermined)/.test(agreement.trim()) && /aor (agrees|undetermined|fails)/.test(agreement),
