@@ -9,7 +9,7 @@
 /// 1.8 / 3.1 / 11 / 10 kPa at 50-300 kPa on the standard rig, docs/EVIDENCE.md). Fitted by
 /// maximum likelihood to the levels' sample variances, (n - 1) s^2 / var ~ chi2(n - 1). A
 /// constant sd pooled over levels whose scatter grows with the stress understates it at the high
-/// levels and made the residual check ~2.4x liberal (tests/doe/scatter_model_test.cpp).
+/// levels and made the shear test ~2.3x liberal (tests/doe/scatter_model_test.cpp).
 
 #include <string>
 #include <vector>
