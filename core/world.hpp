@@ -40,7 +40,6 @@ using TemplateId = std::uint32_t;
 using ClumpId = std::uint32_t;
 using MeshId = std::uint32_t;
 
-/// Scene-wide settings, fixed at `initialize()`.
 /// How the pair loop finds the listed pairs in reach (World::pair_rows): the same pairs in the same
 /// order either way, so the same bits. `automatic` scans when the particles' data (~140 bytes
 /// each) outgrow the core's L2 cache, where the branch per neighbour stalls on cache misses.
@@ -52,6 +51,7 @@ PairLoop selected_pair_loop();
 /// "automatic", "fused" or "scan"; throws std::invalid_argument naming the allowed values.
 PairLoop pair_loop_from_name(std::string_view name);
 
+/// Scene-wide settings, fixed at `initialize()`.
 struct WorldSettings {
   Vec3 gravity_m_s2{0.0, 0.0, -9.81};
   ContactModels models;               ///< normal / JKR variant / rolling model, all pairs
