@@ -118,6 +118,21 @@ Attribution attribute_residual(const ResidualTarget& t, const std::vector<Effect
   return out;
 }
 
+PointVariance pooled_point_variance(const std::vector<std::vector<double>>& replicates_per_point) {
+  double ss = 0, df = 0, n = 0, groups = 0;
+  for (const auto& g : replicates_per_point) {
+    if (g.size() < 2) continue;
+    double mean = 0;
+    for (double y : g) mean += y / static_cast<double>(g.size());
+    for (double y : g) ss += (y - mean) * (y - mean);
+    df += static_cast<double>(g.size()) - 1.0;
+    n += static_cast<double>(g.size());
+    groups += 1;
+  }
+  if (df == 0) return {};
+  return {ss / df / (n / groups), df};
+}
+
 EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m) {
   const std::string where = "effect design '" + d.parameter + "'";
   const std::size_t n = d.values.size(), L = m.shear_mean_kPa.size();
@@ -127,6 +142,8 @@ EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m) {
   for (double se : m.shear_se_kPa)
     if (!(se > 0)) fail(where, "shear_se_kPa must be > 0");
   if (!(m.aor_sd_deg > 0)) fail(where, "aor_sd_deg must be > 0");
+  if (!d.shear_point_variance.empty() && d.shear_point_variance.size() != L)
+    fail(where, "shear_point_variance needs one entry per level (or none)");
   std::vector<double> xs;
   for (std::size_t i = 0; i < n; ++i) {
     if (d.shear_kPa[i].size() != L) fail(where, "shear_kPa[" + std::to_string(i) + "] needs one value per level");
@@ -161,21 +178,29 @@ EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m) {
   // scatter allows (a hidden friction's AoR points scattered 11 deg about their line, and a
   // band of +- 2.3 deg on that line alone chose 0.07 for a true 0.1). The AoR constraint holds
   // where the curve's 95 % interval reaches the measured band: sd + 2 SE of the curve.
-  auto curve_variance = [](const Fit& f, double c) {
-    return std::isfinite(f.sigma2) ? f.sigma2 * f.prediction_variance_factor(Eigen::VectorXd::Constant(1, c)) : 0.0;
+  // sigma^2 is the seeds' own scatter where the design has it: the points share seeds, so their
+  // scatter about the curve misses the common part, and a 4-point quadratic leaves it 1 df (the
+  // standard preset's hidden friction: residual 0.09 deg^2 on the AoR, pure error 0.57 on 3 df;
+  // the curve trusted 6x too much moved the value 0.1 -> 0.129).
+  auto curve_variance = [](const Fit& f, const PointVariance& pure, double c) {
+    const double s2 = pure.df > 0 ? pure.var : f.sigma2;
+    return std::isfinite(s2) ? s2 * f.prediction_variance_factor(Eigen::VectorXd::Constant(1, c)) : 0.0;
+  };
+  auto shear_pure = [&](std::size_t j) {
+    return j < d.shear_point_variance.size() ? d.shear_point_variance[j] : PointVariance{};
   };
   const double aor_mean_variance =
       m.aor_sd_deg * m.aor_sd_deg / static_cast<double>(std::max<std::size_t>(1, m.aor_replicates));
-  auto aor_variance = [&](double c) { return aor_mean_variance + curve_variance(aor_fit, c); };
+  auto aor_curve_variance = [&](double c) { return curve_variance(aor_fit, d.aor_point_variance, c); };
   auto misfit = [&](double c) {
     double ss = 0;
     for (std::size_t j = 0; j < L; ++j)
       ss += std::pow(m.shear_mean_kPa[j] - at(shear_fits[j], c), 2) /
-            (m.shear_se_kPa[j] * m.shear_se_kPa[j] + curve_variance(shear_fits[j], c));
-    return ss + std::pow(m.aor_mean_deg - at(aor_fit, c), 2) / aor_variance(c);
+            (m.shear_se_kPa[j] * m.shear_se_kPa[j] + curve_variance(shear_fits[j], shear_pure(j), c));
+    return ss + std::pow(m.aor_mean_deg - at(aor_fit, c), 2) / (aor_mean_variance + aor_curve_variance(c));
   };
   auto aor_excess = [&](double c) {
-    return std::abs(at(aor_fit, c) - m.aor_mean_deg) - m.aor_sd_deg - 2.0 * std::sqrt(curve_variance(aor_fit, c));
+    return std::abs(at(aor_fit, c) - m.aor_mean_deg) - m.aor_sd_deg - 2.0 * std::sqrt(aor_curve_variance(c));
   };
   bool feasible = false;
   const double c = minimise_1d(misfit, aor_excess, -1.0, 1.0, feasible);

@@ -17,7 +17,8 @@
 /// per normal stress and for the AoR (a line while it would leave no residual degree of freedom)
 /// fitted by least squares, and NLopt minimising the joint misfit of both tests on the fitted
 /// curves under the AoR constraint; each error counts the measured mean's variance (the AoR's
-/// sd^2 / n) plus the curve's prediction variance (sigma^2 x0'(X'X)^-1 x0), the constraint keeps
+/// sd^2 / n) plus the curve's prediction variance (sigma^2 x0'(X'X)^-1 x0, sigma^2 the seeds' own
+/// scatter when the design has it), the constraint keeps
 /// the AoR curve within the measured sd plus 2 of its standard errors, and when no value meets
 /// it, it is dropped.
 
@@ -66,6 +67,16 @@ struct Attribution {
 Attribution attribute_residual(const ResidualTarget& target, const std::vector<EffectSignature>& signatures,
                                double min_explained_fraction = 0.5);
 
+/// The variance of one design point (a seed mean) and its degrees of freedom (0: unknown).
+struct PointVariance {
+  double var = 0;
+  double df = 0;
+};
+/// Pure error: the replicates' scatter about their own point's mean, pooled over the points,
+/// divided by the replicates per point (the mean count), so the variance of one point's mean.
+/// Groups with fewer than 2 replicates add nothing; none with 2 gives df 0.
+PointVariance pooled_point_variance(const std::vector<std::vector<double>>& replicates_per_point);
+
 /// The joint recalibration of one effect parameter.
 struct EffectDesign {
   std::string parameter;
@@ -73,6 +84,10 @@ struct EffectDesign {
   std::vector<double> values;                  ///< >= 3 distinct values
   std::vector<std::vector<double>> shear_kPa;  ///< [value][level]
   std::vector<double> aor_deg;                 ///< [value]
+  /// The points' seed scatter (pure error), per level and for the AoR; a missing or df-0 entry
+  /// leaves that curve its own residual.
+  std::vector<PointVariance> shear_point_variance;
+  PointVariance aor_point_variance;
 };
 struct EffectMeasurement {
   std::vector<double> shear_mean_kPa, shear_se_kPa;  ///< per level

@@ -36,13 +36,19 @@ struct EffectPoint {
   double aor_deg = 0;
 };
 
-// The design's own runs, and the candidate's signature values near them (same seeds).
-std::map<double, EffectPoint> fit_points(const EffectCandidate& c, const RecalibrationDesign& design,
-                                         const ShearValidation& ds, const EffectsAnalysis& effects, const Runs& runs) {
-  const std::size_t levels = ds.design.levels_kPa.size();
+// The design's own runs, per value.
+std::map<double, Responses> design_responses(const RecalibrationDesign& design, const Runs& runs) {
+  std::map<double, Responses> out;
+  for (double v : design.values)
+    out[v] = responses(runs, [&](const json& k) { return same_value(k.at("value").get<double>(), v); });
+  return out;
+}
+
+// The design's own points, and the candidate's signature values near them (same seeds).
+std::map<double, EffectPoint> fit_points(const EffectCandidate& c, const std::map<double, Responses>& own,
+                                         std::size_t levels, const EffectsAnalysis& effects) {
   std::map<double, EffectPoint> points;
-  for (double v : design.values) {
-    const Responses r = responses(runs, [&](const json& k) { return same_value(k.at("value").get<double>(), v); });
+  for (const auto& [v, r] : own) {
     const std::vector<double> row = r.mean_shear(levels);
     if (r.shear.size() != levels || row.empty() || r.aor.empty()) continue;
     points[v] = {row, r.mean_aor()};
@@ -58,6 +64,20 @@ std::map<double, EffectPoint> fit_points(const EffectCandidate& c, const Recalib
     if (near && !known) points[v] = {sig.shear_kPa.at(i), sig.aor_deg.at(i)};
   }
   return points;
+}
+
+// The seeds' scatter about each design value's mean, pooled over the values (pure error); the
+// signature's points are means without their seeds here, and share the design's seed count.
+void add_pure_error(doe::EffectDesign& d, const std::map<double, Responses>& own, std::size_t levels) {
+  std::vector<std::vector<std::vector<double>>> shear(levels);
+  std::vector<std::vector<double>> aor;
+  for (const auto& [v, r] : own) {
+    for (const auto& [j, ys] : r.shear)
+      if (j >= 0 && static_cast<std::size_t>(j) < levels) shear[static_cast<std::size_t>(j)].push_back(ys);
+    aor.push_back(r.aor);
+  }
+  for (const auto& groups : shear) d.shear_point_variance.push_back(doe::pooled_point_variance(groups));
+  d.aor_point_variance = doe::pooled_point_variance(aor);
 }
 
 doe::EffectMeasurement effect_measurement(const ShearValidation& ds) {
@@ -91,12 +111,16 @@ StagePlan plan_recalibration(const CampaignSpec& spec, const ShearValidation& ds
 Analysed<Recalibration> analyse_recalibration(const CampaignSpec&, const Runs& runs, const RecalibrationDesign& design,
                                               const ShearValidation& ds, const EffectsAnalysis& effects) {
   const EffectCandidate& c = effect_candidate(design.candidate);
-  const std::map<double, EffectPoint> points = fit_points(c, design, ds, effects, runs);
+  const std::size_t levels = ds.design.levels_kPa.size();
+  const std::map<double, Responses> own = design_responses(design, runs);
+  const std::map<double, EffectPoint> points = fit_points(c, own, levels, effects);
   if (points.size() < 2) return analysis_failed<Recalibration>("recalibration: fewer than 2 design values finished");
   // The design's AoR is the mean of the evidence's seeds; shift it by the base model's (mean of
   // all its replicates - mean of those seeds).
   const double aor_shift = ds.aor_base().mean - effects.base_aor_mean_deg;
-  doe::EffectDesign d{c.parameter, c.log_scale, {}, {}, {}};
+  doe::EffectDesign d;
+  d.parameter = c.parameter;
+  d.log_scale = c.log_scale;
   for (const auto& [v, p] : points) {
     d.values.push_back(v);
     d.shear_kPa.push_back(p.shear_kPa);
@@ -104,6 +128,7 @@ Analysed<Recalibration> analyse_recalibration(const CampaignSpec&, const Runs& r
   }
   if (d.values.size() < 3)
     return analysis_failed<Recalibration>("recalibration: fewer than 3 values of " + c.parameter + " to fit");
+  add_pure_error(d, own, levels);
   const doe::EffectSolution s = doe::solve_effect(d, effect_measurement(ds));
   Recalibration r{c.name,
                   c.parameter,

@@ -209,7 +209,9 @@ TEST(EffectAttribution, BadSignaturesAreNamed) {
 
 TEST(EffectAttribution, SolveEffectFindsTheQuadraticOptimumUnderTheAorLimit) {
   // tau_j(v) = 0.5 sigma + 0.002 v - 1e-8 v^2 ... measured at v = 3e4; AoR rises 1 deg per 1e4.
-  EffectDesign d{"bond_critical_normal_stress_Pa", false, {1e4, 2e4, 3e4, 4e4, 5e4}, {}, {}};
+  EffectDesign d;
+  d.parameter = "bond_critical_normal_stress_Pa";
+  d.values = {1e4, 2e4, 3e4, 4e4, 5e4};
   auto tau = [](double s, double v) { return 0.5 * s + 1e-3 * v - 1e-8 * v * v; };
   for (double v : d.values) {
     std::vector<double> row;
@@ -259,7 +261,9 @@ TEST(EffectAttribution, SolveEffectFindsTheQuadraticOptimumUnderTheAorLimit) {
 // heaps. A line through the AoR points put the value on the design's edge (1.0, AoR 39.3 on
 // fresh seeds); the quadratic, with the measured mean's variance sd^2 / n, lands near the truth.
 TEST(EffectAttribution, SolveEffectFollowsAnAorCliffToTheMeasuredMean) {
-  EffectDesign d{"jkr_surface_energy_J_m2", false, {0.33, 0.398, 0.5686, 0.796, 1.0}, {}, {}};
+  EffectDesign d;
+  d.parameter = "jkr_surface_energy_J_m2";
+  d.values = {0.33, 0.398, 0.5686, 0.796, 1.0};
   d.aor_deg = {31.33, 30.71, 30.35, 32.64, 39.56};
   d.shear_kPa = {{28.78, 49.47, 98.25, 143.26},
                  {29.15, 49.97, 96.10, 142.77},
@@ -280,6 +284,53 @@ TEST(EffectAttribution, SolveEffectFollowsAnAorCliffToTheMeasuredMean) {
   // the same data with the mean weighed as one heap: the shear levels pull it further
   m.aor_replicates = 1;
   EXPECT_GT(solve_effect(d, m).value, s.value);
+}
+
+TEST(EffectAttribution, PooledPointVarianceIsTheVarianceOfOneMean) {
+  // groups {1, 3} and {4, 8}: SS 2 + 8 on 2 df, 5 per replicate, 2.5 for a mean of two
+  const PointVariance v = pooled_point_variance({{1, 3}, {4, 8}, {7}});
+  EXPECT_DOUBLE_EQ(v.var, 2.5);
+  EXPECT_DOUBLE_EQ(v.df, 2.0);
+  EXPECT_EQ(pooled_point_variance({{1}, {2}}).df, 0.0);
+  EXPECT_EQ(pooled_point_variance({}).df, 0.0);
+}
+
+// The standard preset's recalibration of a hidden friction of 0.1 (bench/hidden_effects.sh
+// --preset standard --only-ci --seed-offset 10): design 0.05-0.224, 2 seeds a point, shared.
+// The AoR points sit 0.3 deg about their quadratic (1 df), their seeds scatter 0.75 deg: on the
+// curve's own residual the AoR pinned the value at 0.129 (+29 %); on the seeds' scatter the
+// shear levels weigh in and it lands within 25 %.
+TEST(EffectAttribution, SolveEffectWeighsTheCurvesByTheSeedsScatter) {
+  EffectDesign d;
+  d.parameter = "sliding_friction";
+  d.values = {0.05, 0.1290880965819092, 0.15, 0.2240880965819092};
+  d.shear_kPa = {{16.976, 32.865, 58.685, 81.017},
+                 {25.612, 43.322, 81.612, 113.144},
+                 {26.133, 46.481, 82.807, 122.762},
+                 {26.225, 48.107, 96.144, 136.716}};
+  d.aor_deg = {27.3667, 33.2632, 33.6542, 34.5513};
+  EffectMeasurement m;
+  m.shear_mean_kPa = {23.0, 42.0, 73.1, 97.6};
+  m.shear_se_kPa = {1.928, 4.075, 5.415, 5.606};
+  m.aor_mean_deg = 34.2195;
+  m.aor_sd_deg = 1.2202;
+  m.aor_replicates = 10;
+  const EffectSolution residual_only = solve_effect(d, m);
+  EXPECT_GT(residual_only.value, 0.125);
+  // the design's own seed pairs at 0.05, 0.129, 0.224
+  d.shear_point_variance = {pooled_point_variance({{15.9, 18.1}, {22.5, 28.7}, {25.2, 27.3}}),
+                            pooled_point_variance({{33.7, 32.0}, {42.4, 44.2}, {47.7, 48.5}}),
+                            pooled_point_variance({{56.7, 60.7}, {81.5, 81.7}, {96.3, 96.0}}),
+                            pooled_point_variance({{77.8, 84.2}, {109.1, 117.2}, {140.6, 132.8}})};
+  d.aor_point_variance = pooled_point_variance({{27.16, 26.89}, {31.63, 34.22}, {34.23, 34.19}});
+  EXPECT_NEAR(d.aor_point_variance.var, 0.565, 0.001);
+  const EffectSolution pure = solve_effect(d, m);
+  EXPECT_NEAR(pure.value, 0.1, 0.025);
+  EXPECT_LT(pure.value, residual_only.value);
+  EXPECT_TRUE(pure.aor_within_sd);
+  // a variance per level or none
+  d.shear_point_variance.pop_back();
+  EXPECT_THROW(solve_effect(d, m), std::invalid_argument);
 }
 
 }  // namespace
