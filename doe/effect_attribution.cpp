@@ -8,6 +8,7 @@
 
 #include "doe/least_squares.hpp"
 #include "doe/minimise_1d.hpp"
+#include "doe/residual_check.hpp"
 
 namespace soilcal::doe {
 namespace {
@@ -122,11 +123,10 @@ PointVariance pooled_point_variance(const std::vector<std::vector<double>>& repl
   double ss = 0, df = 0, n = 0, groups = 0;
   for (const auto& g : replicates_per_point) {
     if (g.size() < 2) continue;
-    double mean = 0;
-    for (double y : g) mean += y / static_cast<double>(g.size());
-    for (double y : g) ss += (y - mean) * (y - mean);
-    df += static_cast<double>(g.size()) - 1.0;
-    n += static_cast<double>(g.size());
+    const SampleSummary s = summarise(g);
+    ss += (s.n - 1.0) * s.sd * s.sd;
+    df += s.n - 1.0;
+    n += s.n;
     groups += 1;
   }
   if (df == 0) return {};

@@ -74,7 +74,8 @@ struct PointVariance {
 };
 /// Pure error: the replicates' scatter about their own point's mean, pooled over the points,
 /// divided by the replicates per point (the mean count), so the variance of one point's mean.
-/// Groups with fewer than 2 replicates add nothing; none with 2 gives df 0.
+/// Groups with fewer than 2 replicates add nothing; none with 2 gives df 0. Throws
+/// std::invalid_argument for a replicate that is not finite (summarise).
 PointVariance pooled_point_variance(const std::vector<std::vector<double>>& replicates_per_point);
 
 /// The joint recalibration of one effect parameter.

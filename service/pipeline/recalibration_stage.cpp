@@ -73,7 +73,7 @@ void add_pure_error(doe::EffectDesign& d, const std::map<double, Responses>& own
   std::vector<std::vector<double>> aor;
   for (const auto& [v, r] : own) {
     for (const auto& [j, ys] : r.shear)
-      if (j >= 0 && static_cast<std::size_t>(j) < levels) shear[static_cast<std::size_t>(j)].push_back(ys);
+      if (static_cast<std::size_t>(j) < levels) shear[static_cast<std::size_t>(j)].push_back(ys);  // j >= 0
     aor.push_back(r.aor);
   }
   for (const auto& groups : shear) d.shear_point_variance.push_back(doe::pooled_point_variance(groups));
