@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <gsl/gsl_cdf.h>
+
 #include "doe/least_squares.hpp"
 #include "doe/minimise_1d.hpp"
 #include "doe/residual_check.hpp"
@@ -41,6 +43,56 @@ void check_signature(const EffectSignature& s, std::size_t levels) {
     if (i > 0 && !(s.values[i] > s.values[i - 1])) fail(where, "values must be strictly ascending");
     if (s.log_scale && !(s.values[i] > 0)) fail(where, "log-scale values must be > 0");
   }
+}
+
+/// The coded range around x0 in [-1, 1] where inside(x) holds (x0 inside): a grid of 1/100 of the
+/// range outward, each crossing bisected to 1e-9 of it; an end still inside at -1 or 1 is open.
+struct CodedRange {
+  double low = -1, high = 1;
+  bool open_low = true, open_high = true;
+};
+CodedRange range_around(const std::function<bool(double)>& inside, double x0) {
+  constexpr int kSteps = 200;
+  auto edge = [&](double end, bool& open) {
+    double in = x0;
+    for (int k = 1; k <= kSteps; ++k) {
+      const double x = k == kSteps ? end : x0 + (end - x0) * k / kSteps;
+      if (inside(x)) {
+        in = x;
+        continue;
+      }
+      double out = x;
+      for (int b = 0; b < 32; ++b) {
+        const double mid = 0.5 * (in + out);
+        (inside(mid) ? in : out) = mid;
+      }
+      open = false;
+      return in;
+    }
+    return end;
+  };
+  CodedRange r;
+  r.low = edge(-1.0, r.open_low);
+  r.high = edge(1.0, r.open_high);
+  return r;
+}
+
+// The profile interval around the coded optimum c: misfit is -2 ln L up to a constant, so a rise
+// of chi2_1(level) bounds the value (Wilks), scaled by the dispersion when the tests conflict
+// beyond their noise.
+ValueInterval profile_interval(const std::function<double(double)>& misfit, const std::function<bool(double)>& allowed,
+                               double c, int df, double level, const std::function<double(double)>& natural) {
+  ValueInterval vi;
+  vi.level = level;
+  const double best = misfit(c);
+  vi.dispersion = std::max(1.0, best / df);
+  const double limit = best + vi.dispersion * gsl_cdf_chisq_Pinv(level, 1.0);
+  const CodedRange r = range_around([&](double x) { return misfit(x) <= limit && allowed(x); }, c);
+  vi.low = natural(r.low);
+  vi.high = natural(r.high);
+  vi.open_low = r.open_low;
+  vi.open_high = r.open_high;
+  return vi;
 }
 
 }  // namespace
@@ -133,8 +185,9 @@ PointVariance pooled_point_variance(const std::vector<std::vector<double>>& repl
   return {ss / df / (n / groups), df};
 }
 
-EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m) {
+EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m, double interval_level) {
   const std::string where = "effect design '" + d.parameter + "'";
+  if (!(interval_level > 0 && interval_level < 1)) fail(where, "interval_level must be in (0, 1)");
   const std::size_t n = d.values.size(), L = m.shear_mean_kPa.size();
   if (n < 3) fail(where, "values needs >= 3 entries");
   if (d.shear_kPa.size() != n || d.aor_deg.size() != n) fail(where, "shear_kPa and aor_deg need one entry per value");
@@ -205,12 +258,17 @@ EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m) {
   bool feasible = false;
   const double c = minimise_1d(misfit, aor_excess, -1.0, 1.0, feasible);
   EffectSolution s;
-  s.value = from_axis(lo + (c + 1.0) * 0.5 * (hi - lo), d.log_scale);
+  auto natural = [&](double coded) { return from_axis(lo + (coded + 1.0) * 0.5 * (hi - lo), d.log_scale); };
+  s.value = natural(c);
   for (std::size_t j = 0; j < L; ++j) s.predicted_shear_kPa.push_back(at(shear_fits[j], c));
   s.predicted_aor_deg = at(aor_fit, c);
   s.misfit = misfit(c);
+  s.misfit_df = static_cast<int>(L);
+  s.misfit_p = gsl_cdf_chisq_Q(s.misfit, s.misfit_df);
   s.aor_within_sd = feasible;
   s.at_bound = std::abs(c) > 0.98;
+  s.value_interval = profile_interval(
+      misfit, [&](double x) { return !feasible || aor_excess(x) <= 0; }, c, s.misfit_df, interval_level, natural);
   return s;
 }
 

@@ -20,7 +20,7 @@
 /// sd^2 / n) plus the curve's prediction variance (sigma^2 x0'(X'X)^-1 x0, sigma^2 the seeds' own
 /// scatter when the design has it), the constraint keeps
 /// the AoR curve within the measured sd plus 2 of its standard errors, and when no value meets
-/// it, it is dropped.
+/// it, it is dropped. The value's interval is the profile of that misfit (below).
 
 #include <string>
 #include <vector>
@@ -95,14 +95,30 @@ struct EffectMeasurement {
   double aor_mean_deg = 0, aor_sd_deg = 0;
   std::size_t aor_replicates = 1;  ///< behind the AoR mean: its variance is sd^2 / n
 };
+/// Where the misfit rises by chi2_1(level) above its minimum, the rise scaled by the dispersion
+/// max(1, misfit / df) when the tests disagree beyond their noise (quasi-likelihood: McCullagh &
+/// Nelder, Generalized Linear Models, 2nd ed. 1989, ch. 9), within the AoR constraint when it
+/// holds. An open end reaches the design's edge: the data may allow values beyond it.
+struct ValueInterval {
+  double low = 0, high = 0;  ///< natural units of the parameter
+  double level = 0.95;
+  bool open_low = false, open_high = false;
+  double dispersion = 1;
+};
 struct EffectSolution {
   double value = 0;
+  ValueInterval value_interval;
   std::vector<double> predicted_shear_kPa;  ///< per level, on the fitted curves
   double predicted_aor_deg = 0;
-  double misfit = 0;  ///< sum of squared standardised errors (shear levels + AoR)
+  double misfit = 0;    ///< sum of squared standardised errors (shear levels + AoR)
+  int misfit_df = 0;    ///< levels + 1 terms less the parameter
+  double misfit_p = 1;  ///< chi2(misfit_df) tail: small when the two tests disagree at any value
   bool aor_within_sd = true;
   bool at_bound = false;  ///< the optimum lies on the edge of the design: extend it
 };
-EffectSolution solve_effect(const EffectDesign& design, const EffectMeasurement& measured);
+/// Throws std::invalid_argument naming the field for sizes that disagree, errors that are not
+/// > 0, or an interval level outside (0, 1).
+EffectSolution solve_effect(const EffectDesign& design, const EffectMeasurement& measured,
+                            double interval_level = 0.95);
 
 }  // namespace soilcal::doe

@@ -155,7 +155,7 @@ async function refreshDetail() {
   if (c.state === "done") {
     const p = await api(`/api/campaigns/${id}/parameters`);
     const added = p.added_effect ? `<p class="ok">Added effect: <b>${escape(p.added_effect.name)}</b>,
-      ${escape(p.added_effect.parameter)} = ${Number(p.added_effect.value).toPrecision(4)}</p>` : "";
+      ${escape(p.added_effect.parameter)} = ${Number(p.added_effect.value).toPrecision(4)}${intervalText(p.added_effect.value_interval)}</p>` : "";
     $("#result").innerHTML = `${verificationText(p)}${diagnosisText(p.diagnosis)}${biasText(p.preset_bias)}${added}
       <p><a id="download-parameters" href="/api/campaigns/${id}/parameters" download="soilcal_campaign_${id}_parameters.json">parameters JSON</a>
       ${p.validation ? ` · <a href="/api/campaigns/${id}/report">validation report JSON</a>` : ""}</p>
@@ -171,6 +171,15 @@ $("#points-table").addEventListener("click", (event) => {
   const row = event.target.closest("tr[data-run]");
   if (row && !event.target.closest("a")) location.hash = runPath(state.selected, Number(row.dataset.run));
 });
+
+// The recalibrated value's profile interval, an open end marked: the data allow values beyond
+// the design's edge there (stages stored before it have none).
+function intervalText(vi) {
+  if (!vi) return "";
+  const end = (x, open, side) => (open ? (side < 0 ? "&le; " : "&ge; ") : "") + Number(x).toPrecision(3);
+  return ` <span class="interval">(${Math.round(100 * vi.level)} % interval ${end(vi.low, vi.open_low, -1)} to
+    ${end(vi.high, vi.open_high, 1)}${vi.dispersion > 1 ? `, widened ${Number(Math.sqrt(vi.dispersion)).toFixed(2)}x: the tests disagree` : ""})</span>`;
+}
 
 // The verification outcome, pass or fail, with its numbers and the criterion it was judged by.
 function verificationText(p) {

@@ -626,14 +626,19 @@ void to_json(json& j, const Recalibration& r) {
   j = {{"candidate", r.candidate},
        {"parameter", r.parameter},
        {"value", r.value},
+       {"value_interval", r.value_interval},
        {"predicted_shear_kPa", r.predicted_shear_kPa},
        {"predicted_aor_deg", r.predicted_aor_deg},
        {"misfit", r.misfit},
+       {"misfit_df", r.misfit_df},
+       {"misfit_p", r.misfit_p},
        {"aor_within_sd", r.aor_within_sd},
        {"at_bound", r.at_bound},
        {"fit_values", r.fit_values},
        {"fit_shear_kPa", r.fit_shear_kPa},
        {"fit_aor_deg", r.fit_aor_deg},
+       {"shear_point_noise_kPa", r.shear_point_variance},
+       {"aor_point_noise_deg", r.aor_point_variance},
        {"parameters", r.parameters}};
 }
 void from_json(const json& j, Recalibration& r) {
@@ -648,6 +653,14 @@ void from_json(const json& j, Recalibration& r) {
   read(j, "fit_values", r.fit_values);
   read(j, "fit_shear_kPa", r.fit_shear_kPa);
   read(j, "fit_aor_deg", r.fit_aor_deg);
+  // absent in stages stored before the interval and the curves' noise were kept
+  if (j.contains("value_interval")) {
+    r.value_interval = j.at("value_interval").get<doe::ValueInterval>();
+    r.misfit_df = j.at("misfit_df").get<int>();
+    r.misfit_p = number_at(j, "misfit_p");
+    r.shear_point_variance = j.at("shear_point_noise_kPa").get<std::vector<doe::PointVariance>>();
+    r.aor_point_variance = j.at("aor_point_noise_deg").get<doe::PointVariance>();
+  }
   r.parameters = j.at("parameters");
 }
 

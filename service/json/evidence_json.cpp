@@ -1,5 +1,6 @@
 #include "service/json/evidence_json.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "service/json/json_read.hpp"
@@ -103,6 +104,25 @@ Agreement agreement(const std::string& name) {
 }
 
 void to_json(json& j, const Interval& i) { j = json::array({i.low, i.high}); }
+
+void to_json(json& j, const ValueInterval& i) {
+  j = {{"low", i.low},           {"high", i.high},           {"level", i.level},
+       {"open_low", i.open_low}, {"open_high", i.open_high}, {"dispersion", i.dispersion}};
+}
+void from_json(const json& j, ValueInterval& i) {
+  i.low = number_at(j, "low");
+  i.high = number_at(j, "high");
+  i.level = number_at(j, "level");
+  i.open_low = j.at("open_low").get<bool>();
+  i.open_high = j.at("open_high").get<bool>();
+  i.dispersion = number_at(j, "dispersion");
+}
+
+void to_json(json& j, const PointVariance& v) { j = {{"sd", std::sqrt(v.var)}, {"df", v.df}}; }
+void from_json(const json& j, PointVariance& v) {
+  const double sd = number_at(j, "sd");
+  v = {sd * sd, number_at(j, "df")};
+}
 
 void to_json(json& j, const SignaturePrecision& p) {
   j = {{"worst_ratio", p.worst_ratio},

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "doe/agreement.hpp"
+#include "doe/effect_attribution.hpp"
 #include "doe/effect_evidence.hpp"
 #include "doe/residual_check.hpp"
 
@@ -26,6 +27,12 @@ void to_json(nlohmann::json& j, const AgreementCheck& c);
 void from_json(const nlohmann::json& j, AgreementCheck& c);
 
 void to_json(nlohmann::json& j, const Interval& i);  ///< [low, high]
+/// {"low", "high", "level", "open_low", "open_high", "dispersion"}
+void to_json(nlohmann::json& j, const ValueInterval& i);
+void from_json(const nlohmann::json& j, ValueInterval& i);
+/// {"sd", "df"}: the sd of one point, which people read (the variance is its square)
+void to_json(nlohmann::json& j, const PointVariance& v);
+void from_json(const nlohmann::json& j, PointVariance& v);
 void to_json(nlohmann::json& j, const SignaturePrecision& p);
 void to_json(nlohmann::json& j, const SeparationPoint& p);
 void to_json(nlohmann::json& j, const Separation& s);

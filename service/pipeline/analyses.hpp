@@ -274,11 +274,18 @@ struct RecalibrationDesign {
 struct Recalibration {
   std::string candidate, parameter;
   double value = 0;
+  doe::ValueInterval value_interval;  ///< the misfit's profile (stages stored before it: 0, 0)
   std::vector<double> predicted_shear_kPa;
   double predicted_aor_deg = 0, misfit = 0;
+  int misfit_df = 0;
+  double misfit_p = 1;  ///< chi2 tail of the misfit: small when the two tests conflict
   bool aor_within_sd = false, at_bound = false;
   std::vector<double> fit_values, fit_aor_deg;
   std::vector<std::vector<double>> fit_shear_kPa;
+  /// The curves' noise: the variance of one point from its seeds (pure error) per level and for
+  /// the AoR; df 0 where the curve's own residual stood in.
+  std::vector<doe::PointVariance> shear_point_variance;
+  doe::PointVariance aor_point_variance;
   ParameterSet parameters;  ///< the set with the effect at `value`
 };
 

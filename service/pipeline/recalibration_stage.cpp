@@ -1,6 +1,7 @@
 // Stage 7 (recal): the chosen effect at three values around its attributed one, on the seeds its
 // evidence was weighed on (the last effects stage's), its curves per normal stress fitted to the
-// seed means, and its value solved on the joint misfit of both tests (NLopt).
+// seed means, and its value solved on the joint misfit of both tests (NLopt), with the misfit's
+// profile interval and the seeds' scatter the curves were weighed by.
 #include <algorithm>
 #include <cmath>
 
@@ -90,6 +91,30 @@ doe::EffectMeasurement effect_measurement(const ShearValidation& ds) {
   return m;
 }
 
+// What the stage keeps: the solution, its interval and the curves with the noise they were weighed by.
+Recalibration record(const EffectCandidate& c, const doe::EffectDesign& d, const doe::EffectSolution& s,
+                     const ParameterSet& base) {
+  Recalibration r;
+  r.candidate = c.name;
+  r.parameter = c.parameter;
+  r.value = s.value;
+  r.value_interval = s.value_interval;
+  r.predicted_shear_kPa = s.predicted_shear_kPa;
+  r.predicted_aor_deg = s.predicted_aor_deg;
+  r.misfit = s.misfit;
+  r.misfit_df = s.misfit_df;
+  r.misfit_p = s.misfit_p;
+  r.aor_within_sd = s.aor_within_sd;
+  r.at_bound = s.at_bound;
+  r.fit_values = d.values;
+  r.fit_aor_deg = d.aor_deg;
+  r.fit_shear_kPa = d.shear_kPa;
+  r.shear_point_variance = d.shear_point_variance;
+  r.aor_point_variance = d.aor_point_variance;
+  r.parameters = c.apply(base, s.value);
+  return r;
+}
+
 }  // namespace
 
 StagePlan plan_recalibration(const CampaignSpec& spec, const ShearValidation& ds, const EffectsAnalysis& effects) {
@@ -130,20 +155,10 @@ Analysed<Recalibration> analyse_recalibration(const CampaignSpec&, const Runs& r
     return analysis_failed<Recalibration>("recalibration: fewer than 3 values of " + c.parameter + " to fit");
   add_pure_error(d, own, levels);
   const doe::EffectSolution s = doe::solve_effect(d, effect_measurement(ds));
-  Recalibration r{c.name,
-                  c.parameter,
-                  s.value,
-                  s.predicted_shear_kPa,
-                  s.predicted_aor_deg,
-                  s.misfit,
-                  s.aor_within_sd,
-                  s.at_bound,
-                  d.values,
-                  d.aor_deg,
-                  d.shear_kPa,
-                  c.apply(ds.design.parameters, s.value)};
-  const std::string message =
-      "recalibration: " + c.parameter + " = " + std::to_string(s.value) + (s.at_bound ? " (at the design edge)" : "");
+  Recalibration r = record(c, d, s, ds.design.parameters);
+  const std::string message = "recalibration: " + c.parameter + " = " + std::to_string(s.value) + " (" +
+                              std::to_string(s.value_interval.low) + " - " + std::to_string(s.value_interval.high) +
+                              ")" + (s.at_bound ? " (at the design edge)" : "");
   return {std::move(r), false, message};
 }
 

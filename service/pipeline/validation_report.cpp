@@ -39,14 +39,19 @@ json added_effect(const ShearValidation& ds, const Recalibration& recal) {
   json changed = json::object();
   for (const auto& [k, v] : recal.parameters.items())
     if (ds.design.parameters.value(k, json()) != v) changed[k] = v;
-  return {{"name", c.name},
-          {"description", c.description},
-          {"parameter", c.parameter},
-          {"value", recal.value},
-          {"changed_parameters", changed},
-          {"predicted_shear_kPa", recal.predicted_shear_kPa},
-          {"predicted_aor_deg", recal.predicted_aor_deg},
-          {"at_design_edge", recal.at_bound}};
+  return {
+      {"name", c.name},
+      {"description", c.description},
+      {"parameter", c.parameter},
+      {"value", recal.value},
+      {"value_interval", recal.value_interval},
+      // the two tests' joint misfit at the value: a small p says they pull apart
+      {"misfit", {{"chi2", recal.misfit}, {"df", recal.misfit_df}, {"p", recal.misfit_p}}},
+      {"curve_noise", {{"shear_point_kPa", recal.shear_point_variance}, {"aor_point_deg", recal.aor_point_variance}}},
+      {"changed_parameters", changed},
+      {"predicted_shear_kPa", recal.predicted_shear_kPa},
+      {"predicted_aor_deg", recal.predicted_aor_deg},
+      {"at_design_edge", recal.at_bound}};
 }
 
 // What the loop concluded. Validated only when the set it ends with agrees with every measured

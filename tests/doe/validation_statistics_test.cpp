@@ -333,5 +333,83 @@ TEST(EffectAttribution, SolveEffectWeighsTheCurvesByTheSeedsScatter) {
   EXPECT_THROW(solve_effect(d, m), std::invalid_argument);
 }
 
+// A line per level through 5 values, the AoR flat: the misfit is a parabola in v with curvature
+// I = sum b_j^2 / se_j^2, so the 95 % profile interval is v +- 1.96 / sqrt(I).
+EffectDesign linear_design(const std::vector<double>& slopes) {
+  EffectDesign d;
+  d.parameter = "bond_critical_normal_stress_Pa";
+  d.values = {0, 1, 2, 3, 4};
+  for (double v : d.values) {
+    std::vector<double> row;
+    for (std::size_t j = 0; j < slopes.size(); ++j) row.push_back(10.0 * static_cast<double>(j + 1) + slopes[j] * v);
+    d.shear_kPa.push_back(row);
+    d.aor_deg.push_back(40.0);
+  }
+  return d;
+}
+EffectMeasurement measured_at(const EffectDesign& d, double v, const std::vector<double>& se) {
+  EffectMeasurement m;
+  for (std::size_t j = 0; j < se.size(); ++j) {
+    const double slope = d.shear_kPa[1][j] - d.shear_kPa[0][j];
+    m.shear_mean_kPa.push_back(d.shear_kPa[0][j] + slope * v);
+    m.shear_se_kPa.push_back(se[j]);
+  }
+  m.aor_mean_deg = 40.0;
+  m.aor_sd_deg = 2.0;
+  m.aor_replicates = 10;
+  return m;
+}
+
+TEST(EffectAttribution, TheRecalibratedValueCarriesItsProfileInterval) {
+  const std::vector<double> slopes{1, 2, 3, 4}, se{1, 1, 2, 2};
+  const EffectDesign d = linear_design(slopes);
+  EffectMeasurement m = measured_at(d, 2.0, se);
+  const double half = 1.959964 / std::sqrt(1 + 4 + 9.0 / 4 + 16.0 / 4);  // 0.584
+  const EffectSolution s = solve_effect(d, m);
+  EXPECT_NEAR(s.value, 2.0, 1e-3);
+  EXPECT_EQ(s.misfit_df, 4);
+  EXPECT_NEAR(s.value_interval.dispersion, 1.0, 1e-12);
+  EXPECT_NEAR(s.value_interval.low, 2.0 - half, 2e-3);
+  EXPECT_NEAR(s.value_interval.high, 2.0 + half, 2e-3);
+  EXPECT_FALSE(s.value_interval.open_low || s.value_interval.open_high);
+  // levels that disagree by 3 and -1.5 kPa, orthogonal to the slope (1 x 3 + 2 x -1.5 = 0): the
+  // same value, a misfit of 11.25 on 4 df, the interval sqrt(11.25 / 4) wider
+  m.shear_mean_kPa[0] += 3.0;
+  m.shear_mean_kPa[1] -= 1.5;
+  const EffectSolution conflict = solve_effect(d, m);
+  EXPECT_NEAR(conflict.value, 2.0, 1e-3);
+  EXPECT_NEAR(conflict.misfit, 11.25, 1e-3);
+  EXPECT_NEAR(conflict.misfit_p, 0.0239, 1e-3);  // chi2(4) tail
+  EXPECT_NEAR(conflict.value_interval.high - 2.0, half * std::sqrt(11.25 / 4), 3e-3);
+  // measured at the design's end: the interval is open there
+  const EffectSolution edge = solve_effect(d, measured_at(d, 4.0, se));
+  EXPECT_TRUE(edge.at_bound);
+  EXPECT_TRUE(edge.value_interval.open_high);
+  EXPECT_DOUBLE_EQ(edge.value_interval.high, 4.0);
+  EXPECT_NEAR(edge.value_interval.low, 4.0 - half, 2e-3);
+  EXPECT_THROW(solve_effect(d, m, 1.0), std::invalid_argument);
+}
+
+// Coverage: measurements drawn about the truth with their stated errors, 400 times. The 95 %
+// interval must cover the truth about 95 % of the time; the dispersion's max(1, .) can only widen
+// it. Binomial sd at 400 draws: 1.1 %.
+TEST(EffectAttribution, TheProfileIntervalCoversTheTruthAtItsLevel) {
+  const std::vector<double> slopes{1, 2, 3, 4}, se{1, 1, 2, 2};
+  const EffectDesign d = linear_design(slopes);
+  std::mt19937_64 rng(16);
+  std::normal_distribution<double> z;
+  int covered = 0;
+  constexpr int kDraws = 400;
+  for (int k = 0; k < kDraws; ++k) {
+    EffectMeasurement m = measured_at(d, 1.7, se);
+    for (std::size_t j = 0; j < se.size(); ++j) m.shear_mean_kPa[j] += se[j] * z(rng);
+    const ValueInterval vi = solve_effect(d, m).value_interval;
+    covered += vi.low <= 1.7 && 1.7 <= vi.high;
+  }
+  const double rate = static_cast<double>(covered) / kDraws;
+  EXPECT_GE(rate, 0.92);
+  EXPECT_LE(rate, 0.995);
+}
+
 }  // namespace
 }  // namespace soilcal::doe

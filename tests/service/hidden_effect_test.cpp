@@ -119,7 +119,9 @@ void print_outcome(const std::string& name, const json& r) {
               << k["gain_over_base"] << " dAICc " << k["delta_aicc"] << " explained " << k["explained_fraction"] << " "
               << k["explained_interval"] << " precision " << k["precision"]["worst_ratio"] << "\n";
   if (r.contains("after"))
-    std::cout << "  added " << r["added_effect"]["name"] << " = " << r["added_effect"]["value"] << ", rmse "
+    std::cout << "  added " << r["added_effect"]["name"] << " = " << r["added_effect"]["value"] << " interval "
+              << r["added_effect"]["value_interval"].dump() << " misfit " << r["added_effect"]["misfit"].dump()
+              << " curve noise " << r["added_effect"]["curve_noise"].dump() << ", rmse "
               << r["before"]["direct_shear"]["rmse_kPa"] << " -> " << r["after"]["direct_shear"]["rmse_kPa"]
               << " (noise floor " << r["after"]["direct_shear"]["rmse_floor_kPa"] << ", ratio at the floor "
               << r["direct_shear_rmse_ratio_at_floor"] << "), AoR after " << r["after"]["angle_of_repose"]["mean_deg"]

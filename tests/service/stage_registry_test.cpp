@@ -163,8 +163,23 @@ TEST(StageDocuments, SurviveTheirJsonRoundTrip) {
   old_design.erase("seeds");
   EXPECT_EQ(old_design.get<EffectsDesign>().seeds.seeds, 1);
   expect_round_trip(RecalibrationDesign{"bonds", "p", {1, 2, 3}});
-  expect_round_trip(Recalibration{
-      "bonds", "p", 2, {1, 2}, 44, 0.1, true, false, {1, 2, 3}, {44, 44, 44}, {{1, 2}, {1, 2}, {1, 2}}, {{"p", 2}}});
+  expect_round_trip(Recalibration{"bonds",
+                                  "p",
+                                  2,
+                                  {1.5, 3, 0.95, true, false, 1.2},
+                                  {1, 2},
+                                  44,
+                                  0.1,
+                                  2,
+                                  0.95,
+                                  true,
+                                  false,
+                                  {1, 2, 3},
+                                  {44, 44, 44},
+                                  {{1, 2}, {1, 2}, {1, 2}},
+                                  {{4, 3}, {9, 3}},
+                                  {0.25, 6},
+                                  {{"p", 2}}});
   expect_round_trip(ConfirmationDesign{{{"p", 2}}});
   expect_round_trip(Confirmation{cmp, {{100, 59}}, {44, 1, 2, {43, 45}}, {{"p", 2}}, true, check, agreement});
   // stored before agreement existed: a passing residual reads back undetermined, never agreement

@@ -132,6 +132,19 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
                                         *a.analysis, *e.analysis);
   ASSERT_FALSE(rc.failed) << rc.message;
   EXPECT_NEAR(rc.analysis->value, 2e5, 0.1 * 2e5);  // the quadratic refines it
+  // with its profile interval and the seeds' scatter its curves were weighed by (none here: one
+  // seed a value), kept through the stored JSON; a stage stored before them reads without
+  const doe::ValueInterval& vi = rc.analysis->value_interval;
+  EXPECT_LT(vi.low, rc.analysis->value);
+  EXPECT_GT(vi.high, rc.analysis->value);
+  EXPECT_EQ(rc.analysis->misfit_df, 4);
+  ASSERT_EQ(rc.analysis->shear_point_variance.size(), 4u);
+  EXPECT_EQ(rc.analysis->aor_point_variance.df > 0, e.analysis->seeds.seeds > 1);  // one seed: no pure error
+  json stored = *rc.analysis;
+  EXPECT_DOUBLE_EQ(stored.get<Recalibration>().value_interval.high, vi.high);
+  for (const char* key : {"value_interval", "misfit_df", "misfit_p", "shear_point_noise_kPa", "aor_point_noise_deg"})
+    stored.erase(key);
+  EXPECT_EQ(stored.get<Recalibration>().value_interval.high, 0.0);
   EXPECT_EQ(rc.analysis->parameters["bonds_enabled"].get<double>(), 1.0);
 
   const StagePlan confirm = plan_confirmation(spec, *a.analysis, *rc.analysis);
@@ -157,6 +170,8 @@ TEST(ValidationStages, AnOffsetIsSignificantAndTracedToBonds) {
   EXPECT_DOUBLE_EQ(report["direct_shear_rmse_ratio_at_floor"].get<double>(),
                    report["before"]["direct_shear"]["rmse_kPa"].get<double>() / floor);
   EXPECT_EQ(report["added_effect"]["name"], "bonds");
+  EXPECT_DOUBLE_EQ(report["added_effect"]["value_interval"]["low"].get<double>(), vi.low);
+  EXPECT_EQ(report["added_effect"]["misfit"]["df"], 4);
   EXPECT_TRUE(report["after"]["angle_of_repose"]["within_measured_sd"].get<bool>());
   EXPECT_EQ(report["outcome"], "identified");
   EXPECT_TRUE(report["validated"].get<bool>()) << report["after"]["residual"].dump(2);
