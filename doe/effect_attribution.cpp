@@ -8,6 +8,7 @@
 
 #include <gsl/gsl_cdf.h>
 
+#include "doe/hypothesis_tests.hpp"
 #include "doe/least_squares.hpp"
 #include "doe/minimise_1d.hpp"
 #include "doe/residual_check.hpp"
@@ -172,17 +173,17 @@ Attribution attribute_residual(const ResidualTarget& t, const std::vector<Effect
 }
 
 PointVariance pooled_point_variance(const std::vector<std::vector<double>>& replicates_per_point) {
-  double ss = 0, df = 0, n = 0, groups = 0;
+  VariancePool pool;
+  double n = 0, groups = 0;
   for (const auto& g : replicates_per_point) {
     if (g.size() < 2) continue;
     const SampleSummary s = summarise(g);
-    ss += (s.n - 1.0) * s.sd * s.sd;
-    df += s.n - 1.0;
+    pool.add(s.sd, s.n - 1.0);
     n += s.n;
     groups += 1;
   }
-  if (df == 0) return {};
-  return {ss / df / (n / groups), df};
+  if (pool.df() == 0) return {};
+  return {pool.variance() / (n / groups), pool.df()};
 }
 
 EffectSolution solve_effect(const EffectDesign& d, const EffectMeasurement& m, double interval_level) {

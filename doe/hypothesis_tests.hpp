@@ -1,7 +1,28 @@
 #pragma once
-/// Two-sample comparisons from summary statistics.
+/// Two-sample comparisons from summary statistics, and variances pooled over samples.
+
+#include <cmath>
 
 namespace soilcal::doe {
+
+/// Variances pooled by their degrees of freedom, s^2 = sum df_i s_i^2 / sum df_i: one
+/// population's variance from several samples of it (Montgomery, Design and Analysis of
+/// Experiments, Sec. 2.4.1, the pooled estimator of the two-sample t-test, for k samples).
+class VariancePool {
+ public:
+  /// One sample's sd on df degrees of freedom; df <= 0 adds nothing.
+  void add(double sd, double df) {
+    if (!(df > 0)) return;
+    ss_ += df * sd * sd;
+    df_ += df;
+  }
+  double df() const { return df_; }
+  double variance() const { return df_ > 0 ? ss_ / df_ : 0.0; }  ///< 0 while nothing was added
+  double sd() const { return std::sqrt(variance()); }
+
+ private:
+  double ss_ = 0, df_ = 0;
+};
 
 struct TTestResult {
   double t = 0, df = 0, p = 1;  ///< two-sided p

@@ -4,13 +4,15 @@
 // the path and its check see the region the surface is centred in.
 #include <cmath>
 
+#include "doe/hypothesis_tests.hpp"
 #include "service/pipeline/stages.hpp"
 
 namespace soilcal::service {
 namespace {
 
+// The pool and the stages that added to it.
 struct Pool {
-  double sum_df_var = 0;
+  doe::VariancePool variances;
   int df = 0;
   std::vector<std::string> sources;
 
@@ -18,7 +20,7 @@ struct Pool {
     if (s.n >= 2) add(s.sd, s.n - 1);
   }
   void add(double sd, int df_i) {
-    sum_df_var += df_i * sd * sd;
+    variances.add(sd, df_i);
     df += df_i;
   }
   void mark(const std::string& stage, int df_before) {
@@ -51,7 +53,7 @@ std::optional<SeedNoise> pooled_seed_noise(const CampaignHistory& history) {
     pool.mark(stage_name(StageKind::path_check), before);
   }
   if (pool.df == 0) return std::nullopt;
-  return SeedNoise{std::sqrt(pool.sum_df_var / pool.df), pool.df, pool.sources};
+  return SeedNoise{pool.variances.sd(), pool.df, pool.sources};
 }
 
 }  // namespace soilcal::service

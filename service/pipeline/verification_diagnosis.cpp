@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "doe/hypothesis_tests.hpp"
 #include "doe/power.hpp"
 #include "service/pipeline/stages.hpp"
 
@@ -41,13 +42,9 @@ std::vector<VerifyAttempt> verify_attempts(const CampaignHistory& history) {
 
 // Pooled replicate sd of the verification points: the seed scatter of one parameter set.
 std::pair<double, int> pooled_sd(const std::vector<VerifyAttempt>& attempts) {
-  double ss = 0;
-  int df = 0;
-  for (const auto& a : attempts) {
-    ss += a.sd * a.sd * (a.n - 1);
-    df += a.n - 1;
-  }
-  return {df > 0 ? std::sqrt(ss / df) : 0.0, df};
+  doe::VariancePool pool;
+  for (const auto& a : attempts) pool.add(a.sd, a.n - 1);
+  return {pool.sd(), static_cast<int>(pool.df())};
 }
 
 int screening_terms(const CampaignSpec& spec) { return static_cast<int>(spec.factors.size()) + 1; }
