@@ -209,6 +209,11 @@ try {
   const agreement = await page.$eval("#agreement", (e) => e.textContent).catch(() => "");
   check(/^(Validated|Not validated|Agreement undetermined)/.test(agreement.trim()) && /aor (agrees|undetermined|fails)/.test(agreement),
         `the page states the agreement per test (${agreement.trim().slice(0, 120)})`);
+  // the added effect's interval as the result line prints it (the recal stage is not reached
+  // here): an open end marked, the widening when the tests conflict
+  const interval = await page.evaluate(() => intervalText({ low: 2.18e5, high: 3.04e5, level: 0.95, open_low: false, open_high: true, dispersion: 1.74 }));
+  check(/\(95 % interval 2\.18e\+5 to\s+&ge; 3\.04e\+5, widened 1\.32x: the tests disagree\)/.test(interval),
+        `the added effect's interval names its level, open end and widening (${interval.replace(/\s+/g, " ")})`);
   await page.screenshot({ path: path.join(artifacts, "validation_page.png"), fullPage: true });
   await fetch(`${url}api/campaigns/${id}/cancel`, { method: "POST" });
 } catch (e) {
