@@ -46,8 +46,8 @@ void check_signature(const EffectSignature& s, std::size_t levels) {
   }
 }
 
-/// The coded range around x0 in [-1, 1] where inside(x) holds (x0 inside): a grid of 1/100 of the
-/// range outward, each crossing bisected to 1e-9 of it; an end still inside at -1 or 1 is open.
+/// The coded range around x0 in [-1, 1] where inside(x) holds (x0 inside): 200 steps to each end,
+/// each crossing bisected 32 times (to ~1e-11); an end still inside at -1 or 1 is open.
 struct CodedRange {
   double low = -1, high = 1;
   bool open_low = true, open_high = true;
