@@ -353,6 +353,13 @@ class World {
   void build_pair_list(double partner_reach_m);
   void list_rows(std::uint32_t begin, std::uint32_t end, double partner_reach_m, PairList& out) const;
   void list_pair(std::uint32_t i, std::uint32_t j, bool jkr, PairList& out) const;
+  struct NearSlots {  // a row's stencil slots within the rebuild's bound (near_slots)
+    std::size_t size = 0;
+    std::vector<std::uint32_t> candidate;  // the stencil's slots, all runs in one
+    std::vector<std::uint32_t> slot;
+    std::vector<double> distance2_m2;
+  };
+  void near_slots(std::uint32_t i, double bound_m, NearSlots& near) const;
   PreviousEntry previous_entry(std::uint32_t id_view, std::uint32_t id_other) const;
   void find_wall_candidates(const std::vector<SavedHistory>& saved_wall, double r_max);
   void partition_rows();

@@ -135,28 +135,66 @@ void World::list_pair(std::uint32_t i, std::uint32_t j, bool jkr, PairList& out)
 // out.first gets each row's start within `out`. `partner_reach_m` bounds r_j + reach over all
 // partners: one distance test against r_i + that rejects most slots of the stencil before their
 // radius, material and clump are read (the exact test decides the rest, so the list is the same).
+// The cells wholly beyond that bound are not walked (later_runs_near), and the bound test is
+// branch-free (near_slots): on a packing it passes one slot in six or so, at random, and its
+// mispredicted branch, with the loop ends of the short runs, was most of the rebuild
+// (docs/PERFORMANCE.md).
 void World::list_rows(std::uint32_t begin, std::uint32_t end, double partner_reach_m, PairList& out) const {
   const std::size_t nm = materials_.size();
   const bool jkr = settings_.models.normal == NormalModel::jkr;
-  const Vec3* const pos = p_.position_m.data();
+  thread_local NearSlots near;
   for (std::uint32_t i = begin; i < end; ++i) {
     out.first.push_back(static_cast<std::uint32_t>(out.other.size()));
-    const Vec3 xi = pos[i];
     const double ri = p_.radius_m[i];
-    const double bound = ri + partner_reach_m, bound2 = bound * bound;
+    near_slots(i, ri + partner_reach_m, near);
     const double* const reach_i = reach_.data() + p_.material[i] * nm;
     const std::uint32_t body_i = p_.body[i];
-    for_each_later_run_in_stencil(grid_, i, [&](std::uint32_t run_begin, std::uint32_t run_end) {
-      for (std::uint32_t j = run_begin; j < run_end; ++j) {
-        const double d2 = norm_squared(pos[j] - xi);
-        if (d2 >= bound2) continue;
-        const double reach = ri + p_.radius_m[j] + reach_i[p_.material[j]];
-        if (!(d2 < reach * reach)) continue;
-        if (body_i != Particles::kNoBody && body_i == p_.body[j]) continue;  // same clump
-        list_pair(i, j, jkr, out);
-      }
-    });
+    for (std::size_t k = 0; k < near.size; ++k) {
+      const std::uint32_t j = near.slot[k];
+      const double reach = ri + p_.radius_m[j] + reach_i[p_.material[j]];
+      if (!(near.distance2_m2[k] < reach * reach)) continue;
+      if (body_i != Particles::kNoBody && body_i == p_.body[j]) continue;  // same clump
+      list_pair(i, j, jkr, out);
+    }
   }
+}
+
+// The later slots j of i's stencil with |x_j - x_i|^2 < bound^2, in the walk's order, with that
+// |d|^2 (the expression the test had in the loop before, so the same pairs pass). The runs' slots
+// are first listed in one array, 8 at a time (a run is mostly shorter), so that the test walks
+// them in one loop, not one per run whose lengths are as random as the test; every slot is
+// written and the count advanced by the test: no branch on either.
+void World::near_slots(std::uint32_t i, double bound_m, NearSlots& near) const {
+  constexpr std::uint32_t kStep = 8;
+  const Vec3* const pos = p_.position_m.data();
+  const Vec3 xi = pos[i];
+  const double bound2 = bound_m * bound_m;
+  StencilRuns runs;
+  later_runs_near(grid_, i, xi, bound_m, runs);
+  if (near.slot.size() < runs.slots + kStep) {
+    near.slot.resize(2 * (runs.slots + kStep));
+    near.candidate.resize(near.slot.size());
+    near.distance2_m2.resize(near.slot.size());
+  }
+  std::uint32_t* const candidate = near.candidate.data();
+  std::uint32_t t = 0;
+  for (int r = 0; r < runs.count; ++r) {
+    const std::uint32_t b = runs.begin[r], length = runs.end[r] - b;
+    for (std::uint32_t o = 0; o < length; o += kStep)
+      for (std::uint32_t q = 0; q < kStep; ++q) candidate[t + o + q] = b + o + q;
+    t += length;
+  }
+  std::uint32_t* const slot = near.slot.data();
+  double* const distance2 = near.distance2_m2.data();
+  std::size_t n = 0;
+  for (std::uint32_t k = 0; k < t; ++k) {
+    const std::uint32_t j = candidate[k];
+    const double d2 = norm_squared(pos[j] - xi);
+    slot[n] = j;
+    distance2[n] = d2;
+    n += d2 < bound2 ? 1 : 0;
+  }
+  near.size = n;
 }
 
 // The half list. With threads the rows are listed in blocks in parallel, each block into a list of

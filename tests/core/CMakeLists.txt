@@ -13,6 +13,7 @@ soilcal_test(core_tests
   settle_scene_test.cpp
   bond_test.cpp
   wall_cells_test.cpp
+  stencil_runs_test.cpp
   range_error_test.cpp
   mesh_wall_test.cpp
   liggghts_mesh_test.cpp
