@@ -13,18 +13,15 @@ namespace {
 // The pool and the stages that added to it.
 struct Pool {
   doe::VariancePool variances;
-  int df = 0;
   std::vector<std::string> sources;
 
   void add(const SampleStats& s) {
     if (s.n >= 2) add(s.sd, s.n - 1);
   }
-  void add(double sd, int df_i) {
-    variances.add(sd, df_i);
-    df += df_i;
-  }
+  void add(double sd, int df_i) { variances.add(sd, df_i); }
+  int df() const { return static_cast<int>(variances.df()); }
   void mark(const std::string& stage, int df_before) {
-    if (df > df_before) sources.push_back(stage);
+    if (df() > df_before) sources.push_back(stage);
   }
 };
 
@@ -37,23 +34,23 @@ std::optional<SeedNoise> pooled_seed_noise(const CampaignHistory& history) {
     pool.mark(stage_name(StageKind::pilot), 0);
   }
   if (const auto pb = history.analysis_if<ScreeningAnalysis>(StageKind::screening)) {
-    const int before = pool.df;
+    const int before = pool.df();
     // replicated: the pure error, or a residual whose lack of fit was not significant
     if (pb->replicates >= 2 && pb->error_df > 0) pool.add(pb->error_sd, pb->error_df);
     pool.mark(stage_name(StageKind::screening), before);
   }
   if (const auto path = history.analysis_if<PathAnalysis>(StageKind::path)) {
-    const int before = pool.df;
+    const int before = pool.df();
     for (const auto& s : path->steps) pool.add(s.response);
     pool.mark(stage_name(StageKind::path), before);
   }
   if (const auto check = history.analysis_if<PathCheckAnalysis>(StageKind::path_check)) {
-    const int before = pool.df;
+    const int before = pool.df();
     for (const auto& s : check->steps) pool.add(s.response);
     pool.mark(stage_name(StageKind::path_check), before);
   }
-  if (pool.df == 0) return std::nullopt;
-  return SeedNoise{pool.variances.sd(), pool.df, pool.sources};
+  if (pool.df() == 0) return std::nullopt;
+  return SeedNoise{pool.variances.sd(), pool.df(), pool.sources};
 }
 
 }  // namespace soilcal::service
