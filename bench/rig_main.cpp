@@ -98,14 +98,16 @@ int main(int argc, char** argv) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::string phases;
       for (const AorPhaseCost& ph : b.phases) {
-        char buf[256];
-        std::snprintf(
-            buf, sizeof buf,
-            "%s\"%s\": {\"steps\": %llu, \"cpu_s\": %.3f, \"ns_per_particle_step\": %.1f, "
-            "\"contacts_per_particle\": %.3f, \"wall_contacts_per_particle\": %.3f, \"neighbor_rebuilds\": %llu}",
-            phases.empty() ? "" : ", ", ph.name, static_cast<unsigned long long>(ph.steps), ph.cpu_s,
-            ph.ns_per_particle_step(r.sphere_count), ph.contacts_per_particle, ph.wall_contacts_per_particle,
-            static_cast<unsigned long long>(ph.neighbor_rebuilds));
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "%s\"%s\": {\"steps\": %llu, \"cpu_s\": %.3f, \"ns_per_particle_step\": %.1f, "
+                      "\"contacts_per_particle\": %.3f, \"wall_contacts_per_particle\": %.3f, "
+                      "\"mean_pair_contacts_per_particle\": %.4f, "
+                      "\"mean_wall_contacts_per_particle\": %.4f, \"neighbor_rebuilds\": %llu}",
+                      phases.empty() ? "" : ", ", ph.name, static_cast<unsigned long long>(ph.steps), ph.cpu_s,
+                      ph.ns_per_particle_step(r.sphere_count), ph.contacts_per_particle, ph.wall_contacts_per_particle,
+                      ph.mean_pair_contacts_per_particle, ph.mean_wall_contacts_per_particle,
+                      static_cast<unsigned long long>(ph.neighbor_rebuilds));
         phases += buf;
       }
       std::printf(

@@ -66,12 +66,14 @@ int main(int argc, char** argv) {
     std::printf(
         "{\"particles\": %llu, \"steps\": %llu, \"wall_s\": %.3f, \"cpu_s\": %.3f, \"particle_steps_per_s\": %.4e, "
         "\"contacts\": %llu, \"pair_contacts\": %llu, \"wall_contacts\": %llu, \"neighbor_rebuilds\": %llu, "
-        "\"threads\": %d, \"jkr\": %s, \"dense\": %s, \"rolling_friction\": %g, \"ok\": %s}\n",
+        "\"mean_pair_contacts_per_particle\": %.4f, \"mean_wall_contacts_per_particle\": %.4f, \"threads\": %d, "
+        "\"jkr\": %s, \"dense\": %s, \"rolling_friction\": %g, \"ok\": %s}\n",
         static_cast<unsigned long long>(r.particles), static_cast<unsigned long long>(r.steps), r.wall_s, r.cpu_s,
         r.particle_steps_per_s, static_cast<unsigned long long>(r.contacts),
         static_cast<unsigned long long>(r.pair_contacts), static_cast<unsigned long long>(r.wall_contacts),
-        static_cast<unsigned long long>(r.neighbor_rebuilds), o.threads, o.jkr ? "true" : "false",
-        o.dense ? "true" : "false", o.rolling_friction, r.ok ? "true" : "false");
+        static_cast<unsigned long long>(r.neighbor_rebuilds), r.mean_pair_contacts_per_particle,
+        r.mean_wall_contacts_per_particle, o.threads, o.jkr ? "true" : "false", o.dense ? "true" : "false",
+        o.rolling_friction, r.ok ? "true" : "false");
     if (!r.ok) std::fprintf(stderr, "%s\n", r.error.c_str());
     return r.ok ? 0 : 1;
   } catch (const std::exception& e) {

@@ -32,30 +32,36 @@ struct Particles {
 
   /// Reorders every array so that new slot k holds old slot order[k] (at rebuilds only).
   void permute(const std::vector<std::uint32_t>& order) {
-    permute_one(position_m, order);
-    permute_one(velocity_m_s, order);
-    permute_one(omega_rad_s, order);
-    permute_one(force_N, order);
-    permute_one(torque_Nm, order);
-    permute_one(radius_m, order);
-    permute_one(mass_kg, order);
-    permute_one(inv_mass, order);
-    permute_one(inertia_kg_m2, order);
-    permute_one(inv_inertia, order);
-    permute_one(gravity_mass_kg, order);
-    permute_one(rolling_magnitude_Nm, order);
-    permute_one(material, order);
-    permute_one(id, order);
-    permute_one(body, order);
+    permute_one(position_m, order, scratch_vec3_);
+    permute_one(velocity_m_s, order, scratch_vec3_);
+    permute_one(omega_rad_s, order, scratch_vec3_);
+    permute_one(force_N, order, scratch_vec3_);
+    permute_one(torque_Nm, order, scratch_vec3_);
+    permute_one(radius_m, order, scratch_double_);
+    permute_one(mass_kg, order, scratch_double_);
+    permute_one(inv_mass, order, scratch_double_);
+    permute_one(inertia_kg_m2, order, scratch_double_);
+    permute_one(inv_inertia, order, scratch_double_);
+    permute_one(gravity_mass_kg, order, scratch_double_);
+    permute_one(rolling_magnitude_Nm, order, scratch_double_);
+    permute_one(material, order, scratch_index_);
+    permute_one(id, order, scratch_index_);
+    permute_one(body, order, scratch_index_);
   }
 
  private:
+  // Each array is reordered into a scratch one of its type, and the two swapped: the scratch then
+  // holds the old array, of the same size, for the next array of that type, so a rebuild neither
+  // allocates nor zeroes 15 arrays (0.95 -> 0.78 % of the paper AoR's samples, docs/PERFORMANCE.md).
   template <class T>
-  static void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
-    std::vector<T> out(v.size());
-    for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
-    v.swap(out);
+  static void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+    scratch.resize(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
+    v.swap(scratch);
   }
+  std::vector<Vec3> scratch_vec3_;
+  std::vector<double> scratch_double_;
+  std::vector<std::uint32_t> scratch_index_;
 };
 
 }  // namespace soilcal::core

@@ -256,6 +256,10 @@ class World {
   /// Particle-wall contacts only (meshes included).
   [[nodiscard]] std::size_t wall_contact_count() const { return wall_contacts_; }
   [[nodiscard]] std::uint64_t neighbor_rebuilds() const { return rebuilds_; }
+  /// Pair and wall contacts summed over the steps run (each step's count after its forces): per
+  /// particle-step, the contact density that sets what a step costs (docs/PERFORMANCE.md).
+  [[nodiscard]] std::uint64_t pair_contact_steps() const { return pair_contact_steps_; }
+  [[nodiscard]] std::uint64_t wall_contact_steps() const { return wall_contact_steps_; }
   /// Bonds intact after the last force evaluation.
   [[nodiscard]] std::size_t intact_bond_count() const { return bonds_.a.size(); }
   /// Bonds broken since formation (cumulative over all form_bonds calls).
@@ -444,6 +448,7 @@ class World {
   double travel_since_build_m_ = 0.0;  // bound on any particle's displacement since the build
   double wall_travel_since_build_m_ = 0.0;
   std::uint64_t steps_ = 0, rebuilds_ = 0;
+  std::uint64_t pair_contact_steps_ = 0, wall_contact_steps_ = 0;
   bool scan_pair_list_ = false;  // the pair loop's choice (PairLoop), made at each rebuild
   std::size_t contacts_ = 0, wall_contacts_ = 0;
   Failure failure_;

@@ -103,6 +103,8 @@ bool World::step() {
       travel_since_build_m_ + wall_travel_since_build_m_ > skin_)
     rebuild_neighbors();
   compute_forces();
+  pair_contact_steps_ += contacts_;
+  wall_contact_steps_ += wall_contacts_;
   return finish_step();
 }
 

@@ -19,6 +19,9 @@ struct AorPhaseCost {
   std::uint64_t neighbor_rebuilds = 0;
   double contacts_per_particle = 0.0;       ///< pair + wall contacts per sphere at the phase's end
   double wall_contacts_per_particle = 0.0;  ///< of which with walls
+  /// pair and wall contacts per particle-step, averaged over the phase's steps
+  double mean_pair_contacts_per_particle = 0.0;
+  double mean_wall_contacts_per_particle = 0.0;
   /// CPU ns per particle-step (sphere-steps, clump members counted as spheres).
   [[nodiscard]] double ns_per_particle_step(std::size_t spheres) const {
     return steps == 0 || spheres == 0 ? 0.0 : 1e9 * cpu_s / (static_cast<double>(steps) * static_cast<double>(spheres));

@@ -85,6 +85,11 @@ SettleResult run_settle(const SettleOptions& o) {
   r.pair_contacts = w.pair_contact_count();
   r.wall_contacts = w.wall_contact_count();
   r.neighbor_rebuilds = w.neighbor_rebuilds();
+  const auto particle_steps = static_cast<double>(r.particles) * static_cast<double>(r.steps);
+  if (particle_steps > 0.0) {
+    r.mean_pair_contacts_per_particle = static_cast<double>(w.pair_contact_steps()) / particle_steps;
+    r.mean_wall_contacts_per_particle = static_cast<double>(w.wall_contact_steps()) / particle_steps;
+  }
   for (ParticleId id = 0; id < r.particles; ++id) {
     const Vec3 x = w.position_m(id);
     r.position_sum_m += x.x + x.y + x.z;

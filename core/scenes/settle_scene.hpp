@@ -41,6 +41,10 @@ struct SettleResult {
   std::uint64_t pair_contacts = 0;  ///< sphere-sphere contacts (28,830 = 961 columns x 30 for 31^3)
   std::uint64_t wall_contacts = 0;  ///< sphere-wall contacts (961 on the floor)
   std::uint64_t neighbor_rebuilds = 0;
+  /// pair and wall contacts per particle-step, averaged over the steps run (the settle starts
+  /// with none and ends with ~1 per sphere: its mean is what its cost per particle-step reflects)
+  double mean_pair_contacts_per_particle = 0.0;
+  double mean_wall_contacts_per_particle = 0.0;
   /// every sphere's coordinates summed in id order: a digest of the end state, for tests that
   /// compare two ways of computing one trajectory bit for bit
   double position_sum_m = 0.0;

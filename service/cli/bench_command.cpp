@@ -22,8 +22,8 @@ const char* kBenchUsage =
     "  aor [--preset quick|paper] [--threads N] [--seed S] [--shapes spheres|mix] [--kernel K]\n"
     "      [--pair-loop L]\n"
     "      one angle-of-repose run of the preset (Table 6 parameters): CPU and wall time, steps,\n"
-    "      ns per particle-step and contacts per particle for the filling, lifting and settling\n"
-    "      phases, and the angle\n"
+    "      ns per particle-step and contacts per particle (at the end and averaged over the steps)\n"
+    "      for the filling, lifting and settling phases, and the angle\n"
     "  --kernel portable|avx512: the contact kernel (default: avx512 where the CPU has it); both\n"
     "      give the same bits (core/contact/contact_kernels.hpp)\n"
     "  --pair-loop automatic|fused|scan: how the pair loop finds the pairs in reach (default\n"
@@ -70,6 +70,8 @@ int bench_settle(const std::vector<std::string>& argv, std::ostream& out) {
                    {"pair_contacts", r.pair_contacts},
                    {"wall_contacts", r.wall_contacts},
                    {"neighbor_rebuilds", r.neighbor_rebuilds},
+                   {"mean_pair_contacts_per_particle", r.mean_pair_contacts_per_particle},
+                   {"mean_wall_contacts_per_particle", r.mean_wall_contacts_per_particle},
                    {"ok", r.ok}};
   if (!r.ok) j["error"] = r.error;
   out << j.dump() << '\n';
@@ -97,6 +99,8 @@ int bench_aor(const std::vector<std::string>& argv, std::ostream& out) {
                       {"ns_per_particle_step", p.ns_per_particle_step(r.sphere_count)},
                       {"contacts_per_particle", p.contacts_per_particle},
                       {"wall_contacts_per_particle", p.wall_contacts_per_particle},
+                      {"mean_pair_contacts_per_particle", p.mean_pair_contacts_per_particle},
+                      {"mean_wall_contacts_per_particle", p.mean_wall_contacts_per_particle},
                       {"neighbor_rebuilds", p.neighbor_rebuilds}};
     phase_steps += p.steps;
     phase_cpu += p.cpu_s;

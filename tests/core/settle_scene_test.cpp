@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/scenes/settle_scene.hpp"
+#include "core/world.hpp"
 
 namespace soilcal::core {
 namespace {
@@ -21,6 +22,37 @@ TEST(SettleScene, SmallLatticeSettlesIntoColumns) {
   EXPECT_EQ(r.pair_contacts, 900u);
   EXPECT_EQ(r.wall_contacts, 100u);
   EXPECT_GT(r.particle_steps_per_s, 0.0);
+  // the columns form during the run: fewer contacts on average than at its end, but some
+  EXPECT_GT(r.mean_pair_contacts_per_particle, 0.0);
+  EXPECT_LT(r.mean_pair_contacts_per_particle, 0.9);
+  EXPECT_GT(r.mean_wall_contacts_per_particle, 0.0);
+  EXPECT_LT(r.mean_wall_contacts_per_particle, 0.1);
+}
+
+// The contact-steps counters sum each step's contacts: a sphere dropped on a sphere that sits on
+// the floor touches it only after its fall.
+TEST(SettleScene, TheContactStepsSumEachStepsContacts) {
+  WorldSettings settings;
+  settings.gravity_m_s2 = {0, 0, -9.81};
+  World w(settings);
+  const MaterialId soil = w.add_material({"soil", 8.4e7, 0.4, 2650.0});
+  w.set_pair_properties(soil, soil, {.restitution = 0.2, .sliding_friction = 0.5});
+  w.add_sphere({.position_m = {0, 0, 0.999e-3}, .radius_m = 1e-3, .material = soil});
+  w.add_sphere({.position_m = {0, 0, 3.2e-3}, .radius_m = 1e-3, .material = soil});
+  w.add_wall("floor", PlaneWall{{0, 0, 0}, {0, 0, 1}}, soil);
+  w.initialize();
+  std::uint64_t pairs = 0, walls = 0, steps_apart = 0;
+  for (int k = 0; k < 3000; ++k) {
+    ASSERT_TRUE(w.step());
+    pairs += w.pair_contact_count();
+    walls += w.wall_contact_count();
+    steps_apart += w.pair_contact_count() == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(w.pair_contact_steps(), pairs);
+  EXPECT_EQ(w.wall_contact_steps(), walls);
+  EXPECT_GT(steps_apart, 0u);
+  EXPECT_GT(pairs, 0u);
+  EXPECT_GT(walls, 0u);
 }
 
 TEST(SettleScene, JkrAndDenseVariantsRunClean) {

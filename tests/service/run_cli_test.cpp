@@ -35,6 +35,21 @@ std::size_t count(const std::string& text, const std::string& what) {
   return n;
 }
 
+// `soilcal bench settle` on a small lattice: the columns form during the run, so the mean contact
+// density over its steps is below the end's (900 pair and 100 floor contacts for 10^3 spheres).
+TEST(RunCli, BenchSettleReportsTheMeanContactDensityOfItsSteps) {
+  const auto [code, out] = run("bench settle --particles 1000 --steps 12000");
+  ASSERT_EQ(code, 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["pair_contacts"], 900);
+  EXPECT_EQ(j["wall_contacts"], 100);
+  const double pairs = j["mean_pair_contacts_per_particle"], walls = j["mean_wall_contacts_per_particle"];
+  EXPECT_GT(pairs, 0.0);
+  EXPECT_LT(pairs, 0.9);
+  EXPECT_GT(walls, 0.0);
+  EXPECT_LT(walls, 0.1);
+}
+
 TEST(RunCli, AngleOfReposeQuickPresetWithPicture) {
   const auto tmp = std::filesystem::temp_directory_path();
   const auto svg = (tmp / "soilcal_heap.svg").string(), log = (tmp / "soilcal_heap_progress.txt").string();
