@@ -25,7 +25,7 @@ AorBenchResult run_aor_bench(const AorSpec& spec, const SoilParameters& params, 
   // the phase marks: the first step of a phase starts where the last one ended; filling's start
   // is the first step (set-up, packing and the first neighbour build are not a phase)
   double cpu_mark = 0.0, wall_mark = 0.0;
-  std::uint64_t steps_mark = 0, rebuilds_mark = 0, pair_mark = 0, wall_mark_steps = 0;
+  std::uint64_t steps_mark = 0, rebuilds_mark = 0, pair_steps_mark = 0, wall_steps_mark = 0;
   bool started = false;
   RunControl control;
   control.progress = [&](std::string_view, double) {
@@ -47,16 +47,17 @@ AorBenchResult run_aor_bench(const AorSpec& spec, const SoilParameters& params, 
       p.wall_contacts_per_particle = n > 0 ? static_cast<double>(w.wall_contact_count()) / n : 0.0;
       const double particle_steps = n * static_cast<double>(p.steps);
       if (particle_steps > 0.0) {
-        p.mean_pair_contacts_per_particle = static_cast<double>(w.pair_contact_steps() - pair_mark) / particle_steps;
+        p.mean_pair_contacts_per_particle =
+            static_cast<double>(w.pair_contact_steps() - pair_steps_mark) / particle_steps;
         p.mean_wall_contacts_per_particle =
-            static_cast<double>(w.wall_contact_steps() - wall_mark_steps) / particle_steps;
+            static_cast<double>(w.wall_contact_steps() - wall_steps_mark) / particle_steps;
       }
       cpu_mark = c;
       wall_mark = t;
       steps_mark = w.steps();
       rebuilds_mark = w.neighbor_rebuilds();
-      pair_mark = w.pair_contact_steps();
-      wall_mark_steps = w.wall_contact_steps();
+      pair_steps_mark = w.pair_contact_steps();
+      wall_steps_mark = w.wall_contact_steps();
     }
   };
   r.run = run_aor(spec, params, seed, control);
