@@ -1,48 +1,84 @@
 #!/usr/bin/env python3
-# Reads the log of bench/contact_density.sh: per round, the rig and settle ns per particle-step,
-# their mean pair contacts per particle-step, each settle's cost line (ns per particle-step
-# against contacts per particle-step, from its first 5,000 steps and the 15,000 after) and what
-# it predicts at the rig's density; then the ratio rig / Hertz settle, min over min.
+# Reads the log of bench/contact_density.sh. Per round: the rig's and the settles' CPU ns per
+# particle-step and mean pair contacts per particle-step; each settle's cost line (ns per
+# particle-step against contacts per particle-step, through its short run and the steps its long
+# run took after that) and what the line predicts at the rig's density, whole run and per phase.
+# Then the ratio rig / Hertz settle, min over min.
+# Usage: bench/contact_density.py LOG
 import json
 import sys
+from typing import NamedTuple
 
-runs = []  # per round
-cur = None
-for line in open(sys.argv[1]):
-    kind, rest = line.split(' ', 1)
-    j = json.loads(rest[rest.index('{'):])
-    if kind == 'aor':
-        cur = {'aor': j, 'load': rest.split()[1]}
-        runs.append(cur)
-    else:
-        st = int(rest.split()[0])
-        cur[(kind, st)] = j
-def ns(j): return 1e9 * j['cpu_s'] / (j['particles'] * j['steps'])
-def line_of(a, b):
-    # interval 0-5000 from run a (5000 steps), interval 5000-20000 from b minus a
-    c1, d1 = ns(a), a['mean_pair_contacts_per_particle']
-    n = a['particles']
-    t2 = (b['cpu_s'] - a['cpu_s']) * 1e9 / (n * (b['steps'] - a['steps']))
-    d2 = (b['mean_pair_contacts_per_particle'] * b['steps'] - d1 * a['steps']) / (b['steps'] - a['steps'])
-    slope = (t2 - c1) / (d2 - d1)
-    return (c1, d1, t2, d2, slope, c1 - slope * d1)
-rows = []
-for r in runs:
-    a = r['aor']
-    ph = a['phases']
-    steps = sum(p['steps'] for p in ph.values())
-    dens = sum(p['mean_pair_contacts_per_particle'] * p['steps'] for p in ph.values()) / steps
-    wdens = sum(p['mean_wall_contacts_per_particle'] * p['steps'] for p in ph.values()) / steps
-    h20, j20 = r[('settle', 20000)], r[('settle--jkr', 20000)]
-    hl = line_of(r[('settle', 5000)], h20); jl = line_of(r[('settle--jkr', 5000)], j20)
-    rig = a['ns_per_particle_step']
-    print(f"load {r['load']}: rig {a['cpu_s']:.1f} s {rig:.2f} ns (pairs {dens:.3f}, walls {wdens:.3f}, aor {a['aor_deg']!r}); "
-          f"settle H {h20['cpu_s']:.2f} s {ns(h20):.2f} ns (pairs {h20['mean_pair_contacts_per_particle']:.3f}); "
-          f"J {j20['cpu_s']:.2f} s {ns(j20):.2f} ns (pairs {j20['mean_pair_contacts_per_particle']:.3f}); ratio {rig/ns(h20):.3f}")
-    print("   Hertz line: (%.2f ns at %.3f, %.2f ns at %.3f) slope %.2f ns per contact, base %.2f -> rig pred %.2f" % (hl[0], hl[1], hl[2], hl[3], hl[4], hl[5], hl[5] + hl[4] * dens))
-    print("   JKR   line: (%.2f ns at %.3f, %.2f ns at %.3f) slope %.2f ns per contact, base %.2f -> rig pred %.2f" % (jl[0], jl[1], jl[2], jl[3], jl[4], jl[5], jl[5] + jl[4] * dens))
-    for k, p in ph.items():
-        print(f"   {k}: {p['ns_per_particle_step']:.2f} ns, pairs {p['mean_pair_contacts_per_particle']:.3f}, Hertz pred {hl[5]+hl[4]*p['mean_pair_contacts_per_particle']:.2f}, JKR pred {jl[5]+jl[4]*p['mean_pair_contacts_per_particle']:.2f}, rebuild every {p['steps']/max(1,p['neighbor_rebuilds']):.0f} steps")
-    rows.append((rig, ns(h20), ns(j20)))
-if rows:
-    print("min rig %.2f, min settle H %.2f, J %.2f: ratio min/min %.3f (JKR settle %.3f)" % (min(r[0] for r in rows), min(r[1] for r in rows), min(r[2] for r in rows), min(r[0] for r in rows)/min(r[1] for r in rows), min(r[0] for r in rows)/min(r[2] for r in rows)))
+
+class CostLine(NamedTuple):
+    base_ns: float     # ns per particle-step at no contact
+    per_contact_ns: float
+
+    def at(self, density):
+        return self.base_ns + self.per_contact_ns * density
+
+
+def ns_per_particle_step(run):
+    return 1e9 * run['cpu_s'] / (run['particles'] * run['steps'])
+
+
+def density(run):
+    return run['mean_pair_contacts_per_particle']
+
+
+def cost_line(short, long):
+    """The line through the short run and the long run's steps after it (the same start)."""
+    extra_steps = long['steps'] - short['steps']
+    later_ns = 1e9 * (long['cpu_s'] - short['cpu_s']) / (long['particles'] * extra_steps)
+    later_density = (density(long) * long['steps'] - density(short) * short['steps']) / extra_steps
+    slope = (later_ns - ns_per_particle_step(short)) / (later_density - density(short))
+    return CostLine(ns_per_particle_step(short) - slope * density(short), slope)
+
+
+def read_rounds(path):
+    rounds = []
+    for line in open(path):
+        kind, rest = line.split(' ', 1)
+        run = json.loads(rest[rest.index('{'):])
+        if kind == 'aor':
+            rounds.append({'aor': run, 'load': rest.split()[1], 'settle': {}, 'settle--jkr': {}})
+        else:
+            rounds[-1][kind][run['steps']] = run
+    return rounds
+
+
+def settle_pair(runs):
+    short, long = (runs[s] for s in sorted(runs))
+    return short, long, cost_line(short, long)
+
+
+def main(path):
+    minima = []
+    for r in read_rounds(path):
+        aor = r['aor']
+        phases = aor['phases']
+        steps = sum(p['steps'] for p in phases.values())
+        rig_density = sum(p['mean_pair_contacts_per_particle'] * p['steps'] for p in phases.values()) / steps
+        _, hertz, hertz_line = settle_pair(r['settle'])
+        _, jkr, jkr_line = settle_pair(r['settle--jkr'])
+        rig = aor['ns_per_particle_step']
+        print(f"{r['load']}: rig {rig:.2f} ns at {rig_density:.3f} contacts (aor {aor['aor_deg']!r}); "
+              f"settle Hertz {ns_per_particle_step(hertz):.2f} ns at {density(hertz):.3f}, "
+              f"JKR {ns_per_particle_step(jkr):.2f} ns at {density(jkr):.3f}; "
+              f"rig / Hertz settle {rig / ns_per_particle_step(hertz):.3f}")
+        for name, line in (('Hertz', hertz_line), ('JKR', jkr_line)):
+            print(f"   {name} line: {line.base_ns:.2f} ns + {line.per_contact_ns:.2f} ns per contact; "
+                  f"at the rig's density {line.at(rig_density):.2f} ns")
+        for name, p in phases.items():
+            d = p['mean_pair_contacts_per_particle']
+            print(f"   {name}: {p['ns_per_particle_step']:.2f} ns at {d:.3f}, Hertz line {hertz_line.at(d):.2f}, "
+                  f"JKR line {jkr_line.at(d):.2f}, a rebuild every {p['steps'] / max(1, p['neighbor_rebuilds']):.0f} steps")
+        minima.append((rig, ns_per_particle_step(hertz), ns_per_particle_step(jkr)))
+    if minima:
+        rig, hertz, jkr = (min(m[k] for m in minima) for k in range(3))
+        print(f"min / min: rig {rig:.2f}, Hertz settle {hertz:.2f}, JKR settle {jkr:.2f} ns; "
+              f"rig / Hertz settle {rig / hertz:.3f}, rig / JKR settle {rig / jkr:.3f}")
+
+
+if __name__ == '__main__':
+    main(sys.argv[1])

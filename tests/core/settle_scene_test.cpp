@@ -1,5 +1,6 @@
 // The settle benchmark scene at a small size: it runs clean and ends in the column state the
-// peers reach (n^2 columns of n spheres: n^2 (n - 1) pair contacts, n^2 floor contacts).
+// peers reach (n^2 columns of n spheres: n^2 (n - 1) pair contacts, n^2 floor contacts). And the
+// World's contact-steps counters, from which the scene reports its mean contact density.
 #include <gtest/gtest.h>
 
 #include <algorithm>
